@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+project(snell VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SNELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SNELL_BENCH "Build the benchmarks in bench/" ON)
+option(SNELL_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(SNELL_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SNELL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(yaml-cpp REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
+
+# The demo scene, compiled in from scenes/whitted.yaml (one source of truth).
+file(READ ${CMAKE_SOURCE_DIR}/scenes/whitted.yaml SNELL_DEMO_SCENE)
+configure_file(src/snell/io/demo_scene.cpp.in ${CMAKE_BINARY_DIR}/generated/demo_scene.cpp @ONLY)
+configure_file(src/snell/version.h.in ${CMAKE_BINARY_DIR}/generated/snell/version.h @ONLY)
+
+file(GLOB SNELL_SOURCES CONFIGURE_DEPENDS src/snell/*/*.cpp)
+list(FILTER SNELL_SOURCES EXCLUDE REGEX "_test\\.cpp$")
+add_library(snell_lib STATIC ${SNELL_SOURCES} ${CMAKE_BINARY_DIR}/generated/demo_scene.cpp)
+set_target_properties(snell_lib PROPERTIES OUTPUT_NAME snell)
+target_include_directories(snell_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(snell_lib SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(snell_lib PUBLIC yaml-cpp TBB::tbb
+                      PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
+
+add_executable(snell src/cli/main.cpp)
+target_link_libraries(snell PRIVATE snell_lib CLI11::CLI11)
+
+# Tests live beside the code (src/snell/*/*_test.cpp) and in tests/; one binary.
+enable_testing()
+file(GLOB SNELL_TESTS CONFIGURE_DEPENDS src/snell/*/*_test.cpp tests/*_test.cpp)
+add_executable(snell_tests ${SNELL_TESTS} tests/test_util.cpp)
+target_include_directories(snell_tests PRIVATE tests)
+target_link_libraries(snell_tests PRIVATE snell_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(snell_tests PRIVATE
+  SNELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SNELL_BINARY="$<TARGET_FILE:snell>")
+add_dependencies(snell_tests snell)
+include(GoogleTest)
+gtest_discover_tests(snell_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(SNELL_BENCH)
+  add_subdirectory(bench)
+endif()

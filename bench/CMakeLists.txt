@@ -1,0 +1,5 @@
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(snell_render_bench render_bench.cpp)
+  target_link_libraries(snell_render_bench PRIVATE snell_lib benchmark::benchmark)
+endif()

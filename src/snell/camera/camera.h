@@ -1,0 +1,49 @@
+// The chapter's pinhole camera (15.15-15.23), with an optional thin lens.
+#pragma once
+
+#include "snell/math/ray.h"
+#include "snell/math/vector.h"
+
+namespace snell {
+
+enum class NearShape { kSphere, kPlane };
+
+struct CameraDesc {
+    Point3 position{0, 0, 0};
+    Point3 look_at{0, 0, -1};
+    Vector3 up{0, 1, 0};
+    double fov = 60;  // full horizontal field of view, degrees
+    double near = 0;
+    NearShape near_shape = NearShape::kSphere;
+    double aperture = 0;
+    double focus_distance = 0;  // 0: distance to look_at
+};
+
+class Camera {
+public:
+    Camera() = default;
+    // desc must be valid (see io/scene_loader): position != look_at, up not parallel
+    // to the view direction, 0 < fov < 180.
+    Camera(const CameraDesc& desc, int width, int height);
+
+    // Ray through image position (x, y) in pixels from the upper-left corner: pixel
+    // (i, j)'s centre is (i + 0.5, j + 0.5) (15.20). (lu, lv) in [0,1)^2 pick the lens
+    // point when the aperture is open. The ray starts on the near clipping surface.
+    Ray generate(double x, double y, double lu = 0.5, double lv = 0.5) const;
+
+    const Vector3& n() const { return n_; }
+    const Vector3& u() const { return u_; }
+    const Vector3& v() const { return v_; }
+    const Point3& upper_left() const { return p_ul_; }
+    const Vector3& du() const { return du_; }
+    const Vector3& dv() const { return dv_; }
+
+private:
+    CameraDesc desc_;
+    Vector3 n_, u_, v_;       // view direction, right, up (15.15)
+    Point3 p_ul_;             // upper-left corner of the view window (15.16, 15.17)
+    Vector3 du_, dv_;         // pixel steps (15.18, 15.19)
+    double focus_ = 1;
+};
+
+}  // namespace snell

@@ -1,0 +1,62 @@
+// The generic primitive interface (slide 32). A shape owns one or more primitives (a
+// mesh owns one per triangle); accelerators work over (shape, primitive) pairs.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "snell/geometry/interaction.h"
+#include "snell/math/bounds.h"
+#include "snell/math/ray.h"
+#include "snell/math/transform.h"
+
+namespace snell {
+
+// Relative size of secondary-ray offsets: far above double rounding (1e-16), far below
+// any feature a scene can show. Relative, so that a scene renders alike at any scale.
+constexpr Real kOffsetScale = 1e-9;
+
+class Shape {
+public:
+    virtual ~Shape() = default;
+    virtual const char* type_name() const = 0;
+    // Number of primitives the accelerators see.
+    virtual uint32_t primitive_count() const { return 1; }
+    // World-space bounds of one primitive; infinite for unbounded shapes (planes).
+    virtual Bounds3 bounds(uint32_t prim) const = 0;
+    // The nearest hit of primitive `prim` with tmin < t < tmax; fills t, u, v only.
+    virtual bool intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax,
+                           ShapeHit* hit) const = 0;
+    // Fills the surface record of a hit this shape reported (point, normals, uv...).
+    virtual void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const = 0;
+    // A flat primitive can never be hit again by a ray leaving it (slide 42).
+    virtual bool flat() const { return false; }
+    // Number of triangles (for statistics).
+    virtual uint64_t triangle_count() const { return 0; }
+
+    const Material* material = nullptr;
+    uint32_t id = kNoShape;  // set by the scene: index in its shape table
+    std::string name;
+};
+
+// Base of the analytic shapes: the ray goes into object space with the cached inverse
+// (15.24), so a transformed shape stays exact (a scaled sphere is an exact ellipsoid).
+class TransformedShape : public Shape {
+public:
+    explicit TransformedShape(const Transform& world_from_object)
+        : world_from_object_(world_from_object),
+          object_from_world_(world_from_object.inverse()) {}
+    Bounds3 bounds(uint32_t) const override { return world_from_object_(object_bounds()); }
+    virtual Bounds3 object_bounds() const = 0;
+
+protected:
+    // Completes the record from object-space point and normal.
+    void finish(const Ray& ray, const ShapeHit& hit, const Point3& p_obj, const Normal3& n_obj,
+                IsectPoint* isect) const;
+    Transform world_from_object_, object_from_world_;
+};
+
+// Roots of a t^2 + b t + c = 0, t0 <= t1, computed without cancellation.
+bool solve_quadratic(Real a, Real b, Real c, Real* t0, Real* t1);
+
+}  // namespace snell

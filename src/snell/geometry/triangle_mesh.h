@@ -1,0 +1,54 @@
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "snell/geometry/shape.h"
+
+namespace snell {
+
+// What a mesh file or an inline mesh provides, in object space.
+struct MeshData {
+    std::vector<Point3> positions;
+    std::vector<Normal3> normals;  // empty, or one per position
+    std::vector<Point2> uvs;       // empty, or one per position
+    std::vector<std::array<uint32_t, 3>> indices;
+    // Optional per-face materials (OBJ's usemtl): an index into `materials` per face.
+    std::vector<uint32_t> face_material;
+    std::vector<const Material*> materials;
+};
+
+// Area-weighted vertex normals, for `smooth: true` on a mesh without normals.
+std::vector<Normal3> compute_vertex_normals(const MeshData& mesh);
+
+// Triangle mesh flattened to world space at load (exact for every affine map). One
+// primitive per triangle. Smooth shading interpolates the vertex normals when present.
+class TriangleMesh final : public Shape {
+public:
+    TriangleMesh(const Transform& world_from_object, MeshData data);
+    const char* type_name() const override { return "mesh"; }
+    uint32_t primitive_count() const override {
+        return static_cast<uint32_t>(indices_.size());
+    }
+    Bounds3 bounds(uint32_t prim) const override;
+    bool intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax,
+                   ShapeHit* hit) const override;
+    void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
+    bool flat() const override { return true; }
+    uint64_t triangle_count() const override { return indices_.size(); }
+
+    const std::vector<Point3>& positions() const { return positions_; }
+    const std::vector<std::array<uint32_t, 3>>& indices() const { return indices_; }
+
+private:
+    Transform object_from_world_;
+    std::vector<Point3> positions_;
+    std::vector<Normal3> normals_;
+    std::vector<Point2> uvs_;
+    std::vector<std::array<uint32_t, 3>> indices_;
+    std::vector<uint32_t> face_material_;
+    std::vector<const Material*> materials_;
+    Real extent_ = 0;
+};
+
+}  // namespace snell

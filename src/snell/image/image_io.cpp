@@ -1,0 +1,208 @@
+#include "snell/image/image_io.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <vector>
+
+#define STB_IMAGE_IMPLEMENTATION
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STBI_NO_GIF
+#define STBI_NO_PSD
+#define STBI_NO_PIC
+#define STBI_NO_PNM
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wunused-but-set-variable"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#endif
+#include <stb/stb_image.h>
+#include <stb/stb_image_write.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace snell {
+namespace fs = std::filesystem;
+
+double srgb_encode(double v) {
+    v = std::clamp(v, 0.0, 1.0);
+    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+}
+
+double srgb_decode(double e) {
+    return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
+}
+
+unsigned char to_srgb8(double linear) {
+    if (!(linear > 0)) return 0;  // also NaN
+    return static_cast<unsigned char>(std::lround(srgb_encode(linear) * 255));
+}
+
+std::string image_format_for(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (ext == ".png" || ext == ".exr" || ext == ".pfm" || ext == ".ppm") return ext.substr(1);
+    return "";
+}
+
+namespace {
+
+std::vector<unsigned char> srgb_bytes(const Film& film) {
+    std::vector<unsigned char> b(film.pixels.size() * 3);
+    for (size_t i = 0; i < film.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) b[i * 3 + c] = to_srgb8(film.pixels[i][c]);
+    return b;
+}
+
+void write_binary(const std::string& path, const std::string& header, const void* data,
+                  size_t bytes) {
+    std::ofstream f(path, std::ios::binary);
+    f << header;
+    f.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
+    f.close();
+    if (!f) throw ImageError("cannot write '" + path + "'");
+}
+
+void write_pfm(const Film& film, const std::string& path) {
+    // Bottom row first; a negative scale means little-endian.
+    std::vector<float> data;
+    data.reserve(film.pixels.size() * 3);
+    for (int y = film.height - 1; y >= 0; --y)
+        for (int x = 0; x < film.width; ++x)
+            for (int c = 0; c < 3; ++c) data.push_back(static_cast<float>(film.at(x, y)[c]));
+    std::string header = "PF\n" + std::to_string(film.width) + " " +
+                         std::to_string(film.height) + "\n-1.0\n";
+    write_binary(path, header, data.data(), data.size() * sizeof(float));
+}
+
+void write_exr(const Film& film, const std::string& path) {
+    std::vector<float> rgb[3];
+    for (int c = 0; c < 3; ++c) {
+        rgb[c].resize(film.pixels.size());
+        for (size_t i = 0; i < film.pixels.size(); ++i)
+            rgb[c][i] = static_cast<float>(film.pixels[i][c]);
+    }
+    try {
+        Imf::Header header(film.width, film.height);
+        const char* names[3] = {"R", "G", "B"};
+        Imf::FrameBuffer fb;
+        for (int c = 0; c < 3; ++c) {
+            header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+            fb.insert(names[c],
+                      Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgb[c].data()),
+                                 sizeof(float), sizeof(float) * film.width));
+        }
+        Imf::OutputFile file(path.c_str(), header);
+        file.setFrameBuffer(fb);
+        file.writePixels(film.height);
+    } catch (const std::exception& e) {
+        throw ImageError("cannot write '" + path + "': " + e.what());
+    }
+}
+
+Image read_exr(const std::string& path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        Imath::Box2i dw = file.header().dataWindow();
+        Image im;
+        im.width = dw.max.x - dw.min.x + 1;
+        im.height = dw.max.y - dw.min.y + 1;
+        std::vector<float> rgb[3];
+        Imf::FrameBuffer fb;
+        const char* names[3] = {"R", "G", "B"};
+        for (int c = 0; c < 3; ++c) {
+            rgb[c].assign(size_t(im.width) * im.height, 0.f);
+            char* base = reinterpret_cast<char*>(rgb[c].data()) -
+                         (dw.min.x + size_t(dw.min.y) * im.width) * sizeof(float);
+            fb.insert(names[c], Imf::Slice(Imf::FLOAT, base, sizeof(float),
+                                           sizeof(float) * im.width, 1, 1, 0.0));
+        }
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+        im.pixels.resize(rgb[0].size());
+        for (size_t i = 0; i < im.pixels.size(); ++i)
+            im.pixels[i] = {rgb[0][i], rgb[1][i], rgb[2][i]};
+        return im;
+    } catch (const std::exception& e) {
+        throw ImageError("cannot read '" + path + "': " + e.what());
+    }
+}
+
+}  // namespace
+
+void write_image(const Film& film, const std::string& path) {
+    std::string format = image_format_for(path);
+    if (format.empty())
+        throw ImageError("cannot tell the format of '" + path +
+                         "': expected a .png, .exr, .pfm or .ppm extension");
+    fs::path target(path);
+    // Same folder, so the rename is atomic; the extension kept for the EXR library.
+    fs::path tmp = target.parent_path() /
+                   (".snell-" + std::to_string(::getpid()) + "-" +
+                    target.filename().string() + ".tmp." + format);
+    try {
+        if (format == "png") {
+            auto bytes = srgb_bytes(film);
+            if (!stbi_write_png(tmp.c_str(), film.width, film.height, 3, bytes.data(),
+                                film.width * 3))
+                throw ImageError("cannot write '" + path + "'");
+        } else if (format == "ppm") {
+            auto bytes = srgb_bytes(film);
+            std::string header = "P6\n" + std::to_string(film.width) + " " +
+                                 std::to_string(film.height) + "\n255\n";
+            write_binary(tmp.string(), header, bytes.data(), bytes.size());
+        } else if (format == "pfm") {
+            write_pfm(film, tmp.string());
+        } else {
+            write_exr(film, tmp.string());
+        }
+        std::error_code ec;
+        fs::rename(tmp, target, ec);
+        if (ec) throw ImageError("cannot write '" + path + "': " + ec.message());
+    } catch (...) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw;
+    }
+}
+
+Image read_image(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (ext == ".exr") return read_exr(path);
+    Image im;
+    int n = 0;
+    if (stbi_is_hdr(path.c_str())) {
+        std::unique_ptr<float, void (*)(void*)> data(
+            stbi_loadf(path.c_str(), &im.width, &im.height, &n, 3), stbi_image_free);
+        if (!data) throw ImageError("cannot read image '" + path + "': " + stbi_failure_reason());
+        im.pixels.resize(size_t(im.width) * im.height);
+        for (size_t i = 0; i < im.pixels.size(); ++i)
+            im.pixels[i] = {data.get()[i * 3], data.get()[i * 3 + 1], data.get()[i * 3 + 2]};
+        return im;
+    }
+    std::unique_ptr<unsigned char, void (*)(void*)> data(
+        stbi_load(path.c_str(), &im.width, &im.height, &n, 3), stbi_image_free);
+    if (!data) throw ImageError("cannot read image '" + path + "': " + stbi_failure_reason());
+    double lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = srgb_decode(i / 255.0);
+    im.pixels.resize(size_t(im.width) * im.height);
+    for (size_t i = 0; i < im.pixels.size(); ++i)
+        im.pixels[i] = {lut[data.get()[i * 3]], lut[data.get()[i * 3 + 1]],
+                        lut[data.get()[i * 3 + 2]]};
+    return im;
+}
+
+}  // namespace snell

@@ -1,0 +1,33 @@
+// Image files: PNG (8-bit sRGB), EXR and PFM (linear float), PPM (8-bit sRGB) out;
+// PNG, JPEG, HDR and EXR in, for textures and reference images.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "snell/image/film.h"
+#include "snell/shading/texture.h"
+
+namespace snell {
+
+struct ImageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// The format an output path's extension names ("png", "exr", "pfm", "ppm"), or "" if none.
+std::string image_format_for(const std::string& path);
+
+// Writes `film` to `path` through a temporary file in the same folder, renamed over `path`
+// only once complete: a failure never leaves a partial or truncated file. Throws ImageError.
+void write_image(const Film& film, const std::string& path);
+
+// Reads an image as linear RGB (8-bit files are decoded from sRGB). Throws ImageError.
+Image read_image(const std::string& path);
+
+// sRGB transfer functions (IEC 61966-2-1).
+double srgb_encode(double linear);
+double srgb_decode(double encoded);
+// The 8-bit sRGB code of a linear value, clamped to [0, 1], rounded to nearest.
+unsigned char to_srgb8(double linear);
+
+}  // namespace snell

@@ -1,0 +1,214 @@
+#include "snell/integrators/whitted.h"
+
+#include <cmath>
+
+#include "snell/shading/fresnel.h"
+
+namespace snell {
+
+bool MediumStack::contains(uint32_t shape) const {
+    for (int i = 0; i < size_; ++i)
+        if (m_[i].shape == shape) return true;
+    return false;
+}
+
+void MediumStack::push(const Medium& m) {
+    if (size_ == kCapacity) {
+        for (int i = 1; i < size_; ++i) m_[i - 1] = m_[i];
+        --size_;
+    }
+    m_[size_++] = m;
+}
+
+void MediumStack::remove(uint32_t shape) {
+    for (int i = size_ - 1; i >= 0; --i)
+        if (m_[i].shape == shape) {
+            for (int j = i + 1; j < size_; ++j) m_[j - 1] = m_[j];
+            --size_;
+            return;
+        }
+}
+
+WhittedIntegrator::WhittedIntegrator(const Scene& scene) : scene_(scene), opt_(scene.options) {
+    for (const auto& m : scene.materials)
+        if (m->opacity < 1) all_opaque_ = false;
+}
+
+Color WhittedIntegrator::radiance(const Ray& ray, Rng& rng, RayCounts& counts) const {
+    ++counts.primary;
+    return trace(ray, MediumStack(), rng, counts);
+}
+
+namespace {
+
+// A secondary ray from a surface point, offset past the point's rounding error to the
+// side it travels into (slides 42-43), and marked with the primitive it leaves.
+Ray spawn(const IsectPoint& isect, const Normal3& side, const Vector3& dir, double strength,
+          int depth) {
+    Ray r(isect.point + Vector3(side) * isect.error, dir);
+    r.strength = strength;
+    r.depth = depth;
+    r.origin_shape = isect.shape;
+    r.origin_prim = isect.prim;
+    return r;
+}
+
+// Enters or leaves the medium of `shape` when the ray crosses its surface.
+void cross_interface(MediumStack* media, uint32_t shape, const Material& m, bool entering) {
+    if (entering)
+        media->push({shape, m.ior, m.absorption});
+    else
+        media->remove(shape);
+}
+
+}  // namespace
+
+Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rng,
+                               RayCounts& counts) const {
+    if (ray.depth > opt_.max_depth) return opt_.background;
+    ShapeHit hit;
+    bool found = scene_.intersect(ray, 0, kInfinity, &hit);
+    // Beer-Lambert absorption over the distance travelled in the current medium.
+    Color atten = beer_lambert(media.absorption(), found ? hit.t : kInfinity);
+    if (!found) return opt_.background * atten;
+
+    IsectPoint isect;
+    scene_.fill(ray, hit, &isect);
+    const Material& m = *isect.material;
+    const Vector3& d = ray.direction;
+    // Two-sided shading: normals turned toward the incoming ray.
+    Normal3 n = face_forward(isect.normal, -d);
+    Normal3 ng = face_forward(isect.geometric_normal, -d);
+    Color surface = m.color->evaluate(isect);
+    Color result = local_color(ray, isect, n, surface, rng, counts);
+
+    Color wr = m.reflect, wt = m.transmit;
+    if (wr.is_black() && wt.is_black()) return result * atten;
+    double strength = ray.strength * atten.max_component();
+
+    // Indices on both sides, and the media behind the interface.
+    bool entering = dot(d, isect.geometric_normal) < 0;
+    MediumStack behind = media;
+    double n1, n2;
+    if (entering) {
+        n1 = media.ior();
+        n2 = m.ior;
+    } else {
+        n1 = media.contains(isect.shape) ? media.ior() : m.ior;
+        behind.remove(isect.shape);
+        n2 = behind.ior();
+    }
+    if (m.transmissive()) {
+        if (entering) cross_interface(&behind, isect.shape, m, true);
+        // A transmissive surface touching this one (glass in water): both interfaces are
+        // crossed at once, so the ray refracts from the medium before to the one after.
+        Ray probe = ray;
+        probe.origin_shape = kNoShape;
+        probe.skip_shape = hit.shape;
+        ShapeHit other;
+        double w = 4 * isect.error;
+        if (scene_.intersect(probe, hit.t - w, hit.t + w, &other)) {
+            IsectPoint oi;
+            scene_.fill(ray, other, &oi);
+            if (oi.material->transmissive()) {
+                bool oe = dot(d, oi.geometric_normal) < 0;
+                cross_interface(&behind, oi.shape, *oi.material, oe);
+                if (!entering) n1 = media.ior();
+            }
+        }
+        n2 = behind.ior();
+    }
+
+    double cos_i = -dot(d, n);
+    std::optional<Vector3> refracted = refract(d, n, n1, n2);
+    if (m.fresnel) {
+        double r = refracted ? fresnel_dielectric(cos_i, n1, n2) : 1;
+        wr *= r;
+        wt *= 1 - r;
+    }
+
+    if (!wr.is_black()) {
+        double s = strength * wr.max_component();
+        if (s >= opt_.min_strength) {
+            Vector3 dir = reflect(d, n);
+            if (dot(dir, ng) <= 0) dir = reflect(d, ng);  // shading normal tilted too far
+            ++counts.reflection;
+            result += wr * trace(spawn(isect, ng, dir, s, ray.depth + 1), media, rng, counts);
+        }
+    }
+    if (!wt.is_black()) {
+        double s = strength * wt.max_component();
+        if (s >= opt_.min_strength) {
+            ++counts.refraction;
+            if (refracted) {
+                result += wt * trace(spawn(isect, -ng, *refracted, s, ray.depth + 1), behind,
+                                     rng, counts);
+            } else {
+                // Total internal reflection without Fresnel: the refracted ray becomes a
+                // mirror ray that keeps the transmitted weight (15.1, slide 16).
+                Vector3 dir = reflect(d, n);
+                if (dot(dir, ng) <= 0) dir = reflect(d, ng);
+                result += wt * trace(spawn(isect, ng, dir, s, ray.depth + 1), media, rng,
+                                     counts);
+            }
+        }
+    }
+    return result * atten;
+}
+
+Color WhittedIntegrator::local_color(const Ray& ray, const IsectPoint& isect, const Normal3& n,
+                                     const Color& surface, Rng& rng,
+                                     RayCounts& counts) const {
+    const Material& m = *isect.material;
+    Color c = m.emission + surface * opt_.ambient * m.ambient;
+    Vector3 view = -ray.direction;
+    for (const auto& light : scene_.lights) {
+        int ns = light->sample_count();
+        for (int k = 0; k < ns; ++k) {
+            double u1 = 0.5, u2 = 0.5;
+            if (ns > 1) u1 = rng.uniform(), u2 = rng.uniform();
+            LightSample ls;
+            if (!light->sample(isect.point, k, u1, u2, &ls)) continue;
+            double cos_l = dot(n, ls.wi);
+            if (cos_l <= 0) continue;  // light behind the surface
+            Normal3 side = face_forward(isect.geometric_normal, ls.wi);
+            Ray shadow = spawn(isect, side, ls.wi, 1, ray.depth + 1);
+            Color p = penetration(shadow, ls.distance, counts);
+            if (p.is_black()) continue;
+            Color local = surface * (m.diffuse * cos_l);
+            if (m.specular > 0) {
+                Vector3 r = Vector3(n) * (2 * cos_l) - ls.wi;  // L mirrored about N
+                double rv = dot(r, view);
+                if (rv > 0) local += m.specular_color * (m.specular * std::pow(rv, m.shininess));
+            }
+            c += p * ls.radiance * local;
+        }
+    }
+    return c;
+}
+
+Color WhittedIntegrator::penetration(const Ray& shadow_ray, double dist,
+                                     RayCounts& counts) const {
+    ++counts.shadow;
+    double tmax = std::isinf(dist) ? kInfinity : dist * (1 - 1e-12);
+    if (all_opaque_) return scene_.occluded(shadow_ray, 0, tmax) ? Color(0) : Color(1);
+    Color p(1);
+    Ray r = shadow_ray;
+    double tmin = 0;
+    for (int crossings = 0; crossings < 1024; ++crossings) {
+        ShapeHit hit;
+        if (!scene_.intersect(r, tmin, tmax, &hit)) return p;
+        IsectPoint isect;
+        scene_.fill(r, hit, &isect);
+        const Material& m = *isect.material;
+        if (m.opacity >= 1) return Color(0);
+        p *= m.color->evaluate(isect) * (1 - m.opacity);
+        if (p.max_component() < opt_.shadow_cutoff) return Color(0);
+        tmin = hit.t + isect.error;
+        r.origin_shape = hit.shape;
+        r.origin_prim = hit.prim;
+    }
+    return Color(0);
+}
+
+}  // namespace snell

@@ -1,0 +1,29 @@
+// Mesh files: Wavefront OBJ with MTL diffuse colours (tinyobjloader), and PLY, ASCII and
+// binary of either byte order (our own reader: Debian packages no PLY library).
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "snell/geometry/triangle_mesh.h"
+#include "snell/shading/material.h"
+
+namespace snell {
+
+// A malformed or unreadable mesh file; the message already names the file (and line, for
+// text formats).
+struct MeshError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Polygons are fan-triangulated (v0, vi, vi+1). `display_name` is used in messages.
+MeshData read_ply(const std::string& path, const std::string& display_name);
+
+// Per-face MTL materials (Kd as colour) are created with `base` as the template and
+// appended to `materials`; mesh.materials points into them.
+MeshData read_obj(const std::string& path, const std::string& display_name,
+                  const Material& base, std::vector<std::shared_ptr<Material>>* materials);
+
+}  // namespace snell

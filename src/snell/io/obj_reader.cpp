@@ -1,0 +1,101 @@
+// Wavefront OBJ through tinyobjloader; MTL diffuse colours (Kd) become per-face materials.
+#include <tiny_obj_loader.h>
+
+#include <filesystem>
+#include <map>
+
+#include "snell/io/mesh_io.h"
+
+namespace snell {
+
+MeshData read_obj(const std::string& path, const std::string& name, const Material& base,
+                  std::vector<std::shared_ptr<Material>>* materials) {
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = true;  // fan triangulation
+    config.vertex_color = false;
+    config.mtl_search_path = std::filesystem::path(path).parent_path().string();
+    tinyobj::ObjReader reader;
+    if (!std::filesystem::exists(path))
+        throw MeshError(name + ": error: cannot open the mesh file: No such file or directory");
+    if (!reader.ParseFromFile(path, config)) {
+        std::string err = reader.Error();
+        while (!err.empty() && err.back() == '\n') err.pop_back();
+        throw MeshError(name + ": error: " + (err.empty() ? "cannot read the OBJ file" : err));
+    }
+    const auto& attrib = reader.GetAttrib();
+    const auto& mtls = reader.GetMaterials();
+    MeshData mesh;
+    // OBJ indexes positions, normals and uvs separately; a vertex is a distinct triple.
+    std::map<std::tuple<int, int, int>, uint32_t> vertex_of;
+    bool any_normals = !attrib.normals.empty(), any_uvs = !attrib.texcoords.empty();
+    std::vector<uint32_t> mtl_index(mtls.size());
+    for (size_t i = 0; i < mtls.size(); ++i) {
+        auto m = std::make_shared<Material>(base);
+        m->name = mtls[i].name;
+        m->color = std::make_shared<ConstantTexture>(
+            Color(mtls[i].diffuse[0], mtls[i].diffuse[1], mtls[i].diffuse[2]));
+        mtl_index[i] = static_cast<uint32_t>(mesh.materials.size());
+        mesh.materials.push_back(m.get());
+        materials->push_back(m);
+    }
+    bool per_face = !mtls.empty();
+    for (const auto& shape : reader.GetShapes()) {
+        const auto& m = shape.mesh;
+        size_t offset = 0;
+        for (size_t f = 0; f < m.num_face_vertices.size(); ++f) {
+            int nv = m.num_face_vertices[f];
+            std::array<uint32_t, 3> tri{};
+            for (int k = 0; k < nv && k < 3; ++k) {
+                const tinyobj::index_t& idx = m.indices[offset + k];
+                auto key = std::make_tuple(idx.vertex_index, idx.normal_index, idx.texcoord_index);
+                auto it = vertex_of.find(key);
+                if (it == vertex_of.end()) {
+                    if (idx.vertex_index < 0 ||
+                        size_t(idx.vertex_index) * 3 + 2 >= attrib.vertices.size())
+                        throw MeshError(name + ": error: a face names a missing vertex");
+                    uint32_t id = static_cast<uint32_t>(mesh.positions.size());
+                    const auto& v = attrib.vertices;
+                    size_t vi = size_t(idx.vertex_index) * 3;
+                    mesh.positions.emplace_back(v[vi], v[vi + 1], v[vi + 2]);
+                    if (any_normals) {
+                        if (idx.normal_index >= 0) {
+                            size_t ni = size_t(idx.normal_index) * 3;
+                            mesh.normals.emplace_back(attrib.normals[ni], attrib.normals[ni + 1],
+                                                      attrib.normals[ni + 2]);
+                        } else {
+                            mesh.normals.emplace_back(0, 0, 0);  // flat where missing
+                        }
+                    }
+                    if (any_uvs) {
+                        if (idx.texcoord_index >= 0) {
+                            size_t ti = size_t(idx.texcoord_index) * 2;
+                            mesh.uvs.push_back({attrib.texcoords[ti], attrib.texcoords[ti + 1]});
+                        } else {
+                            mesh.uvs.push_back({0, 0});
+                        }
+                    }
+                    it = vertex_of.emplace(key, id).first;
+                }
+                tri[k] = it->second;
+            }
+            if (nv == 3) {
+                mesh.indices.push_back(tri);
+                if (per_face) {
+                    int mid = f < m.material_ids.size() ? m.material_ids[f] : -1;
+                    if (mid < 0 || size_t(mid) >= mtls.size()) {
+                        mesh.face_material.push_back(static_cast<uint32_t>(mesh.materials.size()));
+                    } else {
+                        mesh.face_material.push_back(mtl_index[mid]);
+                    }
+                }
+            }
+            offset += nv;
+        }
+    }
+    // Faces without a usemtl use the object's own material: one more slot, filled by
+    // the mesh with its own material.
+    if (per_face) mesh.materials.push_back(nullptr);
+    return mesh;
+}
+
+}  // namespace snell

@@ -1,0 +1,48 @@
+// Builds materials, textures and objects from scene descriptions: named materials and
+// definitions, groups (transforms compose, materials inherit), instances, meshes.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "snell/io/params.h"
+#include "snell/scene/scene.h"
+
+namespace snell {
+
+class ObjectBuilder {
+public:
+    explicit ObjectBuilder(Scene* scene) : scene_(scene) {}
+
+    // Records the entries of a `materials:` or `definitions:` mapping (later files win).
+    void add_named(const Source& src, const YAML::Node& map, bool definitions);
+    // Builds every named material (so that an unused one with an error is reported too).
+    void build_materials();
+    // Builds one top-level object (and its children) into the scene.
+    void build(const Source& src, const YAML::Node& node);
+
+private:
+    struct Named {
+        Source src;
+        YAML::Node key, value;
+    };
+    void build_object(const Source& src, const YAML::Node& node, const Transform& parent,
+                      const Material* inherited, int depth);
+    const Material* material(const Source& src, const YAML::Node& node);
+    std::shared_ptr<Material> read_material(const Source& src, const YAML::Node& node,
+                                            const std::string& name);
+    std::shared_ptr<Texture> read_texture(const Source& src, const YAML::Node& node,
+                                          const std::string& what, bool allow_texture);
+    Transform read_transform(const Source& src, const YAML::Node& node);
+    void build_mesh(Params& p, const Transform& xf, const Material* mat);
+
+    Scene* scene_;
+    std::map<std::string, Named> material_nodes_, definition_nodes_;
+    std::map<std::string, std::shared_ptr<Material>> materials_;
+    std::map<std::string, std::shared_ptr<const Image>> images_;
+    std::vector<std::string> definitions_open_;  // instance loop detection
+};
+
+}  // namespace snell

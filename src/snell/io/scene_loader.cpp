@@ -1,0 +1,277 @@
+#include "snell/io/scene_loader.h"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "snell/io/object_builder.h"
+#include "snell/io/params.h"
+#include "snell/render/renderer.h"
+
+namespace snell {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kMaxIncludeDepth = 32;
+
+const std::vector<std::string> kTopKeys = {"version", "image",       "camera",  "render",
+                                           "materials", "definitions", "lights", "objects",
+                                           "include"};
+
+YAML::Node parse_yaml(const std::string& text, const std::string& display_name) {
+    try {
+        return YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+        std::string msg = e.msg;
+        if (msg.find("depth") != std::string::npos || msg.find("recursion") != std::string::npos)
+            msg = "the input nests too deeply (" + msg + ")";
+        else
+            msg = "invalid YAML: " + msg;
+        throw SceneError(display_name, e.mark.is_null() ? 0 : e.mark.line + 1,
+                         e.mark.is_null() ? 0 : e.mark.column + 1, msg);
+    }
+}
+
+// Gathers every file's blocks in merge order (includes first), then builds the scene.
+class Loader {
+public:
+    explicit Loader(Scene* scene) : scene_(scene), objects_(scene) {}
+
+    void add_file(const Source& src, const YAML::Node& root, bool top, int depth) {
+        if (!root.IsDefined() || root.IsNull())
+            throw SceneError(src.file, 1, 1, "the scene is empty: expected a mapping with "
+                                             "'version: 1'");
+        Params p(src, root, "scene");
+        YAML::Node version = p.get("version");
+        if (!version.IsDefined()) {
+            if (top) p.fail("missing required key 'version' (this format is 'version: 1')");
+        } else if (read_integer(src, version, "version") != 1) {
+            fail_at(src, version, "unsupported version " + describe(version) +
+                                      ": this snell reads version 1");
+        }
+        if (YAML::Node inc = p.get("include"); inc.IsDefined()) {
+            if (!inc.IsSequence() && !inc.IsScalar())
+                fail_at(src, inc, "include: expected a list of file names, found " + describe(inc));
+            std::vector<YAML::Node> items;
+            if (inc.IsScalar()) items.push_back(inc);
+            else for (const auto& i : inc) items.push_back(i);
+            for (const YAML::Node& item : items) include(src, item, depth);
+        }
+        for (const char* block : {"image", "camera", "render"})
+            if (YAML::Node n = p.get(block); n.IsDefined()) blocks_[block].push_back({src, n});
+        if (YAML::Node n = p.get("materials"); n.IsDefined())
+            objects_.add_named(src, n, /*definitions=*/false);
+        if (YAML::Node n = p.get("definitions"); n.IsDefined())
+            objects_.add_named(src, n, /*definitions=*/true);
+        for (const char* list : {"lights", "objects"})
+            if (YAML::Node n = p.get(list); n.IsDefined()) {
+                if (!n.IsSequence())
+                    fail_at(src, n, std::string(list) + ": expected a list, found " + describe(n));
+                lists_[list].push_back({src, n});
+            }
+        p.finish();
+    }
+
+    void build() {
+        read_image();
+        read_render();
+        read_camera();
+        objects_.build_materials();
+        for (const auto& [src, list] : lists_["lights"])
+            for (const auto& l : list) scene_->lights.push_back(read_light(src, l));
+        for (const auto& [src, list] : lists_["objects"])
+            for (const auto& o : list) objects_.build(src, o);
+    }
+
+private:
+    void include(const Source& from, const YAML::Node& item, int depth) {
+        if (!item.IsScalar()) fail_at(from, item, "include: expected a file name, found " + describe(item));
+        if (depth >= kMaxIncludeDepth) fail_at(from, item, "includes nest deeper than 32 files");
+        fs::path path = fs::path(from.dir) / item.Scalar();
+        std::error_code ec;
+        fs::path canon = fs::weakly_canonical(path, ec);
+        for (const auto& open : include_stack_)
+            if (open == canon)
+                fail_at(from, item, "include loop: '" + item.Scalar() + "' includes itself");
+        std::ifstream in(path);
+        if (!in) fail_at(from, item, "cannot read included file '" + path.string() + "'");
+        std::stringstream ss;
+        ss << in.rdbuf();
+        Source src{path.string(), path.parent_path().string()};
+        include_stack_.push_back(canon);
+        add_file(src, parse_yaml(ss.str(), src.file), false, depth + 1);
+        include_stack_.pop_back();
+    }
+
+public:
+    std::vector<fs::path> include_stack_;
+
+private:
+    void read_image() {
+        RenderOptions& o = scene_->options;
+        for (const auto& [src, node] : blocks_["image"]) {
+            Params p(src, node, "image");
+            o.width = static_cast<int>(p.integer("width", o.width, 1, kMaxImageSide));
+            o.height = static_cast<int>(p.integer("height", o.height, 1, kMaxImageSide));
+            if (int64_t(o.width) * o.height > kMaxPixels)
+                p.fail("an image of " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                       " pixels is larger than the limit of " + std::to_string(kMaxPixels) +
+                       " pixels");
+            p.finish();
+        }
+    }
+
+    void read_render() {
+        RenderOptions& o = scene_->options;
+        for (const auto& [src, node] : blocks_["render"]) {
+            Params p(src, node, "render");
+            o.integrator = p.string("integrator", o.integrator);
+            if (!integrator_known(o.integrator)) {
+                std::string known = "whitted";
+                if (o.integrator == "distributed" || o.integrator == "path")
+                    p.fail("integrator", "the '" + o.integrator +
+                                             "' integrator is not available yet; this snell has: " +
+                                             known);
+                p.fail("integrator", "expected one of " + known + ", found '" + o.integrator +
+                                         "'" + suggestion(o.integrator, {"whitted"}));
+            }
+            o.max_depth = static_cast<int>(p.integer("max_depth", o.max_depth, 0, 1000));
+            o.min_strength = p.non_negative("min_strength", o.min_strength);
+            std::vector<std::string> accels;
+            for (const char* a : aggregate_names()) accels.emplace_back(a);
+            o.accelerator = p.choice("accelerator", o.accelerator, accels);
+            o.background = p.color("background", o.background);
+            o.ambient = p.color("ambient", o.ambient);
+            o.samples = static_cast<int>(p.integer("samples", o.samples, 1, 1 << 16));
+            o.seed = static_cast<uint64_t>(p.integer("seed", static_cast<long long>(o.seed), 0,
+                                                     std::numeric_limits<long long>::max()));
+            o.shadow_cutoff = p.non_negative("shadow_cutoff", o.shadow_cutoff);
+            if (o.shadow_cutoff > 1) p.fail("shadow_cutoff", "expected a number in [0, 1]");
+            p.finish();
+        }
+    }
+
+    void read_camera() {
+        CameraDesc& c = scene_->camera_desc;
+        bool have_pos = false, have_look = false, have_focus = false;
+        const auto& blocks = blocks_["camera"];
+        if (blocks.empty())
+            throw SceneError(top_file_, 0, 0, "the scene has no camera: expected 'camera:' with "
+                                              "position and look_at");
+        Source last_src;
+        YAML::Node last;
+        for (const auto& [src, node] : blocks) {
+            Params p(src, node, "camera");
+            if (p.has("position")) c.position = p.point("position"), have_pos = true;
+            if (p.has("look_at")) c.look_at = p.point("look_at"), have_look = true;
+            c.up = p.vector("up", c.up);
+            c.fov = p.number("fov", c.fov);
+            if (!(c.fov > 0 && c.fov < 180))
+                p.fail("fov", "expected a full horizontal field of view in (0, 180) degrees, "
+                              "found " + describe(p.get("fov")));
+            c.near = p.non_negative("near", c.near);
+            std::string shape = p.choice("near_shape", c.near_shape == NearShape::kPlane ? "plane" : "sphere",
+                                         {"sphere", "plane"});
+            c.near_shape = shape == "plane" ? NearShape::kPlane : NearShape::kSphere;
+            c.aperture = p.non_negative("aperture", c.aperture);
+            if (p.has("focus_distance")) c.focus_distance = p.positive("focus_distance"), have_focus = true;
+            p.finish();
+            last_src = src;
+            last = node;
+        }
+        if (!have_pos) fail_at(last_src, last, "camera: missing required key 'position'");
+        if (!have_look) fail_at(last_src, last, "camera: missing required key 'look_at'");
+        Vector3 n = c.look_at - c.position;
+        if (!(length(n) > 0))
+            fail_at(last_src, last, "camera: look_at equals position, so there is no view direction");
+        if (!(length(c.up) > 0)) fail_at(last_src, last, "camera: up is the zero vector");
+        if (length(cross(normalize(n), normalize(c.up))) < 1e-9)
+            fail_at(last_src, last, "camera: up is parallel to the view direction (look_at - "
+                                    "position), so the image has no orientation");
+        (void)have_focus;
+    }
+
+    std::unique_ptr<Light> read_light(const Source& src, const YAML::Node& node) {
+        Params p(src, node, "light");
+        std::string type = p.choice("type", "", {"point", "directional", "spot", "area"});
+        Params q(src, node, type + " light");
+        q.has("type");
+        Color e = q.color("color", Color(1)) * q.non_negative("intensity", 1);
+        Attenuation att;
+        if (type != "directional") {
+            if (YAML::Node a = q.get("attenuation"); a.IsDefined()) {
+                Vector3 v = read_vector(src, a, type + " light.attenuation");
+                if (v.x < 0 || v.y < 0 || v.z < 0 || (v.x == 0 && v.y == 0 && v.z == 0))
+                    fail_at(src, a, "attenuation: expected [constant, linear, quadratic] >= 0, not "
+                                    "all zero");
+                att = {v.x, v.y, v.z};
+            }
+        }
+        std::unique_ptr<Light> light;
+        if (type == "point") {
+            light = std::make_unique<PointLight>(q.point("position"), e, att);
+        } else if (type == "directional") {
+            Vector3 d = q.vector("direction");
+            if (!(length(d) > 0)) q.fail("direction", "the direction is the zero vector");
+            light = std::make_unique<DirectionalLight>(d, e);
+        } else if (type == "spot") {
+            Point3 pos = q.point("position");
+            Vector3 d = q.vector("direction");
+            if (!(length(d) > 0)) q.fail("direction", "the direction is the zero vector");
+            double angle = q.positive("angle", 30);
+            if (angle >= 180) q.fail("angle", "expected a cone half-angle in (0, 180) degrees");
+            light = std::make_unique<SpotLight>(pos, d, angle, q.non_negative("falloff", 5), e, att);
+        } else {
+            Point3 corner = q.point("corner");
+            Vector3 u = q.vector("u"), v = q.vector("v");
+            if (!(length(cross(u, v)) > 0)) q.fail("v", "u and v span no area");
+            int samples = static_cast<int>(q.integer("samples", 16, 1, 4096));
+            light = std::make_unique<AreaLight>(corner, u, v, e, samples, att);
+        }
+        q.finish();
+        return light;
+    }
+
+public:
+    std::string top_file_;
+
+private:
+    Scene* scene_;
+    ObjectBuilder objects_;
+    std::map<std::string, std::vector<std::pair<Source, YAML::Node>>> blocks_, lists_;
+};
+
+std::unique_ptr<Scene> load(const std::string& text, const std::string& display_name,
+                            const std::string& base_dir, const std::string& canonical) {
+    auto scene = std::make_unique<Scene>();
+    scene->name = fs::path(display_name).stem().string();
+    Loader loader(scene.get());
+    loader.top_file_ = display_name;
+    if (!canonical.empty()) loader.include_stack_.push_back(canonical);
+    loader.add_file({display_name, base_dir}, parse_yaml(text, display_name), true, 0);
+    loader.build();
+    return scene;
+}
+
+}  // namespace
+
+std::unique_ptr<Scene> load_scene_file(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw SceneError(path, 0, 0, "cannot read the scene file: " + std::string(std::strerror(errno)));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::error_code ec;
+    fs::path canon = fs::weakly_canonical(path, ec);
+    return load(ss.str(), path, fs::path(path).parent_path().string(), canon.string());
+}
+
+std::unique_ptr<Scene> load_scene_string(const std::string& text,
+                                         const std::string& display_name,
+                                         const std::string& base_dir) {
+    return load(text, display_name, base_dir, "");
+}
+
+}  // namespace snell

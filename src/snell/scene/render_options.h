@@ -1,0 +1,30 @@
+// One value with every render setting: filled from the scene's `render` and `image`
+// blocks, then overridden by the command line, and passed explicitly.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "snell/math/color.h"
+
+namespace snell {
+
+struct RenderOptions {
+    int width = 640, height = 480;
+    std::string integrator = "whitted";
+    int max_depth = 5;          // primary ray = depth 0
+    double min_strength = 0.01;
+    std::string accelerator = "bvh";
+    Color background{0};
+    Color ambient{0};
+    int samples = 1;
+    uint64_t seed = 0;
+    double shadow_cutoff = 0.02;
+    int threads = 0;            // 0: every core
+};
+
+// Largest image the renderer accepts (pixels), checked before anything is allocated.
+constexpr int64_t kMaxPixels = int64_t(1) << 28;
+constexpr int kMaxImageSide = 1 << 16;
+
+}  // namespace snell

@@ -1,0 +1,30 @@
+// Helpers shared by the tests: scenes from text, renders, image comparison.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "snell/image/film.h"
+#include "snell/scene/scene.h"
+
+namespace snell::test {
+
+// A scene from YAML text (relative paths from the source tree's tests/data).
+std::unique_ptr<Scene> scene_from(const std::string& yaml);
+// Loads, prepares (with `accel` if given) and renders.
+Film render_text(const std::string& yaml, const std::string& accel = "", int threads = 0);
+Film render_scene(Scene& scene, const std::string& accel = "", int threads = 0);
+// The message of the SceneError that loading `yaml` throws, or "" when it loads.
+std::string load_error(const std::string& yaml, const std::string& name = "test.yaml");
+
+// Largest absolute channel difference.
+double max_difference(const Film& a, const Film& b);
+// Fraction of pixels where some channel differs by more than `tol`.
+double fraction_differing(const Film& a, const Film& b, double tol);
+
+// Runs a shell command; returns its exit status, stdout+stderr in *output.
+int run(const std::string& command, std::string* output = nullptr);
+std::string source_dir();
+std::string temp_dir();
+
+}  // namespace snell::test
