@@ -102,6 +102,10 @@ std::shared_ptr<Texture> ObjectBuilder::read_texture(const Source& src, const YA
         fs::path path = fs::path(src.dir) / file;
         auto it = images_.find(path.string());
         if (it == images_.end()) {
+            std::error_code ec;
+            if (!fs::is_regular_file(path, ec))
+                fail_at(src, f, "image texture: cannot read '" + path.string() +
+                                    "': no such file");
             try {
                 it = images_.emplace(path.string(), std::make_shared<Image>(read_image(path.string())))
                          .first;

@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include <yaml-cpp/depthguard.h>
+
 #include "snell/io/object_builder.h"
 #include "snell/io/params.h"
 #include "snell/render/renderer.h"
@@ -22,16 +24,18 @@ const std::vector<std::string> kTopKeys = {"version", "image",       "camera",  
                                            "include"};
 
 YAML::Node parse_yaml(const std::string& text, const std::string& display_name) {
+    auto error = [&](const YAML::Exception& e, const std::string& msg) {
+        return SceneError(display_name, e.mark.is_null() ? 0 : e.mark.line + 1,
+                          e.mark.is_null() ? 0 : e.mark.column + 1, msg);
+    };
     try {
         return YAML::Load(text);
+    } catch (const YAML::DeepRecursion& e) {
+        // yaml-cpp's depth guard stops its recursive parser before the stack overflows.
+        throw error(e, "the input nests too deeply (more than " + std::to_string(e.depth()) +
+                           " levels of lists and mappings)");
     } catch (const YAML::Exception& e) {
-        std::string msg = e.msg;
-        if (msg.find("depth") != std::string::npos || msg.find("recursion") != std::string::npos)
-            msg = "the input nests too deeply (" + msg + ")";
-        else
-            msg = "invalid YAML: " + msg;
-        throw SceneError(display_name, e.mark.is_null() ? 0 : e.mark.line + 1,
-                         e.mark.is_null() ? 0 : e.mark.column + 1, msg);
+        throw error(e, "invalid YAML: " + e.msg);
     }
 }
 

@@ -1,0 +1,317 @@
+// End-to-end renders compared with images computed analytically.
+#include "snell/integrators/whitted.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "snell/shading/fresnel.h"
+#include "test_util.h"
+
+namespace snell {
+namespace {
+
+using test::render_text;
+using test::scene_from;
+
+// A camera looking straight down at the plane y = 0 from height 4.
+const char* kTopCamera = R"(
+version: 1
+image: {width: 24, height: 16}
+camera: {position: [0, 4, 0], look_at: [0, 0, 0], up: [0, 0, -1], fov: 60}
+)";
+
+// Where the camera's ray through pixel (x, y) meets y = 0.
+Point3 ground_point(const Scene& s, int x, int y) {
+    Ray r = s.camera().generate(x + 0.5, y + 0.5);
+    return r.at(-r.origin.y / r.direction.y);
+}
+
+TEST(Whitted, LambertPlaneUnderAPointLightMatchesTheLocalModel) {
+    std::string yaml = std::string(kTopCamera) + R"(
+render: {ambient: [0.5, 0.5, 0.5]}
+lights: [{type: point, position: [1, 3, 0.5], color: [1, 0.8, 0.6], intensity: 7, attenuation: [0, 0, 1]}]
+objects:
+  - {type: plane, material: {color: [0.6, 0.7, 0.8], ambient: 0.2, diffuse: 0.7}}
+)";
+    auto scene = scene_from(yaml);
+    Film f = test::render_scene(*scene);
+    Point3 light(1, 3, 0.5);
+    Color c(0.6, 0.7, 0.8), e(7, 5.6, 4.2);
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x) {
+            Point3 p = ground_point(*scene, x, y);
+            Vector3 l = light - p;
+            double d2 = dot(l, l), cos = l.y / std::sqrt(d2);
+            Color expect = c * Color(0.5) * 0.2 + e * c * (0.7 * cos / d2);
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(f.at(x, y)[k], expect[k], 1e-9);
+        }
+}
+
+TEST(Whitted, PhongHighlightFollowsTheMirrorDirection) {
+    std::string yaml = std::string(kTopCamera) + R"(
+lights: [{type: directional, direction: [0, -1, 0], intensity: 1}]
+objects:
+  - {type: plane, material: {color: 0, ambient: 0, diffuse: 0, specular: 0.5, shininess: 20}}
+)";
+    auto scene = scene_from(yaml);
+    Film f = test::render_scene(*scene);
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x) {
+            Ray r = scene->camera().generate(x + 0.5, y + 0.5);
+            // L = +y, R = L mirrored about N = +y is +y; V = -d.
+            double expect = 0.5 * std::pow(std::max(0.0, -r.direction.y), 20);
+            EXPECT_NEAR(f.at(x, y).r, expect, 1e-9);
+        }
+}
+
+// Penetration of a shadow ray through occluders, measured directly.
+Color shadow_penetration(const std::string& occluders) {
+    std::string yaml = std::string(kTopCamera) + "objects:\n" + occluders;
+    auto scene = scene_from(yaml);
+    scene->prepare();
+    WhittedIntegrator w(*scene);
+    RayCounts counts;
+    Ray r(Point3(0, 0, 0), Vector3(0, 1, 0));
+    return w.penetration(r, kInfinity, counts);
+}
+
+TEST(Whitted, ShadowRaysAreFilteredByTransparentOccluders) {
+    // One crossing of a disk: (1 - opacity) * colour.
+    Color p = shadow_penetration(
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: {color: [1, 0.5, 0.8], opacity: 0.5}}\n");
+    EXPECT_NEAR(p.r, 0.5, 1e-15);
+    EXPECT_NEAR(p.g, 0.25, 1e-15);
+    EXPECT_NEAR(p.b, 0.4, 1e-15);
+    // A closed box is crossed twice.
+    p = shadow_penetration(
+        "  - {type: box, min: [-1, 1, -1], max: [1, 2, 1], material: {color: 1, opacity: 0.5}}\n");
+    EXPECT_NEAR(p.r, 0.25, 1e-15);
+    // Opacity 1 blocks.
+    p = shadow_penetration(
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: {color: 1, opacity: 1}}\n");
+    EXPECT_EQ(p, Color(0));
+    // Opacity 0.99 leaves 0.01, below the cutoff 0.02: blocked.
+    p = shadow_penetration(
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: {color: 1, opacity: 0.99}}\n");
+    EXPECT_EQ(p, Color(0));
+    // Two disks of opacity 0.8: 0.04, then 0.2 * 0.2 = 0.04 > 0.02 passes.
+    p = shadow_penetration(
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: {color: 1, opacity: 0.8}}\n"
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 2, 0]}], material: {color: 1, opacity: 0.8}}\n");
+    EXPECT_NEAR(p.r, 0.04, 1e-15);
+}
+
+TEST(Whitted, ShadowedPlaneImageMatchesThePenetration) {
+    for (double opacity : {1.0, 0.5, 0.99}) {
+        std::string yaml = std::string(kTopCamera) + R"(
+render: {ambient: [1, 1, 1]}
+lights: [{type: directional, direction: [0, -1, 0], intensity: 1}]
+objects:
+  - {type: plane, material: {color: 1, ambient: 0.1, diffuse: 0.8}}
+  - type: disk
+    radius: 0.5
+    transform: [{translate: [0, 1, 0]}]
+    material: {color: 1, ambient: 0, diffuse: 0, transmit: 1, opacity: )" +
+                           std::to_string(opacity) + "}\n";
+        auto scene = scene_from(yaml);
+        Film f = test::render_scene(*scene);
+        double p = opacity == 0.99 ? 0 : 1 - opacity;  // 0.01 is below the cutoff
+        int under = 0;
+        for (int y = 0; y < f.height; ++y)
+            for (int x = 0; x < f.width; ++x) {
+                Point3 g = ground_point(*scene, x, y);
+                double r = std::hypot(g.x, g.z);
+                // The camera looks through the disk (transmit 1, ior 1, no bending).
+                if (r < 0.45 && std::hypot(g.x, g.z) * 0.75 < 0.45) {
+                    ++under;
+                    EXPECT_NEAR(f.at(x, y).r, 0.1 + 0.8 * p, 1e-9) << opacity;
+                } else if (r > 0.8) {
+                    EXPECT_NEAR(f.at(x, y).r, 0.9, 1e-9);
+                }
+            }
+        EXPECT_GT(under, 4);
+    }
+}
+
+TEST(Whitted, GlassHalfSpaceReflectsTheFresnelReflectance) {
+    // A reflect-only dielectric plane under a white sky: every pixel is R(theta).
+    std::string yaml = R"(
+version: 1
+image: {width: 32, height: 24}
+camera: {position: [0, 1, 0], look_at: [0, 0, -3], fov: 80}
+render: {background: [1, 1, 1]}
+objects:
+  - {type: plane, material: {color: 0, ambient: 0, diffuse: 0, reflect: 1, ior: 1.5, fresnel: true}}
+)";
+    auto scene = scene_from(yaml);
+    Film f = test::render_scene(*scene);
+    int below = 0;
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x) {
+            Ray r = scene->camera().generate(x + 0.5, y + 0.5);
+            if (r.direction.y >= 0) {
+                EXPECT_DOUBLE_EQ(f.at(x, y).r, 1);
+                continue;
+            }
+            ++below;
+            double expect = fresnel_dielectric(-r.direction.y, 1, 1.5);
+            EXPECT_NEAR(f.at(x, y).r, expect, 1e-9);
+        }
+    EXPECT_GT(below, 100);
+}
+
+TEST(Whitted, BeerLambertAbsorptionThroughASlab) {
+    std::string yaml = R"(
+version: 1
+image: {width: 8, height: 8}
+camera: {position: [0, 0, 5], look_at: [0, 0, 0], fov: 5}
+render: {background: [1, 1, 1]}
+objects:
+  - type: box
+    min: [-10, -10, -0.75]
+    max: [10, 10, 0.75]
+    material: {color: 0, ambient: 0, diffuse: 0, transmit: 1, ior: 1, absorption: [0.2, 1, 3]}
+)";
+    auto scene = scene_from(yaml);
+    Film f = test::render_scene(*scene);
+    Ray r = scene->camera().generate(0.5, 0.5);
+    double d = 1.5 / -r.direction.z;  // path length inside the slab
+    // Tolerance: secondary rays start 1e-9 (relative) off the surface.
+    EXPECT_NEAR(f.at(0, 0).r, std::exp(-0.2 * d), 1e-7);
+    EXPECT_NEAR(f.at(0, 0).g, std::exp(-1 * d), 1e-7);
+    EXPECT_NEAR(f.at(0, 0).b, std::exp(-3 * d), 1e-7);
+}
+
+TEST(Whitted, RecursionStopsAtMaxDepthAndMinStrength) {
+    // Inside a closed box of emissive half-mirrors: e (1 + 1/2 + ... + 1/2^D), the ray past
+    // max_depth returning the (black) background.
+    auto render_value = [](int max_depth, double min_strength) {
+        std::string yaml = R"(
+version: 1
+image: {width: 1, height: 1}
+camera: {position: [0, 0, 0], look_at: [0, 0, -1], fov: 10}
+render: {max_depth: )" + std::to_string(max_depth) +
+                           ", min_strength: " + std::to_string(min_strength) + R"(}
+objects:
+  - {type: box, min: [-1, -1, -1], max: [1, 1, 1], material: {color: 0, ambient: 0, diffuse: 0, emission: 1, reflect: 0.5}}
+)";
+        return render_text(yaml).at(0, 0).r;
+    };
+    for (int depth : {0, 1, 2, 5}) {
+        double expect = 2 * (1 - std::pow(0.5, depth + 1));
+        EXPECT_NEAR(render_value(depth, 0), expect, 1e-12) << depth;
+    }
+    // Strengths 0.5, 0.25, 0.125: below 0.2 the third bounce is not traced.
+    EXPECT_NEAR(render_value(10, 0.2), 1 + 0.5 + 0.25, 1e-12);
+}
+
+// A horizontal pane of glass seen through by a camera from above.
+std::string nested(const std::string& objects) {
+    return R"(
+version: 1
+image: {width: 24, height: 24}
+camera: {position: [0.3, 0.2, 6], look_at: [0, 0, 0], fov: 40}
+render: {background: [0.2, 0.4, 0.9], max_depth: 8}
+lights: [{type: point, position: [2, 5, 4]}]
+materials:
+  glass: {color: 1, ambient: 0, diffuse: 0, transmit: 1, ior: 1.5}
+objects:
+  - {type: plane, point: [0, -2, 0], material: {color: {type: checker, a: 1, b: 0.1, scale: 0.5}}}
+)" + objects;
+}
+
+TEST(Whitted, AnInnerSurfaceOfTheSameIndexDoesNotRefract) {
+    Film one = render_text(nested("  - {type: sphere, radius: 1.5, material: glass}\n"));
+    Film two = render_text(nested("  - {type: sphere, radius: 1.5, material: glass}\n"
+                                  "  - {type: sphere, radius: 0.7, material: glass}\n"));
+    EXPECT_LT(test::max_difference(one, two), 1e-9);
+    // ... while an inner sphere of another index does.
+    Film other = render_text(
+        nested("  - {type: sphere, radius: 1.5, material: glass}\n"
+               "  - {type: sphere, radius: 0.7, material: {color: 1, ambient: 0, diffuse: 0, "
+               "transmit: 1, ior: 2.4}}\n"));
+    EXPECT_GT(test::max_difference(one, other), 0.05);
+}
+
+TEST(Whitted, TouchingDielectricsOfOneIndexActAsOneBlock) {
+    Film one = render_text(nested("  - {type: box, min: [-1, -1, -1], max: [1, 1, 1], material: glass}\n"));
+    Film two = render_text(nested("  - {type: box, min: [-1, -1, -1], max: [0, 1, 1], material: glass}\n"
+                                  "  - {type: box, min: [0, -1, -1], max: [1, 1, 1], material: glass}\n"));
+    EXPECT_LT(test::fraction_differing(one, two, 1e-6), 0.01);
+}
+
+TEST(Whitted, TotalInternalReflectionKeepsTheTransmittedWeight) {
+    // A ray inside glass meets the surface past the critical angle: without Fresnel the
+    // refracted ray turns into a mirror ray weighted by `transmit`; with Fresnel R = 1.
+    for (bool fresnel : {false, true}) {
+        std::string yaml = std::string(R"(
+version: 1
+image: {width: 1, height: 1}
+camera: {position: [0, -1, 0], look_at: [3, 0, 0], fov: 1}
+render: {background: [1, 1, 1], max_depth: 3}
+objects:
+  - type: plane
+    material: {color: 0, ambient: 0, diffuse: 0, ior: 1.5, transmit: 0.5, reflect: )") +
+                           (fresnel ? "1, fresnel: true" : "0") + "}\n" + R"(
+  - {type: plane, point: [0, -60, 0], material: {color: 0, ambient: 0, diffuse: 0, emission: 0.25}}
+)";
+        // The camera starts inside the glass half-space below the plane (a medium it does
+        // not know it is in: the leaving side takes the object's own index), looking up
+        // at 18.4 degrees above the horizon: 71.6 degrees of incidence, past the critical
+        // 41.8. The mirror ray then goes down to the emissive plane.
+        double v = render_text(yaml).at(0, 0).r;
+        if (!fresnel) {
+            EXPECT_NEAR(v, 0.5 * 0.25, 1e-9);  // mirror ray with the transmit weight
+        } else {
+            EXPECT_NEAR(v, 1 * 0.25, 1e-9);  // R = 1, T = 0
+        }
+    }
+}
+
+TEST(Whitted, SpotLightLightsOnlyItsCone) {
+    std::string yaml = std::string(kTopCamera) + R"(
+lights: [{type: spot, position: [0, 2, 0], direction: [0, -1, 0], angle: 20, falloff: 0}]
+objects:
+  - {type: plane, material: {color: 1, ambient: 0, diffuse: 1}}
+)";
+    auto scene = scene_from(yaml);
+    Film f = test::render_scene(*scene);
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x) {
+            Point3 g = ground_point(*scene, x, y);
+            double angle = std::atan2(std::hypot(g.x, g.z), 2) * 180 / kPi;
+            Vector3 l = Point3(0, 2, 0) - g;
+            if (angle < 19.5) {
+                EXPECT_NEAR(f.at(x, y).r, l.y / length(l), 1e-9);
+            } else if (angle > 20.5) {
+                EXPECT_EQ(f.at(x, y).r, 0);
+            }
+        }
+}
+
+TEST(Whitted, AreaLightSoftensShadowEdges) {
+    std::string base = std::string(kTopCamera) + R"(
+lights: [{type: area, corner: [-1, 3, -1], u: [2, 0, 0], v: [0, 0, 2], samples: SAMPLES}]
+objects:
+  - {type: plane, material: {color: 1, ambient: 0, diffuse: 1}}
+  - {type: disk, radius: 0.4, transform: [{translate: [0, 1, 0]}], material: {color: 0}}
+)";
+    auto with = [&](const std::string& n) {
+        std::string s = base;
+        s.replace(s.find("SAMPLES"), 7, n);
+        return render_text(s);
+    };
+    Film hard = with("1"), soft = with("64");
+    // Hard shadows have only two levels near the disk; soft ones have intermediate values.
+    int intermediate_soft = 0;
+    for (size_t i = 0; i < soft.pixels.size(); ++i) {
+        double h = hard.pixels[i].r, s = soft.pixels[i].r;
+        (void)h;
+        if (s > 0.05 && s < 0.9 * soft.pixels[0].r) ++intermediate_soft;
+    }
+    EXPECT_GT(intermediate_soft, 5);
+}
+
+}  // namespace
+}  // namespace snell

@@ -1,0 +1,241 @@
+// Every class of scene error: a message with file:line:column, what was expected and
+// what was found; nothing is built.
+#include "snell/io/scene_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "snell/io/scene_error.h"
+#include "test_util.h"
+
+namespace snell {
+namespace {
+
+using test::load_error;
+
+const std::string kHead = R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+)";
+
+// The error names `line:column` and contains every fragment.
+void expect_error(const std::string& yaml, int line, int column,
+                  std::initializer_list<std::string> fragments) {
+    std::string e = load_error(yaml);
+    ASSERT_FALSE(e.empty()) << "no error for:\n" << yaml;
+    std::string where = line == 0 ? "test.yaml: error: "
+                                  : "test.yaml:" + std::to_string(line) + ":" +
+                                        std::to_string(column) + ": error: ";
+    EXPECT_EQ(e.rfind(where, 0), 0u) << e;
+    for (const auto& f : fragments) EXPECT_NE(e.find(f), std::string::npos) << e << "\nlacks: " << f;
+}
+
+TEST(SceneLoader, LoadsAValidSceneWithDefaults) {
+    auto s = test::scene_from(kHead + "objects: [{type: sphere}]\n");
+    EXPECT_EQ(s->options.width, 640);
+    EXPECT_EQ(s->options.max_depth, 5);
+    EXPECT_DOUBLE_EQ(s->options.min_strength, 0.01);
+    EXPECT_DOUBLE_EQ(s->options.shadow_cutoff, 0.02);
+    EXPECT_EQ(s->options.accelerator, "bvh");
+    EXPECT_DOUBLE_EQ(s->camera_desc.fov, 60);
+    EXPECT_EQ(s->shapes().size(), 1u);
+}
+
+TEST(SceneLoader, JsonIsYamlToo) {
+    auto s = test::scene_from(R"({"version": 1, "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+      "objects": [{"type": "sphere", "radius": 2}]})");
+    EXPECT_EQ(s->shapes().size(), 1u);
+}
+
+TEST(SceneLoader, YamlSyntaxErrors) {
+    expect_error(kHead + "objects: [{type: sphere\n", 4, 1, {"invalid YAML"});
+    expect_error("version: 1\ncamera: {position: [0, 0, 5]\n  look_at: [0,0,0]}\n", 3, 3, {"invalid YAML"});
+}
+
+TEST(SceneLoader, UnknownKeysSuggestTheNearestName) {
+    expect_error(kHead + "objects: [{type: sphere, radus: 2}]\n", 3, 26,
+                 {"unknown key 'radus'", "did you mean 'radius'"});
+    expect_error(kHead + "rendr: {}\n", 3, 1, {"unknown key 'rendr'", "did you mean 'render'"});
+    expect_error(kHead + "materials: {m: {colour: 1}}\n", 3, 17, {"unknown key 'colour'", "'color'"});
+}
+
+TEST(SceneLoader, UnknownTypesSuggestTheNearestName) {
+    expect_error(kHead + "objects: [{type: sphre}]\n", 3, 18,
+                 {"unknown object type 'sphre'", "did you mean 'sphere'"});
+    expect_error(kHead + "lights: [{type: pont, position: [0, 0, 0]}]\n", 3, 17,
+                 {"expected one of point", "'pont'", "did you mean 'point'"});
+    expect_error(kHead + "render: {accelerator: bhv}\n", 3, 23, {"'bhv'", "did you mean 'bvh'"});
+}
+
+TEST(SceneLoader, WrongValueTypes) {
+    expect_error(kHead + "objects: [{type: sphere, radius: big}]\n", 3, 34,
+                 {"sphere.radius: expected a number, found 'big'"});
+    expect_error(kHead + "objects: [{type: sphere, center: [1, 2]}]\n", 3, 34,
+                 {"expected a list of 3 numbers", "a list of 2"});
+    expect_error(kHead + "image: {width: 10.5}\n", 3, 16, {"expected an integer", "'10.5'"});
+    expect_error(kHead + "materials: {m: {fresnel: maybe}}\n", 3, 26, {"expected true or false"});
+    expect_error(kHead + "objects: {type: sphere}\n", 3, 10, {"objects: expected a list"});
+}
+
+TEST(SceneLoader, NegativeOrZeroSizes) {
+    expect_error(kHead + "objects: [{type: sphere, radius: -1}]\n", 3, 34, {"expected a number > 0", "'-1'"});
+    expect_error(kHead + "objects: [{type: sphere, radius: 0}]\n", 3, 34, {"expected a number > 0"});
+    expect_error(kHead + "objects: [{type: box, min: [0, 0, 0], max: [1, 0, 1]}]\n", 3, 44, {"zero or negative size"});
+    expect_error(kHead + "objects: [{type: cylinder, height: 0}]\n", 3, 36, {"> 0"});
+    expect_error(kHead + "objects: [{type: sphere, transform: [{scale: [1, 0, 1]}]}]\n", 3, 46, {"zero scale"});
+    expect_error(kHead + "objects: [{type: triangle, vertices: [[0,0,0],[1,1,1],[2,2,2]]}]\n", 3, 38,
+                 {"degenerate"});
+}
+
+TEST(SceneLoader, NanAndInfinity) {
+    expect_error(kHead + "objects: [{type: sphere, radius: .nan}]\n", 3, 34, {"finite number", "'.nan'"});
+    expect_error(kHead + "objects: [{type: sphere, center: [0, .inf, 0]}]\n", 3, 38, {"finite number"});
+}
+
+TEST(SceneLoader, MissingAndUnreadableFilesAreNamed) {
+    expect_error(kHead + "objects: [{type: mesh, file: no_such.ply}]\n", 3, 30,
+                 {"no_such.ply", "cannot open"});
+    expect_error(kHead + "objects: [{type: mesh, file: no_such.obj}]\n", 3, 30, {"no_such.obj"});
+    expect_error(kHead + "materials: {m: {color: {type: image, file: missing.png}}}\n", 3, 44,
+                 {"missing.png", "no such file"});
+    expect_error(kHead + "include: [nothing_here.yaml]\n", 3, 11, {"nothing_here.yaml"});
+    expect_error(kHead + "objects: [{type: mesh, file: mesh.stl}]\n", 3, 30, {"unsupported mesh format '.stl'"});
+}
+
+TEST(SceneLoader, MeshIndicesOutOfRange) {
+    expect_error(kHead + "objects: [{type: mesh, positions: [[0,0,0],[1,0,0],[0,1,0]], indices: [[0, 1, 3]]}]\n",
+                 3, 79, {"index 3 is out of range", "3 positions"});
+    expect_error(kHead + "objects: [{type: mesh, positions: [[0,0,0],[1,0,0],[0,1,0]], indices: [[0, -1, 2]]}]\n",
+                 3, 76, {"out of range"});
+    expect_error(kHead + "objects: [{type: mesh, file: bad_index.ply}]\n", 3, 30,
+                 {"bad_index.ply", "names vertex 7", "3 vertices"});
+}
+
+TEST(SceneLoader, UndefinedNames) {
+    expect_error(kHead + "materials: {glass: {}}\nobjects: [{type: sphere, material: glas}]\n", 4, 36,
+                 {"undefined material 'glas'", "did you mean 'glass'"});
+    expect_error(kHead + "definitions: {tree: {type: sphere}}\nobjects: [{type: instance, of: tre}]\n", 4, 32,
+                 {"undefined definition 'tre'", "did you mean 'tree'"});
+}
+
+TEST(SceneLoader, IncludeLoopsAreReported) {
+    // tests/data/loop_a.yaml includes loop_b.yaml, which includes loop_a.yaml.
+    std::string path = test::source_dir() + "/tests/data/loop_a.yaml";
+    try {
+        load_scene_file(path);
+        FAIL() << "no error";
+    } catch (const SceneError& e) {
+        std::string m = e.what();
+        EXPECT_NE(m.find("loop_b.yaml:2:"), std::string::npos) << m;
+        EXPECT_NE(m.find("include loop"), std::string::npos) << m;
+    }
+}
+
+TEST(SceneLoader, IncludesMergeBeforeTheFilesOwnEntries) {
+    auto s = load_scene_file(test::source_dir() + "/tests/data/includer.yaml");
+    EXPECT_EQ(s->options.max_depth, 3);  // from the included file
+    EXPECT_EQ(s->options.samples, 2);    // the includer overrides...
+    EXPECT_EQ(s->shapes().size(), 2u);   // ...and adds to the objects
+    EXPECT_EQ(s->lights.size(), 1u);
+}
+
+TEST(SceneLoader, InstanceLoops) {
+    expect_error(kHead + "definitions: {a: {type: group, children: [{type: instance, of: a}]}}\n"
+                         "objects: [{type: instance, of: a}]\n",
+                 3, 64, {"instance loop"});
+}
+
+TEST(SceneLoader, WrongVersion) {
+    expect_error("version: 2\ncamera: {position: [0,0,5], look_at: [0,0,0]}\n", 1, 10,
+                 {"unsupported version '2'"});
+    expect_error("camera: {position: [0,0,5], look_at: [0,0,0]}\n", 1, 1, {"missing required key 'version'"});
+}
+
+TEST(SceneLoader, DegenerateCameras) {
+    expect_error("version: 1\ncamera: {position: [1, 2, 3], look_at: [1, 2, 3]}\n", 2, 9,
+                 {"look_at equals position"});
+    expect_error("version: 1\ncamera: {position: [0, 5, 0], look_at: [0, 0, 0]}\n", 2, 9,
+                 {"up is parallel to the view direction"});
+    expect_error("version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0], fov: 180}\n", 2, 56,
+                 {"(0, 180)"});
+    expect_error("version: 1\ncamera: {position: [0, 0, 5]}\n", 2, 9, {"missing required key 'look_at'"});
+    expect_error("version: 1\n", 0, 0, {"the scene has no camera"});
+}
+
+TEST(SceneLoader, AbsurdImageSizesAreRejectedBeforeAllocating) {
+    expect_error(kHead + "image: {width: 60000, height: 60000}\n", 3, 8, {"larger than the limit"});
+    expect_error(kHead + "image: {width: 0}\n", 3, 16, {"in [1, 65536]"});
+    expect_error(kHead + "image: {width: 100000000000}\n", 3, 16, {"in [1, 65536]"});
+}
+
+TEST(SceneLoader, DeeplyNestedInputIsRejectedWithAMessage) {
+    // YAML nesting far past any sane scene: yaml-cpp's depth guard, reported by us.
+    std::string deep = kHead + "objects: " + std::string(100000, '[') + std::string(100000, ']') + "\n";
+    std::string e = load_error(deep);
+    EXPECT_NE(e.find("test.yaml:"), std::string::npos) << e;
+    EXPECT_NE(e.find("nests too deeply"), std::string::npos) << e;
+    // Groups nested deeper than the object limit.
+    std::string groups = kHead + "objects:\n";
+    std::string obj = "{type: sphere}";
+    for (int i = 0; i < 140; ++i) obj = "{type: group, children: [" + obj + "]}";
+    e = load_error(groups + "  - " + obj + "\n");
+    EXPECT_NE(e.find("nest deeper than 128 levels"), std::string::npos) << e;
+}
+
+TEST(SceneLoader, NotYetImplementedTypesSaySo) {
+    expect_error(kHead + "objects: [{type: torus}]\n", 3, 18, {"'torus' is not implemented"});
+    expect_error(kHead + "render: {integrator: path}\n", 3, 22, {"not available yet"});
+}
+
+TEST(SceneLoader, GroupsComposeTransformsAndInheritMaterials) {
+    auto s = test::scene_from(kHead + R"(
+materials: {red: {color: [1, 0, 0]}, blue: {color: [0, 0, 1]}}
+objects:
+  - type: group
+    material: red
+    transform: [{translate: [10, 0, 0]}]
+    children:
+      - {type: sphere, transform: [{scale: 2}]}
+      - {type: sphere, material: blue}
+)");
+    ASSERT_EQ(s->shapes().size(), 2u);
+    Bounds3 a = s->shapes()[0]->bounds(0), b = s->shapes()[1]->bounds(0);
+    EXPECT_NEAR(a.lo.x, 8, 1e-12);   // scaled first, then translated
+    EXPECT_NEAR(a.hi.x, 12, 1e-12);
+    EXPECT_NEAR(b.lo.x, 9, 1e-12);
+    EXPECT_EQ(s->shapes()[0]->material->name, "red");
+    EXPECT_EQ(s->shapes()[1]->material->name, "blue");
+}
+
+TEST(SceneLoader, TransformStepsApplyFirstToLast) {
+    auto s = test::scene_from(kHead + R"(
+objects:
+  - {type: sphere, radius: 1, transform: [{translate: [1, 0, 0]}, {rotate_y: 90}]}
+)");
+    // +x translated, then rotated about y by 90: to -z.
+    Bounds3 b = s->shapes()[0]->bounds(0);
+    Point3 c = b.centroid();
+    EXPECT_NEAR(c.x, 0, 1e-12);
+    EXPECT_NEAR(c.z, -1, 1e-12);
+}
+
+TEST(SceneLoader, ObjMeshWithMtlColours) {
+    auto s = test::scene_from(kHead + "objects: [{type: mesh, file: two_quads.obj}]\n");
+    ASSERT_EQ(s->shapes().size(), 1u);
+    EXPECT_EQ(s->triangle_count(), 4u);
+    s->prepare();
+    // Left quad red, right quad green (MTL Kd).
+    for (auto [x, expect] : {std::pair{-0.5, Color(1, 0, 0)}, std::pair{0.5, Color(0, 1, 0)}}) {
+        Ray r(Point3(x, 0.5, 5), Vector3(0, 0, -1));
+        ShapeHit h;
+        ASSERT_TRUE(s->intersect(r, 0, kInfinity, &h));
+        IsectPoint i;
+        s->fill(r, h, &i);
+        EXPECT_EQ(i.material->color->evaluate(i), expect);
+    }
+}
+
+}  // namespace
+}  // namespace snell
