@@ -14,9 +14,9 @@ std::string g_scene;
 int g_width = 1280, g_height = 720;
 
 void BM_Render(benchmark::State& state) {
-    auto scene = g_scene.empty()
-                     ? snell::load_scene_string(snell::demo_scene_text(), "whitted.yaml", ".")
-                     : snell::load_scene_file(g_scene);
+    auto scene = g_scene.empty() ? snell::load_scene_string(snell::demo_scene_text(),
+                                                            "whitted.yaml", ".")
+                                 : snell::load_scene_file(g_scene);
     scene->options.width = g_width;
     scene->options.height = g_height;
     scene->options.threads = static_cast<int>(state.range(0));
@@ -39,10 +39,14 @@ BENCHMARK(BM_Render)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime
 int main(int argc, char** argv) {
     std::vector<char*> rest;
     for (int i = 0; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--scene") && i + 1 < argc) g_scene = argv[++i];
-        else if (!std::strcmp(argv[i], "--width") && i + 1 < argc) g_width = std::atoi(argv[++i]);
-        else if (!std::strcmp(argv[i], "--height") && i + 1 < argc) g_height = std::atoi(argv[++i]);
-        else rest.push_back(argv[i]);
+        if (!std::strcmp(argv[i], "--scene") && i + 1 < argc)
+            g_scene = argv[++i];
+        else if (!std::strcmp(argv[i], "--width") && i + 1 < argc)
+            g_width = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--height") && i + 1 < argc)
+            g_height = std::atoi(argv[++i]);
+        else
+            rest.push_back(argv[i]);
     }
     int n = static_cast<int>(rest.size());
     benchmark::Initialize(&n, rest.data());

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "test_util.h"
 #include "snell/io/scene_loader.h"
+#include "test_util.h"
 
 namespace snell {
 

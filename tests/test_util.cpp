@@ -1,10 +1,11 @@
 #include "test_util.h"
 
+#include <sys/wait.h>
+
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sys/wait.h>
 
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
@@ -50,7 +51,8 @@ double max_difference(const Film& a, const Film& b) {
     if (a.width != b.width || a.height != b.height) return INFINITY;
     double d = 0;
     for (size_t i = 0; i < a.pixels.size(); ++i)
-        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(a.pixels[i][c] - b.pixels[i][c]));
+        for (int c = 0; c < 3; ++c)
+            d = std::max(d, std::abs(a.pixels[i][c] - b.pixels[i][c]));
     return d;
 }
 

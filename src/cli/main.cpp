@@ -1,8 +1,8 @@
 // snell: the command line. Parses options, loads the scene, renders, writes the image.
 // Exit status: 0 success, 2 bad command line or scene, 1 any other failure.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -52,13 +52,14 @@ int cmd_render(const RenderArgs& a) {
     if (!a.accel.empty()) o.accelerator = a.accel;
     if (!a.integrator.empty()) o.integrator = a.integrator;
     if (int64_t(o.width) * o.height > snell::kMaxPixels)
-        return bad("an image of " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-                   " pixels is larger than the limit");
+        return bad("an image of " + std::to_string(o.width) + "x" +
+                   std::to_string(o.height) + " pixels is larger than the limit");
     if (!snell::integrator_known(o.integrator))
         return bad("unknown integrator '" + o.integrator + "' (this snell has: whitted)");
     std::string out = a.out.empty() ? scene->name + ".png" : a.out;
     if (snell::image_format_for(out).empty())
-        return bad("cannot tell the format of '" + out + "': use .png, .exr, .pfm or .ppm");
+        return bad("cannot tell the format of '" + out +
+                   "': use .png, .exr, .pfm or .ppm");
     if (!scene->prepare()) return bad("unknown accelerator '" + o.accelerator + "'");
 
     bool tty = isatty(STDERR_FILENO) && !a.quiet;
@@ -105,9 +106,9 @@ int cmd_info(const std::string& path) {
     auto scene = load(path);
     snell::Bounds3 b = scene->bounds();
     std::printf("scene: %s\n", path.empty() ? "(built-in demo)" : path.c_str());
-    std::printf("image: %dx%d, %d spp, integrator %s, accelerator %s\n", scene->options.width,
-                scene->options.height, scene->options.samples, scene->options.integrator.c_str(),
-                scene->options.accelerator.c_str());
+    std::printf("image: %dx%d, %d spp, integrator %s, accelerator %s\n",
+                scene->options.width, scene->options.height, scene->options.samples,
+                scene->options.integrator.c_str(), scene->options.accelerator.c_str());
     std::printf("objects: %zu\n", scene->shapes().size());
     std::printf("primitives: %llu\n", (unsigned long long)scene->primitive_count());
     std::printf("triangles: %llu\n", (unsigned long long)scene->triangle_count());
@@ -116,8 +117,9 @@ int cmd_info(const std::string& path) {
     if (b.empty())
         std::printf("bounds: empty\n");
     else
-        std::printf("bounds: [%g, %g, %g] - [%g, %g, %g]%s\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x,
-                    b.hi.y, b.hi.z, scene->has_unbounded() ? " (plus unbounded planes)" : "");
+        std::printf("bounds: [%g, %g, %g] - [%g, %g, %g]%s\n", b.lo.x, b.lo.y, b.lo.z,
+                    b.hi.x, b.hi.y, b.hi.z,
+                    scene->has_unbounded() ? " (plus unbounded planes)" : "");
     return 0;
 }
 
@@ -128,21 +130,30 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("snell ") + SNELL_VERSION);
     app.require_subcommand(1);
     RenderArgs r;
-    auto* render = app.add_subcommand("render", "render a scene (the built-in demo without SCENE)");
+    auto* render =
+        app.add_subcommand("render", "render a scene (the built-in demo without SCENE)");
     render->add_option("SCENE", r.scene, "scene file (YAML or JSON)");
     render->add_option("-o,--output", r.out, "output image: .png, .exr, .pfm or .ppm");
-    render->add_option("--width", r.width, "image width in pixels")->check(CLI::Range(1, snell::kMaxImageSide));
-    render->add_option("--height", r.height, "image height in pixels")->check(CLI::Range(1, snell::kMaxImageSide));
-    render->add_option("--samples", r.samples, "samples per pixel")->check(CLI::Range(1, 1 << 16));
-    render->add_option("--threads", r.threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
-    render->add_option("--accel", r.accel, "accelerator")->check(CLI::IsMember({"none", "bvh", "grid", "octree"}));
+    render->add_option("--width", r.width, "image width in pixels")
+        ->check(CLI::Range(1, snell::kMaxImageSide));
+    render->add_option("--height", r.height, "image height in pixels")
+        ->check(CLI::Range(1, snell::kMaxImageSide));
+    render->add_option("--samples", r.samples, "samples per pixel")
+        ->check(CLI::Range(1, 1 << 16));
+    render->add_option("--threads", r.threads, "threads (0: all cores)")
+        ->check(CLI::Range(0, 1024));
+    render->add_option("--accel", r.accel, "accelerator")
+        ->check(CLI::IsMember({"none", "bvh", "grid", "octree"}));
     render->add_option("--integrator", r.integrator, "integrator (whitted)");
-    render->add_option("--max-depth", r.max_depth, "maximum recursion depth")->check(CLI::Range(0, 1000));
+    render->add_option("--max-depth", r.max_depth, "maximum recursion depth")
+        ->check(CLI::Range(0, 1000));
     render->add_option("--seed", r.seed, "random seed")->check(CLI::NonNegativeNumber);
     render->add_flag("--quiet", r.quiet, "no progress or summary");
-    render->add_flag("--stats", r.stats, "print ray counts, rays per second and build time");
+    render->add_flag("--stats", r.stats,
+                     "print ray counts, rays per second and build time");
     std::string info_scene;
-    auto* info = app.add_subcommand("info", "validate a scene and print its counts and bounds");
+    auto* info =
+        app.add_subcommand("info", "validate a scene and print its counts and bounds");
     info->add_option("SCENE", info_scene, "scene file")->required();
     try {
         app.parse(argc, argv);

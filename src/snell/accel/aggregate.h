@@ -18,7 +18,7 @@ struct PrimRef {
 };
 
 class Aggregate {
-public:
+  public:
     virtual ~Aggregate() = default;
     // Closest hit with tmin < t < tmax.
     virtual bool intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const = 0;
@@ -51,7 +51,8 @@ inline bool test_primitive(const std::vector<const Shape*>& shapes, const PrimRe
 
 // Splits the scene's primitives into bounded ones (for a spatial structure) and unbounded
 // ones (infinite planes), which every query tests directly.
-void collect_primitives(const std::vector<const Shape*>& shapes, std::vector<PrimRef>* bounded,
-                        std::vector<Bounds3>* bounds, std::vector<PrimRef>* unbounded);
+void collect_primitives(const std::vector<const Shape*>& shapes,
+                        std::vector<PrimRef>* bounded, std::vector<Bounds3>* bounds,
+                        std::vector<PrimRef>* unbounded);
 
 }  // namespace snell

@@ -23,7 +23,8 @@ Bvh::Bvh(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
 }
 
 size_t Bvh::memory_bytes() const {
-    return nodes_.size() * sizeof(Node) + (refs_.size() + unbounded_.size()) * sizeof(PrimRef);
+    return nodes_.size() * sizeof(Node) +
+           (refs_.size() + unbounded_.size()) * sizeof(PrimRef);
 }
 
 uint32_t Bvh::build(std::vector<Bounds3>& bounds, std::vector<Point3>& centroids,
@@ -79,7 +80,8 @@ uint32_t Bvh::build(std::vector<Bounds3>& bounds, std::vector<Point3>& centroids
             cnt += bins[i].count;
             cost[i - 1] += cnt * acc.surface_area();
         }
-        int best = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
+        int best =
+            static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
         Real area = box.surface_area();
         Real split_cost = kTraversalCost + (area > 0 ? cost[best] / area : n);
         if (n <= kMaxLeaf && split_cost >= n) return make_leaf();

@@ -9,7 +9,7 @@ namespace snell {
 // (the first child follows its parent), traversal nearer child first, skipping a child
 // whose entry lies past the closest hit so far.
 class Bvh final : public Aggregate {
-public:
+  public:
     explicit Bvh(const std::vector<const Shape*>& shapes);
     bool intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const override;
     bool occluded(const Ray& ray, Real tmin, Real tmax) const override;
@@ -23,7 +23,7 @@ public:
         uint16_t axis;    // split axis of an interior node
     };
 
-private:
+  private:
     template <bool kAnyHit>
     bool traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
     uint32_t build(std::vector<Bounds3>& bounds, std::vector<Point3>& centroids,

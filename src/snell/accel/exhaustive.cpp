@@ -2,8 +2,9 @@
 
 namespace snell {
 
-void collect_primitives(const std::vector<const Shape*>& shapes, std::vector<PrimRef>* bounded,
-                        std::vector<Bounds3>* bounds, std::vector<PrimRef>* unbounded) {
+void collect_primitives(const std::vector<const Shape*>& shapes,
+                        std::vector<PrimRef>* bounded, std::vector<Bounds3>* bounds,
+                        std::vector<PrimRef>* unbounded) {
     for (const Shape* s : shapes) {
         uint32_t n = s->primitive_count();
         for (uint32_t i = 0; i < n; ++i) {

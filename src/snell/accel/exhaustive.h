@@ -6,13 +6,13 @@ namespace snell {
 
 // `none`: every primitive tested for every ray, the reference the others must match.
 class Exhaustive final : public Aggregate {
-public:
+  public:
     explicit Exhaustive(const std::vector<const Shape*>& shapes);
     bool intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const override;
     bool occluded(const Ray& ray, Real tmin, Real tmax) const override;
     size_t memory_bytes() const override { return refs_.size() * sizeof(PrimRef); }
 
-private:
+  private:
     std::vector<const Shape*> shapes_;
     std::vector<PrimRef> refs_;
 };

@@ -13,14 +13,14 @@ Camera::Camera(const CameraDesc& desc, int width, int height) : desc_(desc) {
     double a = double(width) / height;
     double wv = std::tan(radians(desc.fov / 2)), hv = wv / a;
     p_ul_ = desc.position + n_ - u_ * wv + v_ * hv;  // (15.16), (15.17)
-    du_ = u_ * (2 * wv / width);                      // (15.18), (15.19)
+    du_ = u_ * (2 * wv / width);                     // (15.18), (15.19)
     dv_ = v_ * (2 * hv / height);
     focus_ = desc.focus_distance > 0 ? desc.focus_distance
                                      : distance(desc.look_at, desc.position);
 }
 
 Ray Camera::generate(double x, double y, double lu, double lv) const {
-    Point3 p = p_ul_ + du_ * x - dv_ * y;      // (15.20) at x = i + 1/2, y = j + 1/2
+    Point3 p = p_ul_ + du_ * x - dv_ * y;       // (15.20) at x = i + 1/2, y = j + 1/2
     Vector3 r = normalize(p - desc_.position);  // (15.21)
     Point3 c = desc_.position;
     if (desc_.aperture > 0) {

@@ -20,7 +20,7 @@ struct CameraDesc {
 };
 
 class Camera {
-public:
+  public:
     Camera() = default;
     // desc must be valid (see io/scene_loader): position != look_at, up not parallel
     // to the view direction, 0 < fov < 180.
@@ -38,11 +38,11 @@ public:
     const Vector3& du() const { return du_; }
     const Vector3& dv() const { return dv_; }
 
-private:
+  private:
     CameraDesc desc_;
-    Vector3 n_, u_, v_;       // view direction, right, up (15.15)
-    Point3 p_ul_;             // upper-left corner of the view window (15.16, 15.17)
-    Vector3 du_, dv_;         // pixel steps (15.18, 15.19)
+    Vector3 n_, u_, v_;  // view direction, right, up (15.15)
+    Point3 p_ul_;        // upper-left corner of the view window (15.16, 15.17)
+    Vector3 du_, dv_;    // pixel steps (15.18, 15.19)
     double focus_ = 1;
 };
 

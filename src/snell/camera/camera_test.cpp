@@ -69,7 +69,8 @@ TEST(Camera, ThinLensRaysMeetAtTheFocusDistance) {
     Camera cam(d, 32, 32);
     Ray a = cam.generate(10.5, 20.5, 0.1, 0.2), b = cam.generate(10.5, 20.5, 0.9, 0.7);
     // Both reach z = -5 at the same point.
-    Point3 pa = a.at((-5 - a.origin.z) / a.direction.z), pb = b.at((-5 - b.origin.z) / b.direction.z);
+    Point3 pa = a.at((-5 - a.origin.z) / a.direction.z),
+           pb = b.at((-5 - b.origin.z) / b.direction.z);
     EXPECT_NEAR(distance(pa, pb), 0, 1e-12);
     EXPECT_GT(distance(a.origin, b.origin), 0.01);
 }

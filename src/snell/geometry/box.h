@@ -7,7 +7,7 @@ namespace snell {
 // Axis-aligned box [min, max] in object space; transformed, any parallelepiped.
 // uv: on each face, the two other coordinates mapped to [0, 1].
 class Box final : public TransformedShape {
-public:
+  public:
     Box(const Transform& world_from_object, const Point3& lo, const Point3& hi)
         : TransformedShape(world_from_object), box_(lo, hi) {}
     const char* type_name() const override { return "box"; }
@@ -16,7 +16,7 @@ public:
                    ShapeHit* hit) const override;
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
 
-private:
+  private:
     Bounds3 box_;
 };
 

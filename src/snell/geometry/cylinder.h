@@ -7,9 +7,11 @@ namespace snell {
 // Cylinder of `radius` about the y axis from y = 0 to y = height, optionally capped
 // (then a closed solid). uv on the side: u = azimuth / 2pi, v = y / height.
 class Cylinder final : public TransformedShape {
-public:
+  public:
     Cylinder(const Transform& world_from_object, Real radius, Real height, bool capped)
-        : TransformedShape(world_from_object), radius_(radius), height_(height),
+        : TransformedShape(world_from_object),
+          radius_(radius),
+          height_(height),
           capped_(capped) {}
     const char* type_name() const override { return "cylinder"; }
     Bounds3 object_bounds() const override {
@@ -19,16 +21,18 @@ public:
                    ShapeHit* hit) const override;
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
 
-private:
+  private:
     Real radius_, height_;
     bool capped_;
 };
 
 // Cone with its base of `radius` at y = 0 and its apex at y = height, optionally capped.
 class Cone final : public TransformedShape {
-public:
+  public:
     Cone(const Transform& world_from_object, Real radius, Real height, bool capped)
-        : TransformedShape(world_from_object), radius_(radius), height_(height),
+        : TransformedShape(world_from_object),
+          radius_(radius),
+          height_(height),
           capped_(capped) {}
     const char* type_name() const override { return "cone"; }
     Bounds3 object_bounds() const override {
@@ -38,7 +42,7 @@ public:
                    ShapeHit* hit) const override;
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
 
-private:
+  private:
     Real radius_, height_;
     bool capped_;
 };

@@ -7,7 +7,7 @@ namespace snell {
 // Disk of `radius` about the origin in the xz plane, normal +y (object space).
 // uv: u = azimuth / 2pi, v = distance from the centre / radius.
 class Disk final : public TransformedShape {
-public:
+  public:
     Disk(const Transform& world_from_object, Real radius)
         : TransformedShape(world_from_object), radius_(radius) {}
     const char* type_name() const override { return "disk"; }
@@ -19,7 +19,7 @@ public:
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
     bool flat() const override { return true; }
 
-private:
+  private:
     Real radius_;
 };
 

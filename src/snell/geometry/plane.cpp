@@ -4,7 +4,8 @@
 
 namespace snell {
 
-Plane::Plane(const Transform& world_from_object, const Point3& point, const Normal3& normal)
+Plane::Plane(const Transform& world_from_object, const Point3& point,
+             const Normal3& normal)
     : object_from_world_(world_from_object.inverse()),
       point_obj_(point),
       point_(world_from_object(point)),
@@ -31,7 +32,8 @@ Bounds3 Plane::bounds(uint32_t) const {
     return b;
 }
 
-bool Plane::intersect(const Ray& ray, uint32_t, Real tmin, Real tmax, ShapeHit* hit) const {
+bool Plane::intersect(const Ray& ray, uint32_t, Real tmin, Real tmax,
+                      ShapeHit* hit) const {
     Real denom = dot(ray.direction, normal_);
     if (denom == 0) return false;
     Real t = dot(point_ - ray.origin, normal_) / denom;

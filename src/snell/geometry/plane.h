@@ -8,7 +8,7 @@ namespace snell {
 // since affine maps take planes to planes). uv: coordinates in the plane's frame, u along
 // +x and v along -z for a plane facing +y.
 class Plane final : public Shape {
-public:
+  public:
     Plane(const Transform& world_from_object, const Point3& point, const Normal3& normal);
     const char* type_name() const override { return "plane"; }
     Bounds3 bounds(uint32_t) const override;
@@ -17,7 +17,7 @@ public:
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
     bool flat() const override { return true; }
 
-private:
+  private:
     Transform object_from_world_;
     Point3 point_obj_, point_;
     Normal3 normal_obj_, normal_;

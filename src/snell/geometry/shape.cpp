@@ -15,7 +15,8 @@ void TransformedShape::finish(const Ray&, const ShapeHit& hit, const Point3& p_o
     isect->prim = hit.prim;
     isect->material = material;
     Bounds3 b = bounds(0);
-    isect->error = kOffsetScale * (max_abs_component(isect->point) + length(b.diagonal()));
+    isect->error =
+        kOffsetScale * (max_abs_component(isect->point) + length(b.diagonal()));
 }
 
 bool solve_quadratic(Real a, Real b, Real c, Real* t0, Real* t1) {

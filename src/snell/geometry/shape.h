@@ -17,7 +17,7 @@ namespace snell {
 constexpr Real kOffsetScale = 1e-9;
 
 class Shape {
-public:
+  public:
     virtual ~Shape() = default;
     virtual const char* type_name() const = 0;
     // Number of primitives the accelerators see.
@@ -42,17 +42,19 @@ public:
 // Base of the analytic shapes: the ray goes into object space with the cached inverse
 // (15.24), so a transformed shape stays exact (a scaled sphere is an exact ellipsoid).
 class TransformedShape : public Shape {
-public:
+  public:
     explicit TransformedShape(const Transform& world_from_object)
         : world_from_object_(world_from_object),
           object_from_world_(world_from_object.inverse()) {}
-    Bounds3 bounds(uint32_t) const override { return world_from_object_(object_bounds()); }
+    Bounds3 bounds(uint32_t) const override {
+        return world_from_object_(object_bounds());
+    }
     virtual Bounds3 object_bounds() const = 0;
 
-protected:
+  protected:
     // Completes the record from object-space point and normal.
-    void finish(const Ray& ray, const ShapeHit& hit, const Point3& p_obj, const Normal3& n_obj,
-                IsectPoint* isect) const;
+    void finish(const Ray& ray, const ShapeHit& hit, const Point3& p_obj,
+                const Normal3& n_obj, IsectPoint* isect) const;
     Transform world_from_object_, object_from_world_;
 };
 

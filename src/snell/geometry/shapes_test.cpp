@@ -18,12 +18,14 @@ Transform random_affine(Rng& rng) {
     auto u = [&] { return rng.uniform() * 2 - 1; };
     Transform t = Transform::rotate(360 * rng.uniform(), {u(), u(), u() + 0.01});
     t = Transform::scale(0.3 + 1.5 * rng.uniform(), 0.3 + 1.5 * rng.uniform(),
-                         0.3 + 1.5 * rng.uniform()) * t;
+                         0.3 + 1.5 * rng.uniform()) *
+        t;
     t = Transform::rotate(360 * rng.uniform(), {u() + 0.01, u(), u()}) * t;
     return Transform::translate({u(), u(), u()}) * t;
 }
 
-// A ray from a random point on a sphere of radius 6 toward a random point near the origin.
+// A ray from a random point on a sphere of radius 6 toward a random point near the
+// origin.
 Ray random_ray(Rng& rng) {
     auto u = [&] { return rng.uniform() * 2 - 1; };
     Vector3 a(u(), u(), u());
@@ -35,7 +37,8 @@ Ray random_ray(Rng& rng) {
 
 // The first t where inside() changes along the ray, by marching: an independent reference
 // for any closed solid. Returns infinity if it never changes.
-double march(const std::function<bool(const Point3&)>& inside, const Ray& r, double step) {
+double march(const std::function<bool(const Point3&)>& inside, const Ray& r,
+             double step) {
     bool start = inside(r.origin);
     for (double t = step; t < 14; t += step)
         if (inside(r.at(t)) != start) {
@@ -130,8 +133,9 @@ TEST(Sphere, MatchesTheWorldSpaceQuadricOfItsEllipsoid) {
 }
 
 TEST(Sphere, IsAClosedSolidWithOutwardNormals) {
-    check_solid([](const Transform& xf) { return std::make_unique<Sphere>(xf, Point3(), 1.0); },
-                [](const Point3& p) { return length(Vector3(p.x, p.y, p.z)) < 1; }, 12);
+    check_solid(
+        [](const Transform& xf) { return std::make_unique<Sphere>(xf, Point3(), 1.0); },
+        [](const Point3& p) { return length(Vector3(p.x, p.y, p.z)) < 1; }, 12);
 }
 
 TEST(Sphere, UvCoversPolesAndSeam) {
@@ -166,8 +170,12 @@ TEST(Box, IsAClosedSolidWithOutwardNormals) {
 
 TEST(Cylinder, CappedIsAClosedSolid) {
     check_solid(
-        [](const Transform& xf) { return std::make_unique<Cylinder>(xf, 0.8, 1.5, true); },
-        [](const Point3& p) { return p.x * p.x + p.z * p.z < 0.64 && p.y > 0 && p.y < 1.5; },
+        [](const Transform& xf) {
+            return std::make_unique<Cylinder>(xf, 0.8, 1.5, true);
+        },
+        [](const Point3& p) {
+            return p.x * p.x + p.z * p.z < 0.64 && p.y > 0 && p.y < 1.5;
+        },
         14);
 }
 
@@ -203,7 +211,8 @@ TEST(Plane, HitsLieOnTheTransformedPlane) {
             Ray r = random_ray(rng);
             // Reference: sign of the object-space plane equation along the ray.
             auto side = [&](double t) { return dot(inv(r.at(t)) - p0, n); };
-            double ref = march([&](const Point3& p) { return dot(inv(p) - p0, n) < 0; }, r, 0.01);
+            double ref =
+                march([&](const Point3& p) { return dot(inv(p) - p0, n) < 0; }, r, 0.01);
             ShapeHit h;
             bool hit = plane.intersect(r, 0, 0, kInfinity, &h);
             if (std::isfinite(ref)) {

@@ -35,7 +35,8 @@ void Sphere::fill(const Ray& world_ray, const ShapeHit& hit, IsectPoint* isect) 
     finish(world_ray, hit, p, Normal3(dir), isect);
     Real phi = std::atan2(-dir.z, dir.x);
     if (phi < 0) phi += 2 * kPi;
-    isect->uv = {phi / (2 * kPi), 1 - std::acos(std::clamp(dir.y, Real(-1), Real(1))) / kPi};
+    isect->uv = {phi / (2 * kPi),
+                 1 - std::acos(std::clamp(dir.y, Real(-1), Real(1))) / kPi};
 }
 
 }  // namespace snell

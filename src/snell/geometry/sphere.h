@@ -7,7 +7,7 @@ namespace snell {
 // Sphere of `radius` about `center` (object space); with a transform, an exact ellipsoid.
 // uv: u = azimuth / 2pi counter-clockwise about +y from +x, v = 1 at the top pole.
 class Sphere final : public TransformedShape {
-public:
+  public:
     Sphere(const Transform& world_from_object, const Point3& center, Real radius)
         : TransformedShape(world_from_object), center_(center), radius_(radius) {}
     const char* type_name() const override { return "sphere"; }
@@ -19,7 +19,7 @@ public:
                    ShapeHit* hit) const override;
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
 
-private:
+  private:
     Point3 center_;
     Real radius_;
 };

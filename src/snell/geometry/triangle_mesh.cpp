@@ -14,7 +14,8 @@ std::vector<Normal3> compute_vertex_normals(const MeshData& mesh) {
     }
     std::vector<Normal3> out(acc.size());
     for (size_t i = 0; i < acc.size(); ++i)
-        out[i] = length_squared(acc[i]) > 0 ? Normal3(normalize(acc[i])) : Normal3(0, 1, 0);
+        out[i] =
+            length_squared(acc[i]) > 0 ? Normal3(normalize(acc[i])) : Normal3(0, 1, 0);
     return out;
 }
 
@@ -65,8 +66,9 @@ void TriangleMesh::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) cons
     const Point3 &p0 = positions_[f[0]], &p1 = positions_[f[1]], &p2 = positions_[f[2]];
     // The point from the barycentrics: its error is relative to the vertices, not to
     // the distance the ray travelled.
-    isect->point = Point3(Vector3(p0.x, p0.y, p0.z) * b0 + Vector3(p1.x, p1.y, p1.z) * b1 +
-                          Vector3(p2.x, p2.y, p2.z) * b2);
+    isect->point =
+        Point3(Vector3(p0.x, p0.y, p0.z) * b0 + Vector3(p1.x, p1.y, p1.z) * b1 +
+               Vector3(p2.x, p2.y, p2.z) * b2);
     isect->t = hit.t;
     Vector3 ng = cross(p1 - p0, p2 - p0);
     isect->geometric_normal = Normal3(normalize(ng));
@@ -78,7 +80,8 @@ void TriangleMesh::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) cons
     }
     if (!uvs_.empty()) {
         const Point2 &u0 = uvs_[f[0]], &u1 = uvs_[f[1]], &u2 = uvs_[f[2]];
-        isect->uv = {u0.x * b0 + u1.x * b1 + u2.x * b2, u0.y * b0 + u1.y * b1 + u2.y * b2};
+        isect->uv = {u0.x * b0 + u1.x * b1 + u2.x * b2,
+                     u0.y * b0 + u1.y * b1 + u2.y * b2};
     } else {
         isect->uv = {b1, b2};
     }
@@ -88,7 +91,8 @@ void TriangleMesh::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) cons
     isect->object_point = object_from_world_(isect->point);
     isect->shape = id;
     isect->prim = hit.prim;
-    isect->material = face_material_.empty() ? material : materials_[face_material_[hit.prim]];
+    isect->material =
+        face_material_.empty() ? material : materials_[face_material_[hit.prim]];
     if (!isect->material) isect->material = material;
     isect->error = kOffsetScale * (max_abs_component(isect->point) + extent_);
 }

@@ -24,7 +24,7 @@ std::vector<Normal3> compute_vertex_normals(const MeshData& mesh);
 // Triangle mesh flattened to world space at load (exact for every affine map). One
 // primitive per triangle. Smooth shading interpolates the vertex normals when present.
 class TriangleMesh final : public Shape {
-public:
+  public:
     TriangleMesh(const Transform& world_from_object, MeshData data);
     const char* type_name() const override { return "mesh"; }
     uint32_t primitive_count() const override {
@@ -40,7 +40,7 @@ public:
     const std::vector<Point3>& positions() const { return positions_; }
     const std::vector<std::array<uint32_t, 3>>& indices() const { return indices_; }
 
-private:
+  private:
     Transform object_from_world_;
     std::vector<Point3> positions_;
     std::vector<Normal3> normals_;

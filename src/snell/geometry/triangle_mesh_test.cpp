@@ -42,7 +42,8 @@ TEST(Triangle, AgreesWithMollerTrumbore) {
         Point3 origin(3 * u(), 3 * u(), 3 * u());
         Ray r(origin, normalize(target - origin));
         double t = 0, b1 = 0, b2 = 0, rt = 0, rb1 = 0, rb2 = 0;
-        bool a = intersect_triangle(TriangleRay(r), p0, p1, p2, 0, kInfinity, &t, &b1, &b2);
+        bool a =
+            intersect_triangle(TriangleRay(r), p0, p1, p2, 0, kInfinity, &t, &b1, &b2);
         bool b = moller_trumbore(r, p0, p1, p2, &rt, &rb1, &rb2);
         if (std::abs(std::min({w0, w1, w2})) < 1e-6) continue;  // on an edge: either
         bool inside = w0 > 0 && w1 > 0 && w2 > 0;
@@ -126,8 +127,9 @@ TEST(TriangleMesh, InterpolatesNormalsAndUvs) {
     EXPECT_NEAR(i.point.x, 0.25, 1e-12);
     EXPECT_NEAR(i.point.z, 0, 1e-12);
     // Interpolated, unnormalized (0.25, 0.5, 1), then normalized.
-    Vector3 expect = normalize(Vector3(0.25 * 0.7071067811865476, 0.5 * 0.7071067811865476,
-                                       0.25 + 0.75 * 0.7071067811865476));
+    Vector3 expect =
+        normalize(Vector3(0.25 * 0.7071067811865476, 0.5 * 0.7071067811865476,
+                          0.25 + 0.75 * 0.7071067811865476));
     EXPECT_NEAR(i.normal.x, expect.x, 1e-9);
     EXPECT_NEAR(i.normal.y, expect.y, 1e-9);
     EXPECT_NEAR(i.geometric_normal.z, 1, 1e-12);

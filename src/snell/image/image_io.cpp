@@ -53,7 +53,8 @@ unsigned char to_srgb8(double linear) {
 std::string image_format_for(const std::string& path) {
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (ext == ".png" || ext == ".exr" || ext == ".pfm" || ext == ".ppm") return ext.substr(1);
+    if (ext == ".png" || ext == ".exr" || ext == ".pfm" || ext == ".ppm")
+        return ext.substr(1);
     return "";
 }
 
@@ -81,7 +82,8 @@ void write_pfm(const Film& film, const std::string& path) {
     data.reserve(film.pixels.size() * 3);
     for (int y = film.height - 1; y >= 0; --y)
         for (int x = 0; x < film.width; ++x)
-            for (int c = 0; c < 3; ++c) data.push_back(static_cast<float>(film.at(x, y)[c]));
+            for (int c = 0; c < 3; ++c)
+                data.push_back(static_cast<float>(film.at(x, y)[c]));
     std::string header = "PF\n" + std::to_string(film.width) + " " +
                          std::to_string(film.height) + "\n-1.0\n";
     write_binary(path, header, data.data(), data.size() * sizeof(float));
@@ -149,9 +151,8 @@ void write_image(const Film& film, const std::string& path) {
                          "': expected a .png, .exr, .pfm or .ppm extension");
     fs::path target(path);
     // Same folder, so the rename is atomic; the extension kept for the EXR library.
-    fs::path tmp = target.parent_path() /
-                   (".snell-" + std::to_string(::getpid()) + "-" +
-                    target.filename().string() + ".tmp." + format);
+    fs::path tmp = target.parent_path() / (".snell-" + std::to_string(::getpid()) + "-" +
+                                           target.filename().string() + ".tmp." + format);
     try {
         if (format == "png") {
             auto bytes = srgb_bytes(film);
@@ -187,15 +188,19 @@ Image read_image(const std::string& path) {
     if (stbi_is_hdr(path.c_str())) {
         std::unique_ptr<float, void (*)(void*)> data(
             stbi_loadf(path.c_str(), &im.width, &im.height, &n, 3), stbi_image_free);
-        if (!data) throw ImageError("cannot read image '" + path + "': " + stbi_failure_reason());
+        if (!data)
+            throw ImageError("cannot read image '" + path +
+                             "': " + stbi_failure_reason());
         im.pixels.resize(size_t(im.width) * im.height);
         for (size_t i = 0; i < im.pixels.size(); ++i)
-            im.pixels[i] = {data.get()[i * 3], data.get()[i * 3 + 1], data.get()[i * 3 + 2]};
+            im.pixels[i] = {data.get()[i * 3], data.get()[i * 3 + 1],
+                            data.get()[i * 3 + 2]};
         return im;
     }
     std::unique_ptr<unsigned char, void (*)(void*)> data(
         stbi_load(path.c_str(), &im.width, &im.height, &n, 3), stbi_image_free);
-    if (!data) throw ImageError("cannot read image '" + path + "': " + stbi_failure_reason());
+    if (!data)
+        throw ImageError("cannot read image '" + path + "': " + stbi_failure_reason());
     double lut[256];
     for (int i = 0; i < 256; ++i) lut[i] = srgb_decode(i / 255.0);
     im.pixels.resize(size_t(im.width) * im.height);

@@ -14,11 +14,13 @@ struct ImageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// The format an output path's extension names ("png", "exr", "pfm", "ppm"), or "" if none.
+// The format an output path's extension names ("png", "exr", "pfm", "ppm"), or "" if
+// none.
 std::string image_format_for(const std::string& path);
 
-// Writes `film` to `path` through a temporary file in the same folder, renamed over `path`
-// only once complete: a failure never leaves a partial or truncated file. Throws ImageError.
+// Writes `film` to `path` through a temporary file in the same folder, renamed over
+// `path` only once complete: a failure never leaves a partial or truncated file. Throws
+// ImageError.
 void write_image(const Film& film, const std::string& path);
 
 // Reads an image as linear RGB (8-bit files are decoded from sRGB). Throws ImageError.

@@ -29,7 +29,8 @@ void MediumStack::remove(uint32_t shape) {
         }
 }
 
-WhittedIntegrator::WhittedIntegrator(const Scene& scene) : scene_(scene), opt_(scene.options) {
+WhittedIntegrator::WhittedIntegrator(const Scene& scene)
+    : scene_(scene), opt_(scene.options) {
     for (const auto& m : scene.materials)
         if (m->opacity < 1) all_opaque_ = false;
 }
@@ -43,8 +44,8 @@ namespace {
 
 // A secondary ray from a surface point, offset past the point's rounding error to the
 // side it travels into (slides 42-43), and marked with the primitive it leaves.
-Ray spawn(const IsectPoint& isect, const Normal3& side, const Vector3& dir, double strength,
-          int depth) {
+Ray spawn(const IsectPoint& isect, const Normal3& side, const Vector3& dir,
+          double strength, int depth) {
     Ray r(isect.point + Vector3(side) * isect.error, dir);
     r.strength = strength;
     r.depth = depth;
@@ -54,7 +55,8 @@ Ray spawn(const IsectPoint& isect, const Normal3& side, const Vector3& dir, doub
 }
 
 // Enters or leaves the medium of `shape` when the ray crosses its surface.
-void cross_interface(MediumStack* media, uint32_t shape, const Material& m, bool entering) {
+void cross_interface(MediumStack* media, uint32_t shape, const Material& m,
+                     bool entering) {
     if (entering)
         media->push({shape, m.ior, m.absorption});
     else
@@ -74,6 +76,26 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
 
     IsectPoint isect;
     scene_.fill(ray, hit, &isect);
+    // Surfaces that coincide with a transmissive one (a glass standing on a table, glass
+    // in water) are found here: an opaque one is what the ray meets; a transmissive one
+    // is crossed together with the first, so the ray refracts from the medium before
+    // both to the medium after both.
+    std::optional<IsectPoint> touching;
+    if (isect.material->transmissive()) {
+        Ray probe = ray;
+        probe.origin_shape = kNoShape;
+        probe.skip_shape = hit.shape;
+        ShapeHit other;
+        double w = 4 * isect.error;
+        if (scene_.intersect(probe, hit.t - w, hit.t + w, &other)) {
+            IsectPoint oi;
+            scene_.fill(ray, other, &oi);
+            if (oi.material->transmissive())
+                touching = oi;
+            else
+                isect = oi;
+        }
+    }
     const Material& m = *isect.material;
     const Vector3& d = ray.direction;
     // Two-sided shading: normals turned toward the incoming ray.
@@ -100,21 +122,10 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
     }
     if (m.transmissive()) {
         if (entering) cross_interface(&behind, isect.shape, m, true);
-        // A transmissive surface touching this one (glass in water): both interfaces are
-        // crossed at once, so the ray refracts from the medium before to the one after.
-        Ray probe = ray;
-        probe.origin_shape = kNoShape;
-        probe.skip_shape = hit.shape;
-        ShapeHit other;
-        double w = 4 * isect.error;
-        if (scene_.intersect(probe, hit.t - w, hit.t + w, &other)) {
-            IsectPoint oi;
-            scene_.fill(ray, other, &oi);
-            if (oi.material->transmissive()) {
-                bool oe = dot(d, oi.geometric_normal) < 0;
-                cross_interface(&behind, oi.shape, *oi.material, oe);
-                if (!entering) n1 = media.ior();
-            }
+        if (touching) {
+            bool oe = dot(d, touching->geometric_normal) < 0;
+            cross_interface(&behind, touching->shape, *touching->material, oe);
+            if (!entering) n1 = media.ior();
         }
         n2 = behind.ior();
     }
@@ -133,7 +144,8 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
             Vector3 dir = reflect(d, n);
             if (dot(dir, ng) <= 0) dir = reflect(d, ng);  // shading normal tilted too far
             ++counts.reflection;
-            result += wr * trace(spawn(isect, ng, dir, s, ray.depth + 1), media, rng, counts);
+            result +=
+                wr * trace(spawn(isect, ng, dir, s, ray.depth + 1), media, rng, counts);
         }
     }
     if (!wt.is_black()) {
@@ -141,8 +153,8 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
         if (s >= opt_.min_strength) {
             ++counts.refraction;
             if (refracted) {
-                result += wt * trace(spawn(isect, -ng, *refracted, s, ray.depth + 1), behind,
-                                     rng, counts);
+                result += wt * trace(spawn(isect, -ng, *refracted, s, ray.depth + 1),
+                                     behind, rng, counts);
             } else {
                 // Total internal reflection without Fresnel: the refracted ray becomes a
                 // mirror ray that keeps the transmitted weight (15.1, slide 16).
@@ -156,8 +168,8 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
     return result * atten;
 }
 
-Color WhittedIntegrator::local_color(const Ray& ray, const IsectPoint& isect, const Normal3& n,
-                                     const Color& surface, Rng& rng,
+Color WhittedIntegrator::local_color(const Ray& ray, const IsectPoint& isect,
+                                     const Normal3& n, const Color& surface, Rng& rng,
                                      RayCounts& counts) const {
     const Material& m = *isect.material;
     Color c = m.emission + surface * opt_.ambient * m.ambient;
@@ -179,7 +191,8 @@ Color WhittedIntegrator::local_color(const Ray& ray, const IsectPoint& isect, co
             if (m.specular > 0) {
                 Vector3 r = Vector3(n) * (2 * cos_l) - ls.wi;  // L mirrored about N
                 double rv = dot(r, view);
-                if (rv > 0) local += m.specular_color * (m.specular * std::pow(rv, m.shininess));
+                if (rv > 0)
+                    local += m.specular_color * (m.specular * std::pow(rv, m.shininess));
             }
             c += p * ls.radiance * local;
         }

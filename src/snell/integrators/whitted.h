@@ -26,7 +26,7 @@ struct RayCounts {
 // "Simple nested dielectrics in ray traced images"): the index on each side of an
 // interface comes from here, so nested and touching dielectrics refract correctly.
 class MediumStack {
-public:
+  public:
     static constexpr int kCapacity = 16;
     struct Medium {
         uint32_t shape;
@@ -43,24 +43,25 @@ public:
     void remove(uint32_t shape);
     int size() const { return size_; }
 
-private:
+  private:
     Medium m_[kCapacity];
     int size_ = 0;
 };
 
 class WhittedIntegrator {
-public:
+  public:
     explicit WhittedIntegrator(const Scene& scene);
     // Radiance along a primary ray (depth 0).
     Color radiance(const Ray& ray, Rng& rng, RayCounts& counts) const;
     // Radiance along any ray, inside the given media.
-    Color trace(const Ray& ray, const MediumStack& media, Rng& rng, RayCounts& counts) const;
+    Color trace(const Ray& ray, const MediumStack& media, Rng& rng,
+                RayCounts& counts) const;
     // Fraction of light that passes from `from` (leaving shape/prim) along unit `wi` for
     // `dist`: the product of (1 - opacity) * colour over every surface crossed, zero once
     // it falls below the shadow cutoff (slide 35).
     Color penetration(const Ray& shadow_ray, double dist, RayCounts& counts) const;
 
-private:
+  private:
     Color local_color(const Ray& ray, const IsectPoint& isect, const Normal3& n,
                       const Color& surface, Rng& rng, RayCounts& counts) const;
 

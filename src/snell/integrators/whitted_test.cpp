@@ -79,26 +79,32 @@ Color shadow_penetration(const std::string& occluders) {
 TEST(Whitted, ShadowRaysAreFilteredByTransparentOccluders) {
     // One crossing of a disk: (1 - opacity) * colour.
     Color p = shadow_penetration(
-        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: {color: [1, 0.5, 0.8], opacity: 0.5}}\n");
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: "
+        "{color: [1, 0.5, 0.8], opacity: 0.5}}\n");
     EXPECT_NEAR(p.r, 0.5, 1e-15);
     EXPECT_NEAR(p.g, 0.25, 1e-15);
     EXPECT_NEAR(p.b, 0.4, 1e-15);
     // A closed box is crossed twice.
     p = shadow_penetration(
-        "  - {type: box, min: [-1, 1, -1], max: [1, 2, 1], material: {color: 1, opacity: 0.5}}\n");
+        "  - {type: box, min: [-1, 1, -1], max: [1, 2, 1], material: {color: 1, opacity: "
+        "0.5}}\n");
     EXPECT_NEAR(p.r, 0.25, 1e-15);
     // Opacity 1 blocks.
     p = shadow_penetration(
-        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: {color: 1, opacity: 1}}\n");
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: "
+        "{color: 1, opacity: 1}}\n");
     EXPECT_EQ(p, Color(0));
     // Opacity 0.99 leaves 0.01, below the cutoff 0.02: blocked.
     p = shadow_penetration(
-        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: {color: 1, opacity: 0.99}}\n");
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: "
+        "{color: 1, opacity: 0.99}}\n");
     EXPECT_EQ(p, Color(0));
     // Two disks of opacity 0.8: 0.04, then 0.2 * 0.2 = 0.04 > 0.02 passes.
     p = shadow_penetration(
-        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: {color: 1, opacity: 0.8}}\n"
-        "  - {type: disk, radius: 1, transform: [{translate: [0, 2, 0]}], material: {color: 1, opacity: 0.8}}\n");
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 1, 0]}], material: "
+        "{color: 1, opacity: 0.8}}\n"
+        "  - {type: disk, radius: 1, transform: [{translate: [0, 2, 0]}], material: "
+        "{color: 1, opacity: 0.8}}\n");
     EXPECT_NEAR(p.r, 0.04, 1e-15);
 }
 
@@ -184,8 +190,8 @@ objects:
 }
 
 TEST(Whitted, RecursionStopsAtMaxDepthAndMinStrength) {
-    // Inside a closed box of emissive half-mirrors: e (1 + 1/2 + ... + 1/2^D), the ray past
-    // max_depth returning the (black) background.
+    // Inside a closed box of emissive half-mirrors: e (1 + 1/2 + ... + 1/2^D), the ray
+    // past max_depth returning the (black) background.
     auto render_value = [](int max_depth, double min_strength) {
         std::string yaml = R"(
 version: 1
@@ -223,21 +229,24 @@ objects:
 
 TEST(Whitted, AnInnerSurfaceOfTheSameIndexDoesNotRefract) {
     Film one = render_text(nested("  - {type: sphere, radius: 1.5, material: glass}\n"));
-    Film two = render_text(nested("  - {type: sphere, radius: 1.5, material: glass}\n"
-                                  "  - {type: sphere, radius: 0.7, material: glass}\n"));
+    Film two =
+        render_text(nested("  - {type: sphere, radius: 1.5, material: glass}\n"
+                           "  - {type: sphere, radius: 0.7, material: glass}\n"));
     EXPECT_LT(test::max_difference(one, two), 1e-9);
     // ... while an inner sphere of another index does.
-    Film other = render_text(
-        nested("  - {type: sphere, radius: 1.5, material: glass}\n"
-               "  - {type: sphere, radius: 0.7, material: {color: 1, ambient: 0, diffuse: 0, "
-               "transmit: 1, ior: 2.4}}\n"));
+    Film other = render_text(nested(
+        "  - {type: sphere, radius: 1.5, material: glass}\n"
+        "  - {type: sphere, radius: 0.7, material: {color: 1, ambient: 0, diffuse: 0, "
+        "transmit: 1, ior: 2.4}}\n"));
     EXPECT_GT(test::max_difference(one, other), 0.05);
 }
 
 TEST(Whitted, TouchingDielectricsOfOneIndexActAsOneBlock) {
-    Film one = render_text(nested("  - {type: box, min: [-1, -1, -1], max: [1, 1, 1], material: glass}\n"));
-    Film two = render_text(nested("  - {type: box, min: [-1, -1, -1], max: [0, 1, 1], material: glass}\n"
-                                  "  - {type: box, min: [0, -1, -1], max: [1, 1, 1], material: glass}\n"));
+    Film one = render_text(
+        nested("  - {type: box, min: [-1, -1, -1], max: [1, 1, 1], material: glass}\n"));
+    Film two = render_text(
+        nested("  - {type: box, min: [-1, -1, -1], max: [0, 1, 1], material: glass}\n"
+               "  - {type: box, min: [0, -1, -1], max: [1, 1, 1], material: glass}\n"));
     EXPECT_LT(test::fraction_differing(one, two, 1e-6), 0.01);
 }
 
@@ -303,7 +312,8 @@ objects:
         return render_text(s);
     };
     Film hard = with("1"), soft = with("64");
-    // Hard shadows have only two levels near the disk; soft ones have intermediate values.
+    // Hard shadows have only two levels near the disk; soft ones have intermediate
+    // values.
     int intermediate_soft = 0;
     for (size_t i = 0; i < soft.pixels.size(); ++i) {
         double h = hard.pixels[i].r, s = soft.pixels[i].r;
@@ -311,6 +321,32 @@ objects:
         if (s > 0.05 && s < 0.9 * soft.pixels[0].r) ++intermediate_soft;
     }
     EXPECT_GT(intermediate_soft, 5);
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+TEST(Whitted, ATransparentBlockStandingOnAFloorShowsTheFloor) {
+    // The block's bottom face coincides with the floor: rays through the block must meet
+    // the floor, never slip under it to the (red) background.
+    std::string yaml = R"(
+version: 1
+image: {width: 40, height: 40}
+camera: {position: [0.2, 5, 0.3], look_at: [0, 0, 0], fov: 20}
+render: {background: [1, 0, 0], max_depth: 6}
+lights: [{type: directional, direction: [0, -1, 0]}]
+objects:
+  - {type: plane, material: {color: [0, 1, 0], ambient: 0, diffuse: 1}}
+  - {type: box, min: [-2, 0, -2], max: [2, 1, 2], material: {color: 1, ambient: 0, diffuse: 0, transmit: 1, ior: 1.33}}
+)";
+    Film f = test::render_text(yaml);
+    for (const auto& c : f.pixels) {
+        EXPECT_EQ(c.r, 0);
+        EXPECT_GT(c.g, 0.5);
+    }
 }
 
 }  // namespace

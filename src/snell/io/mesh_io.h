@@ -24,6 +24,7 @@ MeshData read_ply(const std::string& path, const std::string& display_name);
 // Per-face MTL materials (Kd as colour) are created with `base` as the template and
 // appended to `materials`; mesh.materials points into them.
 MeshData read_obj(const std::string& path, const std::string& display_name,
-                  const Material& base, std::vector<std::shared_ptr<Material>>* materials);
+                  const Material& base,
+                  std::vector<std::shared_ptr<Material>>* materials);
 
 }  // namespace snell

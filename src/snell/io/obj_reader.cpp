@@ -1,4 +1,5 @@
-// Wavefront OBJ through tinyobjloader; MTL diffuse colours (Kd) become per-face materials.
+// Wavefront OBJ through tinyobjloader; MTL diffuse colours (Kd) become per-face
+// materials.
 #include <tiny_obj_loader.h>
 
 #include <filesystem>
@@ -16,11 +17,13 @@ MeshData read_obj(const std::string& path, const std::string& name, const Materi
     config.mtl_search_path = std::filesystem::path(path).parent_path().string();
     tinyobj::ObjReader reader;
     if (!std::filesystem::exists(path))
-        throw MeshError(name + ": error: cannot open the mesh file: No such file or directory");
+        throw MeshError(name +
+                        ": error: cannot open the mesh file: No such file or directory");
     if (!reader.ParseFromFile(path, config)) {
         std::string err = reader.Error();
         while (!err.empty() && err.back() == '\n') err.pop_back();
-        throw MeshError(name + ": error: " + (err.empty() ? "cannot read the OBJ file" : err));
+        throw MeshError(name +
+                        ": error: " + (err.empty() ? "cannot read the OBJ file" : err));
     }
     const auto& attrib = reader.GetAttrib();
     const auto& mtls = reader.GetMaterials();
@@ -47,7 +50,8 @@ MeshData read_obj(const std::string& path, const std::string& name, const Materi
             std::array<uint32_t, 3> tri{};
             for (int k = 0; k < nv && k < 3; ++k) {
                 const tinyobj::index_t& idx = m.indices[offset + k];
-                auto key = std::make_tuple(idx.vertex_index, idx.normal_index, idx.texcoord_index);
+                auto key = std::make_tuple(idx.vertex_index, idx.normal_index,
+                                           idx.texcoord_index);
                 auto it = vertex_of.find(key);
                 if (it == vertex_of.end()) {
                     if (idx.vertex_index < 0 ||
@@ -60,7 +64,8 @@ MeshData read_obj(const std::string& path, const std::string& name, const Materi
                     if (any_normals) {
                         if (idx.normal_index >= 0) {
                             size_t ni = size_t(idx.normal_index) * 3;
-                            mesh.normals.emplace_back(attrib.normals[ni], attrib.normals[ni + 1],
+                            mesh.normals.emplace_back(attrib.normals[ni],
+                                                      attrib.normals[ni + 1],
                                                       attrib.normals[ni + 2]);
                         } else {
                             mesh.normals.emplace_back(0, 0, 0);  // flat where missing
@@ -69,7 +74,8 @@ MeshData read_obj(const std::string& path, const std::string& name, const Materi
                     if (any_uvs) {
                         if (idx.texcoord_index >= 0) {
                             size_t ti = size_t(idx.texcoord_index) * 2;
-                            mesh.uvs.push_back({attrib.texcoords[ti], attrib.texcoords[ti + 1]});
+                            mesh.uvs.push_back(
+                                {attrib.texcoords[ti], attrib.texcoords[ti + 1]});
                         } else {
                             mesh.uvs.push_back({0, 0});
                         }
@@ -83,7 +89,8 @@ MeshData read_obj(const std::string& path, const std::string& name, const Materi
                 if (per_face) {
                     int mid = f < m.material_ids.size() ? m.material_ids[f] : -1;
                     if (mid < 0 || size_t(mid) >= mtls.size()) {
-                        mesh.face_material.push_back(static_cast<uint32_t>(mesh.materials.size()));
+                        mesh.face_material.push_back(
+                            static_cast<uint32_t>(mesh.materials.size()));
                     } else {
                         mesh.face_material.push_back(mtl_index[mid]);
                     }

@@ -20,12 +20,13 @@ namespace {
 constexpr int kMaxNesting = 128;
 
 const std::vector<std::string> kObjectTypes = {
-    "sphere", "plane",      "box",      "triangle", "mesh",  "cylinder",   "cone",
-    "disk",   "torus",      "group",    "union",    "intersection", "difference",
-    "instance", "blob",     "julia",    "mandelbulb", "bezier_patches"};
+    "sphere",     "plane",    "box",   "triangle", "mesh",       "cylinder",
+    "cone",       "disk",     "torus", "group",    "union",      "intersection",
+    "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches"};
 // Types of the contract that later issues implement.
-const std::vector<std::string> kNotYet = {"torus", "union", "intersection", "difference",
-                                          "blob",  "julia", "mandelbulb",   "bezier_patches"};
+const std::vector<std::string> kNotYet = {"torus",      "union",         "intersection",
+                                          "difference", "blob",          "julia",
+                                          "mandelbulb", "bezier_patches"};
 
 std::vector<std::string> keys_of(const std::map<std::string, auto>& m) {
     std::vector<std::string> k;
@@ -35,14 +36,18 @@ std::vector<std::string> keys_of(const std::map<std::string, auto>& m) {
 
 }  // namespace
 
-void ObjectBuilder::add_named(const Source& src, const YAML::Node& map, bool definitions) {
+void ObjectBuilder::add_named(const Source& src, const YAML::Node& map,
+                              bool definitions) {
     const char* what = definitions ? "definitions" : "materials";
     if (!map.IsMap())
-        fail_at(src, map, std::string(what) + ": expected a mapping of names, found " + describe(map));
+        fail_at(
+            src, map,
+            std::string(what) + ": expected a mapping of names, found " + describe(map));
     for (auto it = map.begin(); it != map.end(); ++it) {
-        if (!it->first.IsScalar()) fail_at(src, it->first, std::string(what) + ": expected a name");
-        (definitions ? definition_nodes_ : material_nodes_)[it->first.Scalar()] = {src, it->first,
-                                                                                 it->second};
+        if (!it->first.IsScalar())
+            fail_at(src, it->first, std::string(what) + ": expected a name");
+        (definitions ? definition_nodes_ : material_nodes_)[it->first.Scalar()] = {
+            src, it->first, it->second};
     }
 }
 
@@ -58,8 +63,9 @@ const Material* ObjectBuilder::material(const Source& src, const YAML::Node& nod
     if (node.IsScalar()) {
         auto it = materials_.find(node.Scalar());
         if (it == materials_.end())
-            fail_at(src, node, "undefined material '" + node.Scalar() + "'" +
-                                   suggestion(node.Scalar(), keys_of(materials_)));
+            fail_at(src, node,
+                    "undefined material '" + node.Scalar() + "'" +
+                        suggestion(node.Scalar(), keys_of(materials_)));
         return it->second.get();
     }
     auto m = read_material(src, node, "");
@@ -67,12 +73,14 @@ const Material* ObjectBuilder::material(const Source& src, const YAML::Node& nod
     return m.get();
 }
 
-std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src, const YAML::Node& node,
+std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
+                                                       const YAML::Node& node,
                                                        const std::string& name) {
     Params p(src, node, name.empty() ? "material" : "material '" + name + "'");
     auto m = std::make_shared<Material>();
     m->name = name;
-    if (YAML::Node c = p.get("color"); c.IsDefined()) m->color = read_texture(src, c, "color", true);
+    if (YAML::Node c = p.get("color"); c.IsDefined())
+        m->color = read_texture(src, c, "color", true);
     m->ambient = p.non_negative("ambient", m->ambient);
     m->diffuse = p.non_negative("diffuse", m->diffuse);
     m->specular = p.non_negative("specular", m->specular);
@@ -83,16 +91,20 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src, const 
     m->ior = p.positive("ior", m->ior);
     m->fresnel = p.boolean("fresnel", m->fresnel);
     m->opacity = p.number("opacity", std::clamp(1 - m->transmit.average(), 0.0, 1.0));
-    if (m->opacity < 0 || m->opacity > 1) p.fail("opacity", "expected a number in [0, 1]");
+    if (m->opacity < 0 || m->opacity > 1)
+        p.fail("opacity", "expected a number in [0, 1]");
     m->absorption = p.color("absorption", m->absorption);
     m->emission = p.color("emission", m->emission);
     p.finish();
     return m;
 }
 
-std::shared_ptr<Texture> ObjectBuilder::read_texture(const Source& src, const YAML::Node& node,
-                                                     const std::string& what, bool allow) {
-    if (!node.IsMap() || !allow) return std::make_shared<ConstantTexture>(read_color(src, node, what));
+std::shared_ptr<Texture> ObjectBuilder::read_texture(const Source& src,
+                                                     const YAML::Node& node,
+                                                     const std::string& what,
+                                                     bool allow) {
+    if (!node.IsMap() || !allow)
+        return std::make_shared<ConstantTexture>(read_color(src, node, what));
     Params p(src, node, what + " texture");
     std::string type = p.choice("type", "", {"checker", "stripes", "image"});
     std::shared_ptr<Texture> t;
@@ -104,10 +116,13 @@ std::shared_ptr<Texture> ObjectBuilder::read_texture(const Source& src, const YA
         if (it == images_.end()) {
             std::error_code ec;
             if (!fs::is_regular_file(path, ec))
-                fail_at(src, f, "image texture: cannot read '" + path.string() +
-                                    "': no such file");
+                fail_at(
+                    src, f,
+                    "image texture: cannot read '" + path.string() + "': no such file");
             try {
-                it = images_.emplace(path.string(), std::make_shared<Image>(read_image(path.string())))
+                it = images_
+                         .emplace(path.string(),
+                                  std::make_shared<Image>(read_image(path.string())))
                          .first;
             } catch (const ImageError& e) {
                 fail_at(src, f, std::string("image texture: ") + e.what());
@@ -120,8 +135,10 @@ std::shared_ptr<Texture> ObjectBuilder::read_texture(const Source& src, const YA
         auto b = p.has("b") ? read_texture(src, p.get("b"), what + ".b", true)
                             : std::make_shared<ConstantTexture>(Color(0));
         double scale = p.positive("scale", 1);
-        if (type == "checker") t = std::make_shared<CheckerTexture>(a, b, scale);
-        else t = std::make_shared<StripesTexture>(a, b, scale);
+        if (type == "checker")
+            t = std::make_shared<CheckerTexture>(a, b, scale);
+        else
+            t = std::make_shared<StripesTexture>(a, b, scale);
     }
     p.finish();
     return t;
@@ -130,13 +147,15 @@ std::shared_ptr<Texture> ObjectBuilder::read_texture(const Source& src, const YA
 // Entries apply first to last: the first acts on the object first.
 Transform ObjectBuilder::read_transform(const Source& src, const YAML::Node& node) {
     if (!node.IsSequence())
-        fail_at(src, node, "transform: expected a list of steps, found " + describe(node));
+        fail_at(src, node,
+                "transform: expected a list of steps, found " + describe(node));
     Transform xf;
     for (const YAML::Node& step : node) {
         if (!step.IsMap() || step.size() != 1)
-            fail_at(src, step, "transform: each step is a mapping with one key (scale, rotate, "
-                               "rotate_x, rotate_y, rotate_z, translate or matrix), found " +
-                                   describe(step));
+            fail_at(src, step,
+                    "transform: each step is a mapping with one key (scale, rotate, "
+                    "rotate_x, rotate_y, rotate_z, translate or matrix), found " +
+                        describe(step));
         std::string key = step.begin()->first.Scalar();
         YAML::Node v = step.begin()->second;
         Transform t;
@@ -144,7 +163,8 @@ Transform ObjectBuilder::read_transform(const Source& src, const YAML::Node& nod
             Vector3 s = v.IsScalar() ? Vector3(1, 1, 1) * read_number(src, v, "scale")
                                      : read_vector(src, v, "scale");
             if (s.x == 0 || s.y == 0 || s.z == 0)
-                fail_at(src, v, "scale: a zero scale flattens the object (degenerate transform)");
+                fail_at(src, v,
+                        "scale: a zero scale flattens the object (degenerate transform)");
             t = Transform::scale(s.x, s.y, s.z);
         } else if (key == "translate") {
             t = Transform::translate(read_vector(src, v, "translate"));
@@ -159,19 +179,23 @@ Transform ObjectBuilder::read_transform(const Source& src, const YAML::Node& nod
             t = Transform::rotate(read_number(src, v, key), axis);
         } else if (key == "matrix") {
             if (!v.IsSequence() || v.size() != 16)
-                fail_at(src, v, "matrix: expected 16 numbers (row-major), found " + describe(v));
+                fail_at(src, v,
+                        "matrix: expected 16 numbers (row-major), found " + describe(v));
             Matrix4 m;
-            for (int i = 0; i < 16; ++i) m.m[i / 4][i % 4] = read_number(src, v[i], "matrix");
+            for (int i = 0; i < 16; ++i)
+                m.m[i / 4][i % 4] = read_number(src, v[i], "matrix");
             if (m.m[3][0] != 0 || m.m[3][1] != 0 || m.m[3][2] != 0 || m.m[3][3] != 1)
-                fail_at(src, v, "matrix: the last row must be [0, 0, 0, 1] (an affine map)");
+                fail_at(src, v,
+                        "matrix: the last row must be [0, 0, 0, 1] (an affine map)");
             auto tm = Transform::from_matrix(m);
-            if (!tm) fail_at(src, v, "matrix: the matrix is singular (degenerate transform)");
+            if (!tm)
+                fail_at(src, v, "matrix: the matrix is singular (degenerate transform)");
             t = *tm;
         } else {
             fail_at(src, step.begin()->first,
                     "transform: unknown step '" + key + "'" +
-                        suggestion(key, {"scale", "rotate", "rotate_x", "rotate_y", "rotate_z",
-                                         "translate", "matrix"}));
+                        suggestion(key, {"scale", "rotate", "rotate_x", "rotate_y",
+                                         "rotate_z", "translate", "matrix"}));
         }
         xf = t * xf;
     }
@@ -183,26 +207,33 @@ void ObjectBuilder::build(const Source& src, const YAML::Node& node) {
 }
 
 void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
-                                 const Transform& parent, const Material* inherited, int depth) {
+                                 const Transform& parent, const Material* inherited,
+                                 int depth) {
     if (depth > kMaxNesting)
-        fail_at(src, node, "objects nest deeper than " + std::to_string(kMaxNesting) + " levels");
+        fail_at(src, node,
+                "objects nest deeper than " + std::to_string(kMaxNesting) + " levels");
     Params p(src, node, "object");
     YAML::Node type_node = p.require("type");
     std::string type = p.string("type");
     if (std::find(kObjectTypes.begin(), kObjectTypes.end(), type) == kObjectTypes.end())
-        fail_at(src, type_node, "unknown object type '" + type + "'" + suggestion(type, kObjectTypes));
+        fail_at(src, type_node,
+                "unknown object type '" + type + "'" + suggestion(type, kObjectTypes));
     if (std::find(kNotYet.begin(), kNotYet.end(), type) != kNotYet.end())
-        fail_at(src, type_node, "object type '" + type + "' is not implemented in this version of snell");
+        fail_at(src, type_node,
+                "object type '" + type + "' is not implemented in this version of snell");
     Params q(src, node, type);
     q.has("type");
     std::string name = q.string("name", "");
-    const Material* mat = q.has("material") ? material(src, q.get("material")) : inherited;
+    const Material* mat =
+        q.has("material") ? material(src, q.get("material")) : inherited;
     Transform xf = parent;
-    if (YAML::Node t = q.get("transform"); t.IsDefined()) xf = parent * read_transform(src, t);
+    if (YAML::Node t = q.get("transform"); t.IsDefined())
+        xf = parent * read_transform(src, t);
 
     std::unique_ptr<Shape> shape;
     if (type == "sphere") {
-        shape = std::make_unique<Sphere>(xf, q.point("center", {0, 0, 0}), q.positive("radius", 1));
+        shape = std::make_unique<Sphere>(xf, q.point("center", {0, 0, 0}),
+                                         q.positive("radius", 1));
     } else if (type == "plane") {
         Vector3 n = q.vector("normal", {0, 1, 0});
         if (!(length(n) > 0)) q.fail("normal", "the normal is the zero vector");
@@ -211,34 +242,42 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         Point3 lo = q.point("min", {-1, -1, -1}), hi = q.point("max", {1, 1, 1});
         for (int a = 0; a < 3; ++a)
             if (!(lo[a] < hi[a]))
-                q.fail("max", "each coordinate of max must exceed min's (a box of zero or "
-                              "negative size)");
+                q.fail("max",
+                       "each coordinate of max must exceed min's (a box of zero or "
+                       "negative size)");
         shape = std::make_unique<Box>(xf, lo, hi);
     } else if (type == "disk") {
         shape = std::make_unique<Disk>(xf, q.positive("radius", 1));
     } else if (type == "cylinder" || type == "cone") {
         double r = q.positive("radius", 1), h = q.positive("height", 1);
         bool capped = q.boolean("capped", true);
-        if (type == "cylinder") shape = std::make_unique<Cylinder>(xf, r, h, capped);
-        else shape = std::make_unique<Cone>(xf, r, h, capped);
+        if (type == "cylinder")
+            shape = std::make_unique<Cylinder>(xf, r, h, capped);
+        else
+            shape = std::make_unique<Cone>(xf, r, h, capped);
     } else if (type == "triangle" || type == "mesh") {
         build_mesh(q, xf, mat);
     } else if (type == "group") {
         q.choice("bounds", "aabb", {"none", "sphere", "aabb", "obb", "slabs"});
         YAML::Node children = q.require("children");
         if (!children.IsSequence())
-            fail_at(src, children, "group.children: expected a list of objects, found " + describe(children));
+            fail_at(src, children,
+                    "group.children: expected a list of objects, found " +
+                        describe(children));
         for (const YAML::Node& c : children) build_object(src, c, xf, mat, depth + 1);
     } else if (type == "instance") {
         YAML::Node of = q.require("of");
         std::string def = q.string("of");
         auto it = definition_nodes_.find(def);
         if (it == definition_nodes_.end())
-            fail_at(src, of, "undefined definition '" + def + "'" +
-                                 suggestion(def, keys_of(definition_nodes_)));
+            fail_at(src, of,
+                    "undefined definition '" + def + "'" +
+                        suggestion(def, keys_of(definition_nodes_)));
         if (std::find(definitions_open_.begin(), definitions_open_.end(), def) !=
             definitions_open_.end())
-            fail_at(src, of, "instance loop: definition '" + def + "' contains an instance of itself");
+            fail_at(
+                src, of,
+                "instance loop: definition '" + def + "' contains an instance of itself");
         definitions_open_.push_back(def);
         build_object(it->second.src, it->second.value, xf, mat, depth + 1);
         definitions_open_.pop_back();
@@ -260,7 +299,8 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
         YAML::Node v = q.require("vertices");
         if (!v.IsSequence() || v.size() != 3)
             fail_at(src, v, "triangle.vertices: expected 3 points, found " + describe(v));
-        for (const YAML::Node& p : v) mesh.positions.emplace_back(read_vector(src, p, "triangle.vertices"));
+        for (const YAML::Node& p : v)
+            mesh.positions.emplace_back(read_vector(src, p, "triangle.vertices"));
         mesh.indices.push_back({0, 1, 2});
     } else {
         smooth = q.choice("smooth", "auto", {"auto", "true", "false"});
@@ -275,33 +315,43 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
                     mesh = read_ply(path.string(), path.string());
                 } else if (ext == ".obj") {
                     Material base = mat ? *mat : Material();
-                    mesh = read_obj(path.string(), path.string(), base, &scene_->materials);
+                    mesh =
+                        read_obj(path.string(), path.string(), base, &scene_->materials);
                 } else {
-                    fail_at(src, f, "mesh.file: unsupported mesh format '" + ext +
-                                        "' (expected .obj or .ply)");
+                    fail_at(src, f,
+                            "mesh.file: unsupported mesh format '" + ext +
+                                "' (expected .obj or .ply)");
                 }
             } catch (const MeshError& e) {
-                fail_at(src, f, std::string("mesh.file: cannot load '") + file + "': " + e.what());
+                fail_at(
+                    src, f,
+                    std::string("mesh.file: cannot load '") + file + "': " + e.what());
             }
             for (const char* k : {"positions", "indices", "normals", "uvs"})
                 if (q.has(k)) q.fail(k, "give either 'file' or inline data, not both");
         } else {
             YAML::Node pos = q.require("positions");
-            if (!pos.IsSequence()) fail_at(src, pos, "mesh.positions: expected a list of points");
-            for (const YAML::Node& p : pos) mesh.positions.emplace_back(read_vector(src, p, "mesh.positions"));
+            if (!pos.IsSequence())
+                fail_at(src, pos, "mesh.positions: expected a list of points");
+            for (const YAML::Node& p : pos)
+                mesh.positions.emplace_back(read_vector(src, p, "mesh.positions"));
             YAML::Node idx = q.require("indices");
-            if (!idx.IsSequence()) fail_at(src, idx, "mesh.indices: expected a list of faces");
+            if (!idx.IsSequence())
+                fail_at(src, idx, "mesh.indices: expected a list of faces");
             for (const YAML::Node& face : idx) {
                 if (!face.IsSequence() || face.size() < 3)
-                    fail_at(src, face, "mesh.indices: expected a face of 3 or more vertex indices, "
-                                       "found " + describe(face));
+                    fail_at(src, face,
+                            "mesh.indices: expected a face of 3 or more vertex indices, "
+                            "found " +
+                                describe(face));
                 std::vector<uint32_t> poly;
                 for (const YAML::Node& i : face) {
                     long long v = read_integer(src, i, "mesh.indices");
                     if (v < 0 || v >= static_cast<long long>(mesh.positions.size()))
-                        fail_at(src, i, "mesh.indices: index " + std::to_string(v) +
-                                            " is out of range: there are " +
-                                            std::to_string(mesh.positions.size()) + " positions");
+                        fail_at(src, i,
+                                "mesh.indices: index " + std::to_string(v) +
+                                    " is out of range: there are " +
+                                    std::to_string(mesh.positions.size()) + " positions");
                     poly.push_back(static_cast<uint32_t>(v));
                 }
                 for (size_t j = 2; j < poly.size(); ++j)
@@ -309,18 +359,25 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
             }
             if (YAML::Node n = q.get("normals"); n.IsDefined()) {
                 if (!n.IsSequence() || n.size() != mesh.positions.size())
-                    fail_at(src, n, "mesh.normals: expected one normal per position (" +
-                                        std::to_string(mesh.positions.size()) + "), found " + describe(n));
-                for (const YAML::Node& v : n) mesh.normals.emplace_back(read_vector(src, v, "mesh.normals"));
+                    fail_at(src, n,
+                            "mesh.normals: expected one normal per position (" +
+                                std::to_string(mesh.positions.size()) + "), found " +
+                                describe(n));
+                for (const YAML::Node& v : n)
+                    mesh.normals.emplace_back(read_vector(src, v, "mesh.normals"));
             }
             if (YAML::Node n = q.get("uvs"); n.IsDefined()) {
                 if (!n.IsSequence() || n.size() != mesh.positions.size())
-                    fail_at(src, n, "mesh.uvs: expected one uv per position (" +
-                                        std::to_string(mesh.positions.size()) + "), found " + describe(n));
+                    fail_at(src, n,
+                            "mesh.uvs: expected one uv per position (" +
+                                std::to_string(mesh.positions.size()) + "), found " +
+                                describe(n));
                 for (const YAML::Node& v : n) {
                     if (!v.IsSequence() || v.size() != 2)
-                        fail_at(src, v, "mesh.uvs: expected [u, v], found " + describe(v));
-                    mesh.uvs.push_back({read_number(src, v[0], "mesh.uvs"), read_number(src, v[1], "mesh.uvs")});
+                        fail_at(src, v,
+                                "mesh.uvs: expected [u, v], found " + describe(v));
+                    mesh.uvs.push_back({read_number(src, v[0], "mesh.uvs"),
+                                        read_number(src, v[1], "mesh.uvs")});
                 }
             }
         }
@@ -332,7 +389,8 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
             q.fail("vertices", "the triangle is degenerate (zero area)");
     }
     if (smooth == "false") mesh.normals.clear();
-    if (smooth == "true" && mesh.normals.empty()) mesh.normals = compute_vertex_normals(mesh);
+    if (smooth == "true" && mesh.normals.empty())
+        mesh.normals = compute_vertex_normals(mesh);
     for (auto& m : mesh.materials)
         if (!m) m = mat;
     auto shape = std::make_unique<TriangleMesh>(xf, std::move(mesh));

@@ -13,7 +13,7 @@
 namespace snell {
 
 class ObjectBuilder {
-public:
+  public:
     explicit ObjectBuilder(Scene* scene) : scene_(scene) {}
 
     // Records the entries of a `materials:` or `definitions:` mapping (later files win).
@@ -23,7 +23,7 @@ public:
     // Builds one top-level object (and its children) into the scene.
     void build(const Source& src, const YAML::Node& node);
 
-private:
+  private:
     struct Named {
         Source src;
         YAML::Node key, value;

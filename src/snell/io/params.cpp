@@ -59,7 +59,8 @@ std::string suggestion(const std::string& name, const std::vector<std::string>& 
 }
 
 double read_number(const Source& src, const YAML::Node& node, const std::string& what) {
-    if (!node.IsScalar()) fail_at(src, node, what + ": expected a number, found " + describe(node));
+    if (!node.IsScalar())
+        fail_at(src, node, what + ": expected a number, found " + describe(node));
     double v;
     if (!YAML::convert<double>::decode(node, v))
         fail_at(src, node, what + ": expected a number, found " + describe(node));
@@ -68,7 +69,8 @@ double read_number(const Source& src, const YAML::Node& node, const std::string&
     return v;
 }
 
-long long read_integer(const Source& src, const YAML::Node& node, const std::string& what) {
+long long read_integer(const Source& src, const YAML::Node& node,
+                       const std::string& what) {
     long long v;
     if (!node.IsScalar() || !YAML::convert<long long>::decode(node, v))
         fail_at(src, node, what + ": expected an integer, found " + describe(node));
@@ -77,7 +79,8 @@ long long read_integer(const Source& src, const YAML::Node& node, const std::str
 
 Vector3 read_vector(const Source& src, const YAML::Node& node, const std::string& what) {
     if (!node.IsSequence() || node.size() != 3)
-        fail_at(src, node, what + ": expected a list of 3 numbers, found " + describe(node));
+        fail_at(src, node,
+                what + ": expected a list of 3 numbers, found " + describe(node));
     return {read_number(src, node[0], what), read_number(src, node[1], what),
             read_number(src, node[2], what)};
 }
@@ -85,12 +88,15 @@ Vector3 read_vector(const Source& src, const YAML::Node& node, const std::string
 Color read_color(const Source& src, const YAML::Node& node, const std::string& what) {
     if (node.IsScalar()) {
         double s = read_number(src, node, what);
-        if (s < 0) fail_at(src, node, what + ": expected a colour >= 0, found " + describe(node));
+        if (s < 0)
+            fail_at(src, node,
+                    what + ": expected a colour >= 0, found " + describe(node));
         return Color(s);
     }
     if (!node.IsSequence() || node.size() != 3)
         fail_at(src, node,
-                what + ": expected a colour ([r, g, b] or a number), found " + describe(node));
+                what + ": expected a colour ([r, g, b] or a number), found " +
+                    describe(node));
     Vector3 v = read_vector(src, node, what);
     for (int i = 0; i < 3; ++i)
         if (v[i] < 0) fail_at(src, node[i], what + ": colour components must be >= 0");
@@ -99,11 +105,13 @@ Color read_color(const Source& src, const YAML::Node& node, const std::string& w
 
 Params::Params(const Source& src, const YAML::Node& node, std::string what)
     : src_(src), node_(node), what_(std::move(what)) {
-    if (!node.IsMap()) fail_at(src, node, what_ + ": expected a mapping, found " + describe(node));
+    if (!node.IsMap())
+        fail_at(src, node, what_ + ": expected a mapping, found " + describe(node));
 }
 
 bool Params::has(const std::string& key) {
-    if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.push_back(key);
+    if (std::find(known_.begin(), known_.end(), key) == known_.end())
+        known_.push_back(key);
     const YAML::Node& n = node_;  // const: lookup must not insert the key
     return n[key].IsDefined();
 }
@@ -116,7 +124,8 @@ YAML::Node Params::get(const std::string& key) {
 
 YAML::Node Params::require(const std::string& key) {
     YAML::Node n = get(key);
-    if (!n.IsDefined() || n.IsNull()) fail(what_ + ": missing required key '" + key + "'");
+    if (!n.IsDefined() || n.IsNull())
+        fail(what_ + ": missing required key '" + key + "'");
     return n;
 }
 
@@ -151,13 +160,14 @@ double Params::non_negative(const std::string& key, double def) {
     return v;
 }
 
-long long Params::integer(const std::string& key, long long def, long long lo, long long hi) {
+long long Params::integer(const std::string& key, long long def, long long lo,
+                          long long hi) {
     YAML::Node n = get(key);
     if (!n.IsDefined()) return def;
     long long v = read_integer(src_, n, what_ + "." + key);
     if (v < lo || v > hi)
-        fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                      "], found " + describe(n));
+        fail(key, "expected an integer in [" + std::to_string(lo) + ", " +
+                      std::to_string(hi) + "], found " + describe(n));
     return v;
 }
 
@@ -188,7 +198,8 @@ std::string Params::choice(const std::string& key, const std::string& def,
     if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
         std::string list;
         for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-        fail(key, "expected one of " + list + ", found '" + v + "'" + suggestion(v, choices));
+        fail(key,
+             "expected one of " + list + ", found '" + v + "'" + suggestion(v, choices));
     }
     return v;
 }

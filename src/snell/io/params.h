@@ -22,8 +22,10 @@ struct Source {
     std::string dir;   // folder that relative paths start from
 };
 
-[[noreturn]] void fail_at(const Source& src, const YAML::Node& node, const std::string& msg);
-[[noreturn]] void fail_at(const Source& src, const YAML::Mark& mark, const std::string& msg);
+[[noreturn]] void fail_at(const Source& src, const YAML::Node& node,
+                          const std::string& msg);
+[[noreturn]] void fail_at(const Source& src, const YAML::Mark& mark,
+                          const std::string& msg);
 
 // A short description of what a node holds, for "found ..." in messages.
 std::string describe(const YAML::Node& node);
@@ -35,12 +37,13 @@ std::string suggestion(const std::string& name, const std::vector<std::string>& 
 
 // Scalars read from a node.
 double read_number(const Source& src, const YAML::Node& node, const std::string& what);
-long long read_integer(const Source& src, const YAML::Node& node, const std::string& what);
+long long read_integer(const Source& src, const YAML::Node& node,
+                       const std::string& what);
 Vector3 read_vector(const Source& src, const YAML::Node& node, const std::string& what);
 Color read_color(const Source& src, const YAML::Node& node, const std::string& what);
 
 class Params {
-public:
+  public:
     // `what` names the mapping in messages ("sphere", "camera"). Fails if not a mapping.
     Params(const Source& src, const YAML::Node& node, std::string what);
 
@@ -77,7 +80,7 @@ public:
     [[noreturn]] void fail(const std::string& key, const std::string& msg);
     [[noreturn]] void fail(const std::string& msg) { fail_at(src_, node_, msg); }
 
-private:
+  private:
     Source src_;
     YAML::Node node_;
     std::string what_;

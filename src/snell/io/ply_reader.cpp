@@ -29,11 +29,20 @@ Type parse_type(const std::string& s) {
 
 int type_size(Type t) {
     switch (t) {
-        case Type::kI8: case Type::kU8: return 1;
-        case Type::kI16: case Type::kU16: return 2;
-        case Type::kI32: case Type::kU32: case Type::kF32: return 4;
-        case Type::kF64: return 8;
-        default: return 0;
+        case Type::kI8:
+        case Type::kU8:
+            return 1;
+        case Type::kI16:
+        case Type::kU16:
+            return 2;
+        case Type::kI32:
+        case Type::kU32:
+        case Type::kF32:
+            return 4;
+        case Type::kF64:
+            return 8;
+        default:
+            return 0;
     }
 }
 
@@ -53,7 +62,7 @@ struct Element {
 enum class Format { kAscii, kLittle, kBig };
 
 class Reader {
-public:
+  public:
     Reader(std::istream& in, Format f, std::string name)
         : in_(in), format_(f), name_(std::move(name)) {}
 
@@ -66,25 +75,53 @@ public:
         unsigned char b[8];
         int n = type_size(t);
         if (!in_.read(reinterpret_cast<char*>(b), n)) fail("the data ends early");
-        bool swap = (format_ == Format::kBig) == (std::endian::native == std::endian::little);
+        bool swap =
+            (format_ == Format::kBig) == (std::endian::native == std::endian::little);
         if (swap) std::reverse(b, b + n);
         switch (t) {
-            case Type::kI8: return static_cast<int8_t>(b[0]);
-            case Type::kU8: return b[0];
-            case Type::kI16: { int16_t v; std::memcpy(&v, b, 2); return v; }
-            case Type::kU16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
-            case Type::kI32: { int32_t v; std::memcpy(&v, b, 4); return v; }
-            case Type::kU32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
-            case Type::kF32: { float v; std::memcpy(&v, b, 4); return v; }
-            case Type::kF64: { double v; std::memcpy(&v, b, 8); return v; }
-            default: return 0;
+            case Type::kI8:
+                return static_cast<int8_t>(b[0]);
+            case Type::kU8:
+                return b[0];
+            case Type::kI16: {
+                int16_t v;
+                std::memcpy(&v, b, 2);
+                return v;
+            }
+            case Type::kU16: {
+                uint16_t v;
+                std::memcpy(&v, b, 2);
+                return v;
+            }
+            case Type::kI32: {
+                int32_t v;
+                std::memcpy(&v, b, 4);
+                return v;
+            }
+            case Type::kU32: {
+                uint32_t v;
+                std::memcpy(&v, b, 4);
+                return v;
+            }
+            case Type::kF32: {
+                float v;
+                std::memcpy(&v, b, 4);
+                return v;
+            }
+            case Type::kF64: {
+                double v;
+                std::memcpy(&v, b, 8);
+                return v;
+            }
+            default:
+                return 0;
         }
     }
     [[noreturn]] void fail(const std::string& msg) const {
         throw MeshError(name_ + ": error: " + msg);
     }
 
-private:
+  private:
     std::istream& in_;
     Format format_;
     std::string name_;
@@ -94,7 +131,9 @@ private:
 
 MeshData read_ply(const std::string& path, const std::string& name) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw MeshError(name + ": error: cannot open the mesh file: " + std::strerror(errno));
+    if (!in)
+        throw MeshError(name +
+                        ": error: cannot open the mesh file: " + std::strerror(errno));
     auto header_fail = [&](int line, const std::string& msg) {
         throw MeshError(name + ":" + std::to_string(line) + ": error: " + msg);
     };
@@ -106,7 +145,8 @@ MeshData read_ply(const std::string& path, const std::string& name) {
     bool have_format = false;
     std::vector<Element> elements;
     for (;;) {
-        if (!std::getline(in, line)) header_fail(line_no, "the header has no 'end_header'");
+        if (!std::getline(in, line))
+            header_fail(line_no, "the header has no 'end_header'");
         ++line_no;
         if (!line.empty() && line.back() == '\r') line.pop_back();
         std::istringstream ls(line);
@@ -117,10 +157,14 @@ MeshData read_ply(const std::string& path, const std::string& name) {
         if (word == "format") {
             std::string f, version;
             ls >> f >> version;
-            if (f == "ascii") format = Format::kAscii;
-            else if (f == "binary_little_endian") format = Format::kLittle;
-            else if (f == "binary_big_endian") format = Format::kBig;
-            else header_fail(line_no, "unknown format '" + f + "'");
+            if (f == "ascii")
+                format = Format::kAscii;
+            else if (f == "binary_little_endian")
+                format = Format::kLittle;
+            else if (f == "binary_big_endian")
+                format = Format::kBig;
+            else
+                header_fail(line_no, "unknown format '" + f + "'");
             have_format = true;
         } else if (word == "element") {
             Element e;
@@ -140,7 +184,8 @@ MeshData read_ply(const std::string& path, const std::string& name) {
                 ls >> ct >> it >> p.name;
                 p.count_type = parse_type(ct);
                 p.type = parse_type(it);
-                if (p.count_type == Type::kNone || p.type == Type::kNone || p.name.empty())
+                if (p.count_type == Type::kNone || p.type == Type::kNone ||
+                    p.name.empty())
                     header_fail(line_no, "expected 'property list COUNT_TYPE TYPE NAME'");
             } else {
                 ls >> p.name;
@@ -159,7 +204,8 @@ MeshData read_ply(const std::string& path, const std::string& name) {
     MeshData mesh;
     for (const Element& e : elements) {
         bool vertex = e.name == "vertex", face = e.name == "face";
-        int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, iu = -1, iv = -1, ifc = -1;
+        int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, iu = -1, iv = -1,
+            ifc = -1;
         for (int i = 0; i < static_cast<int>(e.props.size()); ++i) {
             const std::string& n = e.props[i].name;
             if (n == "x") ix = i;
@@ -176,7 +222,8 @@ MeshData read_ply(const std::string& path, const std::string& name) {
             rd.fail("the vertex element lacks x, y or z");
         if (face && ifc < 0) rd.fail("the face element lacks vertex_indices");
         if (vertex && e.count > (uint64_t(1) << 31)) rd.fail("too many vertices");
-        bool normals = vertex && inx >= 0 && iny >= 0 && inz >= 0, uvs = vertex && iu >= 0 && iv >= 0;
+        bool normals = vertex && inx >= 0 && iny >= 0 && inz >= 0,
+             uvs = vertex && iu >= 0 && iv >= 0;
         if (vertex) {
             mesh.positions.reserve(e.count);
             if (normals) mesh.normals.reserve(e.count);
@@ -192,7 +239,8 @@ MeshData read_ply(const std::string& path, const std::string& name) {
                     continue;
                 }
                 double cnt = rd.read(p.count_type);
-                if (cnt < 0 || cnt > 1e6) rd.fail("a list of " + std::to_string(cnt) + " items");
+                if (cnt < 0 || cnt > 1e6)
+                    rd.fail("a list of " + std::to_string(cnt) + " items");
                 bool keep = face && static_cast<int>(i) == ifc;
                 if (keep) poly.clear();
                 for (int j = 0; j < static_cast<int>(cnt); ++j) {
@@ -200,7 +248,8 @@ MeshData read_ply(const std::string& path, const std::string& name) {
                     if (keep) {
                         if (v < 0 || v >= double(mesh.positions.size()))
                             rd.fail("face " + std::to_string(k) + " names vertex " +
-                                    std::to_string(static_cast<long long>(v)) + ", but there are " +
+                                    std::to_string(static_cast<long long>(v)) +
+                                    ", but there are " +
                                     std::to_string(mesh.positions.size()) + " vertices");
                         poly.push_back(static_cast<uint32_t>(v));
                     }

@@ -8,7 +8,7 @@
 namespace snell {
 
 class SceneError : public std::runtime_error {
-public:
+  public:
     // line and column are 1-based; 0 leaves them out.
     SceneError(const std::string& file, int line, int column, const std::string& message)
         : std::runtime_error(format(file, line, column, message)) {}

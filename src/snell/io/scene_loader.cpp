@@ -1,12 +1,12 @@
 #include "snell/io/scene_loader.h"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
-
-#include <yaml-cpp/depthguard.h>
 
 #include "snell/io/object_builder.h"
 #include "snell/io/params.h"
@@ -19,9 +19,9 @@ namespace {
 
 constexpr int kMaxIncludeDepth = 32;
 
-const std::vector<std::string> kTopKeys = {"version", "image",       "camera",  "render",
-                                           "materials", "definitions", "lights", "objects",
-                                           "include"};
+const std::vector<std::string> kTopKeys = {"version", "image",     "camera",
+                                           "render",  "materials", "definitions",
+                                           "lights",  "objects",   "include"};
 
 YAML::Node parse_yaml(const std::string& text, const std::string& display_name) {
     auto error = [&](const YAML::Exception& e, const std::string& msg) {
@@ -32,8 +32,8 @@ YAML::Node parse_yaml(const std::string& text, const std::string& display_name) 
         return YAML::Load(text);
     } catch (const YAML::DeepRecursion& e) {
         // yaml-cpp's depth guard stops its recursive parser before the stack overflows.
-        throw error(e, "the input nests too deeply (more than " + std::to_string(e.depth()) +
-                           " levels of lists and mappings)");
+        throw error(e, "the input nests too deeply (more than " +
+                           std::to_string(e.depth()) + " levels of lists and mappings)");
     } catch (const YAML::Exception& e) {
         throw error(e, "invalid YAML: " + e.msg);
     }
@@ -41,31 +41,38 @@ YAML::Node parse_yaml(const std::string& text, const std::string& display_name) 
 
 // Gathers every file's blocks in merge order (includes first), then builds the scene.
 class Loader {
-public:
+  public:
     explicit Loader(Scene* scene) : scene_(scene), objects_(scene) {}
 
     void add_file(const Source& src, const YAML::Node& root, bool top, int depth) {
         if (!root.IsDefined() || root.IsNull())
-            throw SceneError(src.file, 1, 1, "the scene is empty: expected a mapping with "
-                                             "'version: 1'");
+            throw SceneError(src.file, 1, 1,
+                             "the scene is empty: expected a mapping with "
+                             "'version: 1'");
         Params p(src, root, "scene");
         YAML::Node version = p.get("version");
         if (!version.IsDefined()) {
-            if (top) p.fail("missing required key 'version' (this format is 'version: 1')");
+            if (top)
+                p.fail("missing required key 'version' (this format is 'version: 1')");
         } else if (read_integer(src, version, "version") != 1) {
-            fail_at(src, version, "unsupported version " + describe(version) +
-                                      ": this snell reads version 1");
+            fail_at(src, version,
+                    "unsupported version " + describe(version) +
+                        ": this snell reads version 1");
         }
         if (YAML::Node inc = p.get("include"); inc.IsDefined()) {
             if (!inc.IsSequence() && !inc.IsScalar())
-                fail_at(src, inc, "include: expected a list of file names, found " + describe(inc));
+                fail_at(src, inc,
+                        "include: expected a list of file names, found " + describe(inc));
             std::vector<YAML::Node> items;
-            if (inc.IsScalar()) items.push_back(inc);
-            else for (const auto& i : inc) items.push_back(i);
+            if (inc.IsScalar())
+                items.push_back(inc);
+            else
+                for (const auto& i : inc) items.push_back(i);
             for (const YAML::Node& item : items) include(src, item, depth);
         }
         for (const char* block : {"image", "camera", "render"})
-            if (YAML::Node n = p.get(block); n.IsDefined()) blocks_[block].push_back({src, n});
+            if (YAML::Node n = p.get(block); n.IsDefined())
+                blocks_[block].push_back({src, n});
         if (YAML::Node n = p.get("materials"); n.IsDefined())
             objects_.add_named(src, n, /*definitions=*/false);
         if (YAML::Node n = p.get("definitions"); n.IsDefined())
@@ -73,7 +80,9 @@ public:
         for (const char* list : {"lights", "objects"})
             if (YAML::Node n = p.get(list); n.IsDefined()) {
                 if (!n.IsSequence())
-                    fail_at(src, n, std::string(list) + ": expected a list, found " + describe(n));
+                    fail_at(
+                        src, n,
+                        std::string(list) + ": expected a list, found " + describe(n));
                 lists_[list].push_back({src, n});
             }
         p.finish();
@@ -90,16 +99,19 @@ public:
             for (const auto& o : list) objects_.build(src, o);
     }
 
-private:
+  private:
     void include(const Source& from, const YAML::Node& item, int depth) {
-        if (!item.IsScalar()) fail_at(from, item, "include: expected a file name, found " + describe(item));
-        if (depth >= kMaxIncludeDepth) fail_at(from, item, "includes nest deeper than 32 files");
+        if (!item.IsScalar())
+            fail_at(from, item, "include: expected a file name, found " + describe(item));
+        if (depth >= kMaxIncludeDepth)
+            fail_at(from, item, "includes nest deeper than 32 files");
         fs::path path = fs::path(from.dir) / item.Scalar();
         std::error_code ec;
         fs::path canon = fs::weakly_canonical(path, ec);
         for (const auto& open : include_stack_)
             if (open == canon)
-                fail_at(from, item, "include loop: '" + item.Scalar() + "' includes itself");
+                fail_at(from, item,
+                        "include loop: '" + item.Scalar() + "' includes itself");
         std::ifstream in(path);
         if (!in) fail_at(from, item, "cannot read included file '" + path.string() + "'");
         std::stringstream ss;
@@ -110,10 +122,10 @@ private:
         include_stack_.pop_back();
     }
 
-public:
+  public:
     std::vector<fs::path> include_stack_;
 
-private:
+  private:
     void read_image() {
         RenderOptions& o = scene_->options;
         for (const auto& [src, node] : blocks_["image"]) {
@@ -121,9 +133,9 @@ private:
             o.width = static_cast<int>(p.integer("width", o.width, 1, kMaxImageSide));
             o.height = static_cast<int>(p.integer("height", o.height, 1, kMaxImageSide));
             if (int64_t(o.width) * o.height > kMaxPixels)
-                p.fail("an image of " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-                       " pixels is larger than the limit of " + std::to_string(kMaxPixels) +
-                       " pixels");
+                p.fail("an image of " + std::to_string(o.width) + "x" +
+                       std::to_string(o.height) + " pixels is larger than the limit of " +
+                       std::to_string(kMaxPixels) + " pixels");
             p.finish();
         }
     }
@@ -136,11 +148,13 @@ private:
             if (!integrator_known(o.integrator)) {
                 std::string known = "whitted";
                 if (o.integrator == "distributed" || o.integrator == "path")
-                    p.fail("integrator", "the '" + o.integrator +
-                                             "' integrator is not available yet; this snell has: " +
-                                             known);
-                p.fail("integrator", "expected one of " + known + ", found '" + o.integrator +
-                                         "'" + suggestion(o.integrator, {"whitted"}));
+                    p.fail("integrator",
+                           "the '" + o.integrator +
+                               "' integrator is not available yet; this snell has: " +
+                               known);
+                p.fail("integrator", "expected one of " + known + ", found '" +
+                                         o.integrator + "'" +
+                                         suggestion(o.integrator, {"whitted"}));
             }
             o.max_depth = static_cast<int>(p.integer("max_depth", o.max_depth, 0, 1000));
             o.min_strength = p.non_negative("min_strength", o.min_strength);
@@ -150,10 +164,12 @@ private:
             o.background = p.color("background", o.background);
             o.ambient = p.color("ambient", o.ambient);
             o.samples = static_cast<int>(p.integer("samples", o.samples, 1, 1 << 16));
-            o.seed = static_cast<uint64_t>(p.integer("seed", static_cast<long long>(o.seed), 0,
-                                                     std::numeric_limits<long long>::max()));
+            o.seed =
+                static_cast<uint64_t>(p.integer("seed", static_cast<long long>(o.seed), 0,
+                                                std::numeric_limits<long long>::max()));
             o.shadow_cutoff = p.non_negative("shadow_cutoff", o.shadow_cutoff);
-            if (o.shadow_cutoff > 1) p.fail("shadow_cutoff", "expected a number in [0, 1]");
+            if (o.shadow_cutoff > 1)
+                p.fail("shadow_cutoff", "expected a number in [0, 1]");
             p.finish();
         }
     }
@@ -163,8 +179,9 @@ private:
         bool have_pos = false, have_look = false, have_focus = false;
         const auto& blocks = blocks_["camera"];
         if (blocks.empty())
-            throw SceneError(top_file_, 0, 0, "the scene has no camera: expected 'camera:' with "
-                                              "position and look_at");
+            throw SceneError(top_file_, 0, 0,
+                             "the scene has no camera: expected 'camera:' with "
+                             "position and look_at");
         Source last_src;
         YAML::Node last;
         for (const auto& [src, node] : blocks) {
@@ -174,14 +191,18 @@ private:
             c.up = p.vector("up", c.up);
             c.fov = p.number("fov", c.fov);
             if (!(c.fov > 0 && c.fov < 180))
-                p.fail("fov", "expected a full horizontal field of view in (0, 180) degrees, "
-                              "found " + describe(p.get("fov")));
+                p.fail("fov",
+                       "expected a full horizontal field of view in (0, 180) degrees, "
+                       "found " +
+                           describe(p.get("fov")));
             c.near = p.non_negative("near", c.near);
-            std::string shape = p.choice("near_shape", c.near_shape == NearShape::kPlane ? "plane" : "sphere",
-                                         {"sphere", "plane"});
+            std::string shape = p.choice(
+                "near_shape", c.near_shape == NearShape::kPlane ? "plane" : "sphere",
+                {"sphere", "plane"});
             c.near_shape = shape == "plane" ? NearShape::kPlane : NearShape::kSphere;
             c.aperture = p.non_negative("aperture", c.aperture);
-            if (p.has("focus_distance")) c.focus_distance = p.positive("focus_distance"), have_focus = true;
+            if (p.has("focus_distance"))
+                c.focus_distance = p.positive("focus_distance"), have_focus = true;
             p.finish();
             last_src = src;
             last = node;
@@ -190,11 +211,13 @@ private:
         if (!have_look) fail_at(last_src, last, "camera: missing required key 'look_at'");
         Vector3 n = c.look_at - c.position;
         if (!(length(n) > 0))
-            fail_at(last_src, last, "camera: look_at equals position, so there is no view direction");
+            fail_at(last_src, last,
+                    "camera: look_at equals position, so there is no view direction");
         if (!(length(c.up) > 0)) fail_at(last_src, last, "camera: up is the zero vector");
         if (length(cross(normalize(n), normalize(c.up))) < 1e-9)
-            fail_at(last_src, last, "camera: up is parallel to the view direction (look_at - "
-                                    "position), so the image has no orientation");
+            fail_at(last_src, last,
+                    "camera: up is parallel to the view direction (look_at - "
+                    "position), so the image has no orientation");
         (void)have_focus;
     }
 
@@ -209,8 +232,10 @@ private:
             if (YAML::Node a = q.get("attenuation"); a.IsDefined()) {
                 Vector3 v = read_vector(src, a, type + " light.attenuation");
                 if (v.x < 0 || v.y < 0 || v.z < 0 || (v.x == 0 && v.y == 0 && v.z == 0))
-                    fail_at(src, a, "attenuation: expected [constant, linear, quadratic] >= 0, not "
-                                    "all zero");
+                    fail_at(
+                        src, a,
+                        "attenuation: expected [constant, linear, quadratic] >= 0, not "
+                        "all zero");
                 att = {v.x, v.y, v.z};
             }
         }
@@ -226,8 +251,10 @@ private:
             Vector3 d = q.vector("direction");
             if (!(length(d) > 0)) q.fail("direction", "the direction is the zero vector");
             double angle = q.positive("angle", 30);
-            if (angle >= 180) q.fail("angle", "expected a cone half-angle in (0, 180) degrees");
-            light = std::make_unique<SpotLight>(pos, d, angle, q.non_negative("falloff", 5), e, att);
+            if (angle >= 180)
+                q.fail("angle", "expected a cone half-angle in (0, 180) degrees");
+            light = std::make_unique<SpotLight>(pos, d, angle,
+                                                q.non_negative("falloff", 5), e, att);
         } else {
             Point3 corner = q.point("corner");
             Vector3 u = q.vector("u"), v = q.vector("v");
@@ -239,10 +266,10 @@ private:
         return light;
     }
 
-public:
+  public:
     std::string top_file_;
 
-private:
+  private:
     Scene* scene_;
     ObjectBuilder objects_;
     std::map<std::string, std::vector<std::pair<Source, YAML::Node>>> blocks_, lists_;
@@ -264,7 +291,10 @@ std::unique_ptr<Scene> load(const std::string& text, const std::string& display_
 
 std::unique_ptr<Scene> load_scene_file(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw SceneError(path, 0, 0, "cannot read the scene file: " + std::string(std::strerror(errno)));
+    if (!in)
+        throw SceneError(
+            path, 0, 0,
+            "cannot read the scene file: " + std::string(std::strerror(errno)));
     std::stringstream ss;
     ss << in.rdbuf();
     std::error_code ec;

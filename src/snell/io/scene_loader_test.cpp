@@ -29,7 +29,8 @@ void expect_error(const std::string& yaml, int line, int column,
                                   : "test.yaml:" + std::to_string(line) + ":" +
                                         std::to_string(column) + ": error: ";
     EXPECT_EQ(e.rfind(where, 0), 0u) << e;
-    for (const auto& f : fragments) EXPECT_NE(e.find(f), std::string::npos) << e << "\nlacks: " << f;
+    for (const auto& f : fragments)
+        EXPECT_NE(e.find(f), std::string::npos) << e << "\nlacks: " << f;
 }
 
 TEST(SceneLoader, LoadsAValidSceneWithDefaults) {
@@ -44,21 +45,25 @@ TEST(SceneLoader, LoadsAValidSceneWithDefaults) {
 }
 
 TEST(SceneLoader, JsonIsYamlToo) {
-    auto s = test::scene_from(R"({"version": 1, "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+    auto s = test::scene_from(
+        R"({"version": 1, "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
       "objects": [{"type": "sphere", "radius": 2}]})");
     EXPECT_EQ(s->shapes().size(), 1u);
 }
 
 TEST(SceneLoader, YamlSyntaxErrors) {
     expect_error(kHead + "objects: [{type: sphere\n", 4, 1, {"invalid YAML"});
-    expect_error("version: 1\ncamera: {position: [0, 0, 5]\n  look_at: [0,0,0]}\n", 3, 3, {"invalid YAML"});
+    expect_error("version: 1\ncamera: {position: [0, 0, 5]\n  look_at: [0,0,0]}\n", 3, 3,
+                 {"invalid YAML"});
 }
 
 TEST(SceneLoader, UnknownKeysSuggestTheNearestName) {
     expect_error(kHead + "objects: [{type: sphere, radus: 2}]\n", 3, 26,
                  {"unknown key 'radus'", "did you mean 'radius'"});
-    expect_error(kHead + "rendr: {}\n", 3, 1, {"unknown key 'rendr'", "did you mean 'render'"});
-    expect_error(kHead + "materials: {m: {colour: 1}}\n", 3, 17, {"unknown key 'colour'", "'color'"});
+    expect_error(kHead + "rendr: {}\n", 3, 1,
+                 {"unknown key 'rendr'", "did you mean 'render'"});
+    expect_error(kHead + "materials: {m: {colour: 1}}\n", 3, 17,
+                 {"unknown key 'colour'", "'color'"});
 }
 
 TEST(SceneLoader, UnknownTypesSuggestTheNearestName) {
@@ -66,7 +71,8 @@ TEST(SceneLoader, UnknownTypesSuggestTheNearestName) {
                  {"unknown object type 'sphre'", "did you mean 'sphere'"});
     expect_error(kHead + "lights: [{type: pont, position: [0, 0, 0]}]\n", 3, 17,
                  {"expected one of point", "'pont'", "did you mean 'point'"});
-    expect_error(kHead + "render: {accelerator: bhv}\n", 3, 23, {"'bhv'", "did you mean 'bvh'"});
+    expect_error(kHead + "render: {accelerator: bhv}\n", 3, 23,
+                 {"'bhv'", "did you mean 'bvh'"});
 }
 
 TEST(SceneLoader, WrongValueTypes) {
@@ -74,50 +80,69 @@ TEST(SceneLoader, WrongValueTypes) {
                  {"sphere.radius: expected a number, found 'big'"});
     expect_error(kHead + "objects: [{type: sphere, center: [1, 2]}]\n", 3, 34,
                  {"expected a list of 3 numbers", "a list of 2"});
-    expect_error(kHead + "image: {width: 10.5}\n", 3, 16, {"expected an integer", "'10.5'"});
-    expect_error(kHead + "materials: {m: {fresnel: maybe}}\n", 3, 26, {"expected true or false"});
-    expect_error(kHead + "objects: {type: sphere}\n", 3, 10, {"objects: expected a list"});
+    expect_error(kHead + "image: {width: 10.5}\n", 3, 16,
+                 {"expected an integer", "'10.5'"});
+    expect_error(kHead + "materials: {m: {fresnel: maybe}}\n", 3, 26,
+                 {"expected true or false"});
+    expect_error(kHead + "objects: {type: sphere}\n", 3, 10,
+                 {"objects: expected a list"});
 }
 
 TEST(SceneLoader, NegativeOrZeroSizes) {
-    expect_error(kHead + "objects: [{type: sphere, radius: -1}]\n", 3, 34, {"expected a number > 0", "'-1'"});
-    expect_error(kHead + "objects: [{type: sphere, radius: 0}]\n", 3, 34, {"expected a number > 0"});
-    expect_error(kHead + "objects: [{type: box, min: [0, 0, 0], max: [1, 0, 1]}]\n", 3, 44, {"zero or negative size"});
+    expect_error(kHead + "objects: [{type: sphere, radius: -1}]\n", 3, 34,
+                 {"expected a number > 0", "'-1'"});
+    expect_error(kHead + "objects: [{type: sphere, radius: 0}]\n", 3, 34,
+                 {"expected a number > 0"});
+    expect_error(kHead + "objects: [{type: box, min: [0, 0, 0], max: [1, 0, 1]}]\n", 3,
+                 44, {"zero or negative size"});
     expect_error(kHead + "objects: [{type: cylinder, height: 0}]\n", 3, 36, {"> 0"});
-    expect_error(kHead + "objects: [{type: sphere, transform: [{scale: [1, 0, 1]}]}]\n", 3, 46, {"zero scale"});
-    expect_error(kHead + "objects: [{type: triangle, vertices: [[0,0,0],[1,1,1],[2,2,2]]}]\n", 3, 38,
-                 {"degenerate"});
+    expect_error(kHead + "objects: [{type: sphere, transform: [{scale: [1, 0, 1]}]}]\n",
+                 3, 46, {"zero scale"});
+    expect_error(
+        kHead + "objects: [{type: triangle, vertices: [[0,0,0],[1,1,1],[2,2,2]]}]\n", 3,
+        38, {"degenerate"});
 }
 
 TEST(SceneLoader, NanAndInfinity) {
-    expect_error(kHead + "objects: [{type: sphere, radius: .nan}]\n", 3, 34, {"finite number", "'.nan'"});
-    expect_error(kHead + "objects: [{type: sphere, center: [0, .inf, 0]}]\n", 3, 38, {"finite number"});
+    expect_error(kHead + "objects: [{type: sphere, radius: .nan}]\n", 3, 34,
+                 {"finite number", "'.nan'"});
+    expect_error(kHead + "objects: [{type: sphere, center: [0, .inf, 0]}]\n", 3, 38,
+                 {"finite number"});
 }
 
 TEST(SceneLoader, MissingAndUnreadableFilesAreNamed) {
     expect_error(kHead + "objects: [{type: mesh, file: no_such.ply}]\n", 3, 30,
                  {"no_such.ply", "cannot open"});
-    expect_error(kHead + "objects: [{type: mesh, file: no_such.obj}]\n", 3, 30, {"no_such.obj"});
-    expect_error(kHead + "materials: {m: {color: {type: image, file: missing.png}}}\n", 3, 44,
-                 {"missing.png", "no such file"});
+    expect_error(kHead + "objects: [{type: mesh, file: no_such.obj}]\n", 3, 30,
+                 {"no_such.obj"});
+    expect_error(kHead + "materials: {m: {color: {type: image, file: missing.png}}}\n", 3,
+                 44, {"missing.png", "no such file"});
     expect_error(kHead + "include: [nothing_here.yaml]\n", 3, 11, {"nothing_here.yaml"});
-    expect_error(kHead + "objects: [{type: mesh, file: mesh.stl}]\n", 3, 30, {"unsupported mesh format '.stl'"});
+    expect_error(kHead + "objects: [{type: mesh, file: mesh.stl}]\n", 3, 30,
+                 {"unsupported mesh format '.stl'"});
 }
 
 TEST(SceneLoader, MeshIndicesOutOfRange) {
-    expect_error(kHead + "objects: [{type: mesh, positions: [[0,0,0],[1,0,0],[0,1,0]], indices: [[0, 1, 3]]}]\n",
+    expect_error(kHead +
+                     "objects: [{type: mesh, positions: [[0,0,0],[1,0,0],[0,1,0]], "
+                     "indices: [[0, 1, 3]]}]\n",
                  3, 79, {"index 3 is out of range", "3 positions"});
-    expect_error(kHead + "objects: [{type: mesh, positions: [[0,0,0],[1,0,0],[0,1,0]], indices: [[0, -1, 2]]}]\n",
+    expect_error(kHead +
+                     "objects: [{type: mesh, positions: [[0,0,0],[1,0,0],[0,1,0]], "
+                     "indices: [[0, -1, 2]]}]\n",
                  3, 76, {"out of range"});
     expect_error(kHead + "objects: [{type: mesh, file: bad_index.ply}]\n", 3, 30,
                  {"bad_index.ply", "names vertex 7", "3 vertices"});
 }
 
 TEST(SceneLoader, UndefinedNames) {
-    expect_error(kHead + "materials: {glass: {}}\nobjects: [{type: sphere, material: glas}]\n", 4, 36,
-                 {"undefined material 'glas'", "did you mean 'glass'"});
-    expect_error(kHead + "definitions: {tree: {type: sphere}}\nobjects: [{type: instance, of: tre}]\n", 4, 32,
-                 {"undefined definition 'tre'", "did you mean 'tree'"});
+    expect_error(
+        kHead + "materials: {glass: {}}\nobjects: [{type: sphere, material: glas}]\n", 4,
+        36, {"undefined material 'glas'", "did you mean 'glass'"});
+    expect_error(
+        kHead +
+            "definitions: {tree: {type: sphere}}\nobjects: [{type: instance, of: tre}]\n",
+        4, 32, {"undefined definition 'tre'", "did you mean 'tree'"});
 }
 
 TEST(SceneLoader, IncludeLoopsAreReported) {
@@ -142,15 +167,18 @@ TEST(SceneLoader, IncludesMergeBeforeTheFilesOwnEntries) {
 }
 
 TEST(SceneLoader, InstanceLoops) {
-    expect_error(kHead + "definitions: {a: {type: group, children: [{type: instance, of: a}]}}\n"
-                         "objects: [{type: instance, of: a}]\n",
-                 3, 64, {"instance loop"});
+    expect_error(
+        kHead +
+            "definitions: {a: {type: group, children: [{type: instance, of: a}]}}\n"
+            "objects: [{type: instance, of: a}]\n",
+        3, 64, {"instance loop"});
 }
 
 TEST(SceneLoader, WrongVersion) {
     expect_error("version: 2\ncamera: {position: [0,0,5], look_at: [0,0,0]}\n", 1, 10,
                  {"unsupported version '2'"});
-    expect_error("camera: {position: [0,0,5], look_at: [0,0,0]}\n", 1, 1, {"missing required key 'version'"});
+    expect_error("camera: {position: [0,0,5], look_at: [0,0,0]}\n", 1, 1,
+                 {"missing required key 'version'"});
 }
 
 TEST(SceneLoader, DegenerateCameras) {
@@ -158,21 +186,25 @@ TEST(SceneLoader, DegenerateCameras) {
                  {"look_at equals position"});
     expect_error("version: 1\ncamera: {position: [0, 5, 0], look_at: [0, 0, 0]}\n", 2, 9,
                  {"up is parallel to the view direction"});
-    expect_error("version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0], fov: 180}\n", 2, 56,
-                 {"(0, 180)"});
-    expect_error("version: 1\ncamera: {position: [0, 0, 5]}\n", 2, 9, {"missing required key 'look_at'"});
+    expect_error(
+        "version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0], fov: 180}\n", 2,
+        56, {"(0, 180)"});
+    expect_error("version: 1\ncamera: {position: [0, 0, 5]}\n", 2, 9,
+                 {"missing required key 'look_at'"});
     expect_error("version: 1\n", 0, 0, {"the scene has no camera"});
 }
 
 TEST(SceneLoader, AbsurdImageSizesAreRejectedBeforeAllocating) {
-    expect_error(kHead + "image: {width: 60000, height: 60000}\n", 3, 8, {"larger than the limit"});
+    expect_error(kHead + "image: {width: 60000, height: 60000}\n", 3, 8,
+                 {"larger than the limit"});
     expect_error(kHead + "image: {width: 0}\n", 3, 16, {"in [1, 65536]"});
     expect_error(kHead + "image: {width: 100000000000}\n", 3, 16, {"in [1, 65536]"});
 }
 
 TEST(SceneLoader, DeeplyNestedInputIsRejectedWithAMessage) {
     // YAML nesting far past any sane scene: yaml-cpp's depth guard, reported by us.
-    std::string deep = kHead + "objects: " + std::string(100000, '[') + std::string(100000, ']') + "\n";
+    std::string deep =
+        kHead + "objects: " + std::string(100000, '[') + std::string(100000, ']') + "\n";
     std::string e = load_error(deep);
     EXPECT_NE(e.find("test.yaml:"), std::string::npos) << e;
     EXPECT_NE(e.find("nests too deeply"), std::string::npos) << e;
@@ -185,7 +217,8 @@ TEST(SceneLoader, DeeplyNestedInputIsRejectedWithAMessage) {
 }
 
 TEST(SceneLoader, NotYetImplementedTypesSaySo) {
-    expect_error(kHead + "objects: [{type: torus}]\n", 3, 18, {"'torus' is not implemented"});
+    expect_error(kHead + "objects: [{type: torus}]\n", 3, 18,
+                 {"'torus' is not implemented"});
     expect_error(kHead + "render: {integrator: path}\n", 3, 22, {"not available yet"});
 }
 
@@ -202,7 +235,7 @@ objects:
 )");
     ASSERT_EQ(s->shapes().size(), 2u);
     Bounds3 a = s->shapes()[0]->bounds(0), b = s->shapes()[1]->bounds(0);
-    EXPECT_NEAR(a.lo.x, 8, 1e-12);   // scaled first, then translated
+    EXPECT_NEAR(a.lo.x, 8, 1e-12);  // scaled first, then translated
     EXPECT_NEAR(a.hi.x, 12, 1e-12);
     EXPECT_NEAR(b.lo.x, 9, 1e-12);
     EXPECT_EQ(s->shapes()[0]->material->name, "red");
@@ -227,7 +260,8 @@ TEST(SceneLoader, ObjMeshWithMtlColours) {
     EXPECT_EQ(s->triangle_count(), 4u);
     s->prepare();
     // Left quad red, right quad green (MTL Kd).
-    for (auto [x, expect] : {std::pair{-0.5, Color(1, 0, 0)}, std::pair{0.5, Color(0, 1, 0)}}) {
+    for (auto [x, expect] :
+         {std::pair{-0.5, Color(1, 0, 0)}, std::pair{0.5, Color(0, 1, 0)}}) {
         Ray r(Point3(x, 0.5, 5), Vector3(0, 0, -1));
         ShapeHit h;
         ASSERT_TRUE(s->intersect(r, 0, kInfinity, &h));

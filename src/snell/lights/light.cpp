@@ -31,8 +31,12 @@ bool DirectionalLight::sample(const Point3&, int, double, double, LightSample* s
 
 SpotLight::SpotLight(const Point3& p, const Vector3& direction, double angle_deg,
                      double falloff, const Color& e, Attenuation a)
-    : p_(p), axis_(normalize(direction)), cos_angle_(std::cos(radians(angle_deg))),
-      falloff_(falloff), e_(e), att_(a) {}
+    : p_(p),
+      axis_(normalize(direction)),
+      cos_angle_(std::cos(radians(angle_deg))),
+      falloff_(falloff),
+      e_(e),
+      att_(a) {}
 
 bool SpotLight::sample(const Point3& p, int, double, double, LightSample* s) const {
     if (!toward(p, p_, e_, att_, s)) return false;
@@ -42,14 +46,15 @@ bool SpotLight::sample(const Point3& p, int, double, double, LightSample* s) con
     return true;
 }
 
-AreaLight::AreaLight(const Point3& corner, const Vector3& u, const Vector3& v, const Color& e,
-                     int samples, Attenuation a)
+AreaLight::AreaLight(const Point3& corner, const Vector3& u, const Vector3& v,
+                     const Color& e, int samples, Attenuation a)
     : corner_(corner), u_(u), v_(v), e_(e), samples_(samples), att_(a) {
     nx_ = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(samples)))));
     ny_ = (samples + nx_ - 1) / nx_;
 }
 
-bool AreaLight::sample(const Point3& p, int k, double u1, double u2, LightSample* s) const {
+bool AreaLight::sample(const Point3& p, int k, double u1, double u2,
+                       LightSample* s) const {
     double a = 0.5, b = 0.5;
     if (samples_ > 1) {
         a = (k % nx_ + u1) / nx_;

@@ -58,10 +58,11 @@ inline Bounds3 unite(Bounds3 a, const Bounds3& b) {
 }
 
 // Slab test against a precomputed reciprocal direction. The exit distance is widened by
-// a few ulps (pbrt's 1 + 2 gamma(3)) so that rounding never rejects a box the ray touches;
-// fmin/fmax ignore the NaN of an axis-parallel ray starting on a slab plane.
+// a few ulps (pbrt's 1 + 2 gamma(3)) so that rounding never rejects a box the ray
+// touches; fmin/fmax ignore the NaN of an axis-parallel ray starting on a slab plane.
 inline bool intersect_bounds(const Bounds3& b, const Point3& o, const Vector3& inv_dir,
-                             const int dir_is_neg[3], Real tmin, Real tmax, Real* t_enter) {
+                             const int dir_is_neg[3], Real tmin, Real tmax,
+                             Real* t_enter) {
     constexpr Real kWiden = 1 + 4 * std::numeric_limits<Real>::epsilon();
     Real t0 = tmin, t1 = tmax;
     for (int a = 0; a < 3; ++a) {

@@ -12,9 +12,15 @@ struct Color {
     constexpr explicit Color(double s) : r(s), g(s), b(s) {}
     constexpr Color(double r_, double g_, double b_) : r(r_), g(g_), b(b_) {}
     constexpr double operator[](int i) const { return i == 0 ? r : (i == 1 ? g : b); }
-    constexpr Color operator+(const Color& c) const { return {r + c.r, g + c.g, b + c.b}; }
-    constexpr Color operator-(const Color& c) const { return {r - c.r, g - c.g, b - c.b}; }
-    constexpr Color operator*(const Color& c) const { return {r * c.r, g * c.g, b * c.b}; }
+    constexpr Color operator+(const Color& c) const {
+        return {r + c.r, g + c.g, b + c.b};
+    }
+    constexpr Color operator-(const Color& c) const {
+        return {r - c.r, g - c.g, b - c.b};
+    }
+    constexpr Color operator*(const Color& c) const {
+        return {r * c.r, g * c.g, b * c.b};
+    }
     constexpr Color operator*(double s) const { return {r * s, g * s, b * s}; }
     constexpr Color operator/(double s) const { return {r / s, g / s, b / s}; }
     Color& operator+=(const Color& c) { return *this = *this + c; }

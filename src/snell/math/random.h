@@ -15,7 +15,7 @@ constexpr uint64_t mix64(uint64_t x) {
 }
 
 class Rng {
-public:
+  public:
     explicit Rng(uint64_t seed, uint64_t stream = 0) {
         state_ = 0;
         inc_ = (stream << 1u) | 1u;
@@ -36,7 +36,7 @@ public:
         return static_cast<double>(((hi << 32) | lo) >> 11) * 0x1.0p-53;
     }
 
-private:
+  private:
     uint64_t state_, inc_;
 };
 

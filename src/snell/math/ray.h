@@ -14,9 +14,10 @@ constexpr Real kInfinity = std::numeric_limits<Real>::infinity();
 
 struct Ray {
     Point3 origin;
-    Vector3 direction;   // unit length for rays made by the camera and the integrator
-    double strength = 1;  // product of the weights along the path (15.22's ray importance)
-    int depth = 0;        // primary ray = 0
+    Vector3 direction;  // unit length for rays made by the camera and the integrator
+    double strength =
+        1;          // product of the weights along the path (15.22's ray importance)
+    int depth = 0;  // primary ray = 0
     uint32_t origin_shape = kNoShape;  // shape and primitive the ray leaves, if any
     uint32_t origin_prim = 0;
     uint32_t skip_shape = kNoShape;  // a shape this query ignores entirely

@@ -23,7 +23,7 @@ struct Matrix4 {
 };
 
 class Transform {
-public:
+  public:
     Transform() : m_(Matrix4::identity()), inv_(Matrix4::identity()) {}
     Transform(const Matrix4& m, const Matrix4& inv) : m_(m), inv_(inv) {}
     // Nothing when m is singular.
@@ -70,7 +70,7 @@ public:
     }
     Bounds3 operator()(const Bounds3& b) const;
 
-private:
+  private:
     Matrix4 m_, inv_;
 };
 

@@ -11,7 +11,8 @@ Transform random_affine(Rng& rng) {
     auto u = [&] { return rng.uniform() * 2 - 1; };
     Transform t = Transform::rotate(360 * rng.uniform(), {u(), u(), u() + 0.01});
     t = Transform::scale(0.2 + 2 * rng.uniform(), 0.2 + 2 * rng.uniform(),
-                         0.2 + 2 * rng.uniform()) * t;
+                         0.2 + 2 * rng.uniform()) *
+        t;
     t = Transform::rotate(360 * rng.uniform(), {u() + 0.01, u(), u()}) * t;
     return Transform::translate({5 * u(), 5 * u(), 5 * u()}) * t;
 }
@@ -26,7 +27,8 @@ TEST(Transform, InverseUndoesEveryRandomAffineMap) {
         auto inv = t.matrix().inverse();
         ASSERT_TRUE(inv);
         for (int r = 0; r < 4; ++r)
-            for (int c = 0; c < 4; ++c) EXPECT_NEAR(inv->m[r][c], t.inverse_matrix().m[r][c], 1e-10);
+            for (int c = 0; c < 4; ++c)
+                EXPECT_NEAR(inv->m[r][c], t.inverse_matrix().m[r][c], 1e-10);
     }
 }
 
@@ -60,7 +62,8 @@ TEST(Transform, BoundsContainEveryTransformedPoint) {
         Transform t = random_affine(rng);
         Bounds3 tb = t(box);
         for (int k = 0; k < 50; ++k) {
-            Point3 p(-1 + 2 * rng.uniform(), -2 + 4 * rng.uniform(), -3 + 6 * rng.uniform());
+            Point3 p(-1 + 2 * rng.uniform(), -2 + 4 * rng.uniform(),
+                     -3 + 6 * rng.uniform());
             Point3 q = t(p);
             EXPECT_TRUE(tb.contains(q));
         }
@@ -79,13 +82,15 @@ TEST(Bounds, SlabTestAgreesWithPointSampling) {
     Bounds3 box({-1, -1, -1}, {1, 2, 0.5});
     for (int i = 0; i < 2000; ++i) {
         Point3 o(6 * rng.uniform() - 3, 6 * rng.uniform() - 3, 6 * rng.uniform() - 3);
-        Vector3 d = normalize(Vector3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5));
+        Vector3 d = normalize(
+            Vector3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5));
         Vector3 inv(1 / d.x, 1 / d.y, 1 / d.z);
         int neg[3] = {inv.x < 0, inv.y < 0, inv.z < 0};
         Real te;
         bool hit = intersect_bounds(box, o, inv, neg, 0, kInfinity, &te);
         bool sampled = false;
-        for (int s = 0; s <= 4000 && !sampled; ++s) sampled = box.contains(o + d * (s * 0.002));
+        for (int s = 0; s <= 4000 && !sampled; ++s)
+            sampled = box.contains(o + d * (s * 0.002));
         if (sampled) {
             EXPECT_TRUE(hit);
         }

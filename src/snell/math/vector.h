@@ -18,8 +18,12 @@ struct Vector3 {
     constexpr Vector3(Real x_, Real y_, Real z_) : x(x_), y(y_), z(z_) {}
     constexpr Real operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
     Real& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
-    constexpr Vector3 operator+(const Vector3& b) const { return {x + b.x, y + b.y, z + b.z}; }
-    constexpr Vector3 operator-(const Vector3& b) const { return {x - b.x, y - b.y, z - b.z}; }
+    constexpr Vector3 operator+(const Vector3& b) const {
+        return {x + b.x, y + b.y, z + b.z};
+    }
+    constexpr Vector3 operator-(const Vector3& b) const {
+        return {x - b.x, y - b.y, z - b.z};
+    }
     constexpr Vector3 operator-() const { return {-x, -y, -z}; }
     constexpr Vector3 operator*(Real s) const { return {x * s, y * s, z * s}; }
     constexpr Vector3 operator/(Real s) const { return {x / s, y / s, z / s}; }
@@ -38,7 +42,9 @@ struct Normal3 {
     constexpr explicit operator Vector3() const { return {x, y, z}; }
     constexpr Real operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
     constexpr Normal3 operator-() const { return {-x, -y, -z}; }
-    constexpr Normal3 operator+(const Normal3& b) const { return {x + b.x, y + b.y, z + b.z}; }
+    constexpr Normal3 operator+(const Normal3& b) const {
+        return {x + b.x, y + b.y, z + b.z};
+    }
     constexpr Normal3 operator*(Real s) const { return {x * s, y * s, z * s}; }
     constexpr bool operator==(const Normal3&) const = default;
 };
@@ -51,9 +57,15 @@ struct Point3 {
     constexpr explicit Point3(const Vector3& v) : x(v.x), y(v.y), z(v.z) {}
     constexpr Real operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
     Real& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
-    constexpr Point3 operator+(const Vector3& v) const { return {x + v.x, y + v.y, z + v.z}; }
-    constexpr Point3 operator-(const Vector3& v) const { return {x - v.x, y - v.y, z - v.z}; }
-    constexpr Vector3 operator-(const Point3& p) const { return {x - p.x, y - p.y, z - p.z}; }
+    constexpr Point3 operator+(const Vector3& v) const {
+        return {x + v.x, y + v.y, z + v.z};
+    }
+    constexpr Point3 operator-(const Vector3& v) const {
+        return {x - v.x, y - v.y, z - v.z};
+    }
+    constexpr Vector3 operator-(const Point3& p) const {
+        return {x - p.x, y - p.y, z - p.z};
+    }
     Point3& operator+=(const Vector3& v) { return *this = *this + v; }
     constexpr bool operator==(const Point3&) const = default;
 };
@@ -92,7 +104,9 @@ Real max_abs_component(const V& v) {
     return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
 }
 // The normal turned to the side of v (dot(result, v) >= 0).
-inline Normal3 face_forward(const Normal3& n, const Vector3& v) { return dot(n, v) < 0 ? -n : n; }
+inline Normal3 face_forward(const Normal3& n, const Vector3& v) {
+    return dot(n, v) < 0 ? -n : n;
+}
 inline Point3 min(const Point3& a, const Point3& b) {
     return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
 }

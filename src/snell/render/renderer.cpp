@@ -44,7 +44,8 @@ Film render(const Scene& scene, RenderStats* stats, const ProgressFn& progress) 
     WhittedIntegrator integrator(scene);
     const Camera& camera = scene.camera();
     Film film(opt.width, opt.height);
-    int tiles_x = (opt.width + kTile - 1) / kTile, tiles_y = (opt.height + kTile - 1) / kTile;
+    int tiles_x = (opt.width + kTile - 1) / kTile,
+        tiles_y = (opt.height + kTile - 1) / kTile;
     int tiles = tiles_x * tiles_y;
     int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
     tbb::enumerable_thread_specific<RayCounts> counts;
@@ -64,7 +65,8 @@ Film render(const Scene& scene, RenderStats* stats, const ProgressFn& progress) 
                     double sx, sy, lu = 0.5, lv = 0.5;
                     sample_position(s, opt.samples, rng, &sx, &sy);
                     if (lens) lu = rng.uniform(), lv = rng.uniform();
-                    sum += integrator.radiance(camera.generate(x + sx, y + sy, lu, lv), rng, rc);
+                    sum += integrator.radiance(camera.generate(x + sx, y + sy, lu, lv),
+                                               rng, rc);
                 }
                 film.at(x, y) = sum / opt.samples;
             }
@@ -73,13 +75,13 @@ Film render(const Scene& scene, RenderStats* stats, const ProgressFn& progress) 
 
     auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
     };
     tbb::task_arena arena(threads);
     auto work = [&] {
-        arena.execute([&] {
-            tbb::parallel_for(0, tiles, [&](int t) { render_tile(t); });
-        });
+        arena.execute(
+            [&] { tbb::parallel_for(0, tiles, [&](int t) { render_tile(t); }); });
     };
     if (progress) {
         std::mutex mu;
@@ -97,7 +99,8 @@ Film render(const Scene& scene, RenderStats* stats, const ProgressFn& progress) 
             cv.notify_one();
         });
         std::unique_lock lock(mu);
-        while (!cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return finished; }))
+        while (
+            !cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return finished; }))
             progress(double(done.load()) / tiles, elapsed());
         lock.unlock();
         worker.join();

@@ -24,6 +24,7 @@ using ProgressFn = std::function<void(double fraction, double elapsed_seconds)>;
 bool integrator_known(const std::string& name);
 
 // The scene must be prepared. Throws std::invalid_argument for an unknown integrator.
-Film render(const Scene& scene, RenderStats* stats = nullptr, const ProgressFn& progress = {});
+Film render(const Scene& scene, RenderStats* stats = nullptr,
+            const ProgressFn& progress = {});
 
 }  // namespace snell

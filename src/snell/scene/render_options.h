@@ -12,7 +12,7 @@ namespace snell {
 struct RenderOptions {
     int width = 640, height = 480;
     std::string integrator = "whitted";
-    int max_depth = 5;          // primary ray = depth 0
+    int max_depth = 5;  // primary ray = depth 0
     double min_strength = 0.01;
     std::string accelerator = "bvh";
     Color background{0};
@@ -20,7 +20,7 @@ struct RenderOptions {
     int samples = 1;
     uint64_t seed = 0;
     double shadow_cutoff = 0.02;
-    int threads = 0;            // 0: every core
+    int threads = 0;  // 0: every core
 };
 
 // Largest image the renderer accepts (pixels), checked before anything is allocated.

@@ -16,7 +16,7 @@
 namespace snell {
 
 class Scene {
-public:
+  public:
     std::string name = "scene";
     RenderOptions options;
     CameraDesc camera_desc;
@@ -51,10 +51,10 @@ public:
     // Counts and bounds for `snell info`.
     uint64_t primitive_count() const;
     uint64_t triangle_count() const;
-    Bounds3 bounds() const;           // of bounded primitives
+    Bounds3 bounds() const;  // of bounded primitives
     bool has_unbounded() const;
 
-private:
+  private:
     std::vector<std::unique_ptr<Shape>> shapes_;
     std::vector<const Shape*> shape_ptrs_;
     std::shared_ptr<Material> default_material_;

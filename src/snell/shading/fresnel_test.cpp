@@ -64,7 +64,8 @@ TEST(Refraction, ObeysSnellsLaw) {
         double n1 = 1 + rng.uniform(), n2 = 1 + rng.uniform();
         double theta = rng.uniform() * 1.5;
         double phi = rng.uniform() * 6.28;
-        Vector3 d(std::sin(theta) * std::cos(phi), -std::cos(theta), std::sin(theta) * std::sin(phi));
+        Vector3 d(std::sin(theta) * std::cos(phi), -std::cos(theta),
+                  std::sin(theta) * std::sin(phi));
         Normal3 n(0, 1, 0);
         auto t = refract(d, n, n1, n2);
         double sin_t = n1 / n2 * std::sin(theta);

@@ -12,41 +12,41 @@
 namespace snell {
 
 class Texture {
-public:
+  public:
     virtual ~Texture() = default;
     virtual Color evaluate(const IsectPoint& isect) const = 0;
 };
 
 class ConstantTexture final : public Texture {
-public:
+  public:
     explicit ConstantTexture(const Color& c) : c_(c) {}
     Color evaluate(const IsectPoint&) const override { return c_; }
     const Color& color() const { return c_; }
 
-private:
+  private:
     Color c_;
 };
 
 // `a` where floor(x/s) + floor(y/s) + floor(z/s) is even, `b` where it is odd.
 class CheckerTexture final : public Texture {
-public:
+  public:
     CheckerTexture(std::shared_ptr<Texture> a, std::shared_ptr<Texture> b, double scale)
         : a_(std::move(a)), b_(std::move(b)), scale_(scale) {}
     Color evaluate(const IsectPoint& isect) const override;
 
-private:
+  private:
     std::shared_ptr<Texture> a_, b_;
     double scale_;
 };
 
 // `a` where floor(x/s) is even.
 class StripesTexture final : public Texture {
-public:
+  public:
     StripesTexture(std::shared_ptr<Texture> a, std::shared_ptr<Texture> b, double scale)
         : a_(std::move(a)), b_(std::move(b)), scale_(scale) {}
     Color evaluate(const IsectPoint& isect) const override;
 
-private:
+  private:
     std::shared_ptr<Texture> a_, b_;
     double scale_;
 };
@@ -60,12 +60,13 @@ struct Image {
 };
 
 class ImageTexture final : public Texture {
-public:
-    explicit ImageTexture(std::shared_ptr<const Image> image) : image_(std::move(image)) {}
+  public:
+    explicit ImageTexture(std::shared_ptr<const Image> image)
+        : image_(std::move(image)) {}
     Color evaluate(const IsectPoint& isect) const override;
     Color lookup(double u, double v) const;
 
-private:
+  private:
     std::shared_ptr<const Image> image_;
 };
 

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs snell's build and test dependencies from Debian 12's packages (run as root,
+# or it uses sudo). Embree is optional: only the ray-casting benchmark links it.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config clang-format
+  libyaml-cpp-dev        # scene files, with line/column marks
+  libtinyobjloader-dev   # OBJ meshes and their MTL materials
+  libstb-dev             # PNG/JPEG/HDR reading, PNG writing
+  libopenexr-dev         # EXR output and input
+  libtbb-dev             # oneTBB: tiles on every core
+  libcli11-dev           # command-line parsing
+  libgtest-dev           # tests
+  libbenchmark-dev       # bench/
+  libembree-dev          # bench/: Embree 3 as the ray-casting yardstick
+)
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages are installed"
+  exit 0
+fi
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"

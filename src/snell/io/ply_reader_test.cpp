@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstring>
+#include <fstream>
+
+#include "snell/io/mesh_io.h"
+#include "snell/math/random.h"
+#include "test_util.h"
+
+namespace snell {
+namespace {
+
+// A random mesh written as PLY in the given format by an independent writer.
+struct Written {
+    std::vector<std::array<float, 3>> pos, nrm;
+    std::vector<std::vector<int>> faces;
+};
+
+Written random_mesh(uint64_t seed) {
+    Rng rng(seed);
+    Written w;
+    int nv = 20;
+    for (int i = 0; i < nv; ++i) {
+        w.pos.push_back(
+            {float(rng.uniform()), float(rng.uniform()), float(rng.uniform())});
+        w.nrm.push_back({0, 0, 1});
+    }
+    for (int f = 0; f < 15; ++f) {
+        int n = 3 + static_cast<int>(rng.uniform() * 3);  // triangles, quads, pentagons
+        std::vector<int> face;
+        for (int k = 0; k < n; ++k) face.push_back(static_cast<int>(rng.uniform() * nv));
+        w.faces.push_back(face);
+    }
+    return w;
+}
+
+template <typename T>
+void put(std::ofstream& f, T v, bool big) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    if (big == (std::endian::native == std::endian::little))
+        std::reverse(b, b + sizeof(T));
+    f.write(b, sizeof(T));
+}
+
+std::string write_ply(const Written& w, const std::string& format) {
+    std::string path = test::temp_dir() + "/mesh_" + format + ".ply";
+    std::ofstream f(path, std::ios::binary);
+    f << "ply\nformat " << format << " 1.0\ncomment written by the test\n";
+    f << "element vertex " << w.pos.size() << "\n";
+    f << "property float x\nproperty float y\nproperty float z\n";
+    f << "property float nx\nproperty float ny\nproperty float nz\n";
+    f << "property uchar red\n";  // ignored
+    f << "element face " << w.faces.size()
+      << "\nproperty list uchar int vertex_indices\n";
+    f << "end_header\n";
+    bool ascii = format == "ascii", big = format == "binary_big_endian";
+    for (size_t i = 0; i < w.pos.size(); ++i) {
+        if (ascii) {
+            f << w.pos[i][0] << " " << w.pos[i][1] << " " << w.pos[i][2]
+              << " 0 0 1 255\n";
+        } else {
+            for (float v : w.pos[i]) put(f, v, big);
+            for (float v : w.nrm[i]) put(f, v, big);
+            put<uint8_t>(f, 255, big);
+        }
+    }
+    for (const auto& face : w.faces) {
+        if (ascii) {
+            f << face.size();
+            for (int v : face) f << " " << v;
+            f << "\n";
+        } else {
+            put<uint8_t>(f, static_cast<uint8_t>(face.size()), big);
+            for (int v : face) put<int32_t>(f, v, big);
+        }
+    }
+    return path;
+}
+
+class PlyFormats : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlyFormats, ReadsWhatWasWritten) {
+    Written w = random_mesh(41);
+    std::string path = write_ply(w, GetParam());
+    MeshData m = read_ply(path, path);
+    ASSERT_EQ(m.positions.size(), w.pos.size());
+    ASSERT_EQ(m.normals.size(), w.pos.size());
+    for (size_t i = 0; i < w.pos.size(); ++i)
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(m.positions[i][k], w.pos[i][k], 1e-6);
+    // Fan triangulation (v0, vi, vi+1) in file order.
+    size_t t = 0;
+    for (const auto& face : w.faces)
+        for (size_t j = 2; j < face.size(); ++j, ++t) {
+            ASSERT_LT(t, m.indices.size());
+            EXPECT_EQ(m.indices[t][0], uint32_t(face[0]));
+            EXPECT_EQ(m.indices[t][1], uint32_t(face[j - 1]));
+            EXPECT_EQ(m.indices[t][2], uint32_t(face[j]));
+        }
+    EXPECT_EQ(t, m.indices.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(All, PlyFormats,
+                         ::testing::Values("ascii", "binary_little_endian",
+                                           "binary_big_endian"));
+
+TEST(Ply, MalformedFilesAreErrorsWithTheirPlace) {
+    std::string dir = test::temp_dir();
+    auto expect = [&](const std::string& text, const std::string& fragment) {
+        std::string path = dir + "/bad.ply";
+        std::ofstream(path, std::ios::binary) << text;
+        try {
+            read_ply(path, "bad.ply");
+            FAIL() << "no error for " << text;
+        } catch (const MeshError& e) {
+            EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
+                << e.what();
+        }
+    };
+    expect("solid stl\n", "bad.ply:1: error: not a PLY file");
+    expect("ply\nformat ascii 1.0\nelement vertex 3\nproperty floot x\nend_header\n",
+           "bad.ply:4: error: unknown property type 'floot'");
+    expect("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n",
+           "no 'end_header'");
+    expect(
+        "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+        "property float z\nend_header\n0 0 0\n",
+        "expected a number");
+    expect(
+        "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
+        "property float y\nproperty float z\nend_header\nabc",
+        "the data ends early");
+    expect("ply\nformat ascii 1.0\nelement vertex 1\nproperty float y\nend_header\n0\n",
+           "lacks x, y or z");
+}
+
+}  // namespace
+}  // namespace snell

@@ -1,0 +1,57 @@
+// Regression images: every example scene in scenes/ rendered small and compared with the
+// reference in tests/golden/ (made by scripts/update-golden.sh, checked by eye). The
+// analytic tests prove correctness; these catch unintended change anywhere.
+// Tolerance: at most 1% of pixels may differ by more than 2 of 255 sRGB steps (glass
+// seen at grazing angles is chaotic), and no more than 0.1% by more than 32.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "snell/image/image_io.h"
+#include "snell/io/scene_loader.h"
+#include "snell/render/renderer.h"
+#include "test_util.h"
+
+namespace snell {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kGoldenWidth = 160;
+
+TEST(Golden, EveryExampleSceneMatchesItsReference) {
+    int scenes = 0;
+    for (const auto& entry : fs::directory_iterator(test::source_dir() + "/scenes")) {
+        if (entry.path().extension() != ".yaml") continue;
+        ++scenes;
+        std::string name = entry.path().stem().string();
+        SCOPED_TRACE(name);
+        std::string golden = test::source_dir() + "/tests/golden/" + name + ".png";
+        ASSERT_TRUE(fs::exists(golden))
+            << "no reference image " << golden << ": run scripts/update-golden.sh";
+        auto scene = load_scene_file(entry.path().string());
+        int w = kGoldenWidth,
+            h = kGoldenWidth * scene->options.height / scene->options.width;
+        scene->options.width = w;
+        scene->options.height = h;
+        Film f = test::render_scene(*scene);
+        Image ref = read_image(golden);
+        ASSERT_EQ(ref.width, w);
+        ASSERT_EQ(ref.height, h);
+        int small = 0, large = 0;
+        for (size_t i = 0; i < f.pixels.size(); ++i) {
+            int d = 0;
+            for (int c = 0; c < 3; ++c)
+                d = std::max(d, std::abs(int(to_srgb8(f.pixels[i][c])) -
+                                         int(to_srgb8(ref.pixels[i][c]))));
+            small += d > 2;
+            large += d > 32;
+        }
+        EXPECT_LE(small, 0.01 * f.pixels.size());
+        EXPECT_LE(large, 0.001 * f.pixels.size());
+    }
+    EXPECT_GE(scenes, 8);
+}
+
+}  // namespace
+}  // namespace snell
