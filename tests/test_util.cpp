@@ -68,6 +68,16 @@ double fraction_differing(const Film& a, const Film& b, double tol) {
     return double(n) / a.pixels.size();
 }
 
+Transform random_affine(Rng& rng) {
+    auto u = [&] { return rng.uniform() * 2 - 1; };
+    Transform t = Transform::rotate(360 * rng.uniform(), {u(), u(), u() + 0.01});
+    t = Transform::scale(0.3 + 1.5 * rng.uniform(), 0.3 + 1.5 * rng.uniform(),
+                         0.3 + 1.5 * rng.uniform()) *
+        t;
+    t = Transform::rotate(360 * rng.uniform(), {u() + 0.01, u(), u()}) * t;
+    return Transform::translate({u(), u(), u()}) * t;
+}
+
 int run(const std::string& command, std::string* output) {
     std::string cmd = command + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "snell/image/film.h"
+#include "snell/math/random.h"
+#include "snell/math/transform.h"
 #include "snell/scene/scene.h"
 
 namespace snell::test {
@@ -21,6 +23,9 @@ std::string load_error(const std::string& yaml, const std::string& name = "test.
 double max_difference(const Film& a, const Film& b);
 // Fraction of pixels where some channel differs by more than `tol`.
 double fraction_differing(const Film& a, const Film& b, double tol);
+
+// A random affine map: rotations, a non-uniform scale in [0.3, 1.8], a translation.
+Transform random_affine(Rng& rng);
 
 // Runs a shell command; returns its exit status, stdout+stderr in *output.
 int run(const std::string& command, std::string* output = nullptr);

@@ -10,19 +10,12 @@
 #include "snell/geometry/plane.h"
 #include "snell/geometry/sphere.h"
 #include "snell/math/random.h"
+#include "test_util.h"
 
 namespace snell {
 namespace {
 
-Transform random_affine(Rng& rng) {
-    auto u = [&] { return rng.uniform() * 2 - 1; };
-    Transform t = Transform::rotate(360 * rng.uniform(), {u(), u(), u() + 0.01});
-    t = Transform::scale(0.3 + 1.5 * rng.uniform(), 0.3 + 1.5 * rng.uniform(),
-                         0.3 + 1.5 * rng.uniform()) *
-        t;
-    t = Transform::rotate(360 * rng.uniform(), {u() + 0.01, u(), u()}) * t;
-    return Transform::translate({u(), u(), u()}) * t;
-}
+using test::random_affine;
 
 // A ray from a random point on a sphere of radius 6 toward a random point near the
 // origin.

@@ -3,19 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "snell/math/random.h"
+#include "test_util.h"
 
 namespace snell {
 namespace {
 
-Transform random_affine(Rng& rng) {
-    auto u = [&] { return rng.uniform() * 2 - 1; };
-    Transform t = Transform::rotate(360 * rng.uniform(), {u(), u(), u() + 0.01});
-    t = Transform::scale(0.2 + 2 * rng.uniform(), 0.2 + 2 * rng.uniform(),
-                         0.2 + 2 * rng.uniform()) *
-        t;
-    t = Transform::rotate(360 * rng.uniform(), {u() + 0.01, u(), u()}) * t;
-    return Transform::translate({5 * u(), 5 * u(), 5 * u()}) * t;
-}
+using test::random_affine;
 
 TEST(Transform, InverseUndoesEveryRandomAffineMap) {
     Rng rng(1);
