@@ -8,14 +8,9 @@
 #include <vector>
 
 #include "snell/geometry/shape.h"
+#include "snell/geometry/triangle.h"
 
 namespace snell {
-
-// One primitive of one shape.
-struct PrimRef {
-    uint32_t shape;
-    uint32_t prim;
-};
 
 class Aggregate {
   public:
@@ -35,24 +30,85 @@ std::span<const char* const> aggregate_names();
 std::unique_ptr<Aggregate> make_aggregate(const std::string& name,
                                           const std::vector<const Shape*>& shapes);
 
-// The primitive test every accelerator shares: skips the flat primitive a ray leaves
-// (slide 42), then asks the shape.
-inline bool test_primitive(const std::vector<const Shape*>& shapes, const PrimRef& ref,
-                           const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) {
-    if (ref.shape == ray.skip_shape) return false;
-    const Shape* s = shapes[ref.shape];
-    if (ref.shape == ray.origin_shape && ref.prim == ray.origin_prim && s->flat())
+// One primitive as the accelerators store it: triangles flattened with their float
+// vertices (tested inline, in double), anything else through its Shape. 48 bytes.
+struct alignas(16) FlatPrim {
+    float v0[3];
+    uint32_t shape;
+    float v1[3];
+    uint32_t prim;
+    float v2[3];
+    uint32_t is_triangle;
+};
+static_assert(sizeof(FlatPrim) == 48);
+
+// What an accelerator precomputes once per ray.
+struct RayContext {
+    const Ray& ray;
+    TriangleRay tri;
+    Vector3 inv_dir;
+    int dir_is_neg[3];
+    explicit RayContext(const Ray& r)
+        : ray(r),
+          tri(r),
+          inv_dir(1 / r.direction.x, 1 / r.direction.y, 1 / r.direction.z) {
+        for (int a = 0; a < 3; ++a) dir_is_neg[a] = inv_dir[a] < 0;
+    }
+};
+
+// The scene's primitives, split into bounded ones (for a spatial structure) and unbounded
+// ones (infinite planes) that every query tests directly.
+struct PrimitiveSet {
+    explicit PrimitiveSet(const std::vector<const Shape*>& shapes);
+    std::vector<const Shape*> shapes;
+    std::vector<FlatPrim> bounded, unbounded;
+    std::vector<Bounds3> bounds;  // of `bounded`, same order
+};
+
+// The primitive test every accelerator shares: skips the shape a query excludes and the
+// flat primitive a ray leaves (slide 42), then tests a triangle inline or asks the shape.
+[[gnu::always_inline]] inline bool test_primitive(const std::vector<const Shape*>& shapes,
+                                                  const FlatPrim& p, const RayContext& rc,
+                                                  Real tmin, Real tmax, ShapeHit* hit) {
+    const Ray& ray = rc.ray;
+    if (p.shape == ray.skip_shape) return false;
+    if (p.shape == ray.origin_shape && p.prim == ray.origin_prim &&
+        (p.is_triangle || shapes[p.shape]->flat()))
         return false;
-    if (!s->intersect(ray, ref.prim, tmin, tmax, hit)) return false;
-    hit->shape = ref.shape;
-    hit->prim = ref.prim;
+    if (p.is_triangle) {
+        Real t, b1, b2;
+        if (!intersect_triangle(rc.tri, Point3(p.v0[0], p.v0[1], p.v0[2]),
+                                Point3(p.v1[0], p.v1[1], p.v1[2]),
+                                Point3(p.v2[0], p.v2[1], p.v2[2]), tmin, tmax, &t, &b1,
+                                &b2))
+            return false;
+        hit->t = t;
+        hit->u = b1;
+        hit->v = b2;
+    } else if (!shapes[p.shape]->intersect(ray, p.prim, tmin, tmax, hit)) {
+        return false;
+    }
+    hit->shape = p.shape;
+    hit->prim = p.prim;
     return true;
 }
 
-// Splits the scene's primitives into bounded ones (for a spatial structure) and unbounded
-// ones (infinite planes), which every query tests directly.
-void collect_primitives(const std::vector<const Shape*>& shapes,
-                        std::vector<PrimRef>* bounded, std::vector<Bounds3>* bounds,
-                        std::vector<PrimRef>* unbounded);
+// Tests a list of primitives: the closest hit (narrowing *tmax), or any hit.
+template <bool kAnyHit>
+inline bool test_primitives(const std::vector<const Shape*>& shapes,
+                            const FlatPrim* prims, size_t n, const RayContext& rc,
+                            Real tmin, Real* tmax, ShapeHit* hit) {
+    bool found = false;
+    for (size_t i = 0; i < n; ++i) {
+        ShapeHit h;
+        if (test_primitive(shapes, prims[i], rc, tmin, *tmax, &h)) {
+            if (kAnyHit) return true;
+            *hit = h;
+            *tmax = h.t;
+            found = true;
+        }
+    }
+    return found;
+}
 
 }  // namespace snell

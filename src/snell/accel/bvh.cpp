@@ -1,68 +1,121 @@
 #include "snell/accel/bvh.h"
 
+#include <tbb/task_group.h>
+
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <numeric>
 
 namespace snell {
 namespace {
 
-constexpr int kBins = 16;
+constexpr int kBins = 32;
 constexpr uint32_t kMaxLeaf = 8;
-constexpr Real kTraversalCost = 0.125;  // relative to one primitive test
+constexpr Real kTraversalCost = 0.25;      // relative to one primitive test
+constexpr uint32_t kParallelGrain = 4096;  // subtrees smaller than this build serially
+constexpr int kMaxSahDepth = 48;
 
-}  // namespace
-
-Bvh::Bvh(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
-    std::vector<Bounds3> bounds;
-    collect_primitives(shapes_, &refs_, &bounds, &unbounded_);
-    if (refs_.empty()) return;
-    std::vector<Point3> centroids(bounds.size());
-    for (size_t i = 0; i < bounds.size(); ++i) centroids[i] = bounds[i].centroid();
-    nodes_.reserve(2 * refs_.size() / 2 + 1);
-    build(bounds, centroids, 0, static_cast<uint32_t>(refs_.size()), 0);
+float round_down(double v) {
+    float f = static_cast<float>(v);
+    return f > v ? std::nextafter(f, -INFINITY) : f;
+}
+float round_up(double v) {
+    float f = static_cast<float>(v);
+    return f < v ? std::nextafter(f, INFINITY) : f;
 }
 
-size_t Bvh::memory_bytes() const {
-    return nodes_.size() * sizeof(Node) +
-           (refs_.size() + unbounded_.size()) * sizeof(PrimRef);
-}
+// The builder: works on ranges of an index array, so that subtrees are independent.
+// A subtree of n primitives rooted at interior node `base` owns the node indices
+// [base, base + n - 1): its left subtree starts at base + 1, its right one at base + nl.
+// The layout is thus fixed by the input alone; unused indices are compacted afterwards.
+struct Builder {
+    const std::vector<Bounds3>& bounds;
+    std::vector<Point3> centroids;
+    std::vector<uint32_t> order;
+    std::vector<Bvh::Node> nodes;
+    std::vector<uint8_t> used;
 
-uint32_t Bvh::build(std::vector<Bounds3>& bounds, std::vector<Point3>& centroids,
-                    uint32_t begin, uint32_t end, int depth) {
-    uint32_t index = static_cast<uint32_t>(nodes_.size());
-    nodes_.push_back({});
-    Bounds3 box, cbox;
-    for (uint32_t i = begin; i < end; ++i) {
-        box.extend(bounds[i]);
-        cbox.extend(centroids[i]);
+    explicit Builder(const std::vector<Bounds3>& b) : bounds(b) {
+        centroids.resize(b.size());
+        for (size_t i = 0; i < b.size(); ++i) centroids[i] = b[i].centroid();
+        order.resize(b.size());
+        std::iota(order.begin(), order.end(), 0u);
+        nodes.resize(b.size());
+        used.assign(b.size(), 0);
     }
-    uint32_t n = end - begin;
-    auto make_leaf = [&] {
-        nodes_[index].bounds = box;
-        nodes_[index].offset = begin;
-        nodes_[index].count = static_cast<uint16_t>(n);
-        return index;
-    };
-    if (n <= 2 || depth >= 60) {
-        if (n <= 0xFFFF) return make_leaf();
+
+    // Builds [begin, end) and returns the child record that refers to it.
+    Bvh::Child build(uint32_t begin, uint32_t end, uint32_t base, int depth,
+                     Bounds3* box_out) {
+        uint32_t n = end - begin;
+        Bounds3 box, cbox;
+        for (uint32_t i = begin; i < end; ++i) {
+            box.extend(bounds[order[i]]);
+            cbox.extend(centroids[order[i]]);
+        }
+        *box_out = box;
+        uint32_t mid = split(begin, end, box, cbox, depth);
+        if (mid == begin) return {begin, n};  // a leaf
+        Bvh::Node& node = nodes[base];
+        used[base] = 1;
+        Bounds3 lb, rb;
+        Bvh::Child l, r;
+        uint32_t nl = mid - begin;
+        if (n >= kParallelGrain) {
+            tbb::task_group g;
+            g.run([&] { l = build(begin, mid, base + 1, depth + 1, &lb); });
+            r = build(mid, end, base + nl, depth + 1, &rb);
+            g.wait();
+        } else {
+            l = build(begin, mid, base + 1, depth + 1, &lb);
+            r = build(mid, end, base + nl, depth + 1, &rb);
+        }
+        const Bounds3* cb[2] = {&lb, &rb};
+        for (int c = 0; c < 2; ++c)
+            for (int a = 0; a < 3; ++a) {
+                node.lo[a][c] = round_down(cb[c]->lo[a]);
+                node.hi[a][c] = round_up(cb[c]->hi[a]);
+            }
+        node.child[0] = l;
+        node.child[1] = r;
+        return {base, 0};
     }
-    int axis = cbox.max_extent();
-    Real extent = cbox.hi[axis] - cbox.lo[axis];
-    uint32_t mid = begin + n / 2;
-    if (extent > 0) {
-        // Binned SAH: cost of every split between bins.
+
+    // Where to split [begin, end) (partitioning it), or begin for a leaf.
+    uint32_t split(uint32_t begin, uint32_t end, const Bounds3& box, const Bounds3& cbox,
+                   int depth) {
+        uint32_t n = end - begin;
+        if (n <= 1) return begin;
+        int axis = cbox.max_extent();
+        Real lo = cbox.lo[axis], extent = cbox.hi[axis] - lo;
+        if (!(extent > 0)) {
+            // Coincident centroids: no spatial split helps; halve big lists.
+            return n <= kMaxLeaf ? begin : begin + n / 2;
+        }
+        if (depth >= kMaxSahDepth) {
+            // Degenerate SAH splits could make the tree as deep as it is wide: past this
+            // depth, split at the object median, so the depth stays below 80.
+            uint32_t mid = begin + n / 2;
+            std::nth_element(order.begin() + begin, order.begin() + mid,
+                             order.begin() + end, [&](uint32_t a, uint32_t b) {
+                                 return centroids[a][axis] < centroids[b][axis];
+                             });
+            return mid;
+        }
         struct Bin {
             Bounds3 b;
             uint32_t count = 0;
         };
         std::array<Bin, kBins> bins;
-        auto bin_of = [&](const Point3& c) {
-            int b = static_cast<int>(kBins * ((c[axis] - cbox.lo[axis]) / extent));
+        Real scale = kBins / extent;
+        auto bin_of = [&](uint32_t i) {
+            int b = static_cast<int>((centroids[i][axis] - lo) * scale);
             return std::clamp(b, 0, kBins - 1);
         };
         for (uint32_t i = begin; i < end; ++i) {
-            Bin& bin = bins[bin_of(centroids[i])];
-            bin.b.extend(bounds[i]);
+            Bin& bin = bins[bin_of(order[i])];
+            bin.b.extend(bounds[order[i]]);
             ++bin.count;
         }
         std::array<Real, kBins - 1> cost;
@@ -84,84 +137,118 @@ uint32_t Bvh::build(std::vector<Bounds3>& bounds, std::vector<Point3>& centroids
             static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
         Real area = box.surface_area();
         Real split_cost = kTraversalCost + (area > 0 ? cost[best] / area : n);
-        if (n <= kMaxLeaf && split_cost >= n) return make_leaf();
-        // Partition refs, bounds and centroids together.
-        uint32_t i = begin, j = end;
-        while (i < j) {
-            if (bin_of(centroids[i]) <= best) {
-                ++i;
-            } else {
-                --j;
-                std::swap(refs_[i], refs_[j]);
-                std::swap(bounds[i], bounds[j]);
-                std::swap(centroids[i], centroids[j]);
-            }
-        }
-        mid = i;
+        if (n <= kMaxLeaf && split_cost >= n) return begin;
+        auto it = std::partition(order.begin() + begin, order.begin() + end,
+                                 [&](uint32_t i) { return bin_of(i) <= best; });
+        uint32_t mid = static_cast<uint32_t>(it - order.begin());
+        if (mid == begin || mid == end) return n <= kMaxLeaf ? begin : begin + n / 2;
+        return mid;
     }
-    if (mid == begin || mid == end) {
-        if (n <= kMaxLeaf) return make_leaf();
-        // All centroids in one bin (or coincident): split the list in half.
-        mid = begin + n / 2;
+};
+
+}  // namespace
+
+Bvh::Bvh(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
+    PrimitiveSet set(shapes);
+    unbounded_ = std::move(set.unbounded);
+    if (set.bounded.empty()) return;
+    Builder b(set.bounds);
+    root_ = b.build(0, static_cast<uint32_t>(set.bounded.size()), 0, 0, &root_bounds_);
+    // Primitives in leaf order.
+    prims_.resize(set.bounded.size());
+    for (size_t i = 0; i < prims_.size(); ++i) prims_[i] = set.bounded[b.order[i]];
+    // Compact the node array, keeping depth-first order.
+    std::vector<uint32_t> remap(b.nodes.size(), 0);
+    uint32_t next = 0;
+    for (size_t i = 0; i < b.nodes.size(); ++i)
+        if (b.used[i]) remap[i] = next++;
+    nodes_.resize(next);
+    for (size_t i = 0; i < b.nodes.size(); ++i) {
+        if (!b.used[i]) continue;
+        Node n = b.nodes[i];
+        for (Child& c : n.child)
+            if (c.count == 0) c.index = remap[c.index];
+        nodes_[remap[i]] = n;
     }
-    build(bounds, centroids, begin, mid, depth + 1);
-    uint32_t second = build(bounds, centroids, mid, end, depth + 1);
-    Node& node = nodes_[index];
-    node.bounds = box;
-    node.offset = second;
-    node.count = 0;
-    node.axis = static_cast<uint16_t>(axis);
-    return index;
+    if (root_.count == 0) root_.index = remap[root_.index];
+}
+
+size_t Bvh::memory_bytes() const {
+    return nodes_.size() * sizeof(Node) +
+           (prims_.size() + unbounded_.size()) * sizeof(FlatPrim);
 }
 
 template <bool kAnyHit>
 bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
-    bool found = false;
-    for (const PrimRef& r : unbounded_) {
-        ShapeHit h;
-        if (test_primitive(shapes_, r, ray, tmin, tmax, &h)) {
-            if (kAnyHit) return true;
-            *hit = h;
-            tmax = h.t;
-            found = true;
-        }
-    }
-    if (nodes_.empty()) return found;
-    Vector3 inv(1 / ray.direction.x, 1 / ray.direction.y, 1 / ray.direction.z);
-    int neg[3] = {inv.x < 0, inv.y < 0, inv.z < 0};
-    uint32_t stack[128];
+    RayContext rc(ray);
+    bool found = test_primitives<kAnyHit>(shapes_, unbounded_.data(), unbounded_.size(),
+                                          rc, tmin, &tmax, hit);
+    if (kAnyHit && found) return true;
+    if (prims_.empty()) return found;
+    Real t_enter;
+    if (!intersect_bounds(root_bounds_, ray.origin, rc.inv_dir, rc.dir_is_neg, tmin, tmax,
+                          &t_enter))
+        return found;
+    constexpr Real kWiden = 1 + 4 * std::numeric_limits<Real>::epsilon();
+    const Point3& o = ray.origin;
+    const Vector3& inv = rc.inv_dir;
+    const int* neg = rc.dir_is_neg;
+    // Depth is below 48 + log2(2^32) = 80 (see kMaxSahDepth).
+    constexpr int kStackSize = 96;
+    struct Entry {
+        Child child;
+        Real t;
+    };
+    Entry stack[kStackSize];
     int sp = 0;
-    uint32_t node = 0;
+    Child cur = root_;
     for (;;) {
-        const Node& nd = nodes_[node];
-        Real t_enter;
-        if (intersect_bounds(nd.bounds, ray.origin, inv, neg, tmin, tmax, &t_enter)) {
-            if (nd.count > 0) {
-                for (uint32_t i = nd.offset; i < nd.offset + nd.count; ++i) {
-                    ShapeHit h;
-                    if (test_primitive(shapes_, refs_[i], ray, tmin, tmax, &h)) {
-                        if (kAnyHit) return true;
-                        *hit = h;
-                        tmax = h.t;
-                        found = true;
-                    }
+        if (cur.count > 0) {
+            if (test_primitives<kAnyHit>(shapes_, prims_.data() + cur.index, cur.count,
+                                         rc, tmin, &tmax, hit)) {
+                if (kAnyHit) return true;
+                found = true;
+            }
+        } else {
+            const Node& nd = nodes_[cur.index];
+            // Both children's slab tests.
+            Real t0[2], t1[2];
+            for (int c = 0; c < 2; ++c) {
+                Real a = tmin, b = tmax;
+                for (int ax = 0; ax < 3; ++ax) {
+                    Real lo = neg[ax] ? nd.hi[ax][c] : nd.lo[ax][c];
+                    Real hi = neg[ax] ? nd.lo[ax][c] : nd.hi[ax][c];
+                    // max/min that keep the running bound on NaN (0 * inf).
+                    Real tn = (lo - o[ax]) * inv[ax],
+                         tf = (hi - o[ax]) * inv[ax] * kWiden;
+                    a = tn > a ? tn : a;
+                    b = tf < b ? tf : b;
                 }
-            } else {
-                // Nearer child first.
-                if (neg[nd.axis]) {
-                    stack[sp++] = node + 1;
-                    node = nd.offset;
-                } else {
-                    stack[sp++] = nd.offset;
-                    node = node + 1;
-                }
+                t0[c] = a;
+                t1[c] = b;
+            }
+            bool h0 = t0[0] <= t1[0], h1 = t0[1] <= t1[1];
+            if (h0 && h1) {
+                int near = t0[1] < t0[0];
+                stack[sp++] = {nd.child[1 - near], t0[1 - near]};
+                cur = nd.child[near];
+                continue;
+            }
+            if (h0 || h1) {
+                cur = nd.child[h0 ? 0 : 1];
                 continue;
             }
         }
-        if (sp == 0) break;
-        node = stack[--sp];
+        // Pop the next child whose entry still lies before the closest hit.
+        for (;;) {
+            if (sp == 0) return found;
+            Entry e = stack[--sp];
+            if (e.t <= tmax) {
+                cur = e.child;
+                break;
+            }
+        }
     }
-    return found;
 }
 
 bool Bvh::intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {

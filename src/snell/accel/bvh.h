@@ -5,9 +5,11 @@
 namespace snell {
 
 // Bounding volume hierarchy: binned surface-area-heuristic build (Wald 2007, "On fast
-// construction of SAH-based bounding volume hierarchies"), nodes flattened depth first
-// (the first child follows its parent), traversal nearer child first, skipping a child
-// whose entry lies past the closest hit so far.
+// construction of SAH-based bounding volume hierarchies"), subtrees built in parallel
+// into a layout that does not depend on the thread count. Each 64-byte node holds the
+// float boxes of its two children (rounded outward), so one cache line decides which
+// children a ray enters; traversal visits the nearer child first and skips a child whose
+// entry lies past the closest hit. Triangles are stored flat in leaf order.
 class Bvh final : public Aggregate {
   public:
     explicit Bvh(const std::vector<const Shape*>& shapes);
@@ -16,22 +18,25 @@ class Bvh final : public Aggregate {
     size_t memory_bytes() const override;
     size_t node_count() const { return nodes_.size(); }
 
-    struct alignas(64) Node {
-        Bounds3 bounds;
-        uint32_t offset;  // leaf: first primitive; interior: index of the second child
-        uint16_t count;   // primitives in a leaf, 0 for an interior node
-        uint16_t axis;    // split axis of an interior node
+    struct Child {
+        uint32_t index;  // interior node, or first primitive of a leaf
+        uint32_t count;  // primitives of a leaf; 0 for an interior node
     };
+    struct alignas(64) Node {
+        float lo[3][2], hi[3][2];  // [axis][child]
+        Child child[2];
+    };
+    static_assert(sizeof(Node) == 64);
 
   private:
     template <bool kAnyHit>
     bool traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
-    uint32_t build(std::vector<Bounds3>& bounds, std::vector<Point3>& centroids,
-                   uint32_t begin, uint32_t end, int depth);
 
     std::vector<const Shape*> shapes_;
-    std::vector<PrimRef> refs_, unbounded_;
+    std::vector<FlatPrim> prims_, unbounded_;
     std::vector<Node> nodes_;
+    Child root_{0, 0};
+    Bounds3 root_bounds_;
 };
 
 }  // namespace snell

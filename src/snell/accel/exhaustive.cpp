@@ -2,45 +2,50 @@
 
 namespace snell {
 
-void collect_primitives(const std::vector<const Shape*>& shapes,
-                        std::vector<PrimRef>* bounded, std::vector<Bounds3>* bounds,
-                        std::vector<PrimRef>* unbounded) {
-    for (const Shape* s : shapes) {
-        uint32_t n = s->primitive_count();
+PrimitiveSet::PrimitiveSet(const std::vector<const Shape*>& s) : shapes(s) {
+    for (const Shape* shape : shapes) {
+        uint32_t n = shape->primitive_count();
         for (uint32_t i = 0; i < n; ++i) {
-            Bounds3 b = s->bounds(i);
+            FlatPrim p{};
+            p.shape = shape->id;
+            p.prim = i;
+            Point3 v[3];
+            if (shape->triangle(i, v)) {
+                p.is_triangle = 1;
+                for (int a = 0; a < 3; ++a) {
+                    p.v0[a] = static_cast<float>(v[0][a]);
+                    p.v1[a] = static_cast<float>(v[1][a]);
+                    p.v2[a] = static_cast<float>(v[2][a]);
+                }
+            }
+            Bounds3 b = shape->bounds(i);
             if (b.is_finite()) {
-                bounded->push_back({s->id, i});
-                if (bounds) bounds->push_back(b);
+                bounded.push_back(p);
+                bounds.push_back(b);
             } else {
-                unbounded->push_back({s->id, i});
+                unbounded.push_back(p);
             }
         }
     }
 }
 
 Exhaustive::Exhaustive(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
-    collect_primitives(shapes_, &refs_, nullptr, &refs_);
+    PrimitiveSet set(shapes);
+    prims_ = std::move(set.bounded);
+    prims_.insert(prims_.end(), set.unbounded.begin(), set.unbounded.end());
 }
 
 bool Exhaustive::intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
-    bool found = false;
-    for (const PrimRef& r : refs_) {
-        ShapeHit h;
-        if (test_primitive(shapes_, r, ray, tmin, tmax, &h)) {
-            tmax = h.t;
-            *hit = h;
-            found = true;
-        }
-    }
-    return found;
+    RayContext rc(ray);
+    return test_primitives<false>(shapes_, prims_.data(), prims_.size(), rc, tmin, &tmax,
+                                  hit);
 }
 
 bool Exhaustive::occluded(const Ray& ray, Real tmin, Real tmax) const {
+    RayContext rc(ray);
     ShapeHit h;
-    for (const PrimRef& r : refs_)
-        if (test_primitive(shapes_, r, ray, tmin, tmax, &h)) return true;
-    return false;
+    return test_primitives<true>(shapes_, prims_.data(), prims_.size(), rc, tmin, &tmax,
+                                 &h);
 }
 
 }  // namespace snell

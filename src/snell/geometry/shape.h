@@ -33,6 +33,9 @@ class Shape {
     virtual bool flat() const { return false; }
     // Number of triangles (for statistics).
     virtual uint64_t triangle_count() const { return 0; }
+    // For a triangle primitive: its vertices, so accelerators can flatten it and test it
+    // without a virtual call; false for every other primitive.
+    virtual bool triangle(uint32_t /*prim*/, Point3* /*v*/) const { return false; }
 
     const Material* material = nullptr;
     uint32_t id = kNoShape;  // set by the scene: index in its shape table

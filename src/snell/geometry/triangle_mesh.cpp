@@ -28,7 +28,8 @@ TriangleMesh::TriangleMesh(const Transform& world_from_object, MeshData data)
     positions_.reserve(data.positions.size());
     Bounds3 b;
     for (const Point3& p : data.positions) {
-        positions_.push_back(world_from_object(p));
+        Point3 w = world_from_object(p);
+        positions_.emplace_back(float(w.x), float(w.y), float(w.z));
         b.extend(positions_.back());
     }
     normals_.reserve(data.normals.size());

@@ -21,8 +21,10 @@ struct MeshData {
 // Area-weighted vertex normals, for `smooth: true` on a mesh without normals.
 std::vector<Normal3> compute_vertex_normals(const MeshData& mesh);
 
-// Triangle mesh flattened to world space at load (exact for every affine map). One
-// primitive per triangle. Smooth shading interpolates the vertex normals when present.
+// Triangle mesh flattened to world space at load (exact for every affine map), with the
+// world positions rounded to float: the accelerators store triangles as float and test
+// them in double, and rounding here makes both see the same triangles. One primitive per
+// triangle. Smooth shading interpolates the vertex normals when present.
 class TriangleMesh final : public Shape {
   public:
     TriangleMesh(const Transform& world_from_object, MeshData data);
@@ -36,6 +38,10 @@ class TriangleMesh final : public Shape {
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
     bool flat() const override { return true; }
     uint64_t triangle_count() const override { return indices_.size(); }
+    bool triangle(uint32_t prim, Point3* v) const override {
+        for (int k = 0; k < 3; ++k) v[k] = positions_[indices_[prim][k]];
+        return true;
+    }
 
     const std::vector<Point3>& positions() const { return positions_; }
     const std::vector<std::array<uint32_t, 3>>& indices() const { return indices_; }

@@ -68,8 +68,8 @@ inline bool intersect_bounds(const Bounds3& b, const Point3& o, const Vector3& i
     for (int a = 0; a < 3; ++a) {
         Real n = (b[dir_is_neg[a]][a] - o[a]) * inv_dir[a];
         Real f = (b[1 - dir_is_neg[a]][a] - o[a]) * inv_dir[a] * kWiden;
-        t0 = std::fmax(t0, n);
-        t1 = std::fmin(t1, f);
+        t0 = n > t0 ? n : t0;  // NaN (0 * inf) keeps the running bound
+        t1 = f < t1 ? f : t1;
     }
     *t_enter = t0;
     return t0 <= t1;
