@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 
 #include "snell/io/scene_loader.h"
@@ -123,11 +124,26 @@ objects:
     EXPECT_GT(plane_pixels, 1000);
 }
 
-TEST(Render, AcceleratorsGiveIdenticalImages) {
-    std::string yaml = scaled_whitted(1, 64, 48);
-    Film none = test::render_text(yaml, "none");
-    Film bvh = test::render_text(yaml, "bvh");
-    EXPECT_EQ(test::max_difference(none, bvh), 0);
+TEST(Render, EveryExampleSceneIsIdenticalUnderEveryAccelerator) {
+    int scenes = 0;
+    for (const auto& entry :
+         std::filesystem::directory_iterator(test::source_dir() + "/scenes")) {
+        if (entry.path().extension() != ".yaml") continue;
+        ++scenes;
+        SCOPED_TRACE(entry.path().filename().string());
+        Film ref;
+        for (const char* accel : {"none", "bvh", "grid", "octree"}) {
+            auto scene = load_scene_file(entry.path().string());
+            scene->options.width = 64;
+            scene->options.height = 40;
+            Film f = test::render_scene(*scene, accel);
+            if (ref.pixels.empty())
+                ref = f;
+            else
+                EXPECT_EQ(test::max_difference(ref, f), 0) << accel;
+        }
+    }
+    EXPECT_GE(scenes, 8);
 }
 
 TEST(Render, AcceleratorsAgreeRayByRayOnRandomScenes) {

@@ -93,18 +93,35 @@ struct PrimitiveSet {
     return true;
 }
 
-// Tests a list of primitives: the closest hit (narrowing *tmax), or any hit.
+// Offers primitive p to a closest-hit search: keeps it if it is nearer than the best so
+// far, or exactly as near with a smaller (shape, primitive) id, so that every accelerator
+// resolves a tie (a ray through a shared edge) the same way, whatever its visiting order.
+[[gnu::always_inline]] inline bool consider(const std::vector<const Shape*>& shapes,
+                                            const FlatPrim& p, const RayContext& rc,
+                                            Real tmin, Real* tmax, ShapeHit* best,
+                                            bool found) {
+    ShapeHit h;
+    Real limit = found ? std::nextafter(*tmax, kInfinity) : *tmax;
+    if (!test_primitive(shapes, p, rc, tmin, limit, &h)) return false;
+    if (found && h.t == *tmax &&
+        (h.shape > best->shape || (h.shape == best->shape && h.prim > best->prim)))
+        return false;
+    *best = h;
+    *tmax = h.t;
+    return true;
+}
+
+// Tests a list of primitives: the closest hit (narrowing *tmax), or any hit. `found`
+// says whether *hit already holds a hit.
 template <bool kAnyHit>
 inline bool test_primitives(const std::vector<const Shape*>& shapes,
                             const FlatPrim* prims, size_t n, const RayContext& rc,
-                            Real tmin, Real* tmax, ShapeHit* hit) {
-    bool found = false;
+                            Real tmin, Real* tmax, ShapeHit* hit, bool found = false) {
     for (size_t i = 0; i < n; ++i) {
-        ShapeHit h;
-        if (test_primitive(shapes, prims[i], rc, tmin, *tmax, &h)) {
-            if (kAnyHit) return true;
-            *hit = h;
-            *tmax = h.t;
+        if (kAnyHit) {
+            ShapeHit h;
+            if (test_primitive(shapes, prims[i], rc, tmin, *tmax, &h)) return true;
+        } else if (consider(shapes, prims[i], rc, tmin, tmax, hit, found)) {
             found = true;
         }
     }

@@ -1,0 +1,181 @@
+// Every accelerator returns the same closest hit and the same any-hit answer as the
+// exhaustive search, on seeded random scenes and rays: rays grazing edges, parallel to
+// the axes, starting on surfaces, and through degenerate triangles.
+#include <gtest/gtest.h>
+
+#include "snell/accel/aggregate.h"
+#include "snell/accel/grid.h"
+#include "snell/geometry/box.h"
+#include "snell/geometry/plane.h"
+#include "snell/geometry/sphere.h"
+#include "snell/geometry/triangle_mesh.h"
+#include "snell/math/random.h"
+#include "snell/scene/scene.h"
+#include "test_util.h"
+
+namespace snell {
+namespace {
+
+// A random scene: a closed grid-like mesh (shared edges), triangle soup with some
+// degenerate triangles, transformed spheres and boxes, and optionally a plane.
+std::unique_ptr<Scene> random_scene(uint64_t seed, bool with_plane) {
+    Rng rng(seed);
+    auto u = [&] { return rng.uniform() * 2 - 1; };
+    auto s = std::make_unique<Scene>();
+    // A height field: many triangles sharing edges and vertices.
+    MeshData field;
+    const int n = 24;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i)
+            field.positions.emplace_back(-4 + 8.0 * i / n, 0.3 * u(), -4 + 8.0 * j / n);
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+            field.indices.push_back({a, b, d});
+            field.indices.push_back({a, d, c});
+        }
+    s->add_shape(std::make_unique<TriangleMesh>(Transform::translate({0, -2, 0}), field));
+    MeshData soup;
+    for (int t = 0; t < 300; ++t) {
+        Point3 c(3 * u(), 3 * u(), 3 * u());
+        uint32_t k = static_cast<uint32_t>(soup.positions.size());
+        soup.positions.push_back(c);
+        soup.positions.push_back(c + Vector3(0.6 * u(), 0.6 * u(), 0.6 * u()));
+        if (t % 25 == 0)
+            soup.positions.push_back(c);  // degenerate: a repeated vertex
+        else
+            soup.positions.push_back(c + Vector3(0.6 * u(), 0.6 * u(), 0.6 * u()));
+        soup.indices.push_back({k, k + 1, k + 2});
+    }
+    s->add_shape(std::make_unique<TriangleMesh>(Transform(), soup));
+    for (int k = 0; k < 30; ++k) {
+        Transform xf = test::random_affine(rng) * Transform::scale(0.3, 0.3, 0.3);
+        xf = Transform::translate({3 * u(), 3 * u(), 3 * u()}) * xf;
+        if (k % 2)
+            s->add_shape(std::make_unique<Sphere>(xf, Point3(), 1.0));
+        else
+            s->add_shape(std::make_unique<Box>(xf, Point3(-1, -1, -1), Point3(1, 1, 1)));
+    }
+    if (with_plane)
+        s->add_shape(
+            std::make_unique<Plane>(Transform(), Point3(0, 3.5, 0), Normal3(0, -1, 0)));
+    return s;
+}
+
+// Rays of every awkward kind.
+std::vector<Ray> random_rays(const Scene& scene, uint64_t seed, int count) {
+    Rng rng(seed);
+    auto u = [&] { return rng.uniform() * 2 - 1; };
+    std::vector<Ray> rays;
+    auto exhaustive = make_aggregate("none", scene.shapes());
+    for (int i = 0; i < count; ++i) {
+        Point3 o(6 * u(), 6 * u(), 6 * u());
+        Vector3 d = normalize(Vector3(u(), u(), u()));
+        switch (i % 5) {
+            case 1: {  // axis-parallel
+                int axis = i % 3;
+                d = Vector3(axis == 0, axis == 1, axis == 2) * (u() < 0 ? -1 : 1);
+                break;
+            }
+            case 2: {  // through a vertex or edge of a soup triangle
+                Point3 v[3];
+                const Shape& soup = scene.shape(1);
+                soup.triangle(static_cast<uint32_t>(rng.uniform() * 300), v);
+                double s = (i % 10 == 2) ? 0 : rng.uniform();
+                d = normalize((v[0] + (v[1] - v[0]) * s) - o);
+                break;
+            }
+            case 3: {  // starting on a surface hit by another ray
+                Ray r(o, d);
+                ShapeHit h;
+                if (exhaustive->intersect(r, 0, kInfinity, &h)) {
+                    IsectPoint isect;
+                    scene.shape(h.shape).fill(r, h, &isect);
+                    o = isect.point;
+                    d = normalize(Vector3(u(), u(), u()));
+                    Ray s(o, d);
+                    s.origin_shape = h.shape;
+                    s.origin_prim = h.prim;
+                    rays.push_back(s);
+                    continue;
+                }
+                break;
+            }
+            default:
+                break;
+        }
+        rays.emplace_back(o, d);
+    }
+    return rays;
+}
+
+class Accelerators : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Accelerators, AgreeWithExhaustiveSearch) {
+    for (bool plane : {false, true}) {
+        auto scene = random_scene(plane ? 81 : 82, plane);
+        auto ref = make_aggregate("none", scene->shapes());
+        auto acc = make_aggregate(GetParam(), scene->shapes());
+        ASSERT_TRUE(acc);
+        auto rays = random_rays(*scene, 83, 4000);
+        int hits = 0;
+        for (size_t i = 0; i < rays.size(); ++i) {
+            const Ray& r = rays[i];
+            ShapeHit a, b;
+            bool fa = ref->intersect(r, 0, kInfinity, &a),
+                 fb = acc->intersect(r, 0, kInfinity, &b);
+            ASSERT_EQ(fa, fb) << "ray " << i;
+            if (fa) {
+                ++hits;
+                EXPECT_EQ(a.t, b.t) << "ray " << i;
+                EXPECT_EQ(a.shape, b.shape) << "ray " << i;
+                EXPECT_EQ(a.prim, b.prim) << "ray " << i;
+            }
+            for (double tmax : {0.5, 3.0, kInfinity})
+                EXPECT_EQ(ref->occluded(r, 0, tmax), acc->occluded(r, 0, tmax))
+                    << "ray " << i;
+        }
+        EXPECT_GT(hits, 1000);
+    }
+}
+
+TEST_P(Accelerators, HandleEmptyAndSinglePrimitiveScenes) {
+    Scene empty;
+    auto a = make_aggregate(GetParam(), empty.shapes());
+    ShapeHit h;
+    Ray r(Point3(0, 0, 0), Vector3(0, 0, 1));
+    EXPECT_FALSE(a->intersect(r, 0, kInfinity, &h));
+    EXPECT_FALSE(a->occluded(r, 0, kInfinity));
+    Scene one;
+    one.add_shape(std::make_unique<Sphere>(Transform(), Point3(0, 0, 5), 1.0));
+    auto b = make_aggregate(GetParam(), one.shapes());
+    ASSERT_TRUE(b->intersect(r, 0, kInfinity, &h));
+    EXPECT_NEAR(h.t, 4, 1e-12);
+    EXPECT_FALSE(b->occluded(r, 0, 3.9));
+}
+
+INSTANTIATE_TEST_SUITE_P(All, Accelerators, ::testing::Values("bvh", "grid", "octree"));
+
+TEST(Grid, ResolutionFollowsTheBoxShape) {
+    Scene s;
+    MeshData m;
+    // 1000 small triangles spread along a 10 x 1 x 1 box.
+    Rng rng(84);
+    for (int i = 0; i < 1000; ++i) {
+        Point3 c(10 * rng.uniform(), rng.uniform(), rng.uniform());
+        uint32_t k = static_cast<uint32_t>(m.positions.size());
+        m.positions.push_back(c);
+        m.positions.push_back(c + Vector3(0.01, 0, 0));
+        m.positions.push_back(c + Vector3(0, 0.01, 0));
+        m.indices.push_back({k, k + 1, k + 2});
+    }
+    s.add_shape(std::make_unique<TriangleMesh>(Transform(), m));
+    Grid g(s.shapes(), 4);
+    const int* r = g.resolution();
+    // About (4 * 1000)^(1/3) * shape: 10x as many cells along x as along y or z.
+    EXPECT_NEAR(double(r[0]) / r[1], 10, 1.5);
+    EXPECT_NEAR(double(r[0]) * r[1] * r[2], 4000, 1500);
+}
+
+}  // namespace
+}  // namespace snell

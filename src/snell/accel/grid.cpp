@@ -1,0 +1,141 @@
+#include "snell/accel/grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "snell/accel/mailbox.h"
+
+namespace snell {
+
+constexpr int kMaxResolution = 512;
+
+Grid::Grid(const std::vector<const Shape*>& shapes, double lambda)
+    : shapes_(shapes), mailbox_owner_(Mailbox::new_owner()) {
+    PrimitiveSet set(shapes);
+    prims_ = std::move(set.bounded);
+    unbounded_ = std::move(set.unbounded);
+    if (prims_.empty()) return;
+    for (const Bounds3& b : set.bounds) bounds_.extend(b);
+    // Pad flat boxes so every cell has a volume.
+    Vector3 d = bounds_.diagonal();
+    double pad = 1e-9 * (bounds_.max_abs() + length(d));
+    for (int a = 0; a < 3; ++a)
+        if (d[a] <= pad) bounds_.lo[a] -= pad, bounds_.hi[a] += pad;
+    d = bounds_.diagonal();
+    // Cells per axis: d_a * cbrt(lambda N / V), i.e. about lambda N cells in all.
+    double n = static_cast<double>(prims_.size());
+    double k = std::cbrt(lambda * n / (d.x * d.y * d.z));
+    for (int a = 0; a < 3; ++a) {
+        res_[a] = std::clamp(static_cast<int>(std::lround(d[a] * k)), 1, kMaxResolution);
+        cell_size_[a] = d[a] / res_[a];
+        inv_cell_size_[a] = res_[a] / d[a];
+    }
+    size_t cells = size_t(res_[0]) * res_[1] * res_[2];
+    // Two passes (count, then fill) into one compressed list.
+    auto range = [&](const Bounds3& b, int lo[3], int hi[3]) {
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = cell_of(b.lo[a], a);
+            hi[a] = cell_of(b.hi[a], a);
+        }
+    };
+    cell_start_.assign(cells + 1, 0);
+    for (const Bounds3& b : set.bounds) {
+        int lo[3], hi[3];
+        range(b, lo, hi);
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x)
+                    ++cell_start_[(size_t(z) * res_[1] + y) * res_[0] + x + 1];
+    }
+    for (size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    cell_prims_.resize(cell_start_[cells]);
+    std::vector<uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (uint32_t i = 0; i < set.bounds.size(); ++i) {
+        int lo[3], hi[3];
+        range(set.bounds[i], lo, hi);
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x)
+                    cell_prims_[fill[(size_t(z) * res_[1] + y) * res_[0] + x]++] = i;
+    }
+}
+
+int Grid::cell_of(Real x, int axis) const {
+    int c = static_cast<int>((x - bounds_.lo[axis]) * inv_cell_size_[axis]);
+    return std::clamp(c, 0, res_[axis] - 1);
+}
+
+size_t Grid::memory_bytes() const {
+    return (prims_.size() + unbounded_.size()) * sizeof(FlatPrim) +
+           (cell_start_.size() + cell_prims_.size()) * sizeof(uint32_t);
+}
+
+template <bool kAnyHit>
+bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
+    RayContext rc(ray);
+    bool found = test_primitives<kAnyHit>(shapes_, unbounded_.data(), unbounded_.size(),
+                                          rc, tmin, &tmax, hit);
+    if ((kAnyHit && found) || prims_.empty()) return found;
+    Real t_enter;
+    if (!intersect_bounds(bounds_, ray.origin, rc.inv_dir, rc.dir_is_neg, tmin, tmax,
+                          &t_enter))
+        return found;
+    Mailbox& mail = Mailbox::begin_ray(mailbox_owner_, prims_.size());
+    // 3D-DDA set-up: the cell containing the entry point, the t of the next cell boundary
+    // on each axis, and the t step between boundaries.
+    Point3 p = ray.at(t_enter);
+    int cell[3], step[3], stop[3];
+    Real t_next[3], t_delta[3];
+    for (int a = 0; a < 3; ++a) {
+        cell[a] = cell_of(p[a], a);
+        Real d = ray.direction[a];
+        if (d > 0) {
+            t_next[a] =
+                t_enter + (bounds_.lo[a] + (cell[a] + 1) * cell_size_[a] - p[a]) / d;
+            t_delta[a] = cell_size_[a] / d;
+            step[a] = 1;
+            stop[a] = res_[a];
+        } else if (d < 0) {
+            t_next[a] = t_enter + (bounds_.lo[a] + cell[a] * cell_size_[a] - p[a]) / d;
+            t_delta[a] = -cell_size_[a] / d;
+            step[a] = -1;
+            stop[a] = -1;
+        } else {
+            t_next[a] = kInfinity;
+            t_delta[a] = 0;
+            step[a] = 0;
+            stop[a] = -2;
+        }
+    }
+    for (;;) {
+        size_t c = (size_t(cell[2]) * res_[1] + cell[1]) * res_[0] + cell[0];
+        for (uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+            uint32_t i = cell_prims_[k];
+            if (!mail.first_visit(i)) continue;
+            if (test_primitives<kAnyHit>(shapes_, &prims_[i], 1, rc, tmin, &tmax, hit,
+                                         found)) {
+                if (kAnyHit) return true;
+                found = true;
+            }
+        }
+        // Next cell: across the nearest boundary. A hit before it is the nearest.
+        int axis = t_next[0] < t_next[1] ? (t_next[0] < t_next[2] ? 0 : 2)
+                                         : (t_next[1] < t_next[2] ? 1 : 2);
+        if (tmax < t_next[axis]) break;
+        cell[axis] += step[axis];
+        if (cell[axis] == stop[axis]) break;
+        t_next[axis] += t_delta[axis];
+    }
+    return found;
+}
+
+bool Grid::intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
+    return traverse<false>(ray, tmin, tmax, hit);
+}
+
+bool Grid::occluded(const Ray& ray, Real tmin, Real tmax) const {
+    ShapeHit h;
+    return traverse<true>(ray, tmin, tmax, &h);
+}
+
+}  // namespace snell

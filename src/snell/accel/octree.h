@@ -1,0 +1,43 @@
+#pragma once
+
+#include "snell/accel/aggregate.h"
+
+namespace snell {
+
+// Adaptive octree (slides 53-55): a cell holding more than `max_prims` primitives is
+// split into 8 equal children, up to `max_depth`; empty cells are not split, and a split
+// that leaves some child with as many primitives as its parent stops. A primitive is
+// listed in every leaf its bounds overlap (mailboxing tests it once per ray). Children
+// are visited front to back, and a cell entered past the closest hit is skipped.
+class Octree final : public Aggregate {
+  public:
+    explicit Octree(const std::vector<const Shape*>& shapes, int max_prims = 8,
+                    int max_depth = 12);
+    bool intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const override;
+    bool occluded(const Ray& ray, Real tmin, Real tmax) const override;
+    size_t memory_bytes() const override;
+    size_t node_count() const { return nodes_.size(); }
+
+    struct Node {
+        Bounds3 box;
+        uint32_t
+            first;  // interior: first of 8 consecutive children; leaf: first list entry
+        uint32_t count;  // leaf: number of primitives; interior: kInterior
+    };
+    static constexpr uint32_t kInterior = 0xFFFFFFFFu;
+
+  private:
+    template <bool kAnyHit>
+    bool traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
+    void build(uint32_t node, std::vector<uint32_t> prims,
+               const std::vector<Bounds3>& bounds, int depth, int max_prims,
+               int max_depth);
+
+    std::vector<const Shape*> shapes_;
+    std::vector<FlatPrim> prims_, unbounded_;
+    std::vector<Node> nodes_;
+    std::vector<uint32_t> leaf_prims_;
+    uint64_t mailbox_owner_;
+};
+
+}  // namespace snell
