@@ -209,6 +209,7 @@ lights: [{type: point, position: [3, 6, 5]}]
     Film copy = test::render_text(head + R"(
 objects:
   - type: group
+    bounds: none
     transform: [{rotate_y: 30}, {translate: [1, 0, 0]}]
     children:
       - {type: box, min: [-0.5, 0, -0.5], max: [0.5, 1, 0.5]}
@@ -224,7 +225,10 @@ definitions:
 objects:
   - {type: instance, of: thing, transform: [{rotate_y: 30}, {translate: [1, 0, 0]}]}
 )");
-    EXPECT_EQ(test::max_difference(copy, inst), 0);
+    // The instance's transform is applied to rays rather than to the shapes: equal up to
+    // the last bits of double rounding.
+    EXPECT_LT(test::max_difference(copy, inst), 1e-12);
+    EXPECT_EQ(test::fraction_differing(copy, inst, 1e-12), 0);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
 #include "snell/render/renderer.h"
+#include "snell/scene/instance.h"
 #include "snell/version.h"
 
 namespace {
@@ -77,6 +78,7 @@ int cmd_render(const RenderArgs& a) {
         };
     }
     snell::RenderStats stats;
+    snell::bounds_stats_reset();
     snell::Film film = snell::render(*scene, &stats, progress);
     if (tty) std::fprintf(stderr, "\n");
     snell::write_image(film, out);
@@ -98,6 +100,14 @@ int cmd_render(const RenderArgs& a) {
         std::fprintf(stderr, "accelerator: %s, build %.3f ms, %zu bytes\n",
                      o.accelerator.c_str(), stats.build_seconds * 1e3,
                      scene->aggregate().memory_bytes());
+        snell::BoundsStats bv = snell::bounds_stats_total();
+        for (int k = 1; k < snell::kBoundsKinds; ++k)
+            if (bv.tests[k] > 0)
+                std::fprintf(
+                    stderr, "bounding volume %s: %llu tests, %llu rejections (%.1f%%)\n",
+                    snell::bounds_kind_name(static_cast<snell::BoundsKind>(k)),
+                    (unsigned long long)bv.tests[k], (unsigned long long)bv.rejections[k],
+                    100.0 * bv.rejections[k] / bv.tests[k]);
     }
     return 0;
 }

@@ -80,7 +80,7 @@ bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
     if (!intersect_bounds(bounds_, ray.origin, rc.inv_dir, rc.dir_is_neg, tmin, tmax,
                           &t_enter))
         return found;
-    Mailbox& mail = Mailbox::begin_ray(mailbox_owner_, prims_.size());
+    Mailbox::Scope mail(mailbox_owner_, prims_.size());
     // 3D-DDA set-up: the cell containing the entry point, the t of the next cell boundary
     // on each axis, and the t step between boundaries.
     Point3 p = ray.at(t_enter);
@@ -111,7 +111,7 @@ bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
         size_t c = (size_t(cell[2]) * res_[1] + cell[1]) * res_[0] + cell[0];
         for (uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
             uint32_t i = cell_prims_[k];
-            if (!mail.first_visit(i)) continue;
+            if (!mail->first_visit(i)) continue;
             if (test_primitives<kAnyHit>(shapes_, &prims_[i], 1, rc, tmin, &tmax, hit,
                                          found)) {
                 if (kAnyHit) return true;

@@ -1,11 +1,15 @@
 // Mailboxing (slide 52): a primitive referenced from several voxels is tested once per
-// ray. Each thread keeps, per primitive, the id of the last ray that tested it; a ray id
-// is a per-thread counter, and the mailbox is tied to one accelerator by a process-wide
-// serial number (never by address, which a later accelerator could reuse).
+// ray. Each thread keeps, per accelerator and primitive, the id of the last ray that
+// tested it; ray ids are a per-thread, per-accelerator counter. Accelerators are told
+// apart by a process-wide serial number (never by address, which a later one could
+// reuse), and nested traversals (an instance's grid inside the scene's grid) each keep
+// their own mailbox.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 namespace snell {
@@ -18,21 +22,6 @@ class Mailbox {
         return next++;
     }
 
-    // Starts a ray on `owner`, whose primitives number `n`.
-    static Mailbox& begin_ray(uint64_t owner, size_t n) {
-        thread_local Mailbox box;
-        if (box.owner_ != owner || box.stamp_.size() != n) {
-            box.owner_ = owner;
-            box.stamp_.assign(n, 0);
-            box.ray_ = 0;
-        }
-        if (++box.ray_ == 0) {  // the counter wrapped: forget every stamp
-            std::fill(box.stamp_.begin(), box.stamp_.end(), 0);
-            box.ray_ = 1;
-        }
-        return box;
-    }
-
     // True the first time this ray asks about primitive i.
     bool first_visit(uint32_t i) {
         if (stamp_[i] == ray_) return false;
@@ -40,9 +29,44 @@ class Mailbox {
         return true;
     }
 
+    // The mailbox of `owner` (with `n` primitives) for one ray, on this thread.
+    class Scope {
+      public:
+        Scope(uint64_t owner, size_t n) : box_(acquire(owner, n)) {
+            ++box_.active_;
+            if (++box_.ray_ == 0) {  // the counter wrapped: forget every stamp
+                std::fill(box_.stamp_.begin(), box_.stamp_.end(), 0);
+                box_.ray_ = 1;
+            }
+        }
+        ~Scope() { --box_.active_; }
+        Scope(const Scope&) = delete;
+        Scope& operator=(const Scope&) = delete;
+        Mailbox& operator*() const { return box_; }
+        Mailbox* operator->() const { return &box_; }
+
+      private:
+        Mailbox& box_;
+    };
+
   private:
-    uint64_t owner_ = 0;
+    static Mailbox& acquire(uint64_t owner, size_t n) {
+        thread_local std::unordered_map<uint64_t, std::unique_ptr<Mailbox>> boxes;
+        auto it = boxes.find(owner);
+        if (it == boxes.end()) {
+            // Forget accelerators no traversal on this thread is inside.
+            if (boxes.size() >= 64)
+                for (auto i = boxes.begin(); i != boxes.end();)
+                    i = i->second->active_ ? std::next(i) : boxes.erase(i);
+            it = boxes.emplace(owner, std::make_unique<Mailbox>()).first;
+        }
+        Mailbox& box = *it->second;
+        if (box.stamp_.size() != n) box.stamp_.assign(n, 0), box.ray_ = 0;
+        return box;
+    }
+
     uint32_t ray_ = 0;
+    int active_ = 0;
     std::vector<uint32_t> stamp_;
 };
 

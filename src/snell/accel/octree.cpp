@@ -89,7 +89,7 @@ bool Octree::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const
     if (!intersect_bounds(nodes_[0].box, ray.origin, rc.inv_dir, rc.dir_is_neg, tmin,
                           tmax, &t_root))
         return found;
-    Mailbox& mail = Mailbox::begin_ray(mailbox_owner_, prims_.size());
+    Mailbox::Scope mail(mailbox_owner_, prims_.size());
     struct Entry {
         uint32_t node;
         Real t;
@@ -104,7 +104,7 @@ bool Octree::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const
         if (n.count != kInterior) {
             for (uint32_t k = n.first; k < n.first + n.count; ++k) {
                 uint32_t i = leaf_prims_[k];
-                if (!mail.first_visit(i)) continue;
+                if (!mail->first_visit(i)) continue;
                 if (test_primitives<kAnyHit>(shapes_, &prims_[i], 1, rc, tmin, &tmax, hit,
                                              found)) {
                     if (kAnyHit) return true;

@@ -32,7 +32,8 @@ struct IsectPoint {
     uint32_t shape = kNoShape;  // the primitive: shape and index inside it
     uint32_t prim = 0;
     const Material* material = nullptr;
-    Real error = 0;  // scale of the rounding error in `point`: offsets exceed it
+    Real error = 0;           // scale of the rounding error in `point`: offsets exceed it
+    uint64_t object_key = 0;  // identifies the object across instances (media tracking)
 };
 
 }  // namespace snell

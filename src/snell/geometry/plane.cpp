@@ -52,6 +52,7 @@ void Plane::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const {
     Vector3 d = isect->object_point - point_obj_;
     isect->uv = {dot(d, tu_), dot(d, tv_)};
     isect->shape = id;
+    isect->object_key = id;
     isect->prim = 0;
     isect->material = material;
     isect->error = kOffsetScale * max_abs_component(p);

@@ -12,6 +12,7 @@ void TransformedShape::finish(const Ray&, const ShapeHit& hit, const Point3& p_o
     isect->geometric_normal = normalize(world_from_object_(n_obj));
     isect->normal = isect->geometric_normal;
     isect->shape = id;
+    isect->object_key = id;
     isect->prim = hit.prim;
     isect->material = material;
     Bounds3 b = bounds(0);

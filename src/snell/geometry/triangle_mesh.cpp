@@ -91,6 +91,7 @@ void TriangleMesh::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) cons
     isect->barycentric[2] = b2;
     isect->object_point = object_from_world_(isect->point);
     isect->shape = id;
+    isect->object_key = id;
     isect->prim = hit.prim;
     isect->material =
         face_material_.empty() ? material : materials_[face_material_[hit.prim]];

@@ -6,9 +6,9 @@
 
 namespace snell {
 
-bool MediumStack::contains(uint32_t shape) const {
+bool MediumStack::contains(uint64_t object) const {
     for (int i = 0; i < size_; ++i)
-        if (m_[i].shape == shape) return true;
+        if (m_[i].object == object) return true;
     return false;
 }
 
@@ -20,9 +20,9 @@ void MediumStack::push(const Medium& m) {
     m_[size_++] = m;
 }
 
-void MediumStack::remove(uint32_t shape) {
+void MediumStack::remove(uint64_t object) {
     for (int i = size_ - 1; i >= 0; --i)
-        if (m_[i].shape == shape) {
+        if (m_[i].object == object) {
             for (int j = i + 1; j < size_; ++j) m_[j - 1] = m_[j];
             --size_;
             return;
@@ -55,12 +55,12 @@ Ray spawn(const IsectPoint& isect, const Normal3& side, const Vector3& dir,
 }
 
 // Enters or leaves the medium of `shape` when the ray crosses its surface.
-void cross_interface(MediumStack* media, uint32_t shape, const Material& m,
+void cross_interface(MediumStack* media, uint64_t object, const Material& m,
                      bool entering) {
     if (entering)
-        media->push({shape, m.ior, m.absorption});
+        media->push({object, m.ior, m.absorption});
     else
-        media->remove(shape);
+        media->remove(object);
 }
 
 }  // namespace
@@ -116,15 +116,15 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
         n1 = media.ior();
         n2 = m.ior;
     } else {
-        n1 = media.contains(isect.shape) ? media.ior() : m.ior;
-        behind.remove(isect.shape);
+        n1 = media.contains(isect.object_key) ? media.ior() : m.ior;
+        behind.remove(isect.object_key);
         n2 = behind.ior();
     }
     if (m.transmissive()) {
-        if (entering) cross_interface(&behind, isect.shape, m, true);
+        if (entering) cross_interface(&behind, isect.object_key, m, true);
         if (touching) {
             bool oe = dot(d, touching->geometric_normal) < 0;
-            cross_interface(&behind, touching->shape, *touching->material, oe);
+            cross_interface(&behind, touching->object_key, *touching->material, oe);
             if (!entering) n1 = media.ior();
         }
         n2 = behind.ior();

@@ -29,7 +29,7 @@ class MediumStack {
   public:
     static constexpr int kCapacity = 16;
     struct Medium {
-        uint32_t shape;
+        uint64_t object;  // IsectPoint::object_key
         double ior;
         Color absorption;
     };
@@ -38,9 +38,9 @@ class MediumStack {
         static const Color kNone{0};
         return size_ ? m_[size_ - 1].absorption : kNone;
     }
-    bool contains(uint32_t shape) const;
+    bool contains(uint64_t object) const;
     void push(const Medium& m);  // a full stack drops its outermost entry
-    void remove(uint32_t shape);
+    void remove(uint64_t object);
     int size() const { return size_; }
 
   private:

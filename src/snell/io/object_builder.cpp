@@ -11,6 +11,7 @@
 #include "snell/geometry/triangle_mesh.h"
 #include "snell/image/image_io.h"
 #include "snell/io/mesh_io.h"
+#include "snell/scene/instance.h"
 
 namespace snell {
 namespace fs = std::filesystem;
@@ -258,13 +259,30 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
     } else if (type == "triangle" || type == "mesh") {
         build_mesh(q, xf, mat);
     } else if (type == "group") {
-        q.choice("bounds", "aabb", {"none", "sphere", "aabb", "obb", "slabs"});
+        BoundsKind kind = read_bounds(q, "aabb");
         YAML::Node children = q.require("children");
         if (!children.IsSequence())
             fail_at(src, children,
                     "group.children: expected a list of objects, found " +
                         describe(children));
-        for (const YAML::Node& c : children) build_object(src, c, xf, mat, depth + 1);
+        if (kind == BoundsKind::kNone) {
+            // No bounding volume: the children join the parent's list, transforms
+            // composed.
+            for (const YAML::Node& c : children) build_object(src, c, xf, mat, depth + 1);
+        } else {
+            // A node of the hierarchy: its children in its own frame, behind its volume.
+            auto* outer = target_;
+            std::vector<std::unique_ptr<Shape>> inner;
+            target_ = &inner;
+            for (const YAML::Node& c : children)
+                build_object(src, c, Transform(), mat, depth + 1);
+            target_ = outer;
+            if (!inner.empty()) {
+                auto proto = std::make_shared<Prototype>(std::move(inner));
+                scene_->prototypes.push_back(proto);
+                shape = std::make_unique<Instance>(proto, xf, kind);
+            }
+        }
     } else if (type == "instance") {
         YAML::Node of = q.require("of");
         std::string def = q.string("of");
@@ -278,16 +296,49 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
             fail_at(
                 src, of,
                 "instance loop: definition '" + def + "' contains an instance of itself");
-        definitions_open_.push_back(def);
-        build_object(it->second.src, it->second.value, xf, mat, depth + 1);
-        definitions_open_.pop_back();
+        BoundsKind kind = read_bounds(q, "aabb");
+        // One prototype per definition and inherited material, shared by every instance:
+        // its acceleration structure is built once.
+        auto key = std::make_pair(def, mat);
+        auto found = prototypes_.find(key);
+        if (found == prototypes_.end()) {
+            definitions_open_.push_back(def);
+            auto* outer = target_;
+            std::vector<std::unique_ptr<Shape>> inner;
+            target_ = &inner;
+            build_object(it->second.src, it->second.value, Transform(), mat, depth + 1);
+            target_ = outer;
+            definitions_open_.pop_back();
+            auto proto = std::make_shared<Prototype>(std::move(inner));
+            scene_->prototypes.push_back(proto);
+            found = prototypes_.emplace(key, proto).first;
+        }
+        if (!found->second->shapes().empty())
+            shape = std::make_unique<Instance>(found->second, xf, kind);
     }
     q.finish();
     if (shape) {
-        shape->material = mat;
+        if (!shape->material) shape->material = mat;
         shape->name = name;
-        scene_->add_shape(std::move(shape));
+        add(std::move(shape));
     }
+}
+
+void ObjectBuilder::add(std::unique_ptr<Shape> shape) {
+    if (!shape->material) shape->material = scene_->default_material();
+    if (target_)
+        target_->push_back(std::move(shape));
+    else
+        scene_->add_shape(std::move(shape));
+}
+
+BoundsKind ObjectBuilder::read_bounds(Params& q, const std::string& def) {
+    std::string b = q.choice("bounds", def, {"none", "sphere", "aabb", "obb", "slabs"});
+    if (b == "none") return BoundsKind::kNone;
+    if (b == "sphere") return BoundsKind::kSphere;
+    if (b == "obb") return BoundsKind::kObb;
+    if (b == "slabs") return BoundsKind::kSlabs;
+    return BoundsKind::kAabb;
 }
 
 void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* mat) {
@@ -396,7 +447,7 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
     auto shape = std::make_unique<TriangleMesh>(xf, std::move(mesh));
     shape->material = mat;
     shape->name = q.string("name", "");
-    scene_->add_shape(std::move(shape));
+    add(std::move(shape));
 }
 
 }  // namespace snell

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "snell/io/params.h"
+#include "snell/scene/instance.h"
 #include "snell/scene/scene.h"
 
 namespace snell {
@@ -37,12 +38,18 @@ class ObjectBuilder {
                                           const std::string& what, bool allow_texture);
     Transform read_transform(const Source& src, const YAML::Node& node);
     void build_mesh(Params& p, const Transform& xf, const Material* mat);
+    // Adds a built shape to the list being filled: the scene's, or a prototype's.
+    void add(std::unique_ptr<Shape> shape);
+    BoundsKind read_bounds(Params& q, const std::string& def);
 
     Scene* scene_;
     std::map<std::string, Named> material_nodes_, definition_nodes_;
     std::map<std::string, std::shared_ptr<Material>> materials_;
     std::map<std::string, std::shared_ptr<const Image>> images_;
-    std::vector<std::string> definitions_open_;  // instance loop detection
+    std::vector<std::string> definitions_open_;              // instance loop detection
+    std::vector<std::unique_ptr<Shape>>* target_ = nullptr;  // null: the scene itself
+    std::map<std::pair<std::string, const Material*>, std::shared_ptr<Prototype>>
+        prototypes_;
 };
 
 }  // namespace snell

@@ -227,6 +227,7 @@ TEST(SceneLoader, GroupsComposeTransformsAndInheritMaterials) {
 materials: {red: {color: [1, 0, 0]}, blue: {color: [0, 0, 1]}}
 objects:
   - type: group
+    bounds: none
     material: red
     transform: [{translate: [10, 0, 0]}]
     children:

@@ -24,6 +24,8 @@ const Material* Scene::default_material() {
 bool Scene::prepare() {
     camera_ = Camera(camera_desc, options.width, options.height);
     auto start = std::chrono::steady_clock::now();
+    for (const auto& p : prototypes)
+        if (!p->build(options.accelerator)) return false;
     aggregate_ = make_aggregate(options.accelerator, shape_ptrs_);
     build_seconds_ =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

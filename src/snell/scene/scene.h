@@ -10,6 +10,7 @@
 #include "snell/camera/camera.h"
 #include "snell/geometry/shape.h"
 #include "snell/lights/light.h"
+#include "snell/scene/instance.h"
 #include "snell/scene/render_options.h"
 #include "snell/shading/material.h"
 
@@ -22,6 +23,8 @@ class Scene {
     CameraDesc camera_desc;
     std::vector<std::unique_ptr<Light>> lights;
     std::vector<std::shared_ptr<Material>> materials;  // keeps every material alive
+    // Contents of groups and definitions; prepare() builds their accelerators too.
+    std::vector<std::shared_ptr<Prototype>> prototypes;
 
     // Takes ownership; sets the shape's id.
     Shape* add_shape(std::unique_ptr<Shape> shape);
