@@ -4,6 +4,7 @@ namespace snell {
 
 PrimitiveSet::PrimitiveSet(const std::vector<const Shape*>& s) : shapes(s) {
     for (const Shape* shape : shapes) {
+        if (!shape) continue;  // a table may leave slots empty (CSG children)
         uint32_t n = shape->primitive_count();
         for (uint32_t i = 0; i < n; ++i) {
             FlatPrim p{};

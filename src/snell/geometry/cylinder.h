@@ -20,6 +20,7 @@ class Cylinder final : public TransformedShape {
     bool intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax,
                    ShapeHit* hit) const override;
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
+    bool closed() const override { return capped_; }
 
   private:
     Real radius_, height_;
@@ -41,6 +42,7 @@ class Cone final : public TransformedShape {
     bool intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax,
                    ShapeHit* hit) const override;
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
+    bool closed() const override { return capped_; }
 
   private:
     Real radius_, height_;

@@ -16,6 +16,8 @@ class Plane final : public Shape {
                    ShapeHit* hit) const override;
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
     bool flat() const override { return true; }
+    bool closed() const override { return true; }  // the half-space behind the normal
+    bool behind(const Point3& p) const { return dot(p - point_, normal_) < 0; }
 
   private:
     Transform object_from_world_;

@@ -31,6 +31,8 @@ class Shape {
     virtual void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const = 0;
     // A flat primitive can never be hit again by a ray leaving it (slide 42).
     virtual bool flat() const { return false; }
+    // A closed solid (or a plane, bounding a half-space): it can be a CSG child.
+    virtual bool closed() const { return false; }
     // Number of triangles (for statistics).
     virtual uint64_t triangle_count() const { return 0; }
     // For a triangle primitive: its vertices, so accelerators can flatten it and test it

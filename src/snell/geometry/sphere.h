@@ -18,6 +18,7 @@ class Sphere final : public TransformedShape {
     bool intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax,
                    ShapeHit* hit) const override;
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
+    bool closed() const override { return true; }
 
   private:
     Point3 center_;

@@ -1,5 +1,7 @@
 #include "snell/geometry/triangle_mesh.h"
 
+#include <algorithm>
+
 #include "snell/geometry/triangle.h"
 
 namespace snell {
@@ -38,6 +40,22 @@ TriangleMesh::TriangleMesh(const Transform& world_from_object, MeshData data)
         normals_.push_back(length_squared(w) > 0 ? normalize(w) : w);
     }
     extent_ = b.empty() ? 0 : length(b.diagonal());
+    // Watertight: every undirected edge used by exactly two triangles.
+    std::vector<uint64_t> edges;
+    edges.reserve(indices_.size() * 3);
+    for (const auto& f : indices_)
+        for (int k = 0; k < 3; ++k) {
+            uint64_t a = f[k], c = f[(k + 1) % 3];
+            edges.push_back(std::min(a, c) << 32 | std::max(a, c));
+        }
+    std::sort(edges.begin(), edges.end());
+    closed_ = !edges.empty();
+    for (size_t i = 0; i < edges.size() && closed_;) {
+        size_t j = i;
+        while (j < edges.size() && edges[j] == edges[i]) ++j;
+        closed_ = j - i == 2;
+        i = j;
+    }
 }
 
 Bounds3 TriangleMesh::bounds(uint32_t prim) const {

@@ -37,6 +37,8 @@ class TriangleMesh final : public Shape {
                    ShapeHit* hit) const override;
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
     bool flat() const override { return true; }
+    // Closed when every edge is shared by exactly two triangles (a CSG child then).
+    bool closed() const override { return closed_; }
     uint64_t triangle_count() const override { return indices_.size(); }
     bool triangle(uint32_t prim, Point3* v) const override {
         for (int k = 0; k < 3; ++k) v[k] = positions_[indices_[prim][k]];
@@ -55,6 +57,7 @@ class TriangleMesh final : public Shape {
     std::vector<uint32_t> face_material_;
     std::vector<const Material*> materials_;
     Real extent_ = 0;
+    bool closed_ = false;
 };
 
 }  // namespace snell

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "snell/geometry/box.h"
+#include "snell/geometry/csg.h"
 #include "snell/geometry/cylinder.h"
 #include "snell/geometry/disk.h"
 #include "snell/geometry/plane.h"
@@ -25,9 +26,8 @@ const std::vector<std::string> kObjectTypes = {
     "cone",       "disk",     "torus", "group",    "union",      "intersection",
     "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches"};
 // Types of the contract that later issues implement.
-const std::vector<std::string> kNotYet = {"torus",      "union",         "intersection",
-                                          "difference", "blob",          "julia",
-                                          "mandelbulb", "bezier_patches"};
+const std::vector<std::string> kNotYet = {"torus", "blob", "julia", "mandelbulb",
+                                          "bezier_patches"};
 
 std::vector<std::string> keys_of(const std::map<std::string, auto>& m) {
     std::vector<std::string> k;
@@ -259,7 +259,9 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
     } else if (type == "triangle" || type == "mesh") {
         build_mesh(q, xf, mat);
     } else if (type == "group") {
+        // Inside CSG a group is the union of its members: no separate hierarchy node.
         BoundsKind kind = read_bounds(q, "aabb");
+        if (in_csg_) kind = BoundsKind::kNone;
         YAML::Node children = q.require("children");
         if (!children.IsSequence())
             fail_at(src, children,
@@ -283,6 +285,42 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
                 shape = std::make_unique<Instance>(proto, xf, kind);
             }
         }
+    } else if (type == "union" || type == "intersection" || type == "difference") {
+        YAML::Node children = q.require("children");
+        if (!children.IsSequence() || children.size() == 0)
+            fail_at(src, children,
+                    type + ".children: expected a list of one or more solids, found " +
+                        describe(children));
+        std::vector<std::unique_ptr<Shape>> solids;
+        for (const YAML::Node& c : children) {
+            // Each child in its own list, so that it can be checked and named.
+            auto* outer = target_;
+            bool outer_csg = in_csg_;
+            std::vector<std::unique_ptr<Shape>> built;
+            target_ = &built;
+            in_csg_ = true;
+            build_object(src, c, xf, mat, depth + 1);
+            target_ = outer;
+            in_csg_ = outer_csg;
+            for (const auto& s : built)
+                if (!s->closed())
+                    fail_at(
+                        src, c,
+                        type + ": a " + s->type_name() +
+                            " is not a closed solid, so it cannot be a CSG child (use a "
+                            "sphere, box, capped cylinder or cone, closed mesh, plane or "
+                            "CSG node)");
+            if (built.size() == 1) {
+                solids.push_back(std::move(built[0]));
+            } else if (!built.empty()) {  // a group: the union of its members
+                solids.push_back(std::make_unique<Csg>(CsgOp::kUnion, std::move(built)));
+                solids.back()->material = mat;
+            }
+        }
+        CsgOp op = type == "union"          ? CsgOp::kUnion
+                   : type == "intersection" ? CsgOp::kIntersection
+                                            : CsgOp::kDifference;
+        shape = std::make_unique<Csg>(op, std::move(solids));
     } else if (type == "instance") {
         YAML::Node of = q.require("of");
         std::string def = q.string("of");

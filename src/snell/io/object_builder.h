@@ -48,6 +48,7 @@ class ObjectBuilder {
     std::map<std::string, std::shared_ptr<const Image>> images_;
     std::vector<std::string> definitions_open_;              // instance loop detection
     std::vector<std::unique_ptr<Shape>>* target_ = nullptr;  // null: the scene itself
+    bool in_csg_ = false;                                    // building a CSG child
     std::map<std::pair<std::string, const Material*>, std::shared_ptr<Prototype>>
         prototypes_;
 };

@@ -1,0 +1,206 @@
+#include "snell/geometry/csg.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "snell/geometry/cylinder.h"
+#include "snell/geometry/plane.h"
+
+namespace snell {
+
+bool is_closed_solid(const Shape& s) { return s.closed(); }
+
+Csg::Csg(CsgOp op, std::vector<std::unique_ptr<Shape>> children) : op_(op) {
+    for (size_t i = 0; i < children.size(); ++i) {
+        Child c;
+        c.shape = std::move(children[i]);
+        c.shape->id = static_cast<uint32_t>(i);
+        ptrs_.push_back(c.shape.get());
+        children_.push_back(std::move(c));
+    }
+    bool first = true;
+    for (Child& c : children_) {
+        c.csg = dynamic_cast<const Csg*>(c.shape.get());
+        if (c.shape->primitive_count() > 1) {
+            // A BVH over this child alone; aggregates index shapes by id, so the table
+            // holds this child at its own index and nothing else.
+            std::vector<const Shape*> one(ptrs_.size(), nullptr);
+            one[c.shape->id] = c.shape.get();
+            c.accel = make_aggregate("bvh", one);
+        }
+        for (uint32_t p = 0; p < c.shape->primitive_count(); ++p) {
+            Bounds3 b = c.shape->bounds(p);
+            if (!b.is_finite()) c.unbounded = true;
+            c.bounds.extend(b);
+        }
+        if (c.unbounded)
+            c.bounds = Bounds3({-kInfinity, -kInfinity, -kInfinity},
+                               {kInfinity, kInfinity, kInfinity});
+        // The node's bounds: union of all, common part of all, or the first child's.
+        if (op_ == CsgOp::kUnion || first) {
+            bounds_ = first ? c.bounds : unite(bounds_, c.bounds);
+        } else if (op_ == CsgOp::kIntersection) {
+            bounds_.lo = max(bounds_.lo, c.bounds.lo);
+            bounds_.hi = min(bounds_.hi, c.bounds.hi);
+        }
+        first = false;
+    }
+}
+
+uint64_t Csg::triangle_count() const {
+    uint64_t n = 0;
+    for (const Child& c : children_) n += c.shape->triangle_count();
+    return n;
+}
+
+void Csg::child_crossings(const Child& c, const Ray& ray, std::vector<Crossing>* out,
+                          bool* inside_start) const {
+    if (c.csg) {
+        c.csg->crossings(ray, out, inside_start);
+        // The inner node fills (and flips) its own surfaces; here they are the child's.
+        for (Crossing& x : *out)
+            x.hit.shape = c.shape->id, x.hit.prim = 0, x.flip = false;
+        return;
+    }
+    *inside_start = false;
+    if (c.unbounded) {
+        // A plane bounds the half-space behind its normal: a line running along the
+        // normal starts inside it.
+        ShapeHit h;
+        if (c.shape->intersect(ray, 0, -kInfinity, kInfinity, &h)) {
+            IsectPoint i;
+            c.shape->fill(ray, h, &i);
+            *inside_start = dot(ray.direction, i.geometric_normal) > 0;
+            h.shape = c.shape->id;
+            out->push_back({h.t, h});
+        } else if (auto* plane = dynamic_cast<const Plane*>(c.shape.get())) {
+            // Parallel to the plane: inside or outside all along.
+            *inside_start = plane->behind(ray.origin);
+        }
+        return;
+    }
+    // Every surface point along the line, from -inf: each search starts just past the
+    // previous point. A closed surface alternates entry and exit (crossing parity); two
+    // triangles sharing the edge a ray passes through report one point, as they should.
+    Real tmin = -kInfinity;
+    for (int guard = 0; guard < 4096; ++guard) {
+        ShapeHit h;
+        bool found = c.accel ? c.accel->intersect(ray, tmin, kInfinity, &h)
+                             : c.shape->intersect(ray, 0, tmin, kInfinity, &h);
+        if (!found) break;
+        h.shape = c.shape->id;
+        out->push_back({h.t, h});
+        tmin = h.t;
+    }
+}
+
+bool Csg::combine(const std::vector<char>& in) const {
+    switch (op_) {
+        case CsgOp::kUnion:
+            return std::find(in.begin(), in.end(), 1) != in.end();
+        case CsgOp::kIntersection:
+            return std::find(in.begin(), in.end(), 0) == in.end();
+        case CsgOp::kDifference:
+            return in[0] && std::find(in.begin() + 1, in.end(), 1) == in.end();
+    }
+    return false;
+}
+
+void Csg::crossings(const Ray& ray, std::vector<Crossing>* out,
+                    bool* inside_start) const {
+    out->clear();
+    // Children whose bounds the line misses contribute nothing but "outside".
+    std::vector<Crossing> all, mine;
+    std::vector<char> inside(children_.size(), 0);
+    Vector3 inv(1 / ray.direction.x, 1 / ray.direction.y, 1 / ray.direction.z);
+    int neg[3] = {inv.x < 0, inv.y < 0, inv.z < 0};
+    for (size_t i = 0; i < children_.size(); ++i) {
+        const Child& c = children_[i];
+        Real te;
+        if (!c.unbounded &&
+            !intersect_bounds(c.bounds, ray.origin, inv, neg, -kInfinity, kInfinity, &te))
+            continue;
+        mine.clear();
+        bool start = false;
+        child_crossings(c, ray, &mine, &start);
+        inside[i] = start;
+        all.insert(all.end(), mine.begin(), mine.end());
+    }
+    std::sort(all.begin(), all.end(), [](const Crossing& a, const Crossing& b) {
+        return a.t < b.t || (a.t == b.t && a.hit.shape < b.hit.shape);
+    });
+    bool state = combine(inside);
+    *inside_start = state;
+    // Points at one t are applied together before classifying (A u A, A - A).
+    for (size_t i = 0; i < all.size();) {
+        size_t j = i;
+        while (j < all.size() && all[j].t == all[i].t) {
+            inside[all[j].hit.shape] ^= 1;
+            ++j;
+        }
+        bool now = combine(inside);
+        if (now != state) {
+            // SURFACE: the result's boundary. Which of the points at this t is it? The
+            // first whose child's change alone flips the result.
+            size_t pick = i;
+            for (size_t k = i; k < j; ++k) {
+                std::vector<char> before = inside;
+                for (size_t m = i; m < j; ++m)
+                    if (m != k) before[all[m].hit.shape] ^= 1;
+                before[all[k].hit.shape] ^= 1;
+                if (combine(before) != now) {
+                    pick = k;
+                    break;
+                }
+            }
+            Crossing x = all[pick];
+            // A subtracted child's surface faces into the result: flip its normal.
+            bool subtracted = op_ == CsgOp::kDifference && x.hit.shape != 0;
+            x.flip = x.flip != subtracted;
+            out->push_back(x);
+            state = now;
+        }
+        i = j;
+    }
+}
+
+bool Csg::intersect(const Ray& ray, uint32_t, Real tmin, Real tmax, ShapeHit* hit) const {
+    std::vector<Crossing> xs;
+    bool start;
+    crossings(ray, &xs, &start);
+    for (const Crossing& x : xs)
+        if (x.t > tmin && x.t < tmax) {
+            hit->t = x.t;
+            hit->u = hit->v = 0;
+            return true;
+        }
+    return false;
+}
+
+void Csg::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const {
+    std::vector<Crossing> xs;
+    bool start;
+    crossings(ray, &xs, &start);
+    const Crossing* best = nullptr;
+    for (const Crossing& x : xs)
+        if (!best || std::abs(x.t - hit.t) < std::abs(best->t - hit.t)) best = &x;
+    const Child& c = children_[best->hit.shape];
+    if (c.csg) {
+        ShapeHit inner = best->hit;
+        inner.shape = c.shape->id;
+        c.shape->fill(ray, inner, isect);
+    } else {
+        c.shape->fill(ray, best->hit, isect);
+    }
+    if (best->flip) {
+        isect->normal = -isect->normal;
+        isect->geometric_normal = -isect->geometric_normal;
+    }
+    if (!isect->material) isect->material = material;
+    isect->t = hit.t;
+    isect->shape = id;
+    isect->prim = 0;
+    isect->object_key = id;
+}
+
+}  // namespace snell
