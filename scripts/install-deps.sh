@@ -13,6 +13,7 @@ packages=(
   libgtest-dev           # tests
   libbenchmark-dev       # bench/
   libembree-dev          # bench/: Embree 3 as the ray-casting yardstick
+  python3                # bench/: scene generators
 )
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi

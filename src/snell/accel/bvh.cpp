@@ -2,6 +2,10 @@
 
 #include <tbb/task_group.h>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,7 +16,9 @@ namespace {
 
 constexpr int kBins = 32;
 constexpr uint32_t kMaxLeaf = 8;
-constexpr Real kTraversalCost = 0.25;      // relative to one primitive test
+constexpr Real kTraversalCost =
+    1.0;  // relative to one primitive test     // relative to one primitive test     //
+          // relative to one primitive test      // relative to one primitive test
 constexpr uint32_t kParallelGrain = 4096;  // subtrees smaller than this build serially
 constexpr int kMaxSahDepth = 48;
 
@@ -146,6 +152,59 @@ struct Builder {
     }
 };
 
+// The per-ray part of the node test: origin, reciprocal direction, and for each axis
+// which of a node's two bounds is met first.
+struct BoxRay {
+    Real o[3], inv[3];
+    int near[3];  // 0: lo is near, 1: hi is near
+    BoxRay(const Point3& origin, const Vector3& inv_dir, const int* neg) {
+        for (int a = 0; a < 3; ++a)
+            o[a] = origin[a], inv[a] = inv_dir[a], near[a] = neg[a];
+    }
+};
+
+// Slab tests of a node's two children, in double from the float boxes: entry and exit
+// distances clipped to [tmin, tmax]; a child is entered when t0 <= t1. The exit is
+// widened by a few ulps so that rounding never rejects a box the ray touches, and a NaN
+// (an axis-parallel ray on a slab plane) keeps the running bound.
+[[gnu::always_inline]] inline void slab_test_2(const Bvh::Node& nd, const BoxRay& r,
+                                               Real tmin, Real tmax, Real t0[2],
+                                               Real t1[2]) {
+    constexpr Real kWiden = 1 + 4 * std::numeric_limits<Real>::epsilon();
+#ifdef __SSE2__
+    __m128d a = _mm_set1_pd(tmin), b = _mm_set1_pd(tmax);
+    for (int ax = 0; ax < 3; ++ax) {
+        const float* nearp = r.near[ax] ? nd.hi[ax] : nd.lo[ax];
+        const float* farp = r.near[ax] ? nd.lo[ax] : nd.hi[ax];
+        __m128d n = _mm_cvtps_pd(
+            _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(nearp))));
+        __m128d f = _mm_cvtps_pd(
+            _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(farp))));
+        __m128d o = _mm_set1_pd(r.o[ax]), inv = _mm_set1_pd(r.inv[ax]);
+        __m128d tn = _mm_mul_pd(_mm_sub_pd(n, o), inv);
+        __m128d tf = _mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f, o), inv), _mm_set1_pd(kWiden));
+        a = _mm_max_pd(tn, a);  // maxpd returns its second operand when either is NaN
+        b = _mm_min_pd(tf, b);
+    }
+    _mm_storeu_pd(t0, a);
+    _mm_storeu_pd(t1, b);
+#else
+    for (int c = 0; c < 2; ++c) {
+        Real a = tmin, b = tmax;
+        for (int ax = 0; ax < 3; ++ax) {
+            Real lo = r.near[ax] ? nd.hi[ax][c] : nd.lo[ax][c];
+            Real hi = r.near[ax] ? nd.lo[ax][c] : nd.hi[ax][c];
+            Real tn = (lo - r.o[ax]) * r.inv[ax],
+                 tf = (hi - r.o[ax]) * r.inv[ax] * kWiden;
+            a = tn > a ? tn : a;
+            b = tf < b ? tf : b;
+        }
+        t0[c] = a;
+        t1[c] = b;
+    }
+#endif
+}
+
 }  // namespace
 
 Bvh::Bvh(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
@@ -189,10 +248,7 @@ bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
     if (!intersect_bounds(root_bounds_, ray.origin, rc.inv_dir, rc.dir_is_neg, tmin, tmax,
                           &t_enter))
         return found;
-    constexpr Real kWiden = 1 + 4 * std::numeric_limits<Real>::epsilon();
-    const Point3& o = ray.origin;
-    const Vector3& inv = rc.inv_dir;
-    const int* neg = rc.dir_is_neg;
+    const BoxRay boxray(ray.origin, rc.inv_dir, rc.dir_is_neg);
     // Depth is below 48 + log2(2^32) = 80 (see kMaxSahDepth).
     constexpr int kStackSize = 96;
     struct Entry {
@@ -211,22 +267,9 @@ bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
             }
         } else {
             const Node& nd = nodes_[cur.index];
-            // Both children's slab tests.
+            // Both children's slab tests at once.
             Real t0[2], t1[2];
-            for (int c = 0; c < 2; ++c) {
-                Real a = tmin, b = tmax;
-                for (int ax = 0; ax < 3; ++ax) {
-                    Real lo = neg[ax] ? nd.hi[ax][c] : nd.lo[ax][c];
-                    Real hi = neg[ax] ? nd.lo[ax][c] : nd.hi[ax][c];
-                    // max/min that keep the running bound on NaN (0 * inf).
-                    Real tn = (lo - o[ax]) * inv[ax],
-                         tf = (hi - o[ax]) * inv[ax] * kWiden;
-                    a = tn > a ? tn : a;
-                    b = tf < b ? tf : b;
-                }
-                t0[c] = a;
-                t1[c] = b;
-            }
+            slab_test_2(nd, boxray, tmin, tmax, t0, t1);
             bool h0 = t0[0] <= t1[0], h1 = t0[1] <= t1[1];
             if (h0 && h1) {
                 int near = t0[1] < t0[0];

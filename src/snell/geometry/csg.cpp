@@ -45,6 +45,67 @@ Csg::Csg(CsgOp op, std::vector<std::unique_ptr<Shape>> children) : op_(op) {
         }
         first = false;
     }
+    std::vector<uint32_t> ids;
+    for (uint32_t i = 0; i < children_.size(); ++i)
+        (children_[i].unbounded ? unbounded_ids_ : ids).push_back(i);
+    if (!ids.empty()) build_tree(ids, 0, static_cast<uint32_t>(ids.size()));
+}
+
+uint32_t Csg::build_tree(std::vector<uint32_t>& ids, uint32_t begin, uint32_t end) {
+    uint32_t index = static_cast<uint32_t>(tree_.size());
+    tree_.push_back({});
+    Bounds3 box, centres;
+    for (uint32_t i = begin; i < end; ++i) {
+        box.extend(children_[ids[i]].bounds);
+        centres.extend(children_[ids[i]].bounds.centroid());
+    }
+    if (end - begin <= 4) {
+        tree_[index].box = box;
+        tree_[index].first = static_cast<uint32_t>(tree_ids_.size());
+        tree_[index].count = end - begin;
+        tree_ids_.insert(tree_ids_.end(), ids.begin() + begin, ids.begin() + end);
+        return index;
+    }
+    int axis = centres.max_extent();
+    uint32_t mid = (begin + end) / 2;
+    std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
+                     [&](uint32_t a, uint32_t b) {
+                         return children_[a].bounds.centroid()[axis] <
+                                children_[b].bounds.centroid()[axis];
+                     });
+    uint32_t l = build_tree(ids, begin, mid);
+    uint32_t r = build_tree(ids, mid, end);
+    tree_[index].box = box;
+    tree_[index].left = l;
+    tree_[index].right = r;
+    return index;
+}
+
+void Csg::children_on_line(const Ray& ray, std::vector<uint32_t>* out) const {
+    out->assign(unbounded_ids_.begin(), unbounded_ids_.end());
+    if (tree_.empty()) return;
+    Vector3 inv(1 / ray.direction.x, 1 / ray.direction.y, 1 / ray.direction.z);
+    int neg[3] = {inv.x < 0, inv.y < 0, inv.z < 0};
+    uint32_t stack[64];
+    int sp = 0;
+    stack[sp++] = 0;
+    while (sp > 0) {
+        const TreeNode& n = tree_[stack[--sp]];
+        Real te;
+        if (!intersect_bounds(n.box, ray.origin, inv, neg, -kInfinity, kInfinity, &te))
+            continue;
+        if (n.count > 0) {
+            for (uint32_t k = n.first; k < n.first + n.count; ++k) {
+                uint32_t c = tree_ids_[k];
+                if (n.count == 1 || intersect_bounds(children_[c].bounds, ray.origin, inv,
+                                                     neg, -kInfinity, kInfinity, &te))
+                    out->push_back(c);
+            }
+        } else {
+            stack[sp++] = n.left;
+            stack[sp++] = n.right;
+        }
+    }
 }
 
 uint64_t Csg::triangle_count() const {
@@ -94,14 +155,16 @@ void Csg::child_crossings(const Child& c, const Ray& ray, std::vector<Crossing>*
     }
 }
 
-bool Csg::combine(const std::vector<char>& in) const {
+// The operation on the children's inside states, from how many are inside and whether
+// the first is: O(1) per point, whatever the number of children.
+bool Csg::combine(size_t inside, bool first_inside) const {
     switch (op_) {
         case CsgOp::kUnion:
-            return std::find(in.begin(), in.end(), 1) != in.end();
+            return inside > 0;
         case CsgOp::kIntersection:
-            return std::find(in.begin(), in.end(), 0) == in.end();
+            return inside == children_.size();
         case CsgOp::kDifference:
-            return in[0] && std::find(in.begin() + 1, in.end(), 1) == in.end();
+            return first_inside && inside == 1;
     }
     return false;
 }
@@ -109,46 +172,49 @@ bool Csg::combine(const std::vector<char>& in) const {
 void Csg::crossings(const Ray& ray, std::vector<Crossing>* out,
                     bool* inside_start) const {
     out->clear();
-    // Children whose bounds the line misses contribute nothing but "outside".
+    // Children whose boxes the line misses are outside all along it.
     std::vector<Crossing> all, mine;
+    std::vector<uint32_t> on_line;
+    children_on_line(ray, &on_line);
     std::vector<char> inside(children_.size(), 0);
-    Vector3 inv(1 / ray.direction.x, 1 / ray.direction.y, 1 / ray.direction.z);
-    int neg[3] = {inv.x < 0, inv.y < 0, inv.z < 0};
-    for (size_t i = 0; i < children_.size(); ++i) {
-        const Child& c = children_[i];
-        Real te;
-        if (!c.unbounded &&
-            !intersect_bounds(c.bounds, ray.origin, inv, neg, -kInfinity, kInfinity, &te))
-            continue;
+    size_t count = 0;
+    for (uint32_t i : on_line) {
         mine.clear();
         bool start = false;
-        child_crossings(c, ray, &mine, &start);
+        child_crossings(children_[i], ray, &mine, &start);
         inside[i] = start;
+        count += start;
         all.insert(all.end(), mine.begin(), mine.end());
     }
     std::sort(all.begin(), all.end(), [](const Crossing& a, const Crossing& b) {
         return a.t < b.t || (a.t == b.t && a.hit.shape < b.hit.shape);
     });
-    bool state = combine(inside);
+    bool state = combine(count, inside[0]);
     *inside_start = state;
     // Points at one t are applied together before classifying (A u A, A - A).
     for (size_t i = 0; i < all.size();) {
-        size_t j = i;
+        size_t j = i, before = count;
+        bool first_before = inside[0];
         while (j < all.size() && all[j].t == all[i].t) {
-            inside[all[j].hit.shape] ^= 1;
+            char& in = inside[all[j].hit.shape];
+            count += in ? -1 : 1;
+            in ^= 1;
             ++j;
         }
-        bool now = combine(inside);
+        bool now = combine(count, inside[0]);
         if (now != state) {
-            // SURFACE: the result's boundary. Which of the points at this t is it? The
-            // first whose child's change alone flips the result.
+            // SURFACE: the result's boundary. Of the points at this t, the surface is the
+            // first whose change alone changes the result.
             size_t pick = i;
             for (size_t k = i; k < j; ++k) {
-                std::vector<char> before = inside;
-                for (size_t m = i; m < j; ++m)
-                    if (m != k) before[all[m].hit.shape] ^= 1;
-                before[all[k].hit.shape] ^= 1;
-                if (combine(before) != now) {
+                uint32_t c = all[k].hit.shape;
+                // State of child c before this group: toggled back by its own points.
+                size_t own = 0;
+                for (size_t m = i; m < j; ++m) own += all[m].hit.shape == c;
+                bool c_before = (own % 2) ? !inside[c] : inside[c];
+                size_t n = before + (c_before ? -1 : 1);
+                bool first = c == 0 ? !c_before : first_before;
+                if (combine(n, first) != state) {
                     pick = k;
                     break;
                 }

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "snell/geometry/box.h"
 #include "snell/geometry/cylinder.h"
 #include "snell/geometry/sphere.h"
@@ -237,6 +239,34 @@ objects:
         EXPECT_EQ(i.material->color->evaluate(i), expect);
         EXPECT_GT(i.geometric_normal.z, 0);  // out of the result, toward the viewer
     }
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+TEST(Csg, AThousandChildUnionRendersLikeItsSpheres) {
+    // Disjoint spheres: their union is the spheres themselves.
+    std::ostringstream spheres;
+    Rng rng(95);
+    for (int i = 0; i < 1000; ++i)
+        spheres << "      - {type: sphere, radius: 0.04, center: [" << (i % 40) * 0.1 - 2
+                << ", " << (i / 40) * 0.1 - 1.2 << ", " << 0.3 * rng.uniform() << "]}\n";
+    std::string head = R"(version: 1
+image: {width: 64, height: 48}
+camera: {position: [0, 0, 5], look_at: [0, 0, 0], fov: 60}
+lights: [{type: point, position: [2, 3, 5]}]
+objects:
+)";
+    Film csg =
+        test::render_text(head + "  - type: union\n    children:\n" + spheres.str());
+    std::string flat = spheres.str();
+    for (size_t p; (p = flat.find("      - ")) != std::string::npos;)
+        flat.replace(p, 8, "  - ");
+    Film plain = test::render_text(head + flat);
+    EXPECT_LT(test::max_difference(csg, plain), 1e-9);
 }
 
 }  // namespace

@@ -14,6 +14,8 @@ tbb::enumerable_thread_specific<BoundsStats>& stats() {
     return s;
 }
 
+constexpr size_t kMaxHull = 256;
+
 // Kay and Kajiya's seven slab normals: the axes and the four cube diagonals.
 const Vector3 kSlabNormals[7] = {{1, 0, 0},  {0, 1, 0},  {0, 0, 1}, {1, 1, 1},
                                  {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}};
@@ -52,9 +54,18 @@ Prototype::Prototype(std::vector<std::unique_ptr<Shape>> shapes)
                 continue;
             }
             bounds_.extend(b);
-            for (int c = 0; c < 8; ++c)
-                hull_.emplace_back(b[c & 1].x, b[(c >> 1) & 1].y, b[(c >> 2) & 1].z);
+            if (hull_.size() <= kMaxHull)
+                for (int c = 0; c < 8; ++c)
+                    hull_.emplace_back(b[c & 1].x, b[(c >> 1) & 1].y, b[(c >> 2) & 1].z);
         }
+    }
+    // Many primitives: the corners of the whole box stand for them (looser, still
+    // conservative), so that placing an instance costs the same for any prototype.
+    if (hull_.size() > kMaxHull) {
+        hull_.clear();
+        for (int c = 0; c < 8; ++c)
+            hull_.emplace_back(bounds_[c & 1].x, bounds_[(c >> 1) & 1].y,
+                               bounds_[(c >> 2) & 1].z);
     }
 }
 
