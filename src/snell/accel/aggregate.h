@@ -93,6 +93,27 @@ struct PrimitiveSet {
     return true;
 }
 
+// Renumbers primitives in the order a structure's reference list first uses them, so that
+// the primitives one cell or leaf tests lie together in memory (grids and octrees list a
+// primitive by index in every cell it overlaps).
+inline void reorder_by_first_use(std::vector<uint32_t>* refs,
+                                 std::vector<FlatPrim>* prims) {
+    constexpr uint32_t kUnset = 0xFFFFFFFFu;
+    std::vector<uint32_t> new_index(prims->size(), kUnset);
+    std::vector<FlatPrim> out;
+    out.reserve(prims->size());
+    for (uint32_t& r : *refs) {
+        if (new_index[r] == kUnset) {
+            new_index[r] = static_cast<uint32_t>(out.size());
+            out.push_back((*prims)[r]);
+        }
+        r = new_index[r];
+    }
+    for (size_t i = 0; i < prims->size(); ++i)  // referenced by no cell: keep them anyway
+        if (new_index[i] == kUnset) out.push_back((*prims)[i]);
+    *prims = std::move(out);
+}
+
 // Offers primitive p to a closest-hit search: keeps it if it is nearer than the best so
 // far, or exactly as near with a smaller (shape, primitive) id, so that every accelerator
 // resolves a tie (a ray through a shared edge) the same way, whatever its visiting order.

@@ -58,6 +58,7 @@ Grid::Grid(const std::vector<const Shape*>& shapes, double lambda)
                 for (int x = lo[0]; x <= hi[0]; ++x)
                     cell_prims_[fill[(size_t(z) * res_[1] + y) * res_[0] + x]++] = i;
     }
+    reorder_by_first_use(&cell_prims_, &prims_);
 }
 
 int Grid::cell_of(Real x, int axis) const {

@@ -11,8 +11,8 @@ namespace snell {
 // are visited front to back, and a cell entered past the closest hit is skipped.
 class Octree final : public Aggregate {
   public:
-    explicit Octree(const std::vector<const Shape*>& shapes, int max_prims = 8,
-                    int max_depth = 12);
+    explicit Octree(const std::vector<const Shape*>& shapes, int max_prims = 16,
+                    int max_depth = 10);
     bool intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const override;
     bool occluded(const Ray& ray, Real tmin, Real tmax) const override;
     size_t memory_bytes() const override;
@@ -27,6 +27,8 @@ class Octree final : public Aggregate {
     static constexpr uint32_t kInterior = 0xFFFFFFFFu;
 
   private:
+    template <bool kAnyHit>
+    struct Walker;
     template <bool kAnyHit>
     bool traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
     void build(uint32_t node, std::vector<uint32_t> prims,
