@@ -2,6 +2,8 @@
 // the scene, and the any-hit query of shadow rays, behind one interface.
 #pragma once
 
+#include <bit>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -114,6 +116,14 @@ inline void reorder_by_first_use(std::vector<uint32_t>* refs,
     *prims = std::move(out);
 }
 
+// The next double above x (std::nextafter toward +inf, without the library call).
+inline Real next_up(Real x) {
+    if (!(x < kInfinity)) return x;
+    if (x == 0) return std::numeric_limits<Real>::denorm_min();
+    uint64_t b = std::bit_cast<uint64_t>(x);
+    return std::bit_cast<Real>(x > 0 ? b + 1 : b - 1);
+}
+
 // Offers primitive p to a closest-hit search: keeps it if it is nearer than the best so
 // far, or exactly as near with a smaller (shape, primitive) id, so that every accelerator
 // resolves a tie (a ray through a shared edge) the same way, whatever its visiting order.
@@ -122,7 +132,7 @@ inline void reorder_by_first_use(std::vector<uint32_t>* refs,
                                             Real tmin, Real* tmax, ShapeHit* best,
                                             bool found) {
     ShapeHit h;
-    Real limit = found ? std::nextafter(*tmax, kInfinity) : *tmax;
+    Real limit = found ? next_up(*tmax) : *tmax;
     if (!test_primitive(shapes, p, rc, tmin, limit, &h)) return false;
     if (found && h.t == *tmax &&
         (h.shape > best->shape || (h.shape == best->shape && h.prim > best->prim)))

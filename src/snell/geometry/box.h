@@ -9,7 +9,9 @@ namespace snell {
 class Box final : public TransformedShape {
   public:
     Box(const Transform& world_from_object, const Point3& lo, const Point3& hi)
-        : TransformedShape(world_from_object), box_(lo, hi) {}
+        : TransformedShape(world_from_object), box_(lo, hi) {
+        init_extent();
+    }
     const char* type_name() const override { return "box"; }
     Bounds3 object_bounds() const override { return box_; }
     bool intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax,

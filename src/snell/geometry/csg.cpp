@@ -143,12 +143,19 @@ void Csg::child_crossings(const Child& c, const Ray& ray, std::vector<Crossing>*
     // Every surface point along the line, from -inf: each search starts just past the
     // previous point. A closed surface alternates entry and exit (crossing parity); two
     // triangles sharing the edge a ray passes through report one point, as they should.
+    if (!c.accel) {
+        std::vector<ShapeHit> hits;
+        c.shape->surface_points(ray, &hits);
+        for (ShapeHit& h : hits) {
+            h.shape = c.shape->id;
+            out->push_back({h.t, h});
+        }
+        return;
+    }
     Real tmin = -kInfinity;
     for (int guard = 0; guard < 4096; ++guard) {
         ShapeHit h;
-        bool found = c.accel ? c.accel->intersect(ray, tmin, kInfinity, &h)
-                             : c.shape->intersect(ray, 0, tmin, kInfinity, &h);
-        if (!found) break;
+        if (!c.accel->intersect(ray, tmin, kInfinity, &h)) break;
         h.shape = c.shape->id;
         out->push_back({h.t, h});
         tmin = h.t;

@@ -12,7 +12,9 @@ class Cylinder final : public TransformedShape {
         : TransformedShape(world_from_object),
           radius_(radius),
           height_(height),
-          capped_(capped) {}
+          capped_(capped) {
+        init_extent();
+    }
     const char* type_name() const override { return "cylinder"; }
     Bounds3 object_bounds() const override {
         return {{-radius_, 0, -radius_}, {radius_, height_, radius_}};
@@ -34,7 +36,9 @@ class Cone final : public TransformedShape {
         : TransformedShape(world_from_object),
           radius_(radius),
           height_(height),
-          capped_(capped) {}
+          capped_(capped) {
+        init_extent();
+    }
     const char* type_name() const override { return "cone"; }
     Bounds3 object_bounds() const override {
         return {{-radius_, 0, -radius_}, {radius_, height_, radius_}};

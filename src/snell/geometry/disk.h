@@ -9,7 +9,9 @@ namespace snell {
 class Disk final : public TransformedShape {
   public:
     Disk(const Transform& world_from_object, Real radius)
-        : TransformedShape(world_from_object), radius_(radius) {}
+        : TransformedShape(world_from_object), radius_(radius) {
+        init_extent();
+    }
     const char* type_name() const override { return "disk"; }
     Bounds3 object_bounds() const override {
         return {{-radius_, 0, -radius_}, {radius_, 0, radius_}};

@@ -15,9 +15,17 @@ void TransformedShape::finish(const Ray&, const ShapeHit& hit, const Point3& p_o
     isect->object_key = id;
     isect->prim = hit.prim;
     isect->material = material;
-    Bounds3 b = bounds(0);
-    isect->error =
-        kOffsetScale * (max_abs_component(isect->point) + length(b.diagonal()));
+    isect->error = kOffsetScale * (max_abs_component(isect->point) + extent_);
+}
+
+void Shape::surface_points(const Ray& ray, std::vector<ShapeHit>* out) const {
+    Real tmin = -kInfinity;
+    for (int guard = 0; guard < 64; ++guard) {
+        ShapeHit h;
+        if (!intersect(ray, 0, tmin, kInfinity, &h)) break;
+        out->push_back(h);
+        tmin = h.t;
+    }
 }
 
 bool solve_quadratic(Real a, Real b, Real c, Real* t0, Real* t1) {

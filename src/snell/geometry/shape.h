@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "snell/geometry/interaction.h"
 #include "snell/math/bounds.h"
@@ -33,6 +34,9 @@ class Shape {
     virtual bool flat() const { return false; }
     // A closed solid (or a plane, bounding a half-space): it can be a CSG child.
     virtual bool closed() const { return false; }
+    // Every point where the whole line o + t d meets this single-primitive shape, in
+    // order (CSG needs them all). The default asks intersect() again past each point.
+    virtual void surface_points(const Ray& ray, std::vector<ShapeHit>* out) const;
     // Number of triangles (for statistics).
     virtual uint64_t triangle_count() const { return 0; }
     // For a triangle primitive: its vertices, so accelerators can flatten it and test it
@@ -57,10 +61,14 @@ class TransformedShape : public Shape {
     virtual Bounds3 object_bounds() const = 0;
 
   protected:
+    // Each concrete shape calls this at the end of its constructor: the size of its world
+    // bounds, which scales secondary-ray offsets.
+    void init_extent() { extent_ = length(bounds(0).diagonal()); }
     // Completes the record from object-space point and normal.
     void finish(const Ray& ray, const ShapeHit& hit, const Point3& p_obj,
                 const Normal3& n_obj, IsectPoint* isect) const;
     Transform world_from_object_, object_from_world_;
+    Real extent_ = 0;
 };
 
 // Roots of a t^2 + b t + c = 0, t0 <= t1, computed without cancellation.

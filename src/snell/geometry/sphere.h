@@ -9,7 +9,9 @@ namespace snell {
 class Sphere final : public TransformedShape {
   public:
     Sphere(const Transform& world_from_object, const Point3& center, Real radius)
-        : TransformedShape(world_from_object), center_(center), radius_(radius) {}
+        : TransformedShape(world_from_object), center_(center), radius_(radius) {
+        init_extent();
+    }
     const char* type_name() const override { return "sphere"; }
     Bounds3 object_bounds() const override {
         Vector3 r(radius_, radius_, radius_);

@@ -9,6 +9,7 @@
 #include "snell/geometry/disk.h"
 #include "snell/geometry/plane.h"
 #include "snell/geometry/sphere.h"
+#include "snell/geometry/torus.h"
 #include "snell/geometry/triangle_mesh.h"
 #include "snell/image/image_io.h"
 #include "snell/io/mesh_io.h"
@@ -26,8 +27,7 @@ const std::vector<std::string> kObjectTypes = {
     "cone",       "disk",     "torus", "group",    "union",      "intersection",
     "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches"};
 // Types of the contract that later issues implement.
-const std::vector<std::string> kNotYet = {"torus", "blob", "julia", "mandelbulb",
-                                          "bezier_patches"};
+const std::vector<std::string> kNotYet = {"blob", "julia", "mandelbulb", "bezier_patches"};
 
 std::vector<std::string> keys_of(const std::map<std::string, auto>& m) {
     std::vector<std::string> k;
@@ -256,6 +256,8 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
             shape = std::make_unique<Cylinder>(xf, r, h, capped);
         else
             shape = std::make_unique<Cone>(xf, r, h, capped);
+    } else if (type == "torus") {
+        shape = std::make_unique<Torus>(xf, q.positive("major", 1), q.positive("minor", 0.25));
     } else if (type == "triangle" || type == "mesh") {
         build_mesh(q, xf, mat);
     } else if (type == "group") {
