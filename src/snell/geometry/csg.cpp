@@ -45,67 +45,23 @@ Csg::Csg(CsgOp op, std::vector<std::unique_ptr<Shape>> children) : op_(op) {
         }
         first = false;
     }
-    std::vector<uint32_t> ids;
-    for (uint32_t i = 0; i < children_.size(); ++i)
-        (children_[i].unbounded ? unbounded_ids_ : ids).push_back(i);
-    if (!ids.empty()) build_tree(ids, 0, static_cast<uint32_t>(ids.size()));
-}
-
-uint32_t Csg::build_tree(std::vector<uint32_t>& ids, uint32_t begin, uint32_t end) {
-    uint32_t index = static_cast<uint32_t>(tree_.size());
-    tree_.push_back({});
-    Bounds3 box, centres;
-    for (uint32_t i = begin; i < end; ++i) {
-        box.extend(children_[ids[i]].bounds);
-        centres.extend(children_[ids[i]].bounds.centroid());
+    std::vector<Bounds3> boxes;
+    for (uint32_t i = 0; i < children_.size(); ++i) {
+        if (children_[i].unbounded) {
+            unbounded_ids_.push_back(i);
+        } else {
+            tree_ids_.push_back(i);
+            boxes.push_back(children_[i].bounds);
+        }
     }
-    if (end - begin <= 4) {
-        tree_[index].box = box;
-        tree_[index].first = static_cast<uint32_t>(tree_ids_.size());
-        tree_[index].count = end - begin;
-        tree_ids_.insert(tree_ids_.end(), ids.begin() + begin, ids.begin() + end);
-        return index;
-    }
-    int axis = centres.max_extent();
-    uint32_t mid = (begin + end) / 2;
-    std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
-                     [&](uint32_t a, uint32_t b) {
-                         return children_[a].bounds.centroid()[axis] <
-                                children_[b].bounds.centroid()[axis];
-                     });
-    uint32_t l = build_tree(ids, begin, mid);
-    uint32_t r = build_tree(ids, mid, end);
-    tree_[index].box = box;
-    tree_[index].left = l;
-    tree_[index].right = r;
-    return index;
+    tree_ = BoxTree(std::move(boxes));
 }
 
 void Csg::children_on_line(const Ray& ray, std::vector<uint32_t>* out) const {
     out->assign(unbounded_ids_.begin(), unbounded_ids_.end());
-    if (tree_.empty()) return;
-    Vector3 inv(1 / ray.direction.x, 1 / ray.direction.y, 1 / ray.direction.z);
-    int neg[3] = {inv.x < 0, inv.y < 0, inv.z < 0};
-    uint32_t stack[64];
-    int sp = 0;
-    stack[sp++] = 0;
-    while (sp > 0) {
-        const TreeNode& n = tree_[stack[--sp]];
-        Real te;
-        if (!intersect_bounds(n.box, ray.origin, inv, neg, -kInfinity, kInfinity, &te))
-            continue;
-        if (n.count > 0) {
-            for (uint32_t k = n.first; k < n.first + n.count; ++k) {
-                uint32_t c = tree_ids_[k];
-                if (n.count == 1 || intersect_bounds(children_[c].bounds, ray.origin, inv,
-                                                     neg, -kInfinity, kInfinity, &te))
-                    out->push_back(c);
-            }
-        } else {
-            stack[sp++] = n.left;
-            stack[sp++] = n.right;
-        }
-    }
+    size_t first = out->size();
+    tree_.query(ray, -kInfinity, kInfinity, out);
+    for (size_t i = first; i < out->size(); ++i) (*out)[i] = tree_ids_[(*out)[i]];
 }
 
 uint64_t Csg::triangle_count() const {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "snell/accel/aggregate.h"
+#include "snell/accel/box_tree.h"
 #include "snell/geometry/shape.h"
 
 namespace snell {
@@ -53,18 +54,12 @@ class Csg final : public Shape {
     void child_crossings(const Child& c, const Ray& ray, std::vector<Crossing>* out,
                          bool* inside_start) const;
     bool combine(size_t inside, bool first_inside) const;
-    // The bounded children whose boxes the line crosses, from a tree over their boxes
-    // (so that a node with a thousand children tests a few), plus every unbounded one.
+    // The bounded children whose boxes the line crosses (through a tree over their
+    // boxes, so that a node with a thousand children tests a few), and the unbounded.
     void children_on_line(const Ray& ray, std::vector<uint32_t>* out) const;
-    uint32_t build_tree(std::vector<uint32_t>& ids, uint32_t begin, uint32_t end);
 
-    struct TreeNode {
-        Bounds3 box;
-        uint32_t left = 0, right = 0;   // children in tree_, or for a leaf:
-        uint32_t first = 0, count = 0;  // a range of tree_ids_
-    };
-    std::vector<TreeNode> tree_;
-    std::vector<uint32_t> tree_ids_, unbounded_ids_;
+    BoxTree tree_;
+    std::vector<uint32_t> tree_ids_, unbounded_ids_;  // tree index -> child, unbounded
 
     CsgOp op_;
     std::vector<Child> children_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "snell/geometry/blob.h"
 #include "snell/geometry/box.h"
 #include "snell/geometry/csg.h"
 #include "snell/geometry/cylinder.h"
@@ -27,7 +28,7 @@ const std::vector<std::string> kObjectTypes = {
     "cone",       "disk",     "torus", "group",    "union",      "intersection",
     "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches"};
 // Types of the contract that later issues implement.
-const std::vector<std::string> kNotYet = {"blob", "julia", "mandelbulb", "bezier_patches"};
+const std::vector<std::string> kNotYet = {"julia", "mandelbulb", "bezier_patches"};
 
 std::vector<std::string> keys_of(const std::map<std::string, auto>& m) {
     std::vector<std::string> k;
@@ -256,8 +257,26 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
             shape = std::make_unique<Cylinder>(xf, r, h, capped);
         else
             shape = std::make_unique<Cone>(xf, r, h, capped);
+    } else if (type == "blob") {
+        double threshold = q.positive("threshold", 0.5);
+        YAML::Node els = q.require("elements");
+        if (!els.IsSequence() || els.size() == 0)
+            fail_at(src, els,
+                    "blob.elements: expected a list of elements, found " + describe(els));
+        std::vector<BlobElement> elements;
+        for (const YAML::Node& e : els) {
+            Params ep(src, e, "blob element");
+            BlobElement b;
+            b.center = ep.point("center", {0, 0, 0});
+            b.radius = ep.positive("radius", 1);
+            b.strength = ep.number("strength", 1);
+            ep.finish();
+            elements.push_back(b);
+        }
+        shape = std::make_unique<Blob>(xf, std::move(elements), threshold);
     } else if (type == "torus") {
-        shape = std::make_unique<Torus>(xf, q.positive("major", 1), q.positive("minor", 0.25));
+        shape = std::make_unique<Torus>(xf, q.positive("major", 1),
+                                        q.positive("minor", 0.25));
     } else if (type == "triangle" || type == "mesh") {
         build_mesh(q, xf, mat);
     } else if (type == "group") {

@@ -217,8 +217,8 @@ TEST(SceneLoader, DeeplyNestedInputIsRejectedWithAMessage) {
 }
 
 TEST(SceneLoader, NotYetImplementedTypesSaySo) {
-    expect_error(kHead + "objects: [{type: blob}]\n", 3, 18,
-                 {"'blob' is not implemented"});
+    expect_error(kHead + "objects: [{type: julia}]\n", 3, 18,
+                 {"'julia' is not implemented"});
     expect_error(kHead + "render: {integrator: path}\n", 3, 22, {"not available yet"});
 }
 

@@ -25,7 +25,8 @@ Real refine(const Real* c, const Real* dc, int n, Real a, Real b, Real fa) {
         else
             b = t;
         Real width = b - a;
-        if (width <= 2 * std::numeric_limits<Real>::epsilon() * std::max(std::abs(a), std::abs(b)))
+        if (width <=
+            2 * std::numeric_limits<Real>::epsilon() * std::max(std::abs(a), std::abs(b)))
             break;
         Real df = eval_poly(dc, n - 1, t);
         Real next = df != 0 ? t - f / df : 0.5 * (a + b);
