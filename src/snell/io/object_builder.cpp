@@ -8,6 +8,7 @@
 #include "snell/geometry/csg.h"
 #include "snell/geometry/cylinder.h"
 #include "snell/geometry/disk.h"
+#include "snell/geometry/fractal.h"
 #include "snell/geometry/plane.h"
 #include "snell/geometry/sphere.h"
 #include "snell/geometry/torus.h"
@@ -28,7 +29,7 @@ const std::vector<std::string> kObjectTypes = {
     "cone",       "disk",     "torus", "group",    "union",      "intersection",
     "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches"};
 // Types of the contract that later issues implement.
-const std::vector<std::string> kNotYet = {"julia", "mandelbulb", "bezier_patches"};
+const std::vector<std::string> kNotYet = {"bezier_patches"};
 
 std::vector<std::string> keys_of(const std::map<std::string, auto>& m) {
     std::vector<std::string> k;
@@ -274,6 +275,24 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
             elements.push_back(b);
         }
         shape = std::make_unique<Blob>(xf, std::move(elements), threshold);
+    } else if (type == "julia") {
+        Real c[4] = {-0.2, 0.6, 0.2, 0.0};
+        if (YAML::Node cn = q.get("c"); cn.IsDefined()) {
+            if (!cn.IsSequence() || cn.size() != 4)
+                fail_at(
+                    src, cn,
+                    "julia.c: expected a quaternion [a, b, c, d], found " + describe(cn));
+            for (int i = 0; i < 4; ++i) c[i] = read_number(src, cn[i], "julia.c");
+        }
+        int it = static_cast<int>(q.integer("iterations", 12, 1, 1000));
+        double slice = q.number("slice", 0);
+        double accuracy = q.positive("accuracy", 1e-4);
+        shape = std::make_unique<JuliaSet>(xf, c, it, slice, accuracy);
+    } else if (type == "mandelbulb") {
+        double power = q.positive("power", 8);
+        int it = static_cast<int>(q.integer("iterations", 12, 1, 1000));
+        double accuracy = q.positive("accuracy", 1e-4);
+        shape = std::make_unique<Mandelbulb>(xf, power, it, accuracy);
     } else if (type == "torus") {
         shape = std::make_unique<Torus>(xf, q.positive("major", 1),
                                         q.positive("minor", 0.25));

@@ -217,8 +217,8 @@ TEST(SceneLoader, DeeplyNestedInputIsRejectedWithAMessage) {
 }
 
 TEST(SceneLoader, NotYetImplementedTypesSaySo) {
-    expect_error(kHead + "objects: [{type: julia}]\n", 3, 18,
-                 {"'julia' is not implemented"});
+    expect_error(kHead + "objects: [{type: bezier_patches}]\n", 3, 18,
+                 {"'bezier_patches' is not implemented"});
     expect_error(kHead + "render: {integrator: path}\n", 3, 22, {"not available yet"});
 }
 

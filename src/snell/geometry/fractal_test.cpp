@@ -1,0 +1,69 @@
+// Distance-estimated fractals against dense sampling of their escape-time inside test.
+#include "snell/geometry/fractal.h"
+
+#include <gtest/gtest.h>
+
+#include "snell/math/random.h"
+
+namespace snell {
+namespace {
+
+// First t where inside() turns true, sampled every `step`.
+double first_inside(const DistanceEstimated& f, const Ray& r, double step, double tmax) {
+    for (double t = 0; t < tmax; t += step)
+        if (f.inside(r.at(t))) return t;
+    return kInfinity;
+}
+
+void check(const DistanceEstimated& f, uint64_t seed) {
+    Rng rng(seed);
+    int hits = 0, facing = 0, agree = 0, rays = 300;
+    for (int i = 0; i < rays; ++i) {
+        Vector3 a(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+        Point3 o = Point3(normalize(a) * 3);
+        Ray r(o,
+              normalize(Point3(0.6 * (rng.uniform() - 0.5), 0.6 * (rng.uniform() - 0.5),
+                               0.6 * (rng.uniform() - 0.5)) -
+                        o));
+        ShapeHit h;
+        bool hit = f.intersect(r, 0, 0, kInfinity, &h);
+        double ref = first_inside(f, r, 2e-3, 6);
+        // The estimate is a lower bound: the march never passes the set.
+        if (std::isfinite(ref)) {
+            EXPECT_TRUE(hit) << i;
+        }
+        if (!hit) continue;
+        ++hits;
+        EXPECT_LE(h.t, ref + 5e-3) << i;  // at most a few sampling steps past
+        if (std::isfinite(ref) && ref - h.t < 0.02) ++agree;
+        IsectPoint isect;
+        f.fill(r, h, &isect);
+        EXPECT_NEAR(length(isect.normal), 1, 1e-9);
+        facing += dot(isect.normal, r.direction) < 0;
+    }
+    EXPECT_GT(hits, rays / 4);
+    // Most hits stop just before the surface the sampling finds; the rest are filaments
+    // thinner than the sampling step, which the estimate sees and sampling does not.
+    EXPECT_GT(agree, hits * 17 / 20);
+    EXPECT_GT(facing, hits * 9 / 10);  // gradient normals face the incoming rays
+}
+
+TEST(Julia, MarchesToTheSurfaceTheEscapeTestFinds) {
+    Real c[4] = {-0.2, 0.6, 0.2, 0};
+    check(JuliaSet(Transform(), c, 12, 0, 1e-4), 121);
+}
+
+TEST(Mandelbulb, MarchesToTheSurfaceTheEscapeTestFinds) {
+    check(Mandelbulb(Transform(), 8, 12, 1e-4), 122);
+}
+
+TEST(Mandelbulb, PowerTwoSliceContainsTheOrigin) {
+    Mandelbulb m(Transform(), 8, 12, 1e-4);
+    EXPECT_TRUE(m.inside(Point3(0, 0, 0)));
+    EXPECT_FALSE(m.inside(Point3(1.3, 0, 0)));
+    EXPECT_EQ(m.distance(Point3(0, 0, 0)), 0);
+    EXPECT_GT(m.distance(Point3(2, 0, 0)), 0.1);
+}
+
+}  // namespace
+}  // namespace snell
