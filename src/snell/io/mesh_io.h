@@ -2,6 +2,7 @@
 // binary of either byte order (our own reader: Debian packages no PLY library).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -26,5 +27,15 @@ MeshData read_ply(const std::string& path, const std::string& display_name);
 MeshData read_obj(const std::string& path, const std::string& display_name,
                   const Material& base,
                   std::vector<std::shared_ptr<Material>>* materials);
+
+}  // namespace snell
+
+namespace snell {
+
+// The .bpt patch format (Eric Haines' SPD): a patch count, then for each patch its
+// degrees "3 3" and 16 control points, four rows of four. Only bicubic patches are
+// accepted.
+std::vector<std::array<Point3, 16>> read_bpt(const std::string& path,
+                                             const std::string& display_name);
 
 }  // namespace snell

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "snell/geometry/bezier_patch.h"
 #include "snell/geometry/blob.h"
 #include "snell/geometry/box.h"
 #include "snell/geometry/csg.h"
@@ -28,8 +29,6 @@ const std::vector<std::string> kObjectTypes = {
     "sphere",     "plane",    "box",   "triangle", "mesh",       "cylinder",
     "cone",       "disk",     "torus", "group",    "union",      "intersection",
     "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches"};
-// Types of the contract that later issues implement.
-const std::vector<std::string> kNotYet = {"bezier_patches"};
 
 std::vector<std::string> keys_of(const std::map<std::string, auto>& m) {
     std::vector<std::string> k;
@@ -221,9 +220,6 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
     if (std::find(kObjectTypes.begin(), kObjectTypes.end(), type) == kObjectTypes.end())
         fail_at(src, type_node,
                 "unknown object type '" + type + "'" + suggestion(type, kObjectTypes));
-    if (std::find(kNotYet.begin(), kNotYet.end(), type) != kNotYet.end())
-        fail_at(src, type_node,
-                "object type '" + type + "' is not implemented in this version of snell");
     Params q(src, node, type);
     q.has("type");
     std::string name = q.string("name", "");
@@ -293,6 +289,40 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         int it = static_cast<int>(q.integer("iterations", 12, 1, 1000));
         double accuracy = q.positive("accuracy", 1e-4);
         shape = std::make_unique<Mandelbulb>(xf, power, it, accuracy);
+    } else if (type == "bezier_patches") {
+        std::vector<BezierNet> nets;
+        if (q.has("file")) {
+            YAML::Node f = q.get("file");
+            fs::path path = fs::path(src.dir) / q.string("file");
+            try {
+                nets = read_bpt(path.string(), path.string());
+            } catch (const MeshError& e) {
+                fail_at(src, f,
+                        std::string("bezier_patches.file: cannot load '") +
+                            q.string("file") + "': " + e.what());
+            }
+            if (q.has("patches"))
+                q.fail("patches", "give either 'file' or inline 'patches', not both");
+        } else {
+            YAML::Node ps = q.require("patches");
+            if (!ps.IsSequence() || ps.size() == 0)
+                fail_at(src, ps,
+                        "bezier_patches.patches: expected a list of patches, found " +
+                            describe(ps));
+            for (const YAML::Node& p : ps) {
+                if (!p.IsSequence() || p.size() != 16)
+                    fail_at(src, p,
+                            "bezier_patches.patches: a bicubic patch has 16 control "
+                            "points, found " +
+                                describe(p));
+                BezierNet net;
+                for (int i = 0; i < 16; ++i)
+                    net[i] = Point3(read_vector(src, p[i], "bezier_patches.patches"));
+                nets.push_back(net);
+            }
+        }
+        int split = static_cast<int>(q.integer("split", 8, 1, 64));
+        shape = std::make_unique<BezierPatches>(xf, nets, split);
     } else if (type == "torus") {
         shape = std::make_unique<Torus>(xf, q.positive("major", 1),
                                         q.positive("minor", 0.25));

@@ -216,9 +216,7 @@ TEST(SceneLoader, DeeplyNestedInputIsRejectedWithAMessage) {
     EXPECT_NE(e.find("nest deeper than 128 levels"), std::string::npos) << e;
 }
 
-TEST(SceneLoader, NotYetImplementedTypesSaySo) {
-    expect_error(kHead + "objects: [{type: bezier_patches}]\n", 3, 18,
-                 {"'bezier_patches' is not implemented"});
+TEST(SceneLoader, NotYetImplementedIntegratorsSaySo) {
     expect_error(kHead + "render: {integrator: path}\n", 3, 22, {"not available yet"});
 }
 
