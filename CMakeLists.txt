@@ -61,4 +61,6 @@ gtest_discover_tests(snell_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(SNELL_BENCH)
   add_subdirectory(bench)
+  target_compile_definitions(snell_tests PRIVATE SNELL_BENCH_BINARY="$<TARGET_FILE:snell-bench>")
+  add_dependencies(snell_tests snell-bench)
 endif()

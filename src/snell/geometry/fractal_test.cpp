@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "snell/geometry/box.h"
+#include "snell/geometry/csg.h"
 #include "snell/math/random.h"
 
 namespace snell {
@@ -63,6 +65,34 @@ TEST(Mandelbulb, PowerTwoSliceContainsTheOrigin) {
     EXPECT_FALSE(m.inside(Point3(1.3, 0, 0)));
     EXPECT_EQ(m.distance(Point3(0, 0, 0)), 0);
     EXPECT_GT(m.distance(Point3(2, 0, 0)), 0.1);
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+TEST(Mandelbulb, IsAClosedSolidForCsg) {
+    // The bulb minus a box over z > 0: along a ray in z = -0.2 nothing is removed; along
+    // one in z = 0.2 everything is.
+    std::vector<std::unique_ptr<Shape>> kids;
+    kids.push_back(std::make_unique<Mandelbulb>(Transform(), 8, 8, 1e-4));
+    kids.push_back(
+        std::make_unique<Box>(Transform(), Point3(-2, -2, 0), Point3(2, 2, 2)));
+    Csg half(CsgOp::kDifference, std::move(kids));
+    Mandelbulb whole(Transform(), 8, 8, 1e-4);
+    Ray kept(Point3(-3, 0.1, -0.2), Vector3(1, 0, 0));
+    std::vector<Crossing> xs;
+    bool start;
+    half.crossings(kept, &xs, &start);
+    ASSERT_GE(xs.size(), 2u);
+    ShapeHit h;
+    ASSERT_TRUE(whole.intersect(kept, 0, 0, kInfinity, &h));
+    EXPECT_NEAR(xs[0].t, h.t, 1e-9);
+    Ray cut(Point3(-3, 0.1, 0.2), Vector3(1, 0, 0));
+    half.crossings(cut, &xs, &start);
+    EXPECT_TRUE(xs.empty());
 }
 
 }  // namespace
