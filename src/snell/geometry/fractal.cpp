@@ -124,11 +124,13 @@ JuliaSet::JuliaSet(const Transform& world_from_object, const Real c[4], int iter
     for (int i = 0; i < 4; ++i) c_[i] = c[i];
 }
 
-// z <- z^2 + c and z' <- 2 z z'; d = |z| log|z| / (2 |z'|) (Hart et al. 1989).
-Real JuliaSet::distance(const Point3& p) const {
+// z <- z^2 + c and z' <- 2 z z'; d = |z| log|z| / (2 |z'|) (Hart et al. 1989). Returns
+// whether the orbit escaped, with the final |z| and |z'|.
+bool JuliaSet::orbit(const Point3& p, Real* r, Real* dr) const {
     Real z[4] = {p.x, p.y, p.z, slice_}, dz[4] = {1, 0, 0, 0};
-    Real r2 = 0;
-    for (int i = 0; i < iterations_; ++i) {
+    Real r2 = z[0] * z[0] + z[1] * z[1] + z[2] * z[2] + z[3] * z[3];
+    bool escaped = false;
+    for (int i = 0; i < iterations_ && !escaped; ++i) {
         // dz <- 2 z dz (quaternion product), z <- z^2 + c
         Real nd[4] = {2 * (z[0] * dz[0] - z[1] * dz[1] - z[2] * dz[2] - z[3] * dz[3]),
                       2 * (z[0] * dz[1] + z[1] * dz[0] + z[2] * dz[3] - z[3] * dz[2]),
@@ -139,45 +141,43 @@ Real JuliaSet::distance(const Point3& p) const {
                       2 * z[0] * z[3] + c_[3]};
         for (int k = 0; k < 4; ++k) z[k] = nz[k], dz[k] = nd[k];
         r2 = z[0] * z[0] + z[1] * z[1] + z[2] * z[2] + z[3] * z[3];
-        if (r2 > kEscape * kEscape) break;
+        escaped = r2 > kEscape * kEscape;
     }
+    *r = std::sqrt(r2);
+    *dr = std::sqrt(dz[0] * dz[0] + dz[1] * dz[1] + dz[2] * dz[2] + dz[3] * dz[3]);
+    return escaped;
+}
+
+Real JuliaSet::distance(const Point3& p) const {
+    Real r, dr;
     // An orbit that did not escape is inside: exactly what inside() says.
-    if (r2 <= kEscape * kEscape) return 0;
-    Real r = std::sqrt(r2);
-    Real dr = std::sqrt(dz[0] * dz[0] + dz[1] * dz[1] + dz[2] * dz[2] + dz[3] * dz[3]);
-    if (dr == 0) return 0;
+    if (!orbit(p, &r, &dr) || dr == 0) return 0;
     return 0.5 * r * std::log(r) / dr;
 }
 
 bool JuliaSet::inside(const Point3& p) const {
-    Real z[4] = {p.x, p.y, p.z, slice_};
-    for (int i = 0; i < iterations_; ++i) {
-        Real nz[4] = {z[0] * z[0] - z[1] * z[1] - z[2] * z[2] - z[3] * z[3] + c_[0],
-                      2 * z[0] * z[1] + c_[1], 2 * z[0] * z[2] + c_[2],
-                      2 * z[0] * z[3] + c_[3]};
-        for (int k = 0; k < 4; ++k) z[k] = nz[k];
-        if (z[0] * z[0] + z[1] * z[1] + z[2] * z[2] + z[3] * z[3] > kEscape * kEscape)
-            return false;
-    }
-    return true;
+    Real r, dr;
+    return !orbit(p, &r, &dr);
 }
 
 Mandelbulb::Mandelbulb(const Transform& world_from_object, Real power, int iterations,
                        Real accuracy)
     : DistanceEstimated(world_from_object, 1.25, iterations, accuracy), power_(power) {}
 
-// d = 0.5 log(r) r / dr, with dr <- n r^(n-1) dr + 1.
-Real Mandelbulb::distance(const Point3& p) const {
-    Vector3 z(p.x, p.y, p.z);
-    Real dr = 1, r = 0;
-    bool escaped = false;
+// z <- z^power + p in spherical coordinates, dr <- power r^(power-1) dr + 1; returns
+// whether the orbit escaped, with the final r and dr.
+bool Mandelbulb::orbit(const Point3& p, Real* r_out, Real* dr_out) const {
+    Vector3 z(p.x, p.y, p.z), c(p.x, p.y, p.z);
+    Real dr = 1;
     for (int i = 0; i < iterations_; ++i) {
-        r = length(z);
+        Real r = length(z);
         if (r > kEscape) {
-            escaped = true;
-            break;
+            *r_out = r;
+            *dr_out = dr;
+            return true;
         }
-        Real theta = std::acos(std::clamp(z.z / std::max(r, 1e-300), Real(-1), Real(1)));
+        Real theta =
+            std::acos(std::clamp(z.z / std::max(r, Real(1e-300)), Real(-1), Real(1)));
         Real phi = std::atan2(z.y, z.x);
         dr = std::pow(r, power_ - 1) * power_ * dr + 1;
         Real zr = std::pow(r, power_);
@@ -186,28 +186,23 @@ Real Mandelbulb::distance(const Point3& p) const {
         z = Vector3(std::sin(theta) * std::cos(phi), std::sin(phi) * std::sin(theta),
                     std::cos(theta)) *
                 zr +
-            Vector3(p.x, p.y, p.z);
+            c;
     }
-    r = length(z);
-    if (!escaped && r <= kEscape) return 0;  // inside, as inside() says
+    *r_out = length(z);
+    *dr_out = dr;
+    return *r_out > kEscape;
+}
+
+// d = 0.5 log(r) r / dr.
+Real Mandelbulb::distance(const Point3& p) const {
+    Real r, dr;
+    if (!orbit(p, &r, &dr)) return 0;  // inside, as inside() says
     return 0.5 * std::log(r) * r / dr;
 }
 
 bool Mandelbulb::inside(const Point3& p) const {
-    Vector3 z(p.x, p.y, p.z);
-    for (int i = 0; i < iterations_; ++i) {
-        Real r = length(z);
-        if (r > kEscape) return false;
-        Real theta =
-            std::acos(std::clamp(z.z / std::max(r, 1e-300), Real(-1), Real(1))) * power_;
-        Real phi = std::atan2(z.y, z.x) * power_;
-        Real zr = std::pow(r, power_);
-        z = Vector3(std::sin(theta) * std::cos(phi), std::sin(phi) * std::sin(theta),
-                    std::cos(theta)) *
-                zr +
-            Vector3(p.x, p.y, p.z);
-    }
-    return length(z) <= kEscape;
+    Real r, dr;
+    return !orbit(p, &r, &dr);
 }
 
 }  // namespace snell

@@ -51,6 +51,7 @@ class JuliaSet final : public DistanceEstimated {
     bool inside(const Point3& p) const override;
 
   private:
+    bool orbit(const Point3& p, Real* r, Real* dr) const;
     Real c_[4], slice_;
 };
 
@@ -64,6 +65,7 @@ class Mandelbulb final : public DistanceEstimated {
     bool inside(const Point3& p) const override;
 
   private:
+    bool orbit(const Point3& p, Real* r, Real* dr) const;
     Real power_;
 };
 
