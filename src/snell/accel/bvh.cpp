@@ -163,33 +163,36 @@ struct BoxRay {
     }
 };
 
-// Slab tests of a node's two children, in double from the float boxes: entry and exit
+// Slab tests of a node's four children, in double from the float boxes: entry and exit
 // distances clipped to [tmin, tmax]; a child is entered when t0 <= t1. The exit is
 // widened by a few ulps so that rounding never rejects a box the ray touches, and a NaN
 // (an axis-parallel ray on a slab plane) keeps the running bound.
-[[gnu::always_inline]] inline void slab_test_2(const Bvh::Node& nd, const BoxRay& r,
-                                               Real tmin, Real tmax, Real t0[2],
-                                               Real t1[2]) {
+[[gnu::always_inline]] inline void slab_test_4(const Bvh::Node4& nd, const BoxRay& r,
+                                               Real tmin, Real tmax, Real t0[4],
+                                               Real t1[4]) {
     constexpr Real kWiden = 1 + 4 * std::numeric_limits<Real>::epsilon();
 #ifdef __SSE2__
-    __m128d a = _mm_set1_pd(tmin), b = _mm_set1_pd(tmax);
+    __m128d a01 = _mm_set1_pd(tmin), a23 = a01, b01 = _mm_set1_pd(tmax), b23 = b01;
+    const __m128d widen = _mm_set1_pd(kWiden);
     for (int ax = 0; ax < 3; ++ax) {
         const float* nearp = r.near[ax] ? nd.hi[ax] : nd.lo[ax];
         const float* farp = r.near[ax] ? nd.lo[ax] : nd.hi[ax];
-        __m128d n = _mm_cvtps_pd(
-            _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(nearp))));
-        __m128d f = _mm_cvtps_pd(
-            _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(farp))));
+        __m128 n4 = _mm_load_ps(nearp), f4 = _mm_load_ps(farp);
         __m128d o = _mm_set1_pd(r.o[ax]), inv = _mm_set1_pd(r.inv[ax]);
-        __m128d tn = _mm_mul_pd(_mm_sub_pd(n, o), inv);
-        __m128d tf = _mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f, o), inv), _mm_set1_pd(kWiden));
-        a = _mm_max_pd(tn, a);  // maxpd returns its second operand when either is NaN
-        b = _mm_min_pd(tf, b);
+        __m128d n01 = _mm_cvtps_pd(n4), n23 = _mm_cvtps_pd(_mm_movehl_ps(n4, n4));
+        __m128d f01 = _mm_cvtps_pd(f4), f23 = _mm_cvtps_pd(_mm_movehl_ps(f4, f4));
+        // maxpd / minpd return their second operand when either is NaN.
+        a01 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(n01, o), inv), a01);
+        a23 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(n23, o), inv), a23);
+        b01 = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f01, o), inv), widen), b01);
+        b23 = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f23, o), inv), widen), b23);
     }
-    _mm_storeu_pd(t0, a);
-    _mm_storeu_pd(t1, b);
+    _mm_storeu_pd(t0, a01);
+    _mm_storeu_pd(t0 + 2, a23);
+    _mm_storeu_pd(t1, b01);
+    _mm_storeu_pd(t1 + 2, b23);
 #else
-    for (int c = 0; c < 2; ++c) {
+    for (int c = 0; c < 4; ++c) {
         Real a = tmin, b = tmax;
         for (int ax = 0; ax < 3; ++ax) {
             Real lo = r.near[ax] ? nd.hi[ax][c] : nd.lo[ax][c];
@@ -216,20 +219,58 @@ Bvh::Bvh(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
     // Primitives in leaf order.
     prims_.resize(set.bounded.size());
     for (size_t i = 0; i < prims_.size(); ++i) prims_[i] = set.bounded[b.order[i]];
-    // Compact the node array, keeping depth-first order.
-    std::vector<uint32_t> remap(b.nodes.size(), 0);
-    uint32_t next = 0;
-    for (size_t i = 0; i < b.nodes.size(); ++i)
-        if (b.used[i]) remap[i] = next++;
-    nodes_.resize(next);
-    for (size_t i = 0; i < b.nodes.size(); ++i) {
-        if (!b.used[i]) continue;
-        Node n = b.nodes[i];
-        for (Child& c : n.child)
-            if (c.count == 0) c.index = remap[c.index];
-        nodes_[remap[i]] = n;
+    // Collapse the binary tree into the 4-wide one, depth first from the root.
+    if (root_.count == 0) root_ = {collapse(b.nodes, root_), 0};
+}
+
+// Gathers up to four children for the node standing for binary child c: starting from c's
+// two children, repeatedly opens the interior one with the largest surface area.
+uint32_t Bvh::collapse(const std::vector<Node>& bin, const Child& c) {
+    struct Slot {
+        Child child;
+        Bounds3 box;
+    };
+    auto slots_of = [&](uint32_t index, Slot out[2]) {
+        const Node& n = bin[index];
+        for (int k = 0; k < 2; ++k) {
+            out[k].child = n.child[k];
+            out[k].box = Bounds3(Point3(n.lo[0][k], n.lo[1][k], n.lo[2][k]),
+                                 Point3(n.hi[0][k], n.hi[1][k], n.hi[2][k]));
+        }
+    };
+    Slot slots[4];
+    int count = 2;
+    slots_of(c.index, slots);
+    while (count < 4) {
+        int best = -1;
+        Real area = -1;
+        for (int k = 0; k < count; ++k)
+            if (slots[k].child.count == 0 && slots[k].box.surface_area() > area)
+                best = k, area = slots[k].box.surface_area();
+        if (best < 0) break;
+        Slot pair[2];
+        slots_of(slots[best].child.index, pair);
+        slots[best] = pair[0];
+        slots[count++] = pair[1];
     }
-    if (root_.count == 0) root_.index = remap[root_.index];
+    uint32_t index = static_cast<uint32_t>(nodes_.size());
+    nodes_.push_back({});
+    for (int k = 0; k < 4; ++k) {
+        Node4& n = nodes_[index];
+        if (k >= count) {
+            for (int a = 0; a < 3; ++a) n.lo[a][k] = INFINITY, n.hi[a][k] = -INFINITY;
+            n.child[k] = {0, kEmptySlot};
+            continue;
+        }
+        for (int a = 0; a < 3; ++a) {
+            n.lo[a][k] = static_cast<float>(slots[k].box.lo[a]);
+            n.hi[a][k] = static_cast<float>(slots[k].box.hi[a]);
+        }
+        Child ch = slots[k].child;
+        if (ch.count == 0) ch.index = collapse(bin, ch);  // may reallocate nodes_
+        nodes_[index].child[k] = ch;
+    }
+    return index;
 }
 
 size_t Bvh::memory_bytes() const {
@@ -249,8 +290,9 @@ bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
                           &t_enter))
         return found;
     const BoxRay boxray(ray.origin, rc.inv_dir, rc.dir_is_neg);
-    // Depth is below 48 + log2(2^32) = 80 (see kMaxSahDepth).
-    constexpr int kStackSize = 96;
+    // The binary tree is below 80 deep (see kMaxSahDepth); each 4-wide level pushes at
+    // most three entries and spans at least one binary level.
+    constexpr int kStackSize = 3 * 80 + 1;
     struct Entry {
         Child child;
         Real t;
@@ -266,19 +308,22 @@ bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
                 found = true;
             }
         } else {
-            const Node& nd = nodes_[cur.index];
-            // Both children's slab tests at once.
-            Real t0[2], t1[2];
-            slab_test_2(nd, boxray, tmin, tmax, t0, t1);
-            bool h0 = t0[0] <= t1[0], h1 = t0[1] <= t1[1];
-            if (h0 && h1) {
-                int near = t0[1] < t0[0];
-                stack[sp++] = {nd.child[1 - near], t0[1 - near]};
-                cur = nd.child[near];
-                continue;
+            const Node4& nd = nodes_[cur.index];
+            Real t0[4], t1[4];
+            slab_test_4(nd, boxray, tmin, tmax, t0, t1);
+            // The children entered, nearest first (an insertion sort of at most four).
+            Entry hit4[4];
+            int nh = 0;
+            for (int k = 0; k < 4; ++k) {
+                if (!(t0[k] <= t1[k]) || nd.child[k].count == kEmptySlot) continue;
+                Entry e{nd.child[k], t0[k]};
+                int j = nh++;
+                while (j > 0 && hit4[j - 1].t > e.t) hit4[j] = hit4[j - 1], --j;
+                hit4[j] = e;
             }
-            if (h0 || h1) {
-                cur = nd.child[h0 ? 0 : 1];
+            if (nh > 0) {
+                for (int k = nh - 1; k >= 1; --k) stack[sp++] = hit4[k];
+                cur = hit4[0].child;
                 continue;
             }
         }
