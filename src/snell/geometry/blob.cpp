@@ -49,11 +49,13 @@ int Blob::roots(const Ray& world_ray, Real tmin, Real tmax, bool first,
         Real s;
         Real c[5];  // added at s (entering the element's sphere), subtracted when leaving
     };
-    std::vector<uint32_t> ids;
+    // Scratch kept per thread: no allocation per ray once warm (blobs do not nest).
+    thread_local std::vector<uint32_t> ids;
+    thread_local std::vector<Event> events;
+    ids.clear();
+    events.clear();
     Ray local(o, d);
     tree_.query(local, -kInfinity, kInfinity, &ids);
-    std::vector<Event> events;
-    events.reserve(2 * ids.size());
     for (uint32_t i : ids) {
         const BlobElement& e = elements_[i];
         Vector3 f = o - e.center;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <deque>
 
 #include "snell/geometry/cylinder.h"
 #include "snell/geometry/plane.h"
@@ -136,10 +137,23 @@ void Csg::crossings(const Ray& ray, std::vector<Crossing>* out,
                     bool* inside_start) const {
     out->clear();
     // Children whose boxes the line misses are outside all along it.
-    std::vector<Crossing> all, mine;
-    std::vector<uint32_t> on_line;
+    // Scratch per thread and nesting level (nodes nest), so that no ray allocates once
+    // the buffers are warm.
+    thread_local std::deque<Scratch> pool;  // growing a deque keeps outer levels in place
+    thread_local size_t level = 0;
+    if (pool.size() <= level) pool.resize(level + 1);
+    Scratch& sc = pool[level];
+    struct Up {
+        size_t& l;
+        ~Up() { --l; }
+    } up{++level};
+    std::vector<Crossing>& all = sc.all;
+    std::vector<Crossing>& mine = sc.mine;
+    std::vector<uint32_t>& on_line = sc.on_line;
+    std::vector<char>& inside = sc.inside;
+    all.clear();
     children_on_line(ray, &on_line);
-    std::vector<char> inside(children_.size(), 0);
+    inside.assign(children_.size(), 0);
     size_t count = 0;
     for (uint32_t i : on_line) {
         mine.clear();

@@ -61,6 +61,12 @@ class Csg final : public Shape {
     BoxTree tree_;
     std::vector<uint32_t> tree_ids_, unbounded_ids_;  // tree index -> child, unbounded
 
+    struct Scratch {
+        std::vector<Crossing> all, mine;
+        std::vector<uint32_t> on_line;
+        std::vector<char> inside;
+    };
+
     CsgOp op_;
     std::vector<Child> children_;
     std::vector<const Shape*> ptrs_;
