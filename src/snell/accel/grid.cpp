@@ -59,6 +59,17 @@ Grid::Grid(const std::vector<const Shape*>& shapes, double lambda)
                     cell_prims_[fill[(size_t(z) * res_[1] + y) * res_[0] + x]++] = i;
     }
     reorder_by_first_use(&cell_prims_, &prims_);
+    for (int a = 0; a < 3; ++a) macro_res_[a] = (res_[a] + kMacro - 1) / kMacro;
+    macro_occupied_.assign(size_t(macro_res_[0]) * macro_res_[1] * macro_res_[2], 0);
+    for (int z = 0; z < res_[2]; ++z)
+        for (int y = 0; y < res_[1]; ++y)
+            for (int x = 0; x < res_[0]; ++x) {
+                size_t c = (size_t(z) * res_[1] + y) * res_[0] + x;
+                if (cell_start_[c + 1] > cell_start_[c])
+                    macro_occupied_[(size_t(z / kMacro) * macro_res_[1] + y / kMacro) *
+                                        macro_res_[0] +
+                                    x / kMacro] = 1;
+            }
 }
 
 int Grid::cell_of(Real x, int axis) const {
@@ -109,6 +120,43 @@ bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
         }
     }
     for (;;) {
+        int m[3] = {cell[0] / kMacro, cell[1] / kMacro, cell[2] / kMacro};
+        if (!macro_occupied_[(size_t(m[2]) * macro_res_[1] + m[1]) * macro_res_[0] +
+                             m[0]]) {
+            // An empty block: leave it across its nearest exit face, then restart the
+            // walk in the cell there (t from the origin, so nothing accumulates).
+            int exit_axis = -1;
+            Real t_exit = kInfinity;
+            for (int a = 0; a < 3; ++a) {
+                if (step[a] == 0) continue;
+                int face =
+                    step[a] > 0 ? std::min((m[a] + 1) * kMacro, res_[a]) : m[a] * kMacro;
+                Real t = (bounds_.lo[a] + face * cell_size_[a] - ray.origin[a]) /
+                         ray.direction[a];
+                if (t < t_exit) t_exit = t, exit_axis = a;
+            }
+            if (exit_axis < 0 || tmax < t_exit) break;
+            int next = step[exit_axis] > 0
+                           ? std::min((m[exit_axis] + 1) * kMacro, res_[exit_axis])
+                           : m[exit_axis] * kMacro - 1;
+            if (next == stop[exit_axis]) break;
+            Point3 q = ray.at(t_exit);
+            for (int a = 0; a < 3; ++a) {
+                if (a == exit_axis) {
+                    cell[a] = next;
+                } else if (step[a] != 0) {
+                    // Never behind where the walk already is along this axis.
+                    int c = cell_of(q[a], a);
+                    cell[a] = step[a] > 0 ? std::max(c, cell[a]) : std::min(c, cell[a]);
+                }
+                if (step[a] != 0) {
+                    int face = step[a] > 0 ? cell[a] + 1 : cell[a];
+                    t_next[a] = (bounds_.lo[a] + face * cell_size_[a] - ray.origin[a]) /
+                                ray.direction[a];
+                }
+            }
+            continue;
+        }
         size_t c = (size_t(cell[2]) * res_[1] + cell[1]) * res_[0] + cell[0];
         for (uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
             uint32_t i = cell_prims_[k];
