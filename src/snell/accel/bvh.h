@@ -17,7 +17,6 @@ class Bvh final : public Aggregate {
     bool intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const override;
     bool occluded(const Ray& ray, Real tmin, Real tmax) const override;
     size_t memory_bytes() const override;
-    size_t node_count() const { return nodes_.size(); }
 
     struct Child {
         uint32_t index;  // interior node, or first primitive of a leaf

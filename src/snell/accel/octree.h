@@ -16,7 +16,6 @@ class Octree final : public Aggregate {
     bool intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const override;
     bool occluded(const Ray& ray, Real tmin, Real tmax) const override;
     size_t memory_bytes() const override;
-    size_t node_count() const { return nodes_.size(); }
 
     struct Node {
         Bounds3 box;

@@ -1,15 +1,11 @@
 #include "snell/geometry/csg.h"
 
 #include <algorithm>
-#include <cstring>
 #include <deque>
 
-#include "snell/geometry/cylinder.h"
 #include "snell/geometry/plane.h"
 
 namespace snell {
-
-bool is_closed_solid(const Shape& s) { return s.closed(); }
 
 Csg::Csg(CsgOp op, std::vector<std::unique_ptr<Shape>> children) : op_(op) {
     for (size_t i = 0; i < children.size(); ++i) {

@@ -24,12 +24,9 @@ struct Crossing {
     bool flip = false;  // the result's outward normal is the surface's inward one
 };
 
-// Whether a shape can be a CSG child (a closed solid, or a plane bounding a half-space).
-bool is_closed_solid(const Shape& s);
-
 class Csg final : public Shape {
   public:
-    // children: closed solids (is_closed_solid); their ids are their indices here.
+    // children: closed solids (Shape::closed); their ids are their indices here.
     Csg(CsgOp op, std::vector<std::unique_ptr<Shape>> children);
     const char* type_name() const override { return "csg"; }
     Bounds3 bounds(uint32_t) const override { return bounds_; }

@@ -24,6 +24,18 @@ DistanceEstimated::DistanceEstimated(const Transform& world_from_object,
     init_extent();
 }
 
+bool DistanceEstimated::bounding_interval(const Ray& r, Real* t0, Real* t1) const {
+    // The bounding sphere: no point of the set lies outside it.
+    Vector3 f(r.origin.x, r.origin.y, r.origin.z);
+    Real a = dot(r.direction, r.direction), b = dot(f, r.direction);
+    Real disc = b * b - a * (dot(f, f) - bound_radius_ * bound_radius_);
+    if (disc < 0) return false;
+    Real s = std::sqrt(disc);
+    *t0 = (-b - s) / a;
+    *t1 = (-b + s) / a;
+    return true;
+}
+
 bool DistanceEstimated::march(const Ray& r, Real t0, Real t1, Real* t_hit) const {
     Real len = length(r.direction);  // object space: t and distance differ by this
     Real t = t0;
@@ -41,13 +53,10 @@ bool DistanceEstimated::march(const Ray& r, Real t0, Real t1, Real* t_hit) const
 bool DistanceEstimated::intersect(const Ray& world_ray, uint32_t, Real tmin, Real tmax,
                                   ShapeHit* hit) const {
     Ray r = object_from_world_(world_ray);
-    // The bounding sphere: no point of the set lies outside it.
-    Vector3 f = r.origin - Point3(0, 0, 0);
-    Real a = dot(r.direction, r.direction), b = dot(f, r.direction);
-    Real disc = b * b - a * (dot(f, f) - bound_radius_ * bound_radius_);
-    if (disc < 0) return false;
-    Real s = std::sqrt(disc);
-    Real t0 = std::max(tmin, (-b - s) / a), t1 = std::min(tmax, (-b + s) / a);
+    Real t0, t1;
+    if (!bounding_interval(r, &t0, &t1)) return false;
+    t0 = std::max(tmin, t0);
+    t1 = std::min(tmax, t1);
     if (!(t0 < t1)) return false;
     // A ray starting inside the set (a secondary ray leaving its surface from within)
     // first leaves it; surfaces from inside are found by the escape test.
@@ -75,12 +84,8 @@ void DistanceEstimated::surface_points(const Ray& world_ray,
                                        std::vector<ShapeHit>* out) const {
     // Alternate: march to the set, step through it to where the orbit escapes again.
     Ray r = object_from_world_(world_ray);
-    Vector3 f = r.origin - Point3(0, 0, 0);
-    Real a = dot(r.direction, r.direction), b = dot(f, r.direction);
-    Real disc = b * b - a * (dot(f, f) - bound_radius_ * bound_radius_);
-    if (disc < 0) return;
-    Real s = std::sqrt(disc);
-    Real t = (-b - s) / a, t1 = (-b + s) / a;
+    Real t, t1;
+    if (!bounding_interval(r, &t, &t1)) return;
     Real len = length(r.direction), step = epsilon_ / len;
     for (int guard = 0; guard < 256 && t < t1; ++guard) {
         Real th;

@@ -37,6 +37,8 @@ class DistanceEstimated : public TransformedShape {
     Real epsilon_;  // accuracy * bound radius
 
   private:
+    // The part of the (object-space) line inside the bounding sphere.
+    bool bounding_interval(const Ray& r, Real* t0, Real* t1) const;
     // Marches from t0 (object-space ray) to the first surface point before t1.
     bool march(const Ray& r, Real t0, Real t1, Real* t) const;
 };

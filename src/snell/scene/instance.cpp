@@ -46,7 +46,6 @@ Prototype::Prototype(std::vector<std::unique_ptr<Shape>> shapes)
         s->id = static_cast<uint32_t>(i);
         ptrs_.push_back(s);
         triangles_ += s->triangle_count();
-        primitives_ += s->primitive_count();
         for (uint32_t p = 0; p < s->primitive_count(); ++p) {
             Bounds3 b = s->bounds(p);
             if (!b.is_finite()) {

@@ -38,7 +38,6 @@ class Prototype {
     const Bounds3& bounds() const { return bounds_; }  // in the prototype's own frame
     bool bounded() const { return bounded_; }
     uint64_t triangle_count() const { return triangles_; }
-    uint64_t primitive_count() const { return primitives_; }
     // Corners of every primitive's box: what bounding spheres and slabs enclose.
     const std::vector<Point3>& hull() const { return hull_; }
 
@@ -48,7 +47,7 @@ class Prototype {
     std::unique_ptr<Aggregate> aggregate_;
     Bounds3 bounds_;
     bool bounded_ = true;
-    uint64_t triangles_ = 0, primitives_ = 0;
+    uint64_t triangles_ = 0;
     std::vector<Point3> hull_;
 };
 
@@ -63,7 +62,6 @@ class Instance final : public Shape {
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
     uint64_t triangle_count() const override { return proto_->triangle_count(); }
     const Prototype& prototype() const { return *proto_; }
-    BoundsKind bounds_kind() const { return kind_; }
 
   private:
     // The bounding-volume test of this instance's kind, counted.
