@@ -154,6 +154,59 @@ TEST_P(Accelerators, HandleEmptyAndSinglePrimitiveScenes) {
     EXPECT_FALSE(b->occluded(r, 0, 3.9));
 }
 
+// Sparse scenes, where grids skip whole empty cubes of blocks and octrees have large
+// empty cells: tiny triangles in a few far-apart clusters and scattered alone, with rays
+// aimed at them (some along an axis, some grazing a triangle's edge).
+TEST_P(Accelerators, AgreeWithExhaustiveSearchInSparseScenes) {
+    Rng rng(85);
+    auto u = [&] { return rng.uniform() * 2 - 1; };
+    MeshData m;
+    std::vector<Point3> targets;
+    auto add_triangle = [&](const Point3& c, double size) {
+        uint32_t k = static_cast<uint32_t>(m.positions.size());
+        m.positions.push_back(c);
+        m.positions.push_back(c + Vector3(size * u(), size * u(), size * u()));
+        m.positions.push_back(c + Vector3(size * u(), size * u(), size * u()));
+        m.indices.push_back({k, k + 1, k + 2});
+        targets.push_back(c);
+        targets.push_back(c + (m.positions[k + 1] - c) * 0.5);  // an edge's midpoint
+    };
+    for (int cluster = 0; cluster < 6; ++cluster) {
+        Point3 centre(40 * u(), 40 * u(), 40 * u());
+        for (int t = 0; t < 400; ++t)
+            add_triangle(centre + Vector3(u(), u(), u()) * 1.5, 0.2);
+    }
+    for (int t = 0; t < 60; ++t) add_triangle(Point3(45 * u(), 45 * u(), 45 * u()), 0.5);
+    Scene scene;
+    scene.add_shape(std::make_unique<TriangleMesh>(Transform(), m));
+    auto ref = make_aggregate("none", scene.shapes());
+    auto acc = make_aggregate(GetParam(), scene.shapes());
+    int hits = 0;
+    for (int i = 0; i < 6000; ++i) {
+        const Point3& target =
+            targets[static_cast<size_t>(rng.uniform() * targets.size())];
+        Point3 o(60 * u(), 60 * u(), 60 * u());
+        if (i % 4 == 1) {  // along an axis through the target
+            int axis = i % 3;
+            o = target;
+            o[axis] += u() < 0 ? -70 : 70;
+        }
+        Ray r(o, normalize(target - o));
+        ShapeHit a, b;
+        bool fa = ref->intersect(r, 0, kInfinity, &a),
+             fb = acc->intersect(r, 0, kInfinity, &b);
+        ASSERT_EQ(fa, fb) << "ray " << i;
+        if (fa) {
+            ++hits;
+            EXPECT_EQ(a.t, b.t) << "ray " << i;
+            EXPECT_EQ(a.prim, b.prim) << "ray " << i;
+        }
+        EXPECT_EQ(ref->occluded(r, 0, kInfinity), acc->occluded(r, 0, kInfinity))
+            << "ray " << i;
+    }
+    EXPECT_GT(hits, 3000);
+}
+
 INSTANTIATE_TEST_SUITE_P(All, Accelerators, ::testing::Values("bvh", "grid", "octree"));
 
 TEST(Grid, ResolutionFollowsTheBoxShape) {
@@ -170,11 +223,12 @@ TEST(Grid, ResolutionFollowsTheBoxShape) {
         m.indices.push_back({k, k + 1, k + 2});
     }
     s.add_shape(std::make_unique<TriangleMesh>(Transform(), m));
-    Grid g(s.shapes(), 4);
+    Grid g(s.shapes(), 1.6);
     const int* r = g.resolution();
-    // About (4 * 1000)^(1/3) * shape: 10x as many cells along x as along y or z.
+    // lambda N^(1/3) cells per axis for a cube, here scaled to the shape: 10x as many
+    // cells along x as along y or z, and lambda^3 N = 4096 cells in all.
     EXPECT_NEAR(double(r[0]) / r[1], 10, 1.5);
-    EXPECT_NEAR(double(r[0]) * r[1] * r[2], 4000, 1500);
+    EXPECT_NEAR(double(r[0]) * r[1] * r[2], 4096, 1500);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "snell/accel/mailbox.h"
+#include "snell/accel/overlap.h"
 
 namespace snell {
 
@@ -22,9 +23,10 @@ Grid::Grid(const std::vector<const Shape*>& shapes, double lambda)
     for (int a = 0; a < 3; ++a)
         if (d[a] <= pad) bounds_.lo[a] -= pad, bounds_.hi[a] += pad;
     d = bounds_.diagonal();
-    // Cells per axis: d_a * cbrt(lambda N / V), i.e. about lambda N cells in all.
+    // Cells per axis: lambda N^(1/3) for a cube, scaled to the box's shape, i.e.
+    // d_a * lambda * cbrt(N / V), about lambda^3 N cells in all.
     double n = static_cast<double>(prims_.size());
-    double k = std::cbrt(lambda * n / (d.x * d.y * d.z));
+    double k = lambda * std::cbrt(n / (d.x * d.y * d.z));
     for (int a = 0; a < 3; ++a) {
         res_[a] = std::clamp(static_cast<int>(std::lround(d[a] * k)), 1, kMaxResolution);
         cell_size_[a] = d[a] / res_[a];
@@ -38,38 +40,83 @@ Grid::Grid(const std::vector<const Shape*>& shapes, double lambda)
             hi[a] = cell_of(b.hi[a], a);
         }
     };
-    cell_start_.assign(cells + 1, 0);
-    for (const Bounds3& b : set.bounds) {
+    auto cell_box = [&](int x, int y, int z) {
+        const int c[3] = {x, y, z};
+        Bounds3 b;
+        for (int a = 0; a < 3; ++a) {
+            b.lo[a] = bounds_.lo[a] + c[a] * cell_size_[a];
+            b.hi[a] = c[a] + 1 == res_[a] ? bounds_.hi[a]
+                                          : bounds_.lo[a] + (c[a] + 1) * cell_size_[a];
+        }
+        return b;
+    };
+    // Calls f(cell index) for every cell primitive i overlaps.
+    // Cells are listed with a margin (see widened_cell): the range of candidate cells is
+    // found from the primitive's bounds widened by the same margin.
+    Real margin =
+        2e-7 * (bounds_.max_abs() + std::max({cell_size_.x, cell_size_.y, cell_size_.z}));
+    auto for_cells = [&](uint32_t i, auto&& f) {
+        const Bounds3& b = set.bounds[i];
         int lo[3], hi[3];
-        range(b, lo, hi);
+        range(Bounds3(b.lo - Vector3(margin, margin, margin),
+                      b.hi + Vector3(margin, margin, margin)),
+              lo, hi);
+        bool one = lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2];
         for (int z = lo[2]; z <= hi[2]; ++z)
             for (int y = lo[1]; y <= hi[1]; ++y)
                 for (int x = lo[0]; x <= hi[0]; ++x)
-                    ++cell_start_[(size_t(z) * res_[1] + y) * res_[0] + x + 1];
-    }
+                    if (one || primitive_overlaps(prims_[i], b, cell_box(x, y, z)))
+                        f((size_t(z) * res_[1] + y) * res_[0] + x);
+    };
+    cell_start_.assign(cells + 1, 0);
+    for (uint32_t i = 0; i < set.bounds.size(); ++i)
+        for_cells(i, [&](size_t c) { ++cell_start_[c + 1]; });
     for (size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
     cell_prims_.resize(cell_start_[cells]);
     std::vector<uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (uint32_t i = 0; i < set.bounds.size(); ++i) {
-        int lo[3], hi[3];
-        range(set.bounds[i], lo, hi);
-        for (int z = lo[2]; z <= hi[2]; ++z)
-            for (int y = lo[1]; y <= hi[1]; ++y)
-                for (int x = lo[0]; x <= hi[0]; ++x)
-                    cell_prims_[fill[(size_t(z) * res_[1] + y) * res_[0] + x]++] = i;
-    }
+    for (uint32_t i = 0; i < set.bounds.size(); ++i)
+        for_cells(i, [&](size_t c) { cell_prims_[fill[c]++] = i; });
     reorder_by_first_use(&cell_prims_, &prims_);
     for (int a = 0; a < 3; ++a) macro_res_[a] = (res_[a] + kMacro - 1) / kMacro;
-    macro_occupied_.assign(size_t(macro_res_[0]) * macro_res_[1] * macro_res_[2], 0);
+    // Empty-space distances of the blocks (proximity clouds, Cohen and Sheffer 1994):
+    // the Chebyshev distance, in blocks, to the nearest block holding a primitive, found
+    // by a breadth-first search over the 26 neighbours from every occupied block.
+    size_t blocks = size_t(macro_res_[0]) * macro_res_[1] * macro_res_[2];
+    macro_dist_.assign(blocks, kFarBlock);
+    std::vector<uint32_t> queue;
+    auto block_index = [&](int x, int y, int z) {
+        return (size_t(z) * macro_res_[1] + y) * macro_res_[0] + x;
+    };
     for (int z = 0; z < res_[2]; ++z)
         for (int y = 0; y < res_[1]; ++y)
             for (int x = 0; x < res_[0]; ++x) {
                 size_t c = (size_t(z) * res_[1] + y) * res_[0] + x;
-                if (cell_start_[c + 1] > cell_start_[c])
-                    macro_occupied_[(size_t(z / kMacro) * macro_res_[1] + y / kMacro) *
-                                        macro_res_[0] +
-                                    x / kMacro] = 1;
+                size_t b = block_index(x / kMacro, y / kMacro, z / kMacro);
+                if (cell_start_[c + 1] > cell_start_[c] && macro_dist_[b] != 0) {
+                    macro_dist_[b] = 0;
+                    queue.push_back(static_cast<uint32_t>(b));
+                }
             }
+    for (size_t head = 0; head < queue.size(); ++head) {
+        uint32_t b = queue[head];
+        int x = static_cast<int>(b % macro_res_[0]);
+        int y = static_cast<int>(b / macro_res_[0] % macro_res_[1]);
+        int z = static_cast<int>(b / macro_res_[0] / macro_res_[1]);
+        uint8_t d = macro_dist_[b];
+        if (d + 1 >= kFarBlock) continue;
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    int nx = x + dx, ny = y + dy, nz = z + dz;
+                    if (nx < 0 || ny < 0 || nz < 0 || nx >= macro_res_[0] ||
+                        ny >= macro_res_[1] || nz >= macro_res_[2])
+                        continue;
+                    size_t n = block_index(nx, ny, nz);
+                    if (macro_dist_[n] != kFarBlock) continue;
+                    macro_dist_[n] = static_cast<uint8_t>(d + 1);
+                    queue.push_back(static_cast<uint32_t>(n));
+                }
+    }
 }
 
 int Grid::cell_of(Real x, int axis) const {
@@ -79,7 +126,8 @@ int Grid::cell_of(Real x, int axis) const {
 
 size_t Grid::memory_bytes() const {
     return (prims_.size() + unbounded_.size()) * sizeof(FlatPrim) +
-           (cell_start_.size() + cell_prims_.size()) * sizeof(uint32_t);
+           (cell_start_.size() + cell_prims_.size()) * sizeof(uint32_t) +
+           macro_dist_.size();
 }
 
 template <bool kAnyHit>
@@ -121,24 +169,25 @@ bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
     }
     for (;;) {
         int m[3] = {cell[0] / kMacro, cell[1] / kMacro, cell[2] / kMacro};
-        if (!macro_occupied_[(size_t(m[2]) * macro_res_[1] + m[1]) * macro_res_[0] +
-                             m[0]]) {
-            // An empty block: leave it across its nearest exit face, then restart the
-            // walk in the cell there (t from the origin, so nothing accumulates).
-            int exit_axis = -1;
+        int dist =
+            macro_dist_[(size_t(m[2]) * macro_res_[1] + m[1]) * macro_res_[0] + m[0]];
+        if (dist > 0) {
+            // An empty block at distance `dist` from the nearest occupied one: the cube
+            // of (2 dist - 1)^3 blocks around it is empty. Leave the cube across its
+            // nearest exit face, then restart the walk in the cell there (t from the
+            // origin, so nothing accumulates).
+            int exit_axis = -1, exit_face = 0;
             Real t_exit = kInfinity;
             for (int a = 0; a < 3; ++a) {
                 if (step[a] == 0) continue;
-                int face =
-                    step[a] > 0 ? std::min((m[a] + 1) * kMacro, res_[a]) : m[a] * kMacro;
+                int face = step[a] > 0 ? std::min((m[a] + dist) * kMacro, res_[a])
+                                       : std::max((m[a] - dist + 1) * kMacro, 0);
                 Real t = (bounds_.lo[a] + face * cell_size_[a] - ray.origin[a]) /
                          ray.direction[a];
-                if (t < t_exit) t_exit = t, exit_axis = a;
+                if (t < t_exit) t_exit = t, exit_axis = a, exit_face = face;
             }
             if (exit_axis < 0 || tmax < t_exit) break;
-            int next = step[exit_axis] > 0
-                           ? std::min((m[exit_axis] + 1) * kMacro, res_[exit_axis])
-                           : m[exit_axis] * kMacro - 1;
+            int next = step[exit_axis] > 0 ? exit_face : exit_face - 1;
             if (next == stop[exit_axis]) break;
             Point3 q = ray.at(t_exit);
             for (int a = 0; a < 3; ++a) {
@@ -161,6 +210,7 @@ bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
         for (uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
             uint32_t i = cell_prims_[k];
             if (!mail->first_visit(i)) continue;
+
             if (test_primitives<kAnyHit>(shapes_, &prims_[i], 1, rc, tmin, &tmax, hit,
                                          found)) {
                 if (kAnyHit) return true;

@@ -51,17 +51,25 @@ class Mailbox {
 
   private:
     static Mailbox& acquire(uint64_t owner, size_t n) {
+        // The last mailbox used on this thread answers most rays without a look-up.
+        thread_local uint64_t last_owner = 0;
+        thread_local Mailbox* last = nullptr;
+        if (owner == last_owner && last->stamp_.size() == n) return *last;
         thread_local std::unordered_map<uint64_t, std::unique_ptr<Mailbox>> boxes;
         auto it = boxes.find(owner);
         if (it == boxes.end()) {
             // Forget accelerators no traversal on this thread is inside.
-            if (boxes.size() >= 64)
+            if (boxes.size() >= 64) {
                 for (auto i = boxes.begin(); i != boxes.end();)
                     i = i->second->active_ ? std::next(i) : boxes.erase(i);
+                last_owner = 0;
+            }
             it = boxes.emplace(owner, std::make_unique<Mailbox>()).first;
         }
         Mailbox& box = *it->second;
         if (box.stamp_.size() != n) box.stamp_.assign(n, 0), box.ray_ = 0;
+        last_owner = owner;
+        last = &box;
         return box;
     }
 

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "snell/accel/mailbox.h"
+#include "snell/accel/overlap.h"
 
 namespace snell {
 
@@ -21,14 +22,15 @@ Octree::Octree(const std::vector<const Shape*>& shapes, int max_prims, int max_d
     side += 1e-9 * (root.max_abs() + side);
     Point3 c = root.centroid();
     Vector3 h(side / 2, side / 2, side / 2);
-    nodes_.push_back({{c - h, c + h}, 0, 0});
+    root_box_ = Bounds3(c - h, c + h);
+    nodes_.push_back({0, 0});
     std::vector<uint32_t> all(prims_.size());
     std::iota(all.begin(), all.end(), 0u);
-    build(0, std::move(all), set.bounds, 0, max_prims, max_depth);
+    build(0, root_box_, std::move(all), set.bounds, 0, max_prims, max_depth);
     reorder_by_first_use(&leaf_prims_, &prims_);
 }
 
-void Octree::build(uint32_t node, std::vector<uint32_t> prims,
+void Octree::build(uint32_t node, const Bounds3& box, std::vector<uint32_t> prims,
                    const std::vector<Bounds3>& bounds, int depth, int max_prims,
                    int max_depth) {
     auto make_leaf = [&] {
@@ -37,47 +39,48 @@ void Octree::build(uint32_t node, std::vector<uint32_t> prims,
         leaf_prims_.insert(leaf_prims_.end(), prims.begin(), prims.end());
     };
     if (prims.size() <= size_t(max_prims) || depth >= max_depth) return make_leaf();
-    Bounds3 box = nodes_[node].box;
     Point3 mid = box.centroid();
     std::vector<uint32_t> child_prims[8];
-    size_t largest = 0;
+    size_t smallest_nonempty = prims.size(), nonempty = 0;
     for (int k = 0; k < 8; ++k) {
         Bounds3 cb;
         for (int a = 0; a < 3; ++a) {
             cb.lo[a] = (k >> a) & 1 ? mid[a] : box.lo[a];
             cb.hi[a] = (k >> a) & 1 ? box.hi[a] : mid[a];
         }
-        for (uint32_t i : prims) {
-            const Bounds3& b = bounds[i];
-            if (b.lo.x <= cb.hi.x && b.hi.x >= cb.lo.x && b.lo.y <= cb.hi.y &&
-                b.hi.y >= cb.lo.y && b.lo.z <= cb.hi.z && b.hi.z >= cb.lo.z)
-                child_prims[k].push_back(i);
+        for (uint32_t i : prims)
+            if (primitive_overlaps(prims_[i], bounds[i], cb)) child_prims[k].push_back(i);
+        if (!child_prims[k].empty()) {
+            ++nonempty;
+            smallest_nonempty = std::min(smallest_nonempty, child_prims[k].size());
         }
-        largest = std::max(largest, child_prims[k].size());
     }
-    // Primitives that overlap every child: splitting would not help.
-    if (largest == prims.size()) return make_leaf();
+    // Every primitive overlaps every child it reaches (they all straddle the centre):
+    // splitting would only copy the list. Primitives that all fall into one child are
+    // split further, deeper down.
+    if (nonempty > 1 && smallest_nonempty == prims.size()) return make_leaf();
     prims.clear();
     prims.shrink_to_fit();
     uint32_t first = static_cast<uint32_t>(nodes_.size());
     nodes_[node].first = first;
     nodes_[node].count = kInterior;
+    nodes_.resize(nodes_.size() + 8, {0, 0});
+    mids_.push_back(mid);  // mids_[(first - 1) / 8]
     for (int k = 0; k < 8; ++k) {
         Bounds3 cb;
         for (int a = 0; a < 3; ++a) {
             cb.lo[a] = (k >> a) & 1 ? mid[a] : box.lo[a];
             cb.hi[a] = (k >> a) & 1 ? box.hi[a] : mid[a];
         }
-        nodes_.push_back({cb, 0, 0});
-    }
-    for (int k = 0; k < 8; ++k)
-        build(first + k, std::move(child_prims[k]), bounds, depth + 1, max_prims,
+        build(first + k, cb, std::move(child_prims[k]), bounds, depth + 1, max_prims,
               max_depth);
+    }
 }
 
 size_t Octree::memory_bytes() const {
     return (prims_.size() + unbounded_.size()) * sizeof(FlatPrim) +
-           nodes_.size() * sizeof(Node) + leaf_prims_.size() * sizeof(uint32_t);
+           nodes_.size() * sizeof(Node) + mids_.size() * sizeof(Point3) +
+           leaf_prims_.size() * sizeof(uint32_t);
 }
 
 // Parametric front-to-back traversal (Revelles, Urena and Lastra 2000, "An efficient
@@ -129,7 +132,7 @@ struct Octree::Walker {
                Real tz1) {
         if (tx1 < tmin || ty1 < tmin || tz1 < tmin) return false;
         if (tx0 > tmax || ty0 > tmax || tz0 > tmax) return false;  // past the closest hit
-        const Node& n = tree.nodes_[node];
+        const Node n = tree.nodes_[node];
         if (n.count != kInterior) {
             for (uint32_t k = n.first; k < n.first + n.count; ++k) {
                 uint32_t i = tree.leaf_prims_[k];
@@ -142,14 +145,12 @@ struct Octree::Walker {
             }
             return false;
         }
-        // Mid-plane crossings; a direction component of 0 never crosses its mid-plane.
-        Point3 mid = n.box.centroid();
+        // Mid-plane crossings. A direction component of 0 never crosses its mid-plane;
+        // the side the ray lies on then comes from the node's stored centre (such an
+        // axis is never mirrored).
         auto midt = [&](int a, Real t0, Real t1) {
-            if (d[a] == 0) {
-                Real m =
-                    (mirror >> (2 - a)) & 1 ? n.box.lo[a] + n.box.hi[a] - mid[a] : mid[a];
-                return o[a] < m ? kInfinity : -kInfinity;
-            }
+            if (d[a] == 0)
+                return o[a] < tree.mids_[(n.first - 1) / 8][a] ? kInfinity : -kInfinity;
             return 0.5 * (t0 + t1);
         };
         Real txm = midt(0, tx0, tx1), tym = midt(1, ty0, ty1), tzm = midt(2, tz0, tz1);
@@ -159,35 +160,43 @@ struct Octree::Walker {
             bool stop = false;
             switch (c) {
                 case 0:
-                    stop = visit(child, tx0, ty0, tz0, txm, tym, tzm);
+                    stop = tree.nodes_[child].count != 0 &&
+                           visit(child, tx0, ty0, tz0, txm, tym, tzm);
                     c = next_child(txm, 4, tym, 2, tzm, 1);
                     break;
                 case 1:
-                    stop = visit(child, tx0, ty0, tzm, txm, tym, tz1);
+                    stop = tree.nodes_[child].count != 0 &&
+                           visit(child, tx0, ty0, tzm, txm, tym, tz1);
                     c = next_child(txm, 5, tym, 3, tz1, 8);
                     break;
                 case 2:
-                    stop = visit(child, tx0, tym, tz0, txm, ty1, tzm);
+                    stop = tree.nodes_[child].count != 0 &&
+                           visit(child, tx0, tym, tz0, txm, ty1, tzm);
                     c = next_child(txm, 6, ty1, 8, tzm, 3);
                     break;
                 case 3:
-                    stop = visit(child, tx0, tym, tzm, txm, ty1, tz1);
+                    stop = tree.nodes_[child].count != 0 &&
+                           visit(child, tx0, tym, tzm, txm, ty1, tz1);
                     c = next_child(txm, 7, ty1, 8, tz1, 8);
                     break;
                 case 4:
-                    stop = visit(child, txm, ty0, tz0, tx1, tym, tzm);
+                    stop = tree.nodes_[child].count != 0 &&
+                           visit(child, txm, ty0, tz0, tx1, tym, tzm);
                     c = next_child(tx1, 8, tym, 6, tzm, 5);
                     break;
                 case 5:
-                    stop = visit(child, txm, ty0, tzm, tx1, tym, tz1);
+                    stop = tree.nodes_[child].count != 0 &&
+                           visit(child, txm, ty0, tzm, tx1, tym, tz1);
                     c = next_child(tx1, 8, tym, 7, tz1, 8);
                     break;
                 case 6:
-                    stop = visit(child, txm, tym, tz0, tx1, ty1, tzm);
+                    stop = tree.nodes_[child].count != 0 &&
+                           visit(child, txm, tym, tz0, tx1, ty1, tzm);
                     c = next_child(tx1, 8, ty1, 8, tzm, 7);
                     break;
                 default:
-                    stop = visit(child, txm, tym, tzm, tx1, ty1, tz1);
+                    stop = tree.nodes_[child].count != 0 &&
+                           visit(child, txm, tym, tzm, tx1, ty1, tz1);
                     c = 8;
                     break;
             }
@@ -204,11 +213,11 @@ bool Octree::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const
                                           rc, tmin, &tmax, hit);
     if ((kAnyHit && found) || prims_.empty()) return found;
     Real t_root;
-    if (!intersect_bounds(nodes_[0].box, ray.origin, rc.inv_dir, rc.dir_is_neg, tmin,
-                          tmax, &t_root))
+    if (!intersect_bounds(root_box_, ray.origin, rc.inv_dir, rc.dir_is_neg, tmin, tmax,
+                          &t_root))
         return found;
     Mailbox::Scope mail(mailbox_owner_, prims_.size());
-    const Bounds3& box = nodes_[0].box;
+    const Bounds3& box = root_box_;
     Walker<kAnyHit> w{*this, rc,    *mail, tmin,       tmax,
                       hit,   found, 0,     ray.origin, ray.direction};
     Real t0[3], t1[3];

@@ -18,9 +18,7 @@ class Octree final : public Aggregate {
     size_t memory_bytes() const override;
 
     struct Node {
-        Bounds3 box;
-        uint32_t
-            first;  // interior: first of 8 consecutive children; leaf: first list entry
+        uint32_t first;  // interior: first of 8 consecutive children; leaf: first entry
         uint32_t count;  // leaf: number of primitives; interior: kInterior
     };
     static constexpr uint32_t kInterior = 0xFFFFFFFFu;
@@ -30,13 +28,15 @@ class Octree final : public Aggregate {
     struct Walker;
     template <bool kAnyHit>
     bool traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
-    void build(uint32_t node, std::vector<uint32_t> prims,
+    void build(uint32_t node, const Bounds3& box, std::vector<uint32_t> prims,
                const std::vector<Bounds3>& bounds, int depth, int max_prims,
                int max_depth);
 
     std::vector<const Shape*> shapes_;
     std::vector<FlatPrim> prims_, unbounded_;
+    Bounds3 root_box_;  // a cube
     std::vector<Node> nodes_;
+    std::vector<Point3> mids_;  // centre of each interior node, by first child / 8
     std::vector<uint32_t> leaf_prims_;
     uint64_t mailbox_owner_;
 };
