@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "snell/accel/aggregate.h"
+#include "snell/accel/cpu.h"
 #include "snell/accel/grid.h"
 #include "snell/geometry/box.h"
 #include "snell/geometry/plane.h"
@@ -109,13 +110,26 @@ std::vector<Ray> random_rays(const Scene& scene, uint64_t seed, int count) {
     return rays;
 }
 
+// An accelerator by name; "bvh-baseline" (and so on) is the accelerator without the
+// instruction sets chosen at run time (AVX2), so that both code paths are checked on a
+// machine that has them.
+std::unique_ptr<Aggregate> make_tested(const std::string& name,
+                                       const std::vector<const Shape*>& shapes) {
+    const std::string suffix = "-baseline";
+    if (!name.ends_with(suffix)) return make_aggregate(name, shapes);
+    use_baseline_isa(true);
+    auto a = make_aggregate(name.substr(0, name.size() - suffix.size()), shapes);
+    use_baseline_isa(false);
+    return a;
+}
+
 class Accelerators : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Accelerators, AgreeWithExhaustiveSearch) {
     for (bool plane : {false, true}) {
         auto scene = random_scene(plane ? 81 : 82, plane);
         auto ref = make_aggregate("none", scene->shapes());
-        auto acc = make_aggregate(GetParam(), scene->shapes());
+        auto acc = make_tested(GetParam(), scene->shapes());
         ASSERT_TRUE(acc);
         auto rays = random_rays(*scene, 83, 4000);
         int hits = 0;
@@ -141,14 +155,14 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearch) {
 
 TEST_P(Accelerators, HandleEmptyAndSinglePrimitiveScenes) {
     Scene empty;
-    auto a = make_aggregate(GetParam(), empty.shapes());
+    auto a = make_tested(GetParam(), empty.shapes());
     ShapeHit h;
     Ray r(Point3(0, 0, 0), Vector3(0, 0, 1));
     EXPECT_FALSE(a->intersect(r, 0, kInfinity, &h));
     EXPECT_FALSE(a->occluded(r, 0, kInfinity));
     Scene one;
     one.add_shape(std::make_unique<Sphere>(Transform(), Point3(0, 0, 5), 1.0));
-    auto b = make_aggregate(GetParam(), one.shapes());
+    auto b = make_tested(GetParam(), one.shapes());
     ASSERT_TRUE(b->intersect(r, 0, kInfinity, &h));
     EXPECT_NEAR(h.t, 4, 1e-12);
     EXPECT_FALSE(b->occluded(r, 0, 3.9));
@@ -180,7 +194,7 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearchInSparseScenes) {
     Scene scene;
     scene.add_shape(std::make_unique<TriangleMesh>(Transform(), m));
     auto ref = make_aggregate("none", scene.shapes());
-    auto acc = make_aggregate(GetParam(), scene.shapes());
+    auto acc = make_tested(GetParam(), scene.shapes());
     int hits = 0;
     for (int i = 0; i < 6000; ++i) {
         const Point3& target =
@@ -207,7 +221,9 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearchInSparseScenes) {
     EXPECT_GT(hits, 3000);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, Accelerators, ::testing::Values("bvh", "grid", "octree"));
+INSTANTIATE_TEST_SUITE_P(All, Accelerators,
+                         ::testing::Values("bvh", "grid", "octree", "bvh-baseline",
+                                           "grid-baseline", "octree-baseline"));
 
 TEST(Grid, ResolutionFollowsTheBoxShape) {
     Scene s;

@@ -2,23 +2,24 @@
 
 #include <tbb/task_group.h>
 
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
-
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <numeric>
+
+#include "snell/accel/batch.h"
+#include "snell/accel/cpu.h"
 
 namespace snell {
 namespace {
 
 constexpr int kBins = 32;
 constexpr uint32_t kMaxLeaf = 8;
-constexpr Real kTraversalCost =
-    1.0;  // relative to one primitive test     // relative to one primitive test     //
-          // relative to one primitive test      // relative to one primitive test
+// Leaves are tested four primitives at a time (Batch), so the surface-area heuristic
+// counts a leaf's cost in batches, as Embree does for its four-triangle leaves.
+constexpr Real batches(uint32_t n) { return (n + 3) / 4; }
+constexpr Real kTraversalCost = 1.0;       // relative to testing one batch of primitives
 constexpr uint32_t kParallelGrain = 4096;  // subtrees smaller than this build serially
 constexpr int kMaxSahDepth = 48;
 
@@ -130,20 +131,20 @@ struct Builder {
         for (int i = 0; i < kBins - 1; ++i) {
             acc.extend(bins[i].b);
             cnt += bins[i].count;
-            cost[i] = cnt * acc.surface_area();
+            cost[i] = batches(cnt) * acc.surface_area();
         }
         acc = Bounds3();
         cnt = 0;
         for (int i = kBins - 1; i > 0; --i) {
             acc.extend(bins[i].b);
             cnt += bins[i].count;
-            cost[i - 1] += cnt * acc.surface_area();
+            cost[i - 1] += batches(cnt) * acc.surface_area();
         }
         int best =
             static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
         Real area = box.surface_area();
-        Real split_cost = kTraversalCost + (area > 0 ? cost[best] / area : n);
-        if (n <= kMaxLeaf && split_cost >= n) return begin;
+        Real split_cost = kTraversalCost + (area > 0 ? cost[best] / area : batches(n));
+        if (n <= kMaxLeaf && split_cost >= batches(n)) return begin;
         auto it = std::partition(order.begin() + begin, order.begin() + end,
                                  [&](uint32_t i) { return bin_of(i) <= best; });
         uint32_t mid = static_cast<uint32_t>(it - order.begin());
@@ -166,66 +167,135 @@ struct BoxRay {
 // Slab tests of a node's four children, in double from the float boxes: entry and exit
 // distances clipped to [tmin, tmax]; a child is entered when t0 <= t1. The exit is
 // widened by a few ulps so that rounding never rejects a box the ray touches, and a NaN
-// (an axis-parallel ray on a slab plane) keeps the running bound.
-[[gnu::always_inline]] inline void slab_test_4(const Bvh::Node4& nd, const BoxRay& r,
-                                               Real tmin, Real tmax, Real t0[4],
-                                               Real t1[4]) {
-    constexpr Real kWiden = 1 + 4 * std::numeric_limits<Real>::epsilon();
-#ifdef __SSE2__
-    __m128d a01 = _mm_set1_pd(tmin), a23 = a01, b01 = _mm_set1_pd(tmax), b23 = b01;
-    const __m128d widen = _mm_set1_pd(kWiden);
-    for (int ax = 0; ax < 3; ++ax) {
-        const float* nearp = r.near[ax] ? nd.hi[ax] : nd.lo[ax];
-        const float* farp = r.near[ax] ? nd.lo[ax] : nd.hi[ax];
-        __m128 n4 = _mm_load_ps(nearp), f4 = _mm_load_ps(farp);
-        __m128d o = _mm_set1_pd(r.o[ax]), inv = _mm_set1_pd(r.inv[ax]);
-        __m128d n01 = _mm_cvtps_pd(n4), n23 = _mm_cvtps_pd(_mm_movehl_ps(n4, n4));
-        __m128d f01 = _mm_cvtps_pd(f4), f23 = _mm_cvtps_pd(_mm_movehl_ps(f4, f4));
-        // maxpd / minpd return their second operand when either is NaN.
-        a01 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(n01, o), inv), a01);
-        a23 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(n23, o), inv), a23);
-        b01 = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f01, o), inv), widen), b01);
-        b23 = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f23, o), inv), widen), b23);
-    }
-    _mm_storeu_pd(t0, a01);
-    _mm_storeu_pd(t0 + 2, a23);
-    _mm_storeu_pd(t1, b01);
-    _mm_storeu_pd(t1 + 2, b23);
-#else
-    for (int c = 0; c < 4; ++c) {
-        Real a = tmin, b = tmax;
-        for (int ax = 0; ax < 3; ++ax) {
-            Real lo = r.near[ax] ? nd.hi[ax][c] : nd.lo[ax][c];
-            Real hi = r.near[ax] ? nd.lo[ax][c] : nd.hi[ax][c];
-            Real tn = (lo - r.o[ax]) * r.inv[ax],
-                 tf = (hi - r.o[ax]) * r.inv[ax] * kWiden;
-            a = tn > a ? tn : a;
-            b = tf < b ? tf : b;
+// (an axis-parallel ray on a slab plane) keeps the running bound. Returns the entered
+// children as a bit mask and their entry distances in t0. Every version computes the
+// same figures with the same operations.
+constexpr Real kWiden = 1 + 4 * std::numeric_limits<Real>::epsilon();
+
+struct IsaScalar : ScalarTriangles {
+    static unsigned boxes(const Bvh::WideNode& nd, const BoxRay& r, Real tmin, Real tmax,
+                          Real t0[Bvh::kWidth]) {
+        unsigned mask = 0;
+        for (int c = 0; c < Bvh::kWidth; ++c) {
+            Real a = tmin, b = tmax;
+            for (int ax = 0; ax < 3; ++ax) {
+                Real lo = r.near[ax] ? nd.hi[ax][c] : nd.lo[ax][c];
+                Real hi = r.near[ax] ? nd.lo[ax][c] : nd.hi[ax][c];
+                Real tn = (lo - r.o[ax]) * r.inv[ax],
+                     tf = (hi - r.o[ax]) * r.inv[ax] * kWiden;
+                a = tn > a ? tn : a;
+                b = tf < b ? tf : b;
+            }
+            t0[c] = a;
+            mask |= unsigned(a <= b) << c;
         }
-        t0[c] = a;
-        t1[c] = b;
+        return mask;
     }
+};
+
+#ifdef __SSE2__
+struct IsaSse2 : ScalarTriangles {
+    [[gnu::always_inline]] static unsigned boxes(const Bvh::WideNode& nd, const BoxRay& r,
+                                                 Real tmin, Real tmax,
+                                                 Real t0[Bvh::kWidth]) {
+        unsigned mask = 0;
+        const __m128d widen = _mm_set1_pd(kWiden);
+        for (int g = 0; g < Bvh::kWidth; g += 4) {
+            __m128d a01 = _mm_set1_pd(tmin), a23 = a01, b01 = _mm_set1_pd(tmax),
+                    b23 = b01;
+            for (int ax = 0; ax < 3; ++ax) {
+                const float* nearp = (r.near[ax] ? nd.hi[ax] : nd.lo[ax]) + g;
+                const float* farp = (r.near[ax] ? nd.lo[ax] : nd.hi[ax]) + g;
+                __m128 n4 = _mm_load_ps(nearp), f4 = _mm_load_ps(farp);
+                __m128d o = _mm_set1_pd(r.o[ax]), inv = _mm_set1_pd(r.inv[ax]);
+                __m128d n01 = _mm_cvtps_pd(n4), n23 = _mm_cvtps_pd(_mm_movehl_ps(n4, n4));
+                __m128d f01 = _mm_cvtps_pd(f4), f23 = _mm_cvtps_pd(_mm_movehl_ps(f4, f4));
+                // maxpd / minpd return their second operand when either is NaN.
+                a01 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(n01, o), inv), a01);
+                a23 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(n23, o), inv), a23);
+                b01 = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f01, o), inv), widen),
+                                 b01);
+                b23 = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f23, o), inv), widen),
+                                 b23);
+            }
+            _mm_storeu_pd(t0 + g, a01);
+            _mm_storeu_pd(t0 + g + 2, a23);
+            mask |= (unsigned(_mm_movemask_pd(_mm_cmple_pd(a01, b01))) |
+                     unsigned(_mm_movemask_pd(_mm_cmple_pd(a23, b23))) << 2)
+                    << g;
+        }
+        return mask;
+    }
+};
 #endif
-}
+
+#if SNELL_X86_DISPATCH
+// The same four children in one AVX2 register per figure. No FMA: the figures stay
+// those of the SSE2 version.
+struct IsaAvx2 : Avx2Triangles {
+    [[gnu::target("avx2")]] static unsigned boxes(const Bvh::WideNode& nd,
+                                                  const BoxRay& r, Real tmin, Real tmax,
+                                                  Real t0[Bvh::kWidth]) {
+        unsigned mask = 0;
+        const __m256d widen = _mm256_set1_pd(kWiden);
+        for (int g = 0; g < Bvh::kWidth; g += 4) {
+            __m256d a = _mm256_set1_pd(tmin), b = _mm256_set1_pd(tmax);
+            for (int ax = 0; ax < 3; ++ax) {
+                const float* nearp = (r.near[ax] ? nd.hi[ax] : nd.lo[ax]) + g;
+                const float* farp = (r.near[ax] ? nd.lo[ax] : nd.hi[ax]) + g;
+                __m256d n = _mm256_cvtps_pd(_mm_load_ps(nearp));
+                __m256d f = _mm256_cvtps_pd(_mm_load_ps(farp));
+                __m256d o = _mm256_set1_pd(r.o[ax]), inv = _mm256_set1_pd(r.inv[ax]);
+                a = _mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(n, o), inv), a);
+                b = _mm256_min_pd(
+                    _mm256_mul_pd(_mm256_mul_pd(_mm256_sub_pd(f, o), inv), widen), b);
+            }
+            _mm256_storeu_pd(t0 + g, a);
+            mask |= unsigned(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ))) << g;
+        }
+        return mask;
+    }
+};
+#endif
 
 }  // namespace
 
 Bvh::Bvh(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
+#if SNELL_X86_DISPATCH
+    avx2_ = cpu_has_avx2();
+#endif
     PrimitiveSet set(shapes);
     unbounded_ = std::move(set.unbounded);
     if (set.bounded.empty()) return;
     Builder b(set.bounds);
     root_ = b.build(0, static_cast<uint32_t>(set.bounded.size()), 0, 0, &root_bounds_);
     // Primitives in leaf order.
-    prims_.resize(set.bounded.size());
-    for (size_t i = 0; i < prims_.size(); ++i) prims_[i] = set.bounded[b.order[i]];
-    // Collapse the binary tree into the 4-wide one, depth first from the root.
-    if (root_.count == 0) root_ = {collapse(b.nodes, root_), 0};
+    std::vector<FlatPrim> leaf_prims(set.bounded.size());
+    for (size_t i = 0; i < leaf_prims.size(); ++i)
+        leaf_prims[i] = set.bounded[b.order[i]];
+    // Collapse the binary tree into the wide one, depth first from the root, packing
+    // each leaf into batches as it is met.
+    root_ = root_.count == 0 ? Child{collapse(b.nodes, root_, leaf_prims), 0}
+                             : make_leaf(root_, leaf_prims);
+}
+
+// Packs the primitives of a binary-tree leaf into batches of four.
+Bvh::Child Bvh::make_leaf(const Child& c, const std::vector<FlatPrim>& leaf_prims) {
+    Child out{static_cast<uint32_t>(batches_.size()), 0};
+    for (uint32_t i = 0; i < c.count; i += 4) {
+        Batch bt{};
+        for (uint32_t lane = 0; lane < 4 && i + lane < c.count; ++lane)
+            set_lane(&bt, static_cast<int>(lane), leaf_prims[c.index + i + lane]);
+        batches_.push_back(bt);
+        ++out.count;
+    }
+    return out;
 }
 
 // Gathers up to four children for the node standing for binary child c: starting from c's
 // two children, repeatedly opens the interior one with the largest surface area.
-uint32_t Bvh::collapse(const std::vector<Node>& bin, const Child& c) {
+uint32_t Bvh::collapse(const std::vector<Node>& bin, const Child& c,
+                       const std::vector<FlatPrim>& leaf_prims) {
     struct Slot {
         Child child;
         Bounds3 box;
@@ -238,10 +308,10 @@ uint32_t Bvh::collapse(const std::vector<Node>& bin, const Child& c) {
                                  Point3(n.hi[0][k], n.hi[1][k], n.hi[2][k]));
         }
     };
-    Slot slots[4];
+    Slot slots[kWidth];
     int count = 2;
     slots_of(c.index, slots);
-    while (count < 4) {
+    while (count < kWidth) {
         int best = -1;
         Real area = -1;
         for (int k = 0; k < count; ++k)
@@ -255,8 +325,8 @@ uint32_t Bvh::collapse(const std::vector<Node>& bin, const Child& c) {
     }
     uint32_t index = static_cast<uint32_t>(nodes_.size());
     nodes_.push_back({});
-    for (int k = 0; k < 4; ++k) {
-        Node4& n = nodes_[index];
+    for (int k = 0; k < kWidth; ++k) {
+        WideNode& n = nodes_[index];
         if (k >= count) {
             for (int a = 0; a < 3; ++a) n.lo[a][k] = INFINITY, n.hi[a][k] = -INFINITY;
             n.child[k] = {0, kEmptySlot};
@@ -267,32 +337,34 @@ uint32_t Bvh::collapse(const std::vector<Node>& bin, const Child& c) {
             n.hi[a][k] = static_cast<float>(slots[k].box.hi[a]);
         }
         Child ch = slots[k].child;
-        if (ch.count == 0) ch.index = collapse(bin, ch);  // may reallocate nodes_
+        // Both may reallocate nodes_.
+        ch = ch.count == 0 ? Child{collapse(bin, ch, leaf_prims), 0}
+                           : make_leaf(ch, leaf_prims);
         nodes_[index].child[k] = ch;
     }
     return index;
 }
 
 size_t Bvh::memory_bytes() const {
-    return nodes_.size() * sizeof(Node) +
-           (prims_.size() + unbounded_.size()) * sizeof(FlatPrim);
+    return nodes_.size() * sizeof(WideNode) + batches_.size() * sizeof(Batch) +
+           unbounded_.size() * sizeof(FlatPrim);
 }
 
-template <bool kAnyHit>
-bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
+template <bool kAnyHit, class Isa>
+inline bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
     RayContext rc(ray);
     bool found = test_primitives<kAnyHit>(shapes_, unbounded_.data(), unbounded_.size(),
                                           rc, tmin, &tmax, hit);
     if (kAnyHit && found) return true;
-    if (prims_.empty()) return found;
+    if (batches_.empty()) return found;
     Real t_enter;
     if (!intersect_bounds(root_bounds_, ray.origin, rc.inv_dir, rc.dir_is_neg, tmin, tmax,
                           &t_enter))
         return found;
     const BoxRay boxray(ray.origin, rc.inv_dir, rc.dir_is_neg);
-    // The binary tree is below 80 deep (see kMaxSahDepth); each 4-wide level pushes at
-    // most three entries and spans at least one binary level.
-    constexpr int kStackSize = 3 * 80 + 1;
+    // The binary tree is below 80 deep (see kMaxSahDepth); each wide level pushes at
+    // most kWidth - 1 entries and spans at least one binary level.
+    constexpr int kStackSize = (kWidth - 1) * 80 + 1;
     struct Entry {
         Child child;
         Real t;
@@ -302,28 +374,39 @@ bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
     Child cur = root_;
     for (;;) {
         if (cur.count > 0) {
-            if (test_primitives<kAnyHit>(shapes_, prims_.data() + cur.index, cur.count,
-                                         rc, tmin, &tmax, hit)) {
-                if (kAnyHit) return true;
-                found = true;
-            }
+            for (uint32_t k = cur.index; k < cur.index + cur.count; ++k)
+                if (test_batch<kAnyHit, Isa>(shapes_, batches_[k], rc, tmin, &tmax, hit,
+                                             found)) {
+                    if (kAnyHit) return true;
+                    found = true;
+                }
         } else {
-            const Node4& nd = nodes_[cur.index];
-            Real t0[4], t1[4];
-            slab_test_4(nd, boxray, tmin, tmax, t0, t1);
-            // The children entered, nearest first (an insertion sort of at most four).
-            Entry hit4[4];
-            int nh = 0;
-            for (int k = 0; k < 4; ++k) {
-                if (!(t0[k] <= t1[k]) || nd.child[k].count == kEmptySlot) continue;
-                Entry e{nd.child[k], t0[k]};
-                int j = nh++;
-                while (j > 0 && hit4[j - 1].t > e.t) hit4[j] = hit4[j - 1], --j;
-                hit4[j] = e;
-            }
-            if (nh > 0) {
-                for (int k = nh - 1; k >= 1; --k) stack[sp++] = hit4[k];
-                cur = hit4[0].child;
+            const WideNode& nd = nodes_[cur.index];
+            alignas(32) Real t0[kWidth];
+            // Empty slots (boxes from +inf to -inf) are never entered.
+            unsigned mask = Isa::boxes(nd, boxray, tmin, tmax, t0);
+            if (mask != 0) {
+                int k = std::countr_zero(mask);
+                mask &= mask - 1;
+                if (mask == 0) {  // one child entered: the common case, no sorting
+                    cur = nd.child[k];
+                    continue;
+                }
+                // The children entered, nearest first (an insertion sort of at most
+                // four): the nearest is visited now, the others pushed farthest first.
+                Entry entered[kWidth];
+                entered[0] = {nd.child[k], t0[k]};
+                int nh = 1;
+                for (; mask != 0; mask &= mask - 1) {
+                    k = std::countr_zero(mask);
+                    Entry e{nd.child[k], t0[k]};
+                    int j = nh++;
+                    while (j > 0 && entered[j - 1].t > e.t)
+                        entered[j] = entered[j - 1], --j;
+                    entered[j] = e;
+                }
+                for (int j = nh - 1; j >= 1; --j) stack[sp++] = entered[j];
+                cur = entered[0].child;
                 continue;
             }
         }
@@ -339,13 +422,35 @@ bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
     }
 }
 
+#ifdef __SSE2__
+using IsaBase = IsaSse2;
+#else
+using IsaBase = IsaScalar;
+#endif
+
+#if SNELL_X86_DISPATCH
+// The traversal compiled for AVX2, everything it calls inlined into it.
+template <bool kAnyHit>
+[[gnu::target("avx2"), gnu::flatten]] bool Bvh::traverse_avx2(const Ray& ray, Real tmin,
+                                                              Real tmax,
+                                                              ShapeHit* hit) const {
+    return traverse<kAnyHit, IsaAvx2>(ray, tmin, tmax, hit);
+}
+#endif
+
 bool Bvh::intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
-    return traverse<false>(ray, tmin, tmax, hit);
+#if SNELL_X86_DISPATCH
+    if (avx2_) return traverse_avx2<false>(ray, tmin, tmax, hit);
+#endif
+    return traverse<false, IsaBase>(ray, tmin, tmax, hit);
 }
 
 bool Bvh::occluded(const Ray& ray, Real tmin, Real tmax) const {
     ShapeHit h;
-    return traverse<true>(ray, tmin, tmax, &h);
+#if SNELL_X86_DISPATCH
+    if (avx2_) return traverse_avx2<true>(ray, tmin, tmax, &h);
+#endif
+    return traverse<true, IsaBase>(ray, tmin, tmax, &h);
 }
 
 }  // namespace snell

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "snell/accel/aggregate.h"
+#include "snell/accel/batch.h"
 
 namespace snell {
 
@@ -19,8 +20,8 @@ class Bvh final : public Aggregate {
     size_t memory_bytes() const override;
 
     struct Child {
-        uint32_t index;  // interior node, or first primitive of a leaf
-        uint32_t count;  // primitives of a leaf; 0 for an interior node
+        uint32_t index;  // interior node; leaf: first primitive (binary tree) or batch
+        uint32_t count;  // leaf: primitives (binary tree) or batches; interior: 0
     };
     struct alignas(64) Node {      // the binary tree of the build
         float lo[3][2], hi[3][2];  // [axis][child]
@@ -28,20 +29,27 @@ class Bvh final : public Aggregate {
     };
     static_assert(sizeof(Node) == 64);
     static constexpr uint32_t kEmptySlot = 0xFFFFFFFFu;  // Child::count of an unused slot
-    struct alignas(64) Node4 {
-        float lo[3][4], hi[3][4];  // [axis][child]
-        Child child[4];
+    static constexpr int kWidth = 8;  // children per node of the traversed tree
+    struct alignas(64) WideNode {
+        float lo[3][kWidth], hi[3][kWidth];  // [axis][child]
+        Child child[kWidth];
     };
-    static_assert(sizeof(Node4) == 128);
+    static_assert(sizeof(WideNode) == 32 * kWidth);
 
   private:
-    template <bool kAnyHit>
+    template <bool kAnyHit, class Isa>
     bool traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
+    template <bool kAnyHit>
+    bool traverse_avx2(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
+    bool avx2_ = false;  // whether the CPU runs the AVX2 traversal
 
     std::vector<const Shape*> shapes_;
-    std::vector<FlatPrim> prims_, unbounded_;
-    uint32_t collapse(const std::vector<Node>& bin, const Child& c);
-    std::vector<Node4> nodes_;
+    std::vector<FlatPrim> unbounded_;
+    uint32_t collapse(const std::vector<Node>& bin, const Child& c,
+                      const std::vector<FlatPrim>& leaf_prims);
+    Child make_leaf(const Child& c, const std::vector<FlatPrim>& leaf_prims);
+    std::vector<Batch> batches_;  // leaf batches, in the order traversal meets them
+    std::vector<WideNode> nodes_;
     Child root_{0, 0};
     Bounds3 root_bounds_;
 };

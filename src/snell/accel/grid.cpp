@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "snell/accel/batch.h"
+#include "snell/accel/cpu.h"
 #include "snell/accel/mailbox.h"
 #include "snell/accel/overlap.h"
 
@@ -11,7 +13,7 @@ namespace snell {
 constexpr int kMaxResolution = 512;
 
 Grid::Grid(const std::vector<const Shape*>& shapes, double lambda)
-    : shapes_(shapes), mailbox_owner_(Mailbox::new_owner()) {
+    : shapes_(shapes), avx2_(cpu_has_avx2()), mailbox_owner_(Mailbox::new_owner()) {
     PrimitiveSet set(shapes);
     prims_ = std::move(set.bounded);
     unbounded_ = std::move(set.unbounded);
@@ -130,8 +132,8 @@ size_t Grid::memory_bytes() const {
            macro_dist_.size();
 }
 
-template <bool kAnyHit>
-bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
+template <bool kAnyHit, class Isa>
+inline bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
     RayContext rc(ray);
     bool found = test_primitives<kAnyHit>(shapes_, unbounded_.data(), unbounded_.size(),
                                           rc, tmin, &tmax, hit);
@@ -207,16 +209,12 @@ bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
             continue;
         }
         size_t c = (size_t(cell[2]) * res_[1] + cell[1]) * res_[0] + cell[0];
+        Candidates<kAnyHit, Isa> cand(shapes_, rc, tmin, &tmax, hit, &found);
         for (uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
             uint32_t i = cell_prims_[k];
-            if (!mail->first_visit(i)) continue;
-
-            if (test_primitives<kAnyHit>(shapes_, &prims_[i], 1, rc, tmin, &tmax, hit,
-                                         found)) {
-                if (kAnyHit) return true;
-                found = true;
-            }
+            if (mail->first_visit(i) && cand.add(&prims_[i])) return true;
         }
+        if (cand.finish()) return true;
         // Next cell: across the nearest boundary. A hit before it is the nearest.
         int axis = t_next[0] < t_next[1] ? (t_next[0] < t_next[2] ? 0 : 2)
                                          : (t_next[1] < t_next[2] ? 1 : 2);
@@ -228,13 +226,28 @@ bool Grid::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
     return found;
 }
 
+#if SNELL_X86_DISPATCH
+template <bool kAnyHit>
+[[gnu::target("avx2"), gnu::flatten]] bool Grid::traverse_avx2(const Ray& ray, Real tmin,
+                                                               Real tmax,
+                                                               ShapeHit* hit) const {
+    return traverse<kAnyHit, Avx2Triangles>(ray, tmin, tmax, hit);
+}
+#endif
+
 bool Grid::intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
-    return traverse<false>(ray, tmin, tmax, hit);
+#if SNELL_X86_DISPATCH
+    if (avx2_) return traverse_avx2<false>(ray, tmin, tmax, hit);
+#endif
+    return traverse<false, OneAtATime>(ray, tmin, tmax, hit);
 }
 
 bool Grid::occluded(const Ray& ray, Real tmin, Real tmax) const {
     ShapeHit h;
-    return traverse<true>(ray, tmin, tmax, &h);
+#if SNELL_X86_DISPATCH
+    if (avx2_) return traverse_avx2<true>(ray, tmin, tmax, &h);
+#endif
+    return traverse<true, OneAtATime>(ray, tmin, tmax, &h);
 }
 
 }  // namespace snell

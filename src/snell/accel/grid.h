@@ -21,11 +21,14 @@ class Grid final : public Aggregate {
     const int* resolution() const { return res_; }
 
   private:
-    template <bool kAnyHit>
+    template <bool kAnyHit, class Isa>
     bool traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
+    template <bool kAnyHit>
+    bool traverse_avx2(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
     int cell_of(Real x, int axis) const;
 
     std::vector<const Shape*> shapes_;
+    bool avx2_;  // candidates of a cell tested four at a time in AVX2
     std::vector<FlatPrim> prims_, unbounded_;
     Bounds3 bounds_;
     int res_[3] = {1, 1, 1};

@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <numeric>
 
+#include "snell/accel/batch.h"
+#include "snell/accel/cpu.h"
 #include "snell/accel/mailbox.h"
 #include "snell/accel/overlap.h"
 
 namespace snell {
 
 Octree::Octree(const std::vector<const Shape*>& shapes, int max_prims, int max_depth)
-    : shapes_(shapes), mailbox_owner_(Mailbox::new_owner()) {
+    : shapes_(shapes), avx2_(cpu_has_avx2()), mailbox_owner_(Mailbox::new_owner()) {
     PrimitiveSet set(shapes);
     prims_ = std::move(set.bounded);
     unbounded_ = std::move(set.unbounded);
@@ -108,6 +110,34 @@ int first_child(Real tx0, Real ty0, Real tz0, Real txm, Real tym, Real tzm) {
     return c;
 }
 
+// Tests the primitives a leaf lists that this ray has not tested yet; true when an
+// any-hit query has its answer.
+template <bool kAnyHit, class Isa>
+[[gnu::always_inline]] inline bool test_leaf(const std::vector<const Shape*>& shapes,
+                                             const FlatPrim* prims, const uint32_t* refs,
+                                             uint32_t count, Mailbox& mail,
+                                             const RayContext& rc, Real tmin, Real* tmax,
+                                             ShapeHit* hit, bool* found) {
+    Candidates<kAnyHit, Isa> cand(shapes, rc, tmin, tmax, hit, found);
+    for (uint32_t k = 0; k < count; ++k) {
+        uint32_t i = refs[k];
+        if (mail.first_visit(i) && cand.add(&prims[i])) return true;
+    }
+    return cand.finish();
+}
+
+#if SNELL_X86_DISPATCH
+// The same, four candidates at a time in AVX2.
+template <bool kAnyHit>
+[[gnu::target("avx2"), gnu::flatten]] bool test_leaf_avx2(
+    const std::vector<const Shape*>& shapes, const FlatPrim* prims, const uint32_t* refs,
+    uint32_t count, Mailbox& mail, const RayContext& rc, Real tmin, Real* tmax,
+    ShapeHit* hit, bool* found) {
+    return test_leaf<kAnyHit, Avx2Triangles>(shapes, prims, refs, count, mail, rc, tmin,
+                                             tmax, hit, found);
+}
+#endif
+
 int next_child(Real tx, int x, Real ty, int y, Real tz, int z) {
     if (tx < ty && tx < tz) return x;
     return ty < tz ? y : z;
@@ -127,23 +157,29 @@ struct Octree::Walker {
     Point3 o;         // the mirrored origin
     Vector3 d;        // the mirrored direction, all components >= 0
 
-    // Returns true to stop (an any-hit query found one).
+    // Returns true to stop: an any-hit query found one, or a closest-hit query found
+    // the nearest.
     bool visit(uint32_t node, Real tx0, Real ty0, Real tz0, Real tx1, Real ty1,
                Real tz1) {
         if (tx1 < tmin || ty1 < tmin || tz1 < tmin) return false;
         if (tx0 > tmax || ty0 > tmax || tz0 > tmax) return false;  // past the closest hit
         const Node n = tree.nodes_[node];
         if (n.count != kInterior) {
-            for (uint32_t k = n.first; k < n.first + n.count; ++k) {
-                uint32_t i = tree.leaf_prims_[k];
-                if (!mail.first_visit(i)) continue;
-                if (test_primitives<kAnyHit>(tree.shapes_, &tree.prims_[i], 1, rc, tmin,
-                                             &tmax, hit, found)) {
-                    if (kAnyHit) return true;
-                    found = true;
-                }
-            }
-            return false;
+            const uint32_t* refs = tree.leaf_prims_.data() + n.first;
+            bool answered;
+#if SNELL_X86_DISPATCH
+            if (tree.avx2_)
+                answered =
+                    test_leaf_avx2<kAnyHit>(tree.shapes_, tree.prims_.data(), refs,
+                                            n.count, mail, rc, tmin, &tmax, hit, &found);
+            else
+#endif
+                answered = test_leaf<kAnyHit, OneAtATime>(
+                    tree.shapes_, tree.prims_.data(), refs, n.count, mail, rc, tmin,
+                    &tmax, hit, &found);
+            // Cells are visited front to back: a hit before this leaf's exit is the
+            // nearest, and the whole walk can stop.
+            return answered || (found && tmax <= std::min({tx1, ty1, tz1}));
         }
         // Mid-plane crossings. A direction component of 0 never crosses its mid-plane;
         // the side the ray lies on then comes from the node's stored centre (such an

@@ -33,6 +33,7 @@ class Octree final : public Aggregate {
                int max_depth);
 
     std::vector<const Shape*> shapes_;
+    bool avx2_;  // a leaf's candidates tested four at a time in AVX2
     std::vector<FlatPrim> prims_, unbounded_;
     Bounds3 root_box_;  // a cube
     std::vector<Node> nodes_;
