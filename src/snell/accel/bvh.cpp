@@ -1,5 +1,7 @@
 #include "snell/accel/bvh.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
@@ -32,6 +34,25 @@ float round_up(double v) {
     return f < v ? std::nextafter(f, INFINITY) : f;
 }
 
+// Folds add(i, acc) over [begin, end), in parallel for long ranges (merging partial
+// results with join); for the builder's unions and counts the result does not depend on
+// how the range was split.
+template <class T, class Add, class Join>
+T reduce_range(uint32_t begin, uint32_t end, T init, Add add, Join join) {
+    constexpr uint32_t kParallelRange = 1u << 16;
+    if (end - begin < kParallelRange) {
+        for (uint32_t i = begin; i < end; ++i) add(i, init);
+        return init;
+    }
+    return tbb::parallel_reduce(
+        tbb::blocked_range<uint32_t>(begin, end, kParallelRange / 4), init,
+        [&](const tbb::blocked_range<uint32_t>& r, T acc) {
+            for (uint32_t i = r.begin(); i < r.end(); ++i) add(i, acc);
+            return acc;
+        },
+        join);
+}
+
 // The builder: works on ranges of an index array, so that subtrees are independent.
 // A subtree of n primitives rooted at interior node `base` owns the node indices
 // [base, base + n - 1): its left subtree starts at base + 1, its right one at base + nl.
@@ -56,11 +77,23 @@ struct Builder {
     Bvh::Child build(uint32_t begin, uint32_t end, uint32_t base, int depth,
                      Bounds3* box_out) {
         uint32_t n = end - begin;
-        Bounds3 box, cbox;
-        for (uint32_t i = begin; i < end; ++i) {
-            box.extend(bounds[order[i]]);
-            cbox.extend(centroids[order[i]]);
-        }
+        struct Boxes {
+            Bounds3 box, cbox;
+        };
+        // Bounds are unions (exact in any order), so a parallel sum gives the same boxes
+        // as a serial one.
+        Boxes both = reduce_range(
+            begin, end, Boxes{},
+            [&](uint32_t i, Boxes& acc) {
+                acc.box.extend(bounds[order[i]]);
+                acc.cbox.extend(centroids[order[i]]);
+            },
+            [](Boxes a, const Boxes& b) {
+                a.box.extend(b.box);
+                a.cbox.extend(b.cbox);
+                return a;
+            });
+        const Bounds3 &box = both.box, &cbox = both.cbox;
         *box_out = box;
         uint32_t mid = split(begin, end, box, cbox, depth);
         if (mid == begin) return {begin, n};  // a leaf
@@ -114,17 +147,26 @@ struct Builder {
             Bounds3 b;
             uint32_t count = 0;
         };
-        std::array<Bin, kBins> bins;
+        using Bins = std::array<Bin, kBins>;
         Real scale = kBins / extent;
         auto bin_of = [&](uint32_t i) {
             int b = static_cast<int>((centroids[i][axis] - lo) * scale);
             return std::clamp(b, 0, kBins - 1);
         };
-        for (uint32_t i = begin; i < end; ++i) {
-            Bin& bin = bins[bin_of(order[i])];
-            bin.b.extend(bounds[order[i]]);
-            ++bin.count;
-        }
+        Bins bins = reduce_range(
+            begin, end, Bins{},
+            [&](uint32_t i, Bins& acc) {
+                Bin& bin = acc[bin_of(order[i])];
+                bin.b.extend(bounds[order[i]]);
+                ++bin.count;
+            },
+            [](Bins a, const Bins& b) {
+                for (int k = 0; k < kBins; ++k) {
+                    a[k].b.extend(b[k].b);
+                    a[k].count += b[k].count;
+                }
+                return a;
+            });
         std::array<Real, kBins - 1> cost;
         Bounds3 acc;
         uint32_t cnt = 0;
@@ -269,23 +311,33 @@ Bvh::Bvh(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
     if (set.bounded.empty()) return;
     Builder b(set.bounds);
     root_ = b.build(0, static_cast<uint32_t>(set.bounded.size()), 0, 0, &root_bounds_);
-    // Primitives in leaf order.
-    std::vector<FlatPrim> leaf_prims(set.bounded.size());
-    for (size_t i = 0; i < leaf_prims.size(); ++i)
-        leaf_prims[i] = set.bounded[b.order[i]];
+    // The primitives of a binary leaf are set.bounded[b.order[index .. index + count)].
+    LeafPrims leaf_prims{set.bounded, b.order};
+    // Room for the wide tree: at most one wide node per binary interior node, and the
+    // batches of every leaf (growing the vectors instead costs a third of the build).
+    size_t interior = 0, batches = 0;
+    for (size_t i = 0; i < b.used.size(); ++i) {
+        if (!b.used[i]) continue;
+        ++interior;
+        for (const Child& ch : b.nodes[i].child) batches += (ch.count + 3) / 4;
+    }
+    nodes_.reserve(interior);
+    batches_.reserve(root_.count > 0 ? (root_.count + 3) / 4 : batches);
     // Collapse the binary tree into the wide one, depth first from the root, packing
     // each leaf into batches as it is met.
     root_ = root_.count == 0 ? Child{collapse(b.nodes, root_, leaf_prims), 0}
                              : make_leaf(root_, leaf_prims);
+    nodes_.shrink_to_fit();
 }
 
 // Packs the primitives of a binary-tree leaf into batches of four.
-Bvh::Child Bvh::make_leaf(const Child& c, const std::vector<FlatPrim>& leaf_prims) {
+Bvh::Child Bvh::make_leaf(const Child& c, const LeafPrims& leaf_prims) {
     Child out{static_cast<uint32_t>(batches_.size()), 0};
     for (uint32_t i = 0; i < c.count; i += 4) {
         Batch bt{};
         for (uint32_t lane = 0; lane < 4 && i + lane < c.count; ++lane)
-            set_lane(&bt, static_cast<int>(lane), leaf_prims[c.index + i + lane]);
+            set_lane(&bt, static_cast<int>(lane),
+                     leaf_prims.prims[leaf_prims.order[c.index + i + lane]]);
         batches_.push_back(bt);
         ++out.count;
     }
@@ -295,7 +347,7 @@ Bvh::Child Bvh::make_leaf(const Child& c, const std::vector<FlatPrim>& leaf_prim
 // Gathers up to four children for the node standing for binary child c: starting from c's
 // two children, repeatedly opens the interior one with the largest surface area.
 uint32_t Bvh::collapse(const std::vector<Node>& bin, const Child& c,
-                       const std::vector<FlatPrim>& leaf_prims) {
+                       const LeafPrims& leaf_prims) {
     struct Slot {
         Child child;
         Bounds3 box;

@@ -45,9 +45,13 @@ class Bvh final : public Aggregate {
 
     std::vector<const Shape*> shapes_;
     std::vector<FlatPrim> unbounded_;
+    struct LeafPrims {  // the build's primitives and the order its leaves list them in
+        const std::vector<FlatPrim>& prims;
+        const std::vector<uint32_t>& order;
+    };
     uint32_t collapse(const std::vector<Node>& bin, const Child& c,
-                      const std::vector<FlatPrim>& leaf_prims);
-    Child make_leaf(const Child& c, const std::vector<FlatPrim>& leaf_prims);
+                      const LeafPrims& leaf_prims);
+    Child make_leaf(const Child& c, const LeafPrims& leaf_prims);
     std::vector<Batch> batches_;  // leaf batches, in the order traversal meets them
     std::vector<WideNode> nodes_;
     Child root_{0, 0};

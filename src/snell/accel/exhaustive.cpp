@@ -3,6 +3,11 @@
 namespace snell {
 
 PrimitiveSet::PrimitiveSet(const std::vector<const Shape*>& s) : shapes(s) {
+    size_t total = 0;
+    for (const Shape* shape : shapes)
+        if (shape) total += shape->primitive_count();
+    bounded.reserve(total);
+    bounds.reserve(total);
     for (const Shape* shape : shapes) {
         if (!shape) continue;  // a table may leave slots empty (CSG children)
         uint32_t n = shape->primitive_count();
