@@ -159,10 +159,16 @@ struct Octree::Walker {
 
     // Returns true to stop: an any-hit query found one, or a closest-hit query found
     // the nearest.
+    [[gnu::always_inline]] bool enter(uint32_t node, Real tx0, Real ty0, Real tz0,
+                                      Real tx1, Real ty1, Real tz1) {
+        if (tree.nodes_[node].count == 0) return false;            // an empty leaf
+        if (tx1 < tmin || ty1 < tmin || tz1 < tmin) return false;  // behind the ray
+        if (tx0 > tmax || ty0 > tmax || tz0 > tmax) return false;  // past the closest hit
+        return visit(node, tx0, ty0, tz0, tx1, ty1, tz1);
+    }
+
     bool visit(uint32_t node, Real tx0, Real ty0, Real tz0, Real tx1, Real ty1,
                Real tz1) {
-        if (tx1 < tmin || ty1 < tmin || tz1 < tmin) return false;
-        if (tx0 > tmax || ty0 > tmax || tz0 > tmax) return false;  // past the closest hit
         const Node n = tree.nodes_[node];
         if (n.count != kInterior) {
             const uint32_t* refs = tree.leaf_prims_.data() + n.first;
@@ -196,43 +202,35 @@ struct Octree::Walker {
             bool stop = false;
             switch (c) {
                 case 0:
-                    stop = tree.nodes_[child].count != 0 &&
-                           visit(child, tx0, ty0, tz0, txm, tym, tzm);
+                    stop = enter(child, tx0, ty0, tz0, txm, tym, tzm);
                     c = next_child(txm, 4, tym, 2, tzm, 1);
                     break;
                 case 1:
-                    stop = tree.nodes_[child].count != 0 &&
-                           visit(child, tx0, ty0, tzm, txm, tym, tz1);
+                    stop = enter(child, tx0, ty0, tzm, txm, tym, tz1);
                     c = next_child(txm, 5, tym, 3, tz1, 8);
                     break;
                 case 2:
-                    stop = tree.nodes_[child].count != 0 &&
-                           visit(child, tx0, tym, tz0, txm, ty1, tzm);
+                    stop = enter(child, tx0, tym, tz0, txm, ty1, tzm);
                     c = next_child(txm, 6, ty1, 8, tzm, 3);
                     break;
                 case 3:
-                    stop = tree.nodes_[child].count != 0 &&
-                           visit(child, tx0, tym, tzm, txm, ty1, tz1);
+                    stop = enter(child, tx0, tym, tzm, txm, ty1, tz1);
                     c = next_child(txm, 7, ty1, 8, tz1, 8);
                     break;
                 case 4:
-                    stop = tree.nodes_[child].count != 0 &&
-                           visit(child, txm, ty0, tz0, tx1, tym, tzm);
+                    stop = enter(child, txm, ty0, tz0, tx1, tym, tzm);
                     c = next_child(tx1, 8, tym, 6, tzm, 5);
                     break;
                 case 5:
-                    stop = tree.nodes_[child].count != 0 &&
-                           visit(child, txm, ty0, tzm, tx1, tym, tz1);
+                    stop = enter(child, txm, ty0, tzm, tx1, tym, tz1);
                     c = next_child(tx1, 8, tym, 7, tz1, 8);
                     break;
                 case 6:
-                    stop = tree.nodes_[child].count != 0 &&
-                           visit(child, txm, tym, tz0, tx1, ty1, tzm);
+                    stop = enter(child, txm, tym, tz0, tx1, ty1, tzm);
                     c = next_child(tx1, 8, ty1, 8, tzm, 7);
                     break;
                 default:
-                    stop = tree.nodes_[child].count != 0 &&
-                           visit(child, txm, tym, tzm, tx1, ty1, tz1);
+                    stop = enter(child, txm, tym, tzm, tx1, ty1, tz1);
                     c = 8;
                     break;
             }
@@ -273,7 +271,7 @@ bool Octree::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const
             t1[a] = (box.hi[a] - w.o[a]) * inv;
         }
     }
-    bool stop = w.visit(0, t0[0], t0[1], t0[2], t1[0], t1[1], t1[2]);
+    bool stop = w.enter(0, t0[0], t0[1], t0[2], t1[0], t1[1], t1[2]);
     return stop || w.found;
 }
 
