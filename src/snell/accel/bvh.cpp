@@ -18,9 +18,12 @@ namespace {
 
 constexpr int kBins = 32;
 constexpr uint32_t kMaxLeaf = 8;
-// Leaves are tested four primitives at a time (Batch), so the surface-area heuristic
-// counts a leaf's cost in batches, as Embree does for its four-triangle leaves.
-constexpr Real batches(uint32_t n) { return (n + 3) / 4; }
+// Leaves are tested four primitives at a time (Batch): the surface-area heuristic counts
+// a leaf's triangles in batches of four, as Embree does for its four-triangle leaves, and
+// its other primitives (spheres, patches, ...) one by one, since each is its own test.
+constexpr Real leaf_cost(uint32_t n, uint32_t triangles) {
+    return (triangles + 3) / 4 + (n - triangles);
+}
 constexpr Real kTraversalCost = 1.0;       // relative to testing one batch of primitives
 constexpr uint32_t kParallelGrain = 4096;  // subtrees smaller than this build serially
 constexpr int kMaxSahDepth = 48;
@@ -59,12 +62,14 @@ T reduce_range(uint32_t begin, uint32_t end, T init, Add add, Join join) {
 // The layout is thus fixed by the input alone; unused indices are compacted afterwards.
 struct Builder {
     const std::vector<Bounds3>& bounds;
+    const std::vector<FlatPrim>& prims;
     std::vector<Point3> centroids;
     std::vector<uint32_t> order;
     std::vector<Bvh::Node> nodes;
     std::vector<uint8_t> used;
 
-    explicit Builder(const std::vector<Bounds3>& b) : bounds(b) {
+    Builder(const std::vector<Bounds3>& b, const std::vector<FlatPrim>& p)
+        : bounds(b), prims(p) {
         centroids.resize(b.size());
         for (size_t i = 0; i < b.size(); ++i) centroids[i] = b[i].centroid();
         order.resize(b.size());
@@ -79,6 +84,7 @@ struct Builder {
         uint32_t n = end - begin;
         struct Boxes {
             Bounds3 box, cbox;
+            uint32_t triangles = 0;
         };
         // Bounds are unions (exact in any order), so a parallel sum gives the same boxes
         // as a serial one.
@@ -87,15 +93,17 @@ struct Builder {
             [&](uint32_t i, Boxes& acc) {
                 acc.box.extend(bounds[order[i]]);
                 acc.cbox.extend(centroids[order[i]]);
+                acc.triangles += prims[order[i]].is_triangle;
             },
             [](Boxes a, const Boxes& b) {
                 a.box.extend(b.box);
                 a.cbox.extend(b.cbox);
+                a.triangles += b.triangles;
                 return a;
             });
         const Bounds3 &box = both.box, &cbox = both.cbox;
         *box_out = box;
-        uint32_t mid = split(begin, end, box, cbox, depth);
+        uint32_t mid = split(begin, end, box, cbox, both.triangles, depth);
         if (mid == begin) return {begin, n};  // a leaf
         Bvh::Node& node = nodes[base];
         used[base] = 1;
@@ -124,7 +132,7 @@ struct Builder {
 
     // Where to split [begin, end) (partitioning it), or begin for a leaf.
     uint32_t split(uint32_t begin, uint32_t end, const Bounds3& box, const Bounds3& cbox,
-                   int depth) {
+                   uint32_t triangles, int depth) {
         uint32_t n = end - begin;
         if (n <= 1) return begin;
         int axis = cbox.max_extent();
@@ -145,7 +153,7 @@ struct Builder {
         }
         struct Bin {
             Bounds3 b;
-            uint32_t count = 0;
+            uint32_t count = 0, triangles = 0;
         };
         using Bins = std::array<Bin, kBins>;
         Real scale = kBins / extent;
@@ -159,34 +167,39 @@ struct Builder {
                 Bin& bin = acc[bin_of(order[i])];
                 bin.b.extend(bounds[order[i]]);
                 ++bin.count;
+                bin.triangles += prims[order[i]].is_triangle;
             },
             [](Bins a, const Bins& b) {
                 for (int k = 0; k < kBins; ++k) {
                     a[k].b.extend(b[k].b);
                     a[k].count += b[k].count;
+                    a[k].triangles += b[k].triangles;
                 }
                 return a;
             });
         std::array<Real, kBins - 1> cost;
         Bounds3 acc;
-        uint32_t cnt = 0;
+        uint32_t cnt = 0, tris = 0;
         for (int i = 0; i < kBins - 1; ++i) {
             acc.extend(bins[i].b);
             cnt += bins[i].count;
-            cost[i] = batches(cnt) * acc.surface_area();
+            tris += bins[i].triangles;
+            cost[i] = leaf_cost(cnt, tris) * acc.surface_area();
         }
         acc = Bounds3();
-        cnt = 0;
+        cnt = tris = 0;
         for (int i = kBins - 1; i > 0; --i) {
             acc.extend(bins[i].b);
             cnt += bins[i].count;
-            cost[i - 1] += batches(cnt) * acc.surface_area();
+            tris += bins[i].triangles;
+            cost[i - 1] += leaf_cost(cnt, tris) * acc.surface_area();
         }
         int best =
             static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
         Real area = box.surface_area();
-        Real split_cost = kTraversalCost + (area > 0 ? cost[best] / area : batches(n));
-        if (n <= kMaxLeaf && split_cost >= batches(n)) return begin;
+        Real here = leaf_cost(n, triangles);
+        Real split_cost = kTraversalCost + (area > 0 ? cost[best] / area : here);
+        if (n <= kMaxLeaf && split_cost >= here) return begin;
         auto it = std::partition(order.begin() + begin, order.begin() + end,
                                  [&](uint32_t i) { return bin_of(i) <= best; });
         uint32_t mid = static_cast<uint32_t>(it - order.begin());
@@ -309,7 +322,7 @@ Bvh::Bvh(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
     PrimitiveSet set(shapes);
     unbounded_ = std::move(set.unbounded);
     if (set.bounded.empty()) return;
-    Builder b(set.bounds);
+    Builder b(set.bounds, set.bounded);
     root_ = b.build(0, static_cast<uint32_t>(set.bounded.size()), 0, 0, &root_bounds_);
     // The primitives of a binary leaf are set.bounded[b.order[index .. index + count)].
     LeafPrims leaf_prims{set.bounded, b.order};
