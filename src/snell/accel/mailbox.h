@@ -1,7 +1,8 @@
 // Mailboxing (slide 52): a primitive referenced from several voxels is tested once per
 // ray. Each thread keeps, per accelerator and primitive, the id of the last ray that
-// tested it; ray ids are a per-thread, per-accelerator counter. Accelerators are told
-// apart by a process-wide serial number (never by address, which a later one could
+// tested it; ray ids are a per-thread, per-accelerator 16-bit counter (half the memory
+// of 32 bits; when it wraps, every 65,535 rays, the stamps are cleared). Accelerators are
+// told apart by a process-wide serial number (never by address, which a later one could
 // reuse), and nested traversals (an instance's grid inside the scene's grid) each keep
 // their own mailbox.
 #pragma once
@@ -73,9 +74,9 @@ class Mailbox {
         return box;
     }
 
-    uint32_t ray_ = 0;
+    uint16_t ray_ = 0;
     int active_ = 0;
-    std::vector<uint32_t> stamp_;
+    std::vector<uint16_t> stamp_;
 };
 
 }  // namespace snell
