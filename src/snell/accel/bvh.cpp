@@ -219,7 +219,7 @@ struct BoxRay {
     }
 };
 
-// Slab tests of a node's four children, in double from the float boxes: entry and exit
+// Slab tests of a node's children, in double from the float boxes: entry and exit
 // distances clipped to [tmin, tmax]; a child is entered when t0 <= t1. The exit is
 // widened by a few ulps so that rounding never rejects a box the ray touches, and a NaN
 // (an axis-parallel ray on a slab plane) keeps the running bound. Returns the entered
@@ -285,7 +285,7 @@ struct IsaSse2 : ScalarTriangles {
 #endif
 
 #if SNELL_X86_DISPATCH
-// The same four children in one AVX2 register per figure. No FMA: the figures stay
+// The same, four children in one AVX2 register per figure. No FMA: the figures stay
 // those of the SSE2 version.
 struct IsaAvx2 : Avx2Triangles {
     [[gnu::target("avx2")]] static unsigned boxes(const Bvh::WideNode& nd,
@@ -357,8 +357,8 @@ Bvh::Child Bvh::make_leaf(const Child& c, const LeafPrims& leaf_prims) {
     return out;
 }
 
-// Gathers up to four children for the node standing for binary child c: starting from c's
-// two children, repeatedly opens the interior one with the largest surface area.
+// Gathers up to kWidth children for the node standing for binary child c: starting from
+// c's two children, repeatedly opens the interior one with the largest surface area.
 uint32_t Bvh::collapse(const std::vector<Node>& bin, const Child& c,
                        const LeafPrims& leaf_prims) {
     struct Slot {

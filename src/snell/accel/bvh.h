@@ -7,11 +7,12 @@ namespace snell {
 
 // Bounding volume hierarchy: binned surface-area-heuristic build (Wald 2007, "On fast
 // construction of SAH-based bounding volume hierarchies"), subtrees built in parallel
-// into a layout that does not depend on the thread count, then collapsed to a 4-wide tree
-// (each node takes the largest-area grandchildren in place of its children). A 128-byte
-// node holds the float boxes of its four children (rounded outward), tested in SSE2
-// doubles; traversal visits the children nearest first and skips a child whose entry
-// lies past the closest hit. Triangles are stored flat in leaf order.
+// into a layout that does not depend on the thread count, then collapsed to an 8-wide
+// tree (each node takes the largest-area grandchildren in place of its children). A
+// 256-byte node holds the float boxes of its eight children (rounded outward), tested in
+// double (four children per AVX2 instruction, two per SSE2 one); traversal visits the
+// children nearest first and skips a child whose entry lies past the closest hit. Leaves
+// are batches of four primitives (batch.h), met in traversal order in memory.
 class Bvh final : public Aggregate {
   public:
     explicit Bvh(const std::vector<const Shape*>& shapes);

@@ -5,10 +5,13 @@
 namespace snell {
 
 // Adaptive octree (slides 53-55): a cell holding more than `max_prims` primitives is
-// split into 8 equal children, up to `max_depth`; empty cells are not split, and a split
-// that leaves some child with as many primitives as its parent stops. A primitive is
-// listed in every leaf its bounds overlap (mailboxing tests it once per ray). Children
-// are visited front to back, and a cell entered past the closest hit is skipped.
+// split into 8 equal children, up to `max_depth`; empty cells are not split, nor a cell
+// whose every primitive straddles every non-empty child (splitting would only copy the
+// list). A triangle is listed in every leaf it overlaps (overlap.h; other primitives by
+// their bounds), and mailboxing tests it once per ray. Children are visited front to back
+// (Revelles et al. 2000), a cell entered past the closest hit is skipped, the walk stops
+// at a hit before the current leaf's exit, and a leaf's candidates are tested four at a
+// time (batch.h).
 class Octree final : public Aggregate {
   public:
     explicit Octree(const std::vector<const Shape*>& shapes, int max_prims = 16,
