@@ -123,6 +123,23 @@ std::unique_ptr<Aggregate> make_tested(const std::string& name,
     return a;
 }
 
+// Checks that acc gives ray r the closest hit (t, shape, primitive) ref gives it, and the
+// same any-hit answer for each tmax; returns whether r hits.
+bool compare_ray(const Aggregate& ref, const Aggregate& acc, const Ray& r, size_t i,
+                 std::initializer_list<Real> tmaxes) {
+    ShapeHit a, b;
+    bool fa = ref.intersect(r, 0, kInfinity, &a), fb = acc.intersect(r, 0, kInfinity, &b);
+    EXPECT_EQ(fa, fb) << "ray " << i;
+    if (fa && fb) {
+        EXPECT_EQ(a.t, b.t) << "ray " << i;
+        EXPECT_EQ(a.shape, b.shape) << "ray " << i;
+        EXPECT_EQ(a.prim, b.prim) << "ray " << i;
+    }
+    for (Real tmax : tmaxes)
+        EXPECT_EQ(ref.occluded(r, 0, tmax), acc.occluded(r, 0, tmax)) << "ray " << i;
+    return fa;
+}
+
 class Accelerators : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Accelerators, AgreeWithExhaustiveSearch) {
@@ -133,22 +150,8 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearch) {
         ASSERT_TRUE(acc);
         auto rays = random_rays(*scene, 83, 4000);
         int hits = 0;
-        for (size_t i = 0; i < rays.size(); ++i) {
-            const Ray& r = rays[i];
-            ShapeHit a, b;
-            bool fa = ref->intersect(r, 0, kInfinity, &a),
-                 fb = acc->intersect(r, 0, kInfinity, &b);
-            ASSERT_EQ(fa, fb) << "ray " << i;
-            if (fa) {
-                ++hits;
-                EXPECT_EQ(a.t, b.t) << "ray " << i;
-                EXPECT_EQ(a.shape, b.shape) << "ray " << i;
-                EXPECT_EQ(a.prim, b.prim) << "ray " << i;
-            }
-            for (double tmax : {0.5, 3.0, kInfinity})
-                EXPECT_EQ(ref->occluded(r, 0, tmax), acc->occluded(r, 0, tmax))
-                    << "ray " << i;
-        }
+        for (size_t i = 0; i < rays.size() && !HasFailure(); ++i)
+            hits += compare_ray(*ref, *acc, rays[i], i, {0.5, 3.0, kInfinity});
         EXPECT_GT(hits, 1000);
     }
 }
@@ -205,18 +208,8 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearchInSparseScenes) {
             o = target;
             o[axis] += u() < 0 ? -70 : 70;
         }
-        Ray r(o, normalize(target - o));
-        ShapeHit a, b;
-        bool fa = ref->intersect(r, 0, kInfinity, &a),
-             fb = acc->intersect(r, 0, kInfinity, &b);
-        ASSERT_EQ(fa, fb) << "ray " << i;
-        if (fa) {
-            ++hits;
-            EXPECT_EQ(a.t, b.t) << "ray " << i;
-            EXPECT_EQ(a.prim, b.prim) << "ray " << i;
-        }
-        EXPECT_EQ(ref->occluded(r, 0, kInfinity), acc->occluded(r, 0, kInfinity))
-            << "ray " << i;
+        hits += compare_ray(*ref, *acc, Ray(o, normalize(target - o)), i, {kInfinity});
+        if (HasFailure()) break;
     }
     EXPECT_GT(hits, 3000);
 }
