@@ -1,5 +1,6 @@
 // Four primitives tested at once. Triangles go through the watertight test of
-// geometry/triangle.h in four AVX2 double lanes, operation for operation the same as the
+// geometry/triangle.h in four double lanes (AVX2, or GCC vector types that compile to
+// pairs of SSE2 operations on a baseline CPU), operation for operation the same as the
 // scalar test, so a lane gives exactly the scalar answer and t and every accelerator
 // still agrees with `none` bit for bit. AVX2 code is compiled beside the baseline code
 // and chosen at run time (see cpu.h), so one binary runs on every x86-64 CPU.
@@ -7,6 +8,7 @@
 
 #include <bit>
 #include <cstddef>
+#include <cstring>
 #include <type_traits>
 
 #include "snell/accel/aggregate.h"
@@ -144,13 +146,58 @@ inline unsigned triangles_scalar(const float (&v)[3][3][4], unsigned lanes,
 #endif
 
 // The ways of testing primitives: one at a time (test_primitive), or in batches whose
-// triangles go through the scalar or the AVX2 test.
+// triangles go through the baseline (vector types) or the AVX2 test.
 struct OneAtATime {};
 
-struct ScalarTriangles {
+#if defined(__GNUC__)
+// The same in GCC's portable vector types: four double lanes, compiled as pairs of SSE2
+// operations on a baseline x86-64 CPU (or as the target's own SIMD elsewhere), again
+// with the scalar test's operations in its order.
+typedef double Double4 __attribute__((vector_size(32)));
+typedef float Float4 __attribute__((vector_size(16)));
+typedef long long Mask4 __attribute__((vector_size(32)));
+
+inline unsigned triangles_vector(const float (&v)[3][3][4], unsigned lanes,
+                                 const TriangleRay& r, Real tmin, Real limit, Real t[4]) {
+    const Double4 zero = {0, 0, 0, 0};
+    const Double4 ox = zero + r.origin[r.kx], oy = zero + r.origin[r.ky],
+                  oz = zero + r.origin[r.kz];
+    Double4 X[3], Y[3], Z[3];
+    for (int i = 0; i < 3; ++i) {
+        Float4 fx, fy, fz;
+        std::memcpy(&fx, v[i][r.kx], sizeof fx);
+        std::memcpy(&fy, v[i][r.ky], sizeof fy);
+        std::memcpy(&fz, v[i][r.kz], sizeof fz);
+        Double4 x = __builtin_convertvector(fx, Double4) - ox,
+                y = __builtin_convertvector(fy, Double4) - oy;
+        Z[i] = __builtin_convertvector(fz, Double4) - oz;
+        X[i] = x - r.sx * Z[i];
+        Y[i] = y - r.sy * Z[i];
+    }
+    Double4 u = X[2] * Y[1] - Y[2] * X[1];
+    Double4 w0 = X[0] * Y[2] - Y[0] * X[2];
+    Double4 w1 = X[1] * Y[0] - Y[1] * X[0];
+    Mask4 neg = (u < zero) | (w0 < zero) | (w1 < zero);
+    Mask4 pos = (u > zero) | (w0 > zero) | (w1 > zero);
+    Double4 det = (u + w0) + w1;
+    Double4 tt = ((u * r.sz * Z[0] + w0 * r.sz * Z[1]) + w1 * r.sz * Z[2]) / det;
+    // det != 0 is true for a NaN det, as in the scalar test; its NaN t fails below.
+    Mask4 ok = ~(neg & pos) & (det != zero) & (tt > zero + tmin) & (tt < zero + limit);
+    std::memcpy(t, &tt, sizeof tt);
+    unsigned mask = 0;
+    for (int l = 0; l < 4; ++l) mask |= unsigned(ok[l] != 0) << l;
+    return mask & lanes;
+}
+#endif
+
+struct BaselineTriangles {
     static unsigned triangles(const float (&v)[3][3][4], unsigned lanes,
                               const TriangleRay& r, Real tmin, Real limit, Real t[4]) {
+#if defined(__GNUC__)
+        return triangles_vector(v, lanes, r, tmin, limit, t);
+#else
         return triangles_scalar(v, lanes, r, tmin, limit, t);
+#endif
     }
 };
 #if SNELL_X86_DISPATCH

@@ -227,7 +227,7 @@ struct BoxRay {
 // same figures with the same operations.
 constexpr Real kWiden = 1 + 4 * std::numeric_limits<Real>::epsilon();
 
-struct IsaScalar : ScalarTriangles {
+struct IsaScalar : BaselineTriangles {
     static unsigned boxes(const Bvh::WideNode& nd, const BoxRay& r, Real tmin, Real tmax,
                           Real t0[Bvh::kWidth]) {
         unsigned mask = 0;
@@ -249,7 +249,7 @@ struct IsaScalar : ScalarTriangles {
 };
 
 #ifdef __SSE2__
-struct IsaSse2 : ScalarTriangles {
+struct IsaSse2 : BaselineTriangles {
     [[gnu::always_inline]] static unsigned boxes(const Bvh::WideNode& nd, const BoxRay& r,
                                                  Real tmin, Real tmax,
                                                  Real t0[Bvh::kWidth]) {
