@@ -52,11 +52,11 @@ Grid::Grid(const std::vector<const Shape*>& shapes, double lambda)
         }
         return b;
     };
-    // Calls f(cell index) for every cell primitive i overlaps.
     // Cells are listed with a margin (see widened_cell): the range of candidate cells is
-    // found from the primitive's bounds widened by the same margin.
+    // found from the primitive's bounds widened by at least the same margin.
     Real margin =
         2e-7 * (bounds_.max_abs() + std::max({cell_size_.x, cell_size_.y, cell_size_.z}));
+    // Calls f(cell index) for every cell primitive i overlaps.
     auto for_cells = [&](uint32_t i, auto&& f) {
         const Bounds3& b = set.bounds[i];
         int lo[3], hi[3];

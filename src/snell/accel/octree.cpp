@@ -57,7 +57,7 @@ void Octree::build(uint32_t node, const Bounds3& box, std::vector<uint32_t> prim
             smallest_nonempty = std::min(smallest_nonempty, child_prims[k].size());
         }
     }
-    // Every primitive overlaps every child it reaches (they all straddle the centre):
+    // Every non-empty child would hold all the primitives (they all straddle the centre):
     // splitting would only copy the list. Primitives that all fall into one child are
     // split further, deeper down.
     if (nonempty > 1 && smallest_nonempty == prims.size()) return make_leaf();
