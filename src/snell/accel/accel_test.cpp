@@ -123,8 +123,8 @@ std::unique_ptr<Aggregate> make_tested(const std::string& name,
     return a;
 }
 
-// Checks that acc gives ray r the closest hit (t, shape, primitive) ref gives it, and the
-// same any-hit answer for each tmax; returns whether r hits.
+// Checks that acc gives ray r the closest hit (t, shape, primitive, u, v) ref gives it,
+// and the same any-hit answer for each tmax; returns whether r hits.
 bool compare_ray(const Aggregate& ref, const Aggregate& acc, const Ray& r, size_t i,
                  std::initializer_list<Real> tmaxes) {
     ShapeHit a, b;
@@ -134,6 +134,8 @@ bool compare_ray(const Aggregate& ref, const Aggregate& acc, const Ray& r, size_
         EXPECT_EQ(a.t, b.t) << "ray " << i;
         EXPECT_EQ(a.shape, b.shape) << "ray " << i;
         EXPECT_EQ(a.prim, b.prim) << "ray " << i;
+        EXPECT_EQ(a.u, b.u) << "ray " << i;  // a triangle's barycentrics
+        EXPECT_EQ(a.v, b.v) << "ray " << i;
     }
     for (Real tmax : tmaxes)
         EXPECT_EQ(ref.occluded(r, 0, tmax), acc.occluded(r, 0, tmax)) << "ray " << i;

@@ -81,132 +81,113 @@ inline void gather(const FlatPrim* const* p, int n, Batch* b) {
 #endif
 }
 
-inline Point3 lane_vertex(const float (&v)[3][3][4], int vertex, int lane) {
-    return Point3(v[vertex][0][lane], v[vertex][1][lane], v[vertex][2][lane]);
-}
-
-// The triangles of `lanes` one at a time by the scalar test: the lanes hit with
-// tmin < t < limit, and their t.
-inline unsigned triangles_scalar(const float (&v)[3][3][4], unsigned lanes,
-                                 const TriangleRay& r, Real tmin, Real limit, Real t[4]) {
-    unsigned mask = 0;
-    for (; lanes != 0; lanes &= lanes - 1) {
-        int l = std::countr_zero(lanes);
-        Real b1, b2;
-        if (intersect_triangle(r, lane_vertex(v, 0, l), lane_vertex(v, 1, l),
-                               lane_vertex(v, 2, l), tmin, limit, &t[l], &b1, &b2))
-            mask |= 1u << l;
-    }
-    return mask;
-}
-
-#if SNELL_X86_DISPATCH
-// The same in four AVX2 lanes. No FMA, no reordering: each figure is computed as
-// intersect_triangle computes it.
-[[gnu::target("avx2")]] inline unsigned triangles_avx2(const float (&v)[3][3][4],
-                                                       unsigned lanes,
-                                                       const TriangleRay& r, Real tmin,
-                                                       Real limit, Real t[4]) {
-    const __m256d ox = _mm256_set1_pd(r.origin[r.kx]),
-                  oy = _mm256_set1_pd(r.origin[r.ky]),
-                  oz = _mm256_set1_pd(r.origin[r.kz]);
-    const __m256d sx = _mm256_set1_pd(r.sx), sy = _mm256_set1_pd(r.sy),
-                  sz = _mm256_set1_pd(r.sz);
-    __m256d X[3], Y[3], Z[3];
-    for (int i = 0; i < 3; ++i) {
-        __m256d x = _mm256_sub_pd(_mm256_cvtps_pd(_mm_load_ps(v[i][r.kx])), ox);
-        __m256d y = _mm256_sub_pd(_mm256_cvtps_pd(_mm_load_ps(v[i][r.ky])), oy);
-        Z[i] = _mm256_sub_pd(_mm256_cvtps_pd(_mm_load_ps(v[i][r.kz])), oz);
-        X[i] = _mm256_sub_pd(x, _mm256_mul_pd(sx, Z[i]));
-        Y[i] = _mm256_sub_pd(y, _mm256_mul_pd(sy, Z[i]));
-    }
-    __m256d u = _mm256_sub_pd(_mm256_mul_pd(X[2], Y[1]), _mm256_mul_pd(Y[2], X[1]));
-    __m256d w0 = _mm256_sub_pd(_mm256_mul_pd(X[0], Y[2]), _mm256_mul_pd(Y[0], X[2]));
-    __m256d w1 = _mm256_sub_pd(_mm256_mul_pd(X[1], Y[0]), _mm256_mul_pd(Y[1], X[0]));
-    const __m256d zero = _mm256_setzero_pd();
-    __m256d neg = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(u, zero, _CMP_LT_OQ),
-                                            _mm256_cmp_pd(w0, zero, _CMP_LT_OQ)),
-                               _mm256_cmp_pd(w1, zero, _CMP_LT_OQ));
-    __m256d pos = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(u, zero, _CMP_GT_OQ),
-                                            _mm256_cmp_pd(w0, zero, _CMP_GT_OQ)),
-                               _mm256_cmp_pd(w1, zero, _CMP_GT_OQ));
-    __m256d det = _mm256_add_pd(_mm256_add_pd(u, w0), w1);
-    __m256d num = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(u, sz), Z[0]),
-                                              _mm256_mul_pd(_mm256_mul_pd(w0, sz), Z[1])),
-                                _mm256_mul_pd(_mm256_mul_pd(w1, sz), Z[2]));
-    __m256d tt = _mm256_div_pd(num, det);
-    // A NaN det passes here as in the scalar test, and its NaN t fails below.
-    __m256d ok =
-        _mm256_andnot_pd(_mm256_and_pd(neg, pos), _mm256_cmp_pd(det, zero, _CMP_NEQ_UQ));
-    ok = _mm256_and_pd(ok, _mm256_cmp_pd(tt, _mm256_set1_pd(tmin), _CMP_GT_OQ));
-    ok = _mm256_and_pd(ok, _mm256_cmp_pd(tt, _mm256_set1_pd(limit), _CMP_LT_OQ));
-    _mm256_storeu_pd(t, tt);
-    return unsigned(_mm256_movemask_pd(ok)) & lanes;
-}
-#endif
+// What a batched triangle test leaves per lane: t, and the two edge functions and their
+// sum from which the scalar test takes the barycentrics (b1 = v / det, b2 = w / det), so
+// the lane kept needs no second test.
+struct LaneHits {
+    alignas(32) Real t[4];
+    alignas(32) Real v[4];
+    alignas(32) Real w[4];
+    alignas(32) Real det[4];
+};
 
 // The ways of testing primitives: one at a time (test_primitive), or in batches whose
 // triangles go through the baseline (vector types) or the AVX2 test.
 struct OneAtATime {};
 
-#if defined(__GNUC__)
-// The same in GCC's portable vector types: four double lanes, compiled as pairs of SSE2
-// operations on a baseline x86-64 CPU (or as the target's own SIMD elsewhere), again
-// with the scalar test's operations in its order.
+// The watertight test of intersect_triangle on four triangles at once, in GCC's vector
+// types: four double lanes, compiled as pairs of SSE2 operations on a baseline x86-64 CPU
+// (or as the target's own SIMD elsewhere), again with the scalar test's operations in its
+// order.
 typedef double Double4 __attribute__((vector_size(32)));
 typedef float Float4 __attribute__((vector_size(16)));
 typedef long long Mask4 __attribute__((vector_size(32)));
 
-inline unsigned triangles_vector(const float (&v)[3][3][4], unsigned lanes,
-                                 const TriangleRay& r, Real tmin, Real limit, Real t[4]) {
-    const Double4 zero = {0, 0, 0, 0};
-    const Double4 ox = zero + r.origin[r.kx], oy = zero + r.origin[r.ky],
-                  oz = zero + r.origin[r.kz];
-    Double4 X[3], Y[3], Z[3];
-    for (int i = 0; i < 3; ++i) {
-        Float4 fx, fy, fz;
-        std::memcpy(&fx, v[i][r.kx], sizeof fx);
-        std::memcpy(&fy, v[i][r.ky], sizeof fy);
-        std::memcpy(&fz, v[i][r.kz], sizeof fz);
-        Double4 x = __builtin_convertvector(fx, Double4) - ox,
-                y = __builtin_convertvector(fy, Double4) - oy;
-        Z[i] = __builtin_convertvector(fz, Double4) - oz;
-        X[i] = x - r.sx * Z[i];
-        Y[i] = y - r.sy * Z[i];
-    }
-    Double4 u = X[2] * Y[1] - Y[2] * X[1];
-    Double4 w0 = X[0] * Y[2] - Y[0] * X[2];
-    Double4 w1 = X[1] * Y[0] - Y[1] * X[0];
-    Mask4 neg = (u < zero) | (w0 < zero) | (w1 < zero);
-    Mask4 pos = (u > zero) | (w0 > zero) | (w1 > zero);
-    Double4 det = (u + w0) + w1;
-    Double4 tt = ((u * r.sz * Z[0] + w0 * r.sz * Z[1]) + w1 * r.sz * Z[2]) / det;
-    // det != 0 is true for a NaN det, as in the scalar test; its NaN t fails below.
-    Mask4 ok = ~(neg & pos) & (det != zero) & (tt > zero + tmin) & (tt < zero + limit);
-    std::memcpy(t, &tt, sizeof tt);
-    unsigned mask = 0;
-    for (int l = 0; l < 4; ++l) mask |= unsigned(ok[l] != 0) << l;
-    return mask & lanes;
-}
-#endif
-
 struct BaselineTriangles {
     static unsigned triangles(const float (&v)[3][3][4], unsigned lanes,
-                              const TriangleRay& r, Real tmin, Real limit, Real t[4]) {
-#if defined(__GNUC__)
-        return triangles_vector(v, lanes, r, tmin, limit, t);
-#else
-        return triangles_scalar(v, lanes, r, tmin, limit, t);
-#endif
+                              const TriangleRay& r, Real tmin, Real limit, LaneHits* h) {
+        const Double4 zero = {0, 0, 0, 0};
+        const Double4 ox = zero + r.origin[r.kx], oy = zero + r.origin[r.ky],
+                      oz = zero + r.origin[r.kz];
+        Double4 X[3], Y[3], Z[3];
+        for (int i = 0; i < 3; ++i) {
+            Float4 fx, fy, fz;
+            std::memcpy(&fx, v[i][r.kx], sizeof fx);
+            std::memcpy(&fy, v[i][r.ky], sizeof fy);
+            std::memcpy(&fz, v[i][r.kz], sizeof fz);
+            Double4 x = __builtin_convertvector(fx, Double4) - ox,
+                    y = __builtin_convertvector(fy, Double4) - oy;
+            Z[i] = __builtin_convertvector(fz, Double4) - oz;
+            X[i] = x - r.sx * Z[i];
+            Y[i] = y - r.sy * Z[i];
+        }
+        Double4 u = X[2] * Y[1] - Y[2] * X[1];
+        Double4 w0 = X[0] * Y[2] - Y[0] * X[2];
+        Double4 w1 = X[1] * Y[0] - Y[1] * X[0];
+        Mask4 neg = (u < zero) | (w0 < zero) | (w1 < zero);
+        Mask4 pos = (u > zero) | (w0 > zero) | (w1 > zero);
+        Double4 det = (u + w0) + w1;
+        Double4 tt = ((u * r.sz * Z[0] + w0 * r.sz * Z[1]) + w1 * r.sz * Z[2]) / det;
+        // det != 0 is true for a NaN det, as in the scalar test; its NaN t fails below.
+        Mask4 ok =
+            ~(neg & pos) & (det != zero) & (tt > zero + tmin) & (tt < zero + limit);
+        std::memcpy(h->t, &tt, sizeof tt);
+        std::memcpy(h->v, &w0, sizeof w0);
+        std::memcpy(h->w, &w1, sizeof w1);
+        std::memcpy(h->det, &det, sizeof det);
+        unsigned mask = 0;
+        for (int l = 0; l < 4; ++l) mask |= unsigned(ok[l] != 0) << l;
+        return mask & lanes;
     }
 };
+
 #if SNELL_X86_DISPATCH
+// The same in four AVX2 lanes. No FMA, no reordering: each figure is computed as
+// intersect_triangle computes it.
 struct Avx2Triangles {
     [[gnu::target("avx2")]] static unsigned triangles(const float (&v)[3][3][4],
                                                       unsigned lanes,
                                                       const TriangleRay& r, Real tmin,
-                                                      Real limit, Real t[4]) {
-        return triangles_avx2(v, lanes, r, tmin, limit, t);
+                                                      Real limit, LaneHits* h) {
+        const __m256d ox = _mm256_set1_pd(r.origin[r.kx]),
+                      oy = _mm256_set1_pd(r.origin[r.ky]),
+                      oz = _mm256_set1_pd(r.origin[r.kz]);
+        const __m256d sx = _mm256_set1_pd(r.sx), sy = _mm256_set1_pd(r.sy),
+                      sz = _mm256_set1_pd(r.sz);
+        __m256d X[3], Y[3], Z[3];
+        for (int i = 0; i < 3; ++i) {
+            __m256d x = _mm256_sub_pd(_mm256_cvtps_pd(_mm_load_ps(v[i][r.kx])), ox);
+            __m256d y = _mm256_sub_pd(_mm256_cvtps_pd(_mm_load_ps(v[i][r.ky])), oy);
+            Z[i] = _mm256_sub_pd(_mm256_cvtps_pd(_mm_load_ps(v[i][r.kz])), oz);
+            X[i] = _mm256_sub_pd(x, _mm256_mul_pd(sx, Z[i]));
+            Y[i] = _mm256_sub_pd(y, _mm256_mul_pd(sy, Z[i]));
+        }
+        __m256d u = _mm256_sub_pd(_mm256_mul_pd(X[2], Y[1]), _mm256_mul_pd(Y[2], X[1]));
+        __m256d w0 = _mm256_sub_pd(_mm256_mul_pd(X[0], Y[2]), _mm256_mul_pd(Y[0], X[2]));
+        __m256d w1 = _mm256_sub_pd(_mm256_mul_pd(X[1], Y[0]), _mm256_mul_pd(Y[1], X[0]));
+        const __m256d zero = _mm256_setzero_pd();
+        __m256d neg = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(u, zero, _CMP_LT_OQ),
+                                                _mm256_cmp_pd(w0, zero, _CMP_LT_OQ)),
+                                   _mm256_cmp_pd(w1, zero, _CMP_LT_OQ));
+        __m256d pos = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(u, zero, _CMP_GT_OQ),
+                                                _mm256_cmp_pd(w0, zero, _CMP_GT_OQ)),
+                                   _mm256_cmp_pd(w1, zero, _CMP_GT_OQ));
+        __m256d det = _mm256_add_pd(_mm256_add_pd(u, w0), w1);
+        __m256d num =
+            _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(u, sz), Z[0]),
+                                        _mm256_mul_pd(_mm256_mul_pd(w0, sz), Z[1])),
+                          _mm256_mul_pd(_mm256_mul_pd(w1, sz), Z[2]));
+        __m256d tt = _mm256_div_pd(num, det);
+        // A NaN det passes here as in the scalar test, and its NaN t fails below.
+        __m256d ok = _mm256_andnot_pd(_mm256_and_pd(neg, pos),
+                                      _mm256_cmp_pd(det, zero, _CMP_NEQ_UQ));
+        ok = _mm256_and_pd(ok, _mm256_cmp_pd(tt, _mm256_set1_pd(tmin), _CMP_GT_OQ));
+        ok = _mm256_and_pd(ok, _mm256_cmp_pd(tt, _mm256_set1_pd(limit), _CMP_LT_OQ));
+        _mm256_store_pd(h->t, tt);
+        _mm256_store_pd(h->v, w0);
+        _mm256_store_pd(h->w, w1);
+        _mm256_store_pd(h->det, det);
+        return unsigned(_mm256_movemask_pd(ok)) & lanes;
     }
 };
 #endif
@@ -247,9 +228,10 @@ template <bool kAnyHit, class Isa>
     unsigned live = b.lanes & ~skipped;
     bool any = false;
     if (unsigned tris = live & ~b.others) {
-        alignas(32) Real t[4];
+        LaneHits lh;
+        const Real* t = lh.t;
         Real limit = !kAnyHit && found ? next_up(*tmax) : *tmax;
-        unsigned m = Isa::triangles(b.v, tris, rc.tri, tmin, limit, t);
+        unsigned m = Isa::triangles(b.v, tris, rc.tri, tmin, limit, &lh);
         if (kAnyHit) {
             if (m != 0) return true;
         } else {
@@ -260,14 +242,10 @@ template <bool kAnyHit, class Isa>
                                (b.shape[l] > hit->shape ||
                                 (b.shape[l] == hit->shape && b.prim[l] > hit->prim)))))
                     continue;
-                // The barycentrics of the one kept, by the scalar test (same figures).
-                Real tt, b1 = 0, b2 = 0;
-                intersect_triangle(rc.tri, lane_vertex(b.v, 0, l), lane_vertex(b.v, 1, l),
-                                   lane_vertex(b.v, 2, l), tmin, kInfinity, &tt, &b1,
-                                   &b2);
+                // The barycentrics as the scalar test divides them.
                 hit->t = t[l];
-                hit->u = b1;
-                hit->v = b2;
+                hit->u = lh.v[l] / lh.det[l];
+                hit->v = lh.w[l] / lh.det[l];
                 hit->shape = b.shape[l];
                 hit->prim = b.prim[l];
                 *tmax = t[l];

@@ -59,7 +59,8 @@ T reduce_range(uint32_t begin, uint32_t end, T init, Add add, Join join) {
 // The builder: works on ranges of an index array, so that subtrees are independent.
 // A subtree of n primitives rooted at interior node `base` owns the node indices
 // [base, base + n - 1): its left subtree starts at base + 1, its right one at base + nl.
-// The layout is thus fixed by the input alone; unused indices are compacted afterwards.
+// The layout is thus fixed by the input alone; `used` marks the interior nodes written,
+// and the collapse reaches them from the root, so unused indices are never read.
 struct Builder {
     const std::vector<Bounds3>& bounds;
     const std::vector<FlatPrim>& prims;
