@@ -24,7 +24,7 @@ void BM_Render(benchmark::State& state) {
     snell::RenderStats stats;
     uint64_t rays = 0;
     for (auto _ : state) {
-        snell::Film f = snell::render(*scene, &stats);
+        snell::Image f = snell::render(*scene, &stats);
         benchmark::DoNotOptimize(f.pixels.data());
         rays += stats.rays.total();
     }

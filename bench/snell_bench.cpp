@@ -191,8 +191,8 @@ MeshData load_mesh(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     if (ext == ".ply") return read_ply(path, path);
     if (ext == ".obj") {
-        std::vector<std::shared_ptr<Material>> mats;
-        MeshData m = read_obj(path, path, Material(), &mats);
+        std::vector<MtlMaterial> mats;
+        MeshData m = read_obj(path, path, &mats);
         m.materials.clear();
         m.face_material.clear();
         return m;

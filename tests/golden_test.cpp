@@ -34,7 +34,7 @@ TEST(Golden, EveryExampleSceneMatchesItsReference) {
             h = kGoldenWidth * scene->options.height / scene->options.width;
         scene->options.width = w;
         scene->options.height = h;
-        Film f = test::render_scene(*scene);
+        Image f = test::render_scene(*scene);
         Image ref = read_image(golden);
         ASSERT_EQ(ref.width, w);
         ASSERT_EQ(ref.height, h);

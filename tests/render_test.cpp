@@ -60,9 +60,9 @@ objects:
   - {type: plane}
   - {type: sphere, center: [0, 1, 0], material: {reflect: 0.5, transmit: 0.4, ior: 1.4, fresnel: true}}
 )";
-    Film one = test::render_text(yaml, "", 1);
+    Image one = test::render_text(yaml, "", 1);
     for (int threads : {2, 3, 5}) {
-        Film f = test::render_text(yaml, "", threads);
+        Image f = test::render_text(yaml, "", threads);
         ASSERT_EQ(f.pixels.size(), one.pixels.size());
         EXPECT_EQ(0, std::memcmp(f.pixels.data(), one.pixels.data(),
                                  f.pixels.size() * sizeof(Color)))
@@ -77,9 +77,9 @@ objects:
 TEST(Render, ASceneRendersAlikeAtAnyScale) {
     // Offsets relative to the scene's scale make secondary rays behave alike at 1e-3 and
     // 1e3: a fixed epsilon would give acne at one end and lost contacts at the other.
-    Film base = test::render_text(scaled_whitted(1, 96, 72));
+    Image base = test::render_text(scaled_whitted(1, 96, 72));
     for (double s : {1e-3, 1e3}) {
-        Film f = test::render_text(scaled_whitted(s, 96, 72));
+        Image f = test::render_text(scaled_whitted(s, 96, 72));
         // Through the glass the floor's checker is minified to below a pixel near the
         // horizon, so rounding (1e3 is no power of two) flips a few of those pixels;
         // nowhere else may a pixel change.
@@ -96,7 +96,7 @@ TEST(Render, ASceneRendersAlikeAtAnyScale) {
             y.replace(p, 15, "material: mirror");
         return test::render_text(y);
     };
-    Film ob = opaque(1);
+    Image ob = opaque(1);
     for (double s : {1e-3, 1e3})
         EXPECT_LT(test::fraction_differing(ob, opaque(s), 1.0 / 255), 1e-3) << s;
 }
@@ -113,7 +113,7 @@ objects:
   - {type: plane, material: {color: 1, ambient: 0, diffuse: 1}}
   - {type: sphere, center: [20, 1, 0], radius: 1, material: {color: 1, ambient: 0, diffuse: 1}}
 )";
-    Film f = test::render_text(yaml);
+    Image f = test::render_text(yaml);
     // The plane is lit at cos = 1 everywhere: every plane pixel is exactly 1.
     int plane_pixels = 0;
     for (const auto& c : f.pixels)
@@ -131,12 +131,12 @@ TEST(Render, EveryExampleSceneIsIdenticalUnderEveryAccelerator) {
         if (entry.path().extension() != ".yaml") continue;
         ++scenes;
         SCOPED_TRACE(entry.path().filename().string());
-        Film ref;
+        Image ref;
         for (const char* accel : {"none", "bvh", "grid", "octree"}) {
             auto scene = load_scene_file(entry.path().string());
             scene->options.width = 64;
             scene->options.height = 40;
-            Film f = test::render_scene(*scene, accel);
+            Image f = test::render_scene(*scene, accel);
             if (ref.pixels.empty())
                 ref = f;
             else
@@ -206,7 +206,7 @@ image: {width: 48, height: 36}
 camera: {position: [0, 2, 8], look_at: [0, 0.5, 0]}
 lights: [{type: point, position: [3, 6, 5]}]
 )";
-    Film copy = test::render_text(head + R"(
+    Image copy = test::render_text(head + R"(
 objects:
   - type: group
     bounds: none
@@ -215,7 +215,7 @@ objects:
       - {type: box, min: [-0.5, 0, -0.5], max: [0.5, 1, 0.5]}
       - {type: sphere, center: [0, 1.5, 0], radius: 0.5, material: {color: [1, 0, 0]}}
 )");
-    Film inst = test::render_text(head + R"(
+    Image inst = test::render_text(head + R"(
 definitions:
   thing:
     type: group

@@ -9,7 +9,7 @@ TEST(Demo, RendersSomething) {
     auto scene = load_scene_string(demo_scene_text(), "whitted.yaml", ".");
     scene->options.width = 64;
     scene->options.height = 48;
-    Film f = test::render_scene(*scene);
+    Image f = test::render_scene(*scene);
     double sum = 0;
     for (const auto& c : f.pixels) sum += c.r + c.g + c.b;
     EXPECT_GT(sum, 0);

@@ -26,14 +26,14 @@ std::unique_ptr<Scene> scene_from(const std::string& yaml) {
     return load_scene_string(yaml, "test.yaml", source_dir() + "/tests/data");
 }
 
-Film render_scene(Scene& scene, const std::string& accel, int threads) {
+Image render_scene(Scene& scene, const std::string& accel, int threads) {
     if (!accel.empty()) scene.options.accelerator = accel;
     scene.options.threads = threads;
     if (!scene.prepare()) throw std::runtime_error("unknown accelerator " + accel);
     return render(scene);
 }
 
-Film render_text(const std::string& yaml, const std::string& accel, int threads) {
+Image render_text(const std::string& yaml, const std::string& accel, int threads) {
     auto scene = scene_from(yaml);
     return render_scene(*scene, accel, threads);
 }
@@ -47,7 +47,7 @@ std::string load_error(const std::string& yaml, const std::string& name) {
     return "";
 }
 
-double max_difference(const Film& a, const Film& b) {
+double max_difference(const Image& a, const Image& b) {
     if (a.width != b.width || a.height != b.height) return INFINITY;
     double d = 0;
     for (size_t i = 0; i < a.pixels.size(); ++i)
@@ -56,7 +56,7 @@ double max_difference(const Film& a, const Film& b) {
     return d;
 }
 
-double fraction_differing(const Film& a, const Film& b, double tol) {
+double fraction_differing(const Image& a, const Image& b, double tol) {
     if (a.width != b.width || a.height != b.height) return 1;
     size_t n = 0;
     for (size_t i = 0; i < a.pixels.size(); ++i)

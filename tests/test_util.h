@@ -14,15 +14,16 @@ namespace snell::test {
 // A scene from YAML text (relative paths from the source tree's tests/data).
 std::unique_ptr<Scene> scene_from(const std::string& yaml);
 // Loads, prepares (with `accel` if given) and renders.
-Film render_text(const std::string& yaml, const std::string& accel = "", int threads = 0);
-Film render_scene(Scene& scene, const std::string& accel = "", int threads = 0);
+Image render_text(const std::string& yaml, const std::string& accel = "",
+                  int threads = 0);
+Image render_scene(Scene& scene, const std::string& accel = "", int threads = 0);
 // The message of the SceneError that loading `yaml` throws, or "" when it loads.
 std::string load_error(const std::string& yaml, const std::string& name = "test.yaml");
 
 // Largest absolute channel difference.
-double max_difference(const Film& a, const Film& b);
+double max_difference(const Image& a, const Image& b);
 // Fraction of pixels where some channel differs by more than `tol`.
-double fraction_differing(const Film& a, const Film& b, double tol);
+double fraction_differing(const Image& a, const Image& b, double tol);
 
 // A random affine map: rotations, a non-uniform scale in [0.3, 1.8], a translation.
 Transform random_affine(Rng& rng);

@@ -8,21 +8,54 @@
 #include <iostream>
 #include <optional>
 
+#include "snell/accel/aggregate.h"
 #include "snell/image/image_io.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
 #include "snell/render/renderer.h"
+#include "snell/sampling/sampler.h"
+#include "snell/scene/input_error.h"
 #include "snell/scene/instance.h"
 #include "snell/version.h"
 
 namespace {
 
 struct RenderArgs {
-    std::string scene, out, accel, integrator;
+    std::string scene, out, accel, integrator, sampler, aov;
     std::optional<int> width, height, samples, threads, max_depth;
     std::optional<long long> seed;
+    std::optional<double> time_limit;
     bool quiet = false, stats = false;
 };
+
+// The AOV names of --aov, as film bits.
+std::optional<uint32_t> parse_aovs(const std::string& list, std::string* bad) {
+    uint32_t mask = 0;
+    size_t start = 0;
+    while (start <= list.size()) {
+        size_t end = list.find(',', start);
+        if (end == std::string::npos) end = list.size();
+        std::string name = list.substr(start, end - start);
+        if (name == "albedo")
+            mask |= snell::kAovAlbedo;
+        else if (name == "normal")
+            mask |= snell::kAovNormal;
+        else if (name == "depth")
+            mask |= snell::kAovDepth;
+        else if (name == "variance")
+            mask |= snell::kAovVariance;
+        else {
+            *bad = name;
+            return std::nullopt;
+        }
+        start = end + 1;
+    }
+    return mask;
+}
+
+std::vector<std::string> names_of(std::span<const char* const> span) {
+    return {span.begin(), span.end()};
+}
 
 std::string format_time(double s) {
     int t = static_cast<int>(s + 0.5);
@@ -52,42 +85,67 @@ int cmd_render(const RenderArgs& a) {
     if (a.seed) o.seed = static_cast<uint64_t>(*a.seed);
     if (!a.accel.empty()) o.accelerator = a.accel;
     if (!a.integrator.empty()) o.integrator = a.integrator;
+    if (!a.sampler.empty()) o.sampler = a.sampler;
     if (int64_t(o.width) * o.height > snell::kMaxPixels)
         return bad("an image of " + std::to_string(o.width) + "x" +
                    std::to_string(o.height) + " pixels is larger than the limit");
-    if (!snell::integrator_known(o.integrator))
-        return bad("unknown integrator '" + o.integrator + "' (this snell has: whitted)");
+    const snell::IntegratorInfo* info = snell::find_integrator(o.integrator);
+    if (!info || !info->available)
+        return bad("unknown integrator '" + o.integrator +
+                   "' (this snell has: " + snell::integrator_list() + ")");
+    uint32_t aovs = 0;
+    if (!a.aov.empty()) {
+        std::string which;
+        auto mask = parse_aovs(a.aov, &which);
+        if (!mask)
+            return bad("--aov: unknown output '" + which +
+                       "' (expected albedo, normal, depth, variance)");
+        aovs = *mask;
+    }
     std::string out = a.out.empty() ? scene->name + ".png" : a.out;
-    if (snell::image_format_for(out).empty())
+    std::string format = snell::image_format_for(out);
+    if (format.empty())
         return bad("cannot tell the format of '" + out +
                    "': use .png, .exr, .pfm or .ppm");
+    if (aovs && format != "exr" && format != "pfm")
+        return bad(
+            "--aov needs an .exr output (layers) or .pfm (files beside it), not '" + out +
+            "'");
     if (!scene->prepare()) return bad("unknown accelerator '" + o.accelerator + "'");
 
     bool tty = isatty(STDERR_FILENO) && !a.quiet;
-    snell::ProgressFn progress;
+    snell::RenderRequest req;
+    req.aovs = aovs;
+    if (a.time_limit) req.time_limit = *a.time_limit;
+    if (a.time_limit && a.samples) req.end_sample = static_cast<uint64_t>(*a.samples);
     if (tty) {
-        progress = [](double f, double elapsed) {
-            int width = 40, filled = static_cast<int>(f * width);
+        req.progress = [](const snell::Progress& p) {
+            int width = 40, filled = static_cast<int>(p.fraction * width);
             std::string bar(filled, '#');
             bar.resize(width, '.');
-            double eta = f > 0 ? elapsed * (1 - f) / f : 0;
-            std::fprintf(stderr, "\r[%s] %3d%%  elapsed %s  eta %s ", bar.c_str(),
-                         static_cast<int>(f * 100), format_time(elapsed).c_str(),
-                         format_time(eta).c_str());
+            double eta = p.fraction > 0 ? p.elapsed * (1 - p.fraction) / p.fraction : 0;
+            std::fprintf(stderr, "\r[%s] %3d%%  elapsed %s  eta %s  %.3g samples/s ",
+                         bar.c_str(), static_cast<int>(p.fraction * 100),
+                         format_time(p.elapsed).c_str(), format_time(eta).c_str(),
+                         p.samples_per_second);
             std::fflush(stderr);
         };
     }
     snell::RenderStats stats;
     snell::bounds_stats_reset();
-    snell::Film film = snell::render(*scene, &stats, progress);
+    snell::Film film = snell::render_film(*scene, req, &stats);
     if (tty) std::fprintf(stderr, "\n");
-    snell::write_image(film, out);
+    snell::write_image(film.image(), out, film.aov_layers());
     double total = static_cast<double>(stats.rays.total());
     if (!a.quiet)
-        std::fprintf(stderr, "snell: wrote %s (%dx%d, %d spp) in %.3f s on %d threads\n",
-                     out.c_str(), o.width, o.height, o.samples, stats.render_seconds,
-                     stats.threads);
+        std::fprintf(
+            stderr, "snell: wrote %s (%dx%d, %llu spp, %s) in %.3f s on %d threads\n",
+            out.c_str(), o.width, o.height, (unsigned long long)stats.samples_per_pixel,
+            o.integrator.c_str(), stats.render_seconds, stats.threads);
     if (a.stats) {
+        auto rate = [&](uint64_t n) {
+            return stats.render_seconds > 0 ? double(n) / stats.render_seconds : 0.0;
+        };
         std::fprintf(stderr,
                      "rays: primary %llu, reflection %llu, refraction %llu, shadow %llu, "
                      "total %llu\n",
@@ -95,11 +153,25 @@ int cmd_render(const RenderArgs& a) {
                      (unsigned long long)stats.rays.reflection,
                      (unsigned long long)stats.rays.refraction,
                      (unsigned long long)stats.rays.shadow, (unsigned long long)total);
-        std::fprintf(stderr, "rays per second: %.3g\n",
-                     stats.render_seconds > 0 ? total / stats.render_seconds : 0.0);
+        std::fprintf(stderr,
+                     "rays per second: %.3g (primary %.3g, reflection %.3g, refraction "
+                     "%.3g, shadow %.3g)\n",
+                     rate(stats.rays.total()), rate(stats.rays.primary),
+                     rate(stats.rays.reflection), rate(stats.rays.refraction),
+                     rate(stats.rays.shadow));
+        std::fprintf(stderr, "samples: %llu per pixel, %.3g per second\n",
+                     (unsigned long long)stats.samples_per_pixel,
+                     rate(stats.samples_per_pixel * uint64_t(o.width) * o.height));
+        if (stats.nonfinite || stats.clamped)
+            std::fprintf(
+                stderr, "samples dropped as NaN or infinite: %llu; clamped: %llu\n",
+                (unsigned long long)stats.nonfinite, (unsigned long long)stats.clamped);
         std::fprintf(stderr, "accelerator: %s, build %.3f ms, %zu bytes\n",
                      o.accelerator.c_str(), stats.build_seconds * 1e3,
                      scene->aggregate().memory_bytes());
+        if (const auto* ls = scene->light_sampler(); ls)
+            std::fprintf(stderr, "lights: %zu sampled by '%s'\n",
+                         scene->transport_lights().size(), o.light_sampler.c_str());
         snell::BoundsStats bv = snell::bounds_stats_total();
         for (int k = 1; k < snell::kBoundsKinds; ++k)
             if (bv.tests[k] > 0)
@@ -153,8 +225,22 @@ int main(int argc, char** argv) {
     render->add_option("--threads", r.threads, "threads (0: all cores)")
         ->check(CLI::Range(0, 1024));
     render->add_option("--accel", r.accel, "accelerator")
-        ->check(CLI::IsMember({"none", "bvh", "grid", "octree"}));
-    render->add_option("--integrator", r.integrator, "integrator (whitted)");
+        ->check(CLI::IsMember(names_of(snell::aggregate_names())));
+    std::vector<std::string> integrator_names;
+    for (const auto& i : snell::integrators())
+        if (i.available) integrator_names.emplace_back(i.name);
+    render->add_option("--integrator", r.integrator, "integrator")
+        ->check(CLI::IsMember(integrator_names));
+    render->add_option("--sampler", r.sampler, "sampler")
+        ->check(CLI::IsMember(names_of(snell::sampler_names())));
+    render->add_option("--aov", r.aov,
+                       "extra outputs, comma-separated: albedo, normal, depth, variance "
+                       "(EXR layers, or PFM files beside the image)");
+    render
+        ->add_option("--time-limit", r.time_limit,
+                     "render passes until this many seconds have passed (--samples: "
+                     "at most that many)")
+        ->check(CLI::PositiveNumber);
     render->add_option("--max-depth", r.max_depth, "maximum recursion depth")
         ->check(CLI::Range(0, 1000));
     render->add_option("--seed", r.seed, "random seed")->check(CLI::NonNegativeNumber);
@@ -174,7 +260,7 @@ int main(int argc, char** argv) {
     try {
         if (*render) return cmd_render(r);
         return cmd_info(info_scene);
-    } catch (const snell::SceneError& e) {
+    } catch (const snell::InputError& e) {
         std::cerr << e.what() << "\n";
         return 2;
     } catch (const std::exception& e) {

@@ -87,6 +87,7 @@ struct PrimitiveSet {
         hit->t = t;
         hit->u = b1;
         hit->v = b2;
+        hit->depth = 0;
     } else if (!shapes[p.shape]->intersect(ray, p.prim, tmin, tmax, hit)) {
         return false;
     }

@@ -248,6 +248,7 @@ template <bool kAnyHit, class Isa>
                 hit->v = lh.w[l] / lh.det[l];
                 hit->shape = b.shape[l];
                 hit->prim = b.prim[l];
+                hit->depth = 0;
                 *tmax = t[l];
                 found = any = true;
             }

@@ -16,7 +16,8 @@ struct CameraDesc {
     double near = 0;
     NearShape near_shape = NearShape::kSphere;
     double aperture = 0;
-    double focus_distance = 0;  // 0: distance to look_at
+    double focus_distance = 0;                   // 0: distance to look_at
+    double shutter_open = 0, shutter_close = 0;  // the instants rays sample
 };
 
 class Camera {
@@ -30,6 +31,12 @@ class Camera {
     // (i, j)'s centre is (i + 0.5, j + 0.5) (15.20). (lu, lv) in [0,1)^2 pick the lens
     // point when the aperture is open. The ray starts on the near clipping surface.
     Ray generate(double x, double y, double lu = 0.5, double lv = 0.5) const;
+    bool has_lens() const { return desc_.aperture > 0; }
+    bool has_shutter() const { return desc_.shutter_close > desc_.shutter_open; }
+    // The instant for u in [0, 1): uniform over the shutter interval.
+    double time(double u) const {
+        return desc_.shutter_open + u * (desc_.shutter_close - desc_.shutter_open);
+    }
 
     const Vector3& n() const { return n_; }
     const Vector3& u() const { return u_; }

@@ -49,6 +49,33 @@ void Box::fill(const Ray& world_ray, const ShapeHit& hit, IsectPoint* isect) con
     int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     Vector3 d = box_.diagonal();
     isect->uv = {(p[a1] - box_.lo[a1]) / d[a1], (p[a2] - box_.lo[a2]) / d[a2]};
+    Vector3 du, dv;
+    du[a1] = d[a1];
+    dv[a2] = d[a2];
+    isect->dpdu = world_from_object_(du);
+    isect->dpdv = world_from_object_(dv);
+}
+
+bool Box::sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const {
+    // A face in proportion to its area (opposite faces alike), then a point on it.
+    Vector3 d = box_.diagonal();
+    Real a[3] = {d.y * d.z, d.z * d.x, d.x * d.y};
+    Real t = u.x * (a[0] + a[1] + a[2]) * 2;
+    int face = 0;
+    for (; face < 5 && t >= a[face / 2]; ++face) t -= a[face / 2];
+    Real ux = std::min(t / a[face / 2], 1.0);
+    int axis = face / 2, side = face % 2;
+    int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    Point3 q;
+    q[axis] = box_[side][axis];
+    q[a1] = box_.lo[a1] + ux * d[a1];
+    q[a2] = box_.lo[a2] + u.y * d[a2];
+    *p = q;
+    Normal3 nn;
+    (axis == 0 ? nn.x : axis == 1 ? nn.y : nn.z) = side ? 1 : -1;
+    *n = nn;
+    *uv = {ux, u.y};
+    return true;
 }
 
 }  // namespace snell

@@ -19,6 +19,10 @@ class Box final : public TransformedShape {
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
     bool closed() const override { return true; }
 
+  protected:
+    Real object_area() const override { return box_.surface_area(); }
+    bool sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const override;
+
   private:
     Bounds3 box_;
 };

@@ -236,7 +236,7 @@ objects:
         ASSERT_TRUE(s->intersect(r, 0, kInfinity, &h));
         IsectPoint i;
         s->fill(r, h, &i);
-        EXPECT_EQ(i.material->color->evaluate(i), expect);
+        EXPECT_EQ(i.material->chapter.color->evaluate(i), expect);
         EXPECT_GT(i.geometric_normal.z, 0);  // out of the result, toward the viewer
     }
 }
@@ -260,12 +260,12 @@ camera: {position: [0, 0, 5], look_at: [0, 0, 0], fov: 60}
 lights: [{type: point, position: [2, 3, 5]}]
 objects:
 )";
-    Film csg =
+    Image csg =
         test::render_text(head + "  - type: union\n    children:\n" + spheres.str());
     std::string flat = spheres.str();
     for (size_t p; (p = flat.find("      - ")) != std::string::npos;)
         flat.replace(p, 8, "  - ");
-    Film plain = test::render_text(head + flat);
+    Image plain = test::render_text(head + flat);
     EXPECT_LT(test::max_difference(csg, plain), 1e-9);
 }
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "snell/sampling/warp.h"
+
 namespace snell {
 
 bool Disk::intersect(const Ray& world_ray, uint32_t, Real tmin, Real tmax,
@@ -23,7 +25,22 @@ void Disk::fill(const Ray& world_ray, const ShapeHit& hit, IsectPoint* isect) co
     finish(world_ray, hit, p, Normal3(0, 1, 0), isect);
     Real phi = std::atan2(-p.z, p.x);
     if (phi < 0) phi += 2 * kPi;
-    isect->uv = {phi / (2 * kPi), std::sqrt(p.x * p.x + p.z * p.z) / radius_};
+    Real rho = std::sqrt(p.x * p.x + p.z * p.z);
+    isect->uv = {phi / (2 * kPi), rho / radius_};
+    // p = rho (cos phi, 0, -sin phi) with phi = 2 pi u, rho = radius v.
+    Real c = std::cos(phi), s = std::sin(phi);
+    isect->dpdu = world_from_object_(Vector3(-rho * s, 0, -rho * c) * (2 * kPi));
+    isect->dpdv = world_from_object_(Vector3(c, 0, -s) * radius_);
+}
+
+bool Disk::sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const {
+    Point2 d = sample_disk_concentric(u);
+    *p = {d.x * radius_, 0, d.y * radius_};
+    *n = {0, 1, 0};
+    Real phi = std::atan2(-p->z, p->x);
+    if (phi < 0) phi += 2 * kPi;
+    *uv = {phi / (2 * kPi), std::sqrt(d.x * d.x + d.y * d.y)};
+    return true;
 }
 
 }  // namespace snell

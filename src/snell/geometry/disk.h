@@ -21,6 +21,10 @@ class Disk final : public TransformedShape {
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
     bool flat() const override { return true; }
 
+  protected:
+    Real object_area() const override { return kPi * radius_ * radius_; }
+    bool sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const override;
+
   private:
     Real radius_;
 };

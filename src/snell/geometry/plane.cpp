@@ -18,6 +18,8 @@ Plane::Plane(const Transform& world_from_object, const Point3& point,
         tu_ = normalize(cross({0, 1, 0}, n));
     }
     tv_ = cross(n, tu_);
+    dpdu_ = world_from_object(tu_);
+    dpdv_ = world_from_object(tv_);
 }
 
 Bounds3 Plane::bounds(uint32_t) const {
@@ -51,6 +53,8 @@ void Plane::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const {
     isect->object_point = object_from_world_(p);
     Vector3 d = isect->object_point - point_obj_;
     isect->uv = {dot(d, tu_), dot(d, tv_)};
+    isect->dpdu = dpdu_;
+    isect->dpdv = dpdv_;
     isect->shape = id;
     isect->object_key = id;
     isect->prim = 0;

@@ -23,7 +23,8 @@ class Plane final : public Shape {
     Transform object_from_world_;
     Point3 point_obj_, point_;
     Normal3 normal_obj_, normal_;
-    Vector3 tu_, tv_;  // object-space tangents for uv
+    Vector3 tu_, tv_;      // object-space tangents for uv
+    Vector3 dpdu_, dpdv_;  // their world-space images
 };
 
 }  // namespace snell

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,13 @@
 #include "snell/math/transform.h"
 
 namespace snell {
+
+// A point sampled on a surface: the record an emission texture reads (point, normals,
+// uv, object-space point), and the density it was drawn with.
+struct ShapeSample {
+    IsectPoint isect;
+    Real pdf = 0;
+};
 
 // Relative size of secondary-ray offsets: far above double rounding (1e-16), far below
 // any feature a scene can show. Relative, so that a scene renders alike at any scale.
@@ -43,6 +51,27 @@ class Shape {
     // without a virtual call; false for every other primitive.
     virtual bool triangle(uint32_t /*prim*/, Point3* /*v*/) const { return false; }
 
+    // --- sampling points on the surface, so that any shape can be a light ---
+    // Surface area of one primitive; 0 for a shape that cannot be sampled (it may still
+    // emit: rays that hit it see its emission, but lights do not aim at it).
+    virtual Real area(uint32_t /*prim*/) const { return 0; }
+    // A point on the primitive; pdf with respect to area.
+    virtual std::optional<ShapeSample> sample_area(uint32_t /*prim*/,
+                                                   Point2 /*u*/) const {
+        return std::nullopt;
+    }
+    // Density of sample_area at a point of the primitive.
+    virtual Real pdf_area(uint32_t /*prim*/, const IsectPoint& /*on_shape*/) const {
+        return 0;
+    }
+    // A point as seen from `ref`; pdf with respect to solid angle at ref. The default
+    // converts an area sample (|cos| / d^2); spheres sample their cone of directions.
+    virtual std::optional<ShapeSample> sample_toward(uint32_t prim, const Point3& ref,
+                                                     Point2 u) const;
+    // Density of sample_toward for the point `on_shape` seen from ref along wi.
+    virtual Real pdf_toward(uint32_t prim, const Point3& ref, const Vector3& wi,
+                            const IsectPoint& on_shape) const;
+
     const Material* material = nullptr;
     uint32_t id = kNoShape;  // set by the scene: index in its shape table
     std::string name;
@@ -60,7 +89,25 @@ class TransformedShape : public Shape {
     }
     virtual Bounds3 object_bounds() const = 0;
 
+    // Sampling through the transform: a shape that gives its object-space area and a
+    // uniform object-space sampler can be sampled in world space; the density picks up
+    // the area scaling of the map at the point (|det M| / |M^T n| for the unit world
+    // normal n), so it stays exact under any affine transform.
+    Real area(uint32_t prim) const override;
+    std::optional<ShapeSample> sample_area(uint32_t prim, Point2 u) const override;
+    Real pdf_area(uint32_t prim, const IsectPoint& on_shape) const override;
+
   protected:
+    // Object-space surface area, 0 when the shape cannot be sampled.
+    virtual Real object_area() const { return 0; }
+    // A point uniform over the object-space surface: p, unit outward n, uv.
+    virtual bool sample_object(Point2 /*u*/, Point3* /*p*/, Normal3* /*n*/,
+                               Point2* /*uv*/) const {
+        return false;
+    }
+    // The world/object area ratio at a point with unit world normal n.
+    Real area_scale(const Normal3& n_world) const;
+
     // Each concrete shape calls this at the end of its constructor: the size of its world
     // bounds, which scales secondary-ray offsets.
     void init_extent() { extent_ = length(bounds(0).diagonal()); }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "snell/geometry/triangle.h"
+#include "snell/sampling/warp.h"
 
 namespace snell {
 
@@ -80,15 +81,19 @@ bool TriangleMesh::intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax
 }
 
 void TriangleMesh::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) const {
-    const auto& f = indices_[hit.prim];
-    Real b1 = hit.u, b2 = hit.v, b0 = 1 - b1 - b2;
+    isect->t = hit.t;
+    fill_at(hit.prim, hit.u, hit.v, isect);
+}
+
+void TriangleMesh::fill_at(uint32_t prim, Real b1, Real b2, IsectPoint* isect) const {
+    const auto& f = indices_[prim];
+    Real b0 = 1 - b1 - b2;
     const Point3 &p0 = positions_[f[0]], &p1 = positions_[f[1]], &p2 = positions_[f[2]];
     // The point from the barycentrics: its error is relative to the vertices, not to
     // the distance the ray travelled.
     isect->point =
         Point3(Vector3(p0.x, p0.y, p0.z) * b0 + Vector3(p1.x, p1.y, p1.z) * b1 +
                Vector3(p2.x, p2.y, p2.z) * b2);
-    isect->t = hit.t;
     Vector3 ng = cross(p1 - p0, p2 - p0);
     isect->geometric_normal = Normal3(normalize(ng));
     if (!normals_.empty()) {
@@ -97,12 +102,26 @@ void TriangleMesh::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) cons
     } else {
         isect->normal = isect->geometric_normal;
     }
+    Vector3 e1 = p1 - p0, e2 = p2 - p0;
     if (!uvs_.empty()) {
         const Point2 &u0 = uvs_[f[0]], &u1 = uvs_[f[1]], &u2 = uvs_[f[2]];
         isect->uv = {u0.x * b0 + u1.x * b1 + u2.x * b2,
                      u0.y * b0 + u1.y * b1 + u2.y * b2};
+        // dp/du and dp/dv from the uv differences (pbrt's triangle): solve
+        // [du1 dv1; du2 dv2] [dpdu; dpdv] = [e1; e2].
+        Real du1 = u1.x - u0.x, dv1 = u1.y - u0.y, du2 = u2.x - u0.x, dv2 = u2.y - u0.y;
+        Real det = du1 * dv2 - dv1 * du2;
+        if (std::abs(det) > 1e-14) {
+            isect->dpdu = (e1 * dv2 - e2 * dv1) / det;
+            isect->dpdv = (e2 * du1 - e1 * du2) / det;
+        } else {
+            isect->dpdu = e1;
+            isect->dpdv = e2;
+        }
     } else {
         isect->uv = {b1, b2};
+        isect->dpdu = e1;
+        isect->dpdv = e2;
     }
     isect->barycentric[0] = b0;
     isect->barycentric[1] = b1;
@@ -110,11 +129,26 @@ void TriangleMesh::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) cons
     isect->object_point = object_from_world_(isect->point);
     isect->shape = id;
     isect->object_key = id;
-    isect->prim = hit.prim;
-    isect->material =
-        face_material_.empty() ? material : materials_[face_material_[hit.prim]];
-    if (!isect->material) isect->material = material;
+    isect->prim = prim;
+    isect->material = material_of(prim);
     isect->error = kOffsetScale * (max_abs_component(isect->point) + extent_);
+}
+
+Real TriangleMesh::area(uint32_t prim) const {
+    const auto& f = indices_[prim];
+    return 0.5 * length(cross(positions_[f[1]] - positions_[f[0]],
+                              positions_[f[2]] - positions_[f[0]]));
+}
+
+std::optional<ShapeSample> TriangleMesh::sample_area(uint32_t prim, Point2 u) const {
+    Real a = area(prim);
+    if (!(a > 0)) return std::nullopt;
+    Real b[3];
+    sample_uniform_triangle(u, b);
+    ShapeSample s;
+    fill_at(prim, b[1], b[2], &s.isect);
+    s.pdf = 1 / a;
+    return s;
 }
 
 }  // namespace snell

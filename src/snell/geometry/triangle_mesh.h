@@ -45,10 +45,24 @@ class TriangleMesh final : public Shape {
         return true;
     }
 
+    Real area(uint32_t prim) const override;
+    std::optional<ShapeSample> sample_area(uint32_t prim, Point2 u) const override;
+    Real pdf_area(uint32_t prim, const IsectPoint&) const override {
+        return 1 / area(prim);
+    }
+    // The material of one triangle (per-face materials from an OBJ's MTL).
+    const Material* material_of(uint32_t prim) const {
+        const Material* m =
+            face_material_.empty() ? material : materials_[face_material_[prim]];
+        return m ? m : material;
+    }
+
     const std::vector<Point3>& positions() const { return positions_; }
     const std::vector<std::array<uint32_t, 3>>& indices() const { return indices_; }
 
   private:
+    // The record at barycentrics (b1, b2) of a triangle.
+    void fill_at(uint32_t prim, Real b1, Real b2, IsectPoint* isect) const;
     Transform object_from_world_;
     std::vector<Point3> positions_;
     std::vector<Normal3> normals_;

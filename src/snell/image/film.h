@@ -1,19 +1,83 @@
-// The rendered image: linear radiance per pixel, upper-left origin.
+// The film: per pixel, the weighted sums of the samples that reached it (pbrt-v4's
+// rgbSum and weightSum) and their count, and the sums behind the arbitrary output
+// variables. Sums are kept in fixed point (128-bit integers with 72 fraction bits), so
+// that adding is exact and associative: films of disjoint sample ranges, rendered on
+// any threads, processes or machines, merge into bit for bit the film one render would
+// make. A sample's value is rounded to 2^-72 once, when it is added (exact for any
+// double above 2^-19); magnitudes are limited to kMaxSampleValue per sample, and the sums
+// hold 2^22 samples of it.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
-#include "snell/math/color.h"
+#include "snell/image/image.h"
+#include "snell/math/vector.h"
 
 namespace snell {
 
-struct Film {
-    int width = 0, height = 0;
-    std::vector<Color> pixels;  // row-major, top row first
+// The arbitrary output variables a film can keep, as bits of a mask.
+enum AovBits : uint32_t {
+    kAovAlbedo = 1,    // reflectance of the first non-specular surface seen
+    kAovNormal = 2,    // world-space shading normal of the first surface seen
+    kAovDepth = 4,     // distance along the camera ray to the first surface
+    kAovVariance = 8,  // variance of the pixel's estimate (of its luminance)
+};
+
+// What the first hit of a camera path shows, for the AOVs.
+struct AovSample {
+    Color albedo;
+    Vector3 normal;
+    double depth = 0;
+};
+
+constexpr double kMaxSampleValue = 0x1p33;
+
+class Film {
+  public:
     Film() = default;
-    Film(int w, int h) : width(w), height(h), pixels(size_t(w) * h) {}
-    Color& at(int x, int y) { return pixels[size_t(y) * width + x]; }
-    const Color& at(int x, int y) const { return pixels[size_t(y) * width + x]; }
+    Film(int width, int height, uint32_t aovs = 0);
+    int width() const { return width_; }
+    int height() const { return height_; }
+    uint32_t aovs() const { return aovs_; }
+
+    // Adds one sample of radiance L with filter weight w (finite, |L| and |w| at most
+    // kMaxSampleValue: the integrators clamp and count what is not).
+    void add_sample(int x, int y, const Color& L, double w,
+                    const AovSample* aov = nullptr);
+    // Adds every sum of `other` (same size and AOVs): exact, in any order.
+    void merge(const Film& other);
+
+    // The pixel's estimate: weighted sum over weight sum (0 where no weight).
+    Color pixel(int x, int y) const;
+    uint32_t sample_count(int x, int y) const { return count_[index(x, y)]; }
+    uint64_t total_samples() const;
+    Image image() const;
+    // One layer per AOV kept: "albedo" (RGB), "normal" (XYZ), "depth" (Z), "variance"
+    // (Y, the variance of the mean of the samples' luminance).
+    std::vector<ImageLayer> aov_layers() const;
+    // Bit-exact comparison of every sum.
+    bool operator==(const Film& other) const;
+
+  private:
+    using Fixed = __int128;
+    struct Sums {
+        Fixed rgb[3] = {0, 0, 0};
+        Fixed weight = 0;
+    };
+    struct AovSums {
+        Fixed albedo[3] = {0, 0, 0};
+        Fixed normal[3] = {0, 0, 0};
+        Fixed depth = 0;
+        Fixed lum = 0, lum2 = 0;  // unweighted: for the variance
+    };
+    size_t index(int x, int y) const { return size_t(y) * width_ + x; }
+
+    int width_ = 0, height_ = 0;
+    uint32_t aovs_ = 0;
+    std::vector<Sums> sums_;
+    std::vector<uint32_t> count_;
+    std::vector<AovSums> aov_sums_;
 };
 
 }  // namespace snell

@@ -60,7 +60,7 @@ std::string image_format_for(const std::string& path) {
 
 namespace {
 
-std::vector<unsigned char> srgb_bytes(const Film& film) {
+std::vector<unsigned char> srgb_bytes(const Image& film) {
     std::vector<unsigned char> b(film.pixels.size() * 3);
     for (size_t i = 0; i < film.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c) b[i * 3 + c] = to_srgb8(film.pixels[i][c]);
@@ -76,35 +76,42 @@ void write_binary(const std::string& path, const std::string& header, const void
     if (!f) throw ImageError("cannot write '" + path + "'");
 }
 
-void write_pfm(const Film& film, const std::string& path) {
+void write_pfm(const Image& film, const std::string& path, int channels = 3) {
     // Bottom row first; a negative scale means little-endian.
     std::vector<float> data;
-    data.reserve(film.pixels.size() * 3);
+    data.reserve(film.pixels.size() * channels);
     for (int y = film.height - 1; y >= 0; --y)
         for (int x = 0; x < film.width; ++x)
-            for (int c = 0; c < 3; ++c)
+            for (int c = 0; c < channels; ++c)
                 data.push_back(static_cast<float>(film.at(x, y)[c]));
-    std::string header = "PF\n" + std::to_string(film.width) + " " +
-                         std::to_string(film.height) + "\n-1.0\n";
+    std::string header = std::string(channels == 1 ? "Pf" : "PF") + "\n" +
+                         std::to_string(film.width) + " " + std::to_string(film.height) +
+                         "\n-1.0\n";
     write_binary(path, header, data.data(), data.size() * sizeof(float));
 }
 
-void write_exr(const Film& film, const std::string& path) {
-    std::vector<float> rgb[3];
-    for (int c = 0; c < 3; ++c) {
-        rgb[c].resize(film.pixels.size());
-        for (size_t i = 0; i < film.pixels.size(); ++i)
-            rgb[c][i] = static_cast<float>(film.pixels[i][c]);
-    }
+void write_exr(const Image& film, const std::string& path,
+               const std::vector<ImageLayer>& layers) {
+    // One float plane per channel: R, G, B, then each layer's "layer.X" channels.
+    std::vector<std::pair<std::string, std::vector<float>>> planes;
+    auto add = [&](const std::string& name, const Image& im, int c) {
+        std::vector<float> v(im.pixels.size());
+        for (size_t i = 0; i < im.pixels.size(); ++i)
+            v[i] = static_cast<float>(im.pixels[i][c]);
+        planes.emplace_back(name, std::move(v));
+    };
+    const char* names[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) add(names[c], film, c);
+    for (const ImageLayer& l : layers)
+        for (size_t c = 0; c < l.channels.size(); ++c)
+            add(l.name + "." + l.channels[c], l.image, static_cast<int>(c));
     try {
         Imf::Header header(film.width, film.height);
-        const char* names[3] = {"R", "G", "B"};
         Imf::FrameBuffer fb;
-        for (int c = 0; c < 3; ++c) {
-            header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
-            fb.insert(names[c],
-                      Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgb[c].data()),
-                                 sizeof(float), sizeof(float) * film.width));
+        for (auto& [name, v] : planes) {
+            header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+            fb.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(v.data()),
+                                       sizeof(float), sizeof(float) * film.width));
         }
         Imf::OutputFile file(path.c_str(), header);
         file.setFrameBuffer(fb);
@@ -142,9 +149,27 @@ Image read_exr(const std::string& path) {
     }
 }
 
+// A PFM layer through its own temporary file.
+void write_image_layer_pfm(const ImageLayer& l, const fs::path& target) {
+    fs::path tmp = target.parent_path() / (".snell-" + std::to_string(::getpid()) + "-" +
+                                           target.filename().string() + ".tmp");
+    try {
+        write_pfm(l.image, tmp.string(), l.channels.size() == 1 ? 1 : 3);
+        std::error_code ec;
+        fs::rename(tmp, target, ec);
+        if (ec)
+            throw ImageError("cannot write '" + target.string() + "': " + ec.message());
+    } catch (...) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw;
+    }
+}
+
 }  // namespace
 
-void write_image(const Film& film, const std::string& path) {
+void write_image(const Image& film, const std::string& path,
+                 const std::vector<ImageLayer>& layers) {
     std::string format = image_format_for(path);
     if (format.empty())
         throw ImageError("cannot tell the format of '" + path +
@@ -167,11 +192,19 @@ void write_image(const Film& film, const std::string& path) {
         } else if (format == "pfm") {
             write_pfm(film, tmp.string());
         } else {
-            write_exr(film, tmp.string());
+            write_exr(film, tmp.string(), layers);
         }
         std::error_code ec;
         fs::rename(tmp, target, ec);
         if (ec) throw ImageError("cannot write '" + path + "': " + ec.message());
+        if (format == "pfm") {
+            // Each layer beside the image: out.pfm -> out.albedo.pfm.
+            for (const ImageLayer& l : layers) {
+                fs::path lp = target;
+                lp.replace_extension("." + l.name + ".pfm");
+                write_image_layer_pfm(l, lp);
+            }
+        }
     } catch (...) {
         std::error_code ec;
         fs::remove(tmp, ec);
@@ -179,7 +212,7 @@ void write_image(const Film& film, const std::string& path) {
     }
 }
 
-Image read_image(const std::string& path) {
+Image read_image(const std::string& path, bool srgb) {
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
     if (ext == ".exr") return read_exr(path);
@@ -202,7 +235,7 @@ Image read_image(const std::string& path) {
     if (!data)
         throw ImageError("cannot read image '" + path + "': " + stbi_failure_reason());
     double lut[256];
-    for (int i = 0; i < 256; ++i) lut[i] = srgb_decode(i / 255.0);
+    for (int i = 0; i < 256; ++i) lut[i] = srgb ? srgb_decode(i / 255.0) : i / 255.0;
     im.pixels.resize(size_t(im.width) * im.height);
     for (size_t i = 0; i < im.pixels.size(); ++i)
         im.pixels[i] = {lut[data.get()[i * 3]], lut[data.get()[i * 3 + 1]],

@@ -4,9 +4,9 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
-#include "snell/image/film.h"
-#include "snell/shading/texture.h"
+#include "snell/image/image.h"
 
 namespace snell {
 
@@ -18,13 +18,16 @@ struct ImageError : std::runtime_error {
 // none.
 std::string image_format_for(const std::string& path);
 
-// Writes `film` to `path` through a temporary file in the same folder, renamed over
-// `path` only once complete: a failure never leaves a partial or truncated file. Throws
-// ImageError.
-void write_image(const Film& film, const std::string& path);
+// Writes `image` to `path` through a temporary file in the same folder, renamed over
+// `path` only once complete: a failure never leaves a partial or truncated file. Extra
+// layers (AOVs) go into the same EXR, or beside a PFM as NAME.layer.pfm; other formats
+// do not take them. Throws ImageError.
+void write_image(const Image& image, const std::string& path,
+                 const std::vector<ImageLayer>& layers = {});
 
-// Reads an image as linear RGB (8-bit files are decoded from sRGB). Throws ImageError.
-Image read_image(const std::string& path);
+// Reads an image as linear RGB (8-bit files are decoded from sRGB unless `srgb` is
+// false: normal maps hold plain numbers). Throws ImageError.
+Image read_image(const std::string& path, bool srgb = true);
 
 // sRGB transfer functions (IEC 61966-2-1).
 double srgb_encode(double linear);

@@ -12,15 +12,15 @@
 namespace snell {
 namespace {
 
-Film random_film(int w, int h, uint64_t seed) {
-    Film f(w, h);
+Image random_film(int w, int h, uint64_t seed) {
+    Image f(w, h);
     Rng rng(seed);
     for (auto& c : f.pixels) c = {rng.uniform() * 2, rng.uniform(), rng.uniform() * 0.1};
     return f;
 }
 
 TEST(ImageIo, ExrKeepsTheLinearRadiance) {
-    Film f = random_film(13, 7, 51);
+    Image f = random_film(13, 7, 51);
     std::string path = test::temp_dir() + "/a.exr";
     write_image(f, path);
     Image im = read_image(path);
@@ -32,7 +32,7 @@ TEST(ImageIo, ExrKeepsTheLinearRadiance) {
 }
 
 TEST(ImageIo, PfmIsBottomUpLittleEndianFloat) {
-    Film f = random_film(5, 3, 52);
+    Image f = random_film(5, 3, 52);
     std::string path = test::temp_dir() + "/a.pfm";
     write_image(f, path);
     std::ifstream in(path, std::ios::binary);
@@ -59,7 +59,7 @@ TEST(ImageIo, PngIsSrgbEncoded) {
     EXPECT_EQ(to_srgb8(0.5), 188);  // 1.055 * 0.5^(1/2.4) - 0.055 = 0.7354
     EXPECT_EQ(to_srgb8(0.001), 3);  // linear segment: 12.92 * 0.001 * 255 = 3.29
     for (int i = 0; i < 256; ++i) EXPECT_EQ(to_srgb8(srgb_decode(i / 255.0)), i);
-    Film f(4, 2);
+    Image f(4, 2);
     f.at(1, 0) = Color(0.5, 0.2, 1);
     std::string path = test::temp_dir() + "/a.png";
     write_image(f, path);
@@ -69,7 +69,7 @@ TEST(ImageIo, PngIsSrgbEncoded) {
 }
 
 TEST(ImageIo, PpmHasAnSrgbBody) {
-    Film f(2, 1);
+    Image f(2, 1);
     f.at(0, 0) = Color(1, 0.5, 0);
     std::string path = test::temp_dir() + "/a.ppm";
     write_image(f, path);
@@ -85,9 +85,9 @@ TEST(ImageIo, AFailedWriteLeavesTheExistingFileAlone) {
     std::string path = dir + "/keep.png";
     std::ofstream(path) << "precious";
     // An unknown extension fails before anything is written.
-    EXPECT_THROW(write_image(Film(2, 2), dir + "/keep.bmp"), ImageError);
+    EXPECT_THROW(write_image(Image(2, 2), dir + "/keep.bmp"), ImageError);
     // A folder that does not exist: nothing is created.
-    EXPECT_THROW(write_image(Film(2, 2), dir + "/no/such/dir/x.png"), ImageError);
+    EXPECT_THROW(write_image(Image(2, 2), dir + "/no/such/dir/x.png"), ImageError);
     std::ifstream in(path);
     std::string s;
     in >> s;

@@ -29,33 +29,51 @@ void MediumStack::remove(uint64_t object) {
         }
 }
 
-WhittedIntegrator::WhittedIntegrator(const Scene& scene)
-    : scene_(scene), opt_(scene.options) {
+WhittedIntegrator::WhittedIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
+                                     std::unique_ptr<Filter> filter)
+    : TileIntegrator(scene, std::move(sampler), std::move(filter)), opt_(scene.options) {
     for (const auto& m : scene.materials)
-        if (m->opacity < 1) all_opaque_ = false;
+        if (m->chapter.opacity < 1) all_opaque_ = false;
 }
 
-Color WhittedIntegrator::radiance(const Ray& ray, Rng& rng, RayCounts& counts) const {
-    ++counts.primary;
-    return trace(ray, MediumStack(), rng, counts);
+Color WhittedIntegrator::li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
+                            AovSample* aov) const {
+    ++stats.rays.primary;
+    if (aov) {
+        ShapeHit hit;
+        if (scene_.intersect(ray, 0, kInfinity, &hit)) {
+            IsectPoint isect;
+            scene_.fill(ray, hit, &isect);
+            const ChapterModel& m = isect.material->chapter;
+            aov->albedo = m.color->evaluate(isect) * m.diffuse;
+            aov->normal = Vector3(isect.normal);
+            aov->depth = hit.t;
+        }
+    }
+    return trace({ray, 1, 0}, MediumStack(), sampler, stats.rays);
+}
+
+Color WhittedIntegrator::miss(const Ray& ray) const {
+    // An environment light, where the scene has one, is what rays that escape see.
+    if (const Light* env = scene_.environment()) return env->Le(ray);
+    return opt_.background;
 }
 
 namespace {
 
 // A secondary ray from a surface point, offset past the point's rounding error to the
 // side it travels into (slides 42-43), and marked with the primitive it leaves.
-Ray spawn(const IsectPoint& isect, const Normal3& side, const Vector3& dir,
-          double strength, int depth) {
+WhittedRay spawn(const IsectPoint& isect, const Normal3& side, const Vector3& dir,
+                 double strength, int depth, double time) {
     Ray r(isect.point + Vector3(side) * isect.error, dir);
-    r.strength = strength;
-    r.depth = depth;
+    r.time = time;
     r.origin_shape = isect.shape;
     r.origin_prim = isect.prim;
-    return r;
+    return {r, strength, depth};
 }
 
 // Enters or leaves the medium of `shape` when the ray crosses its surface.
-void cross_interface(MediumStack* media, uint64_t object, const Material& m,
+void cross_interface(MediumStack* media, uint64_t object, const ChapterModel& m,
                      bool entering) {
     if (entering)
         media->push({object, m.ior, m.absorption});
@@ -65,14 +83,15 @@ void cross_interface(MediumStack* media, uint64_t object, const Material& m,
 
 }  // namespace
 
-Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rng,
-                               RayCounts& counts) const {
-    if (ray.depth > opt_.max_depth) return opt_.background;
+Color WhittedIntegrator::trace(const WhittedRay& wray, const MediumStack& media,
+                               Sampler& sampler, RayCounts& counts) const {
+    const Ray& ray = wray.ray;
+    if (wray.depth > opt_.max_depth) return miss(ray);
     ShapeHit hit;
     bool found = scene_.intersect(ray, 0, kInfinity, &hit);
     // Beer-Lambert absorption over the distance travelled in the current medium.
     Color atten = beer_lambert(media.absorption(), found ? hit.t : kInfinity);
-    if (!found) return opt_.background * atten;
+    if (!found) return miss(ray) * atten;
 
     IsectPoint isect;
     scene_.fill(ray, hit, &isect);
@@ -81,7 +100,7 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
     // is crossed together with the first, so the ray refracts from the medium before
     // both to the medium after both.
     std::optional<IsectPoint> touching;
-    if (isect.material->transmissive()) {
+    if (isect.material->chapter.transmissive()) {
         Ray probe = ray;
         probe.origin_shape = kNoShape;
         probe.skip_shape = hit.shape;
@@ -90,23 +109,23 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
         if (scene_.intersect(probe, hit.t - w, hit.t + w, &other)) {
             IsectPoint oi;
             scene_.fill(ray, other, &oi);
-            if (oi.material->transmissive())
+            if (oi.material->chapter.transmissive())
                 touching = oi;
             else
                 isect = oi;
         }
     }
-    const Material& m = *isect.material;
+    const ChapterModel& m = isect.material->chapter;
     const Vector3& d = ray.direction;
     // Two-sided shading: normals turned toward the incoming ray.
     Normal3 n = face_forward(isect.normal, -d);
     Normal3 ng = face_forward(isect.geometric_normal, -d);
     Color surface = m.color->evaluate(isect);
-    Color result = local_color(ray, isect, n, surface, rng, counts);
+    Color result = local_color(wray, isect, n, surface, sampler, counts);
 
     Color wr = m.reflect, wt = m.transmit;
     if (wr.is_black() && wt.is_black()) return result * atten;
-    double strength = ray.strength * atten.max_component();
+    double strength = wray.strength * atten.max_component();
 
     // Indices on both sides, and the media behind the interface.
     bool entering = dot(d, isect.geometric_normal) < 0;
@@ -124,7 +143,8 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
         if (entering) cross_interface(&behind, isect.object_key, m, true);
         if (touching) {
             bool oe = dot(d, touching->geometric_normal) < 0;
-            cross_interface(&behind, touching->object_key, *touching->material, oe);
+            cross_interface(&behind, touching->object_key, touching->material->chapter,
+                            oe);
             if (!entering) n1 = media.ior();
         }
         n2 = behind.ior();
@@ -144,8 +164,8 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
             Vector3 dir = reflect(d, n);
             if (dot(dir, ng) <= 0) dir = reflect(d, ng);  // shading normal tilted too far
             ++counts.reflection;
-            result +=
-                wr * trace(spawn(isect, ng, dir, s, ray.depth + 1), media, rng, counts);
+            result += wr * trace(spawn(isect, ng, dir, s, wray.depth + 1, ray.time),
+                                 media, sampler, counts);
         }
     }
     if (!wt.is_black()) {
@@ -153,39 +173,44 @@ Color WhittedIntegrator::trace(const Ray& ray, const MediumStack& media, Rng& rn
         if (s >= opt_.min_strength) {
             ++counts.refraction;
             if (refracted) {
-                result += wt * trace(spawn(isect, -ng, *refracted, s, ray.depth + 1),
-                                     behind, rng, counts);
+                result +=
+                    wt * trace(spawn(isect, -ng, *refracted, s, wray.depth + 1, ray.time),
+                               behind, sampler, counts);
             } else {
                 // Total internal reflection without Fresnel: the refracted ray becomes a
                 // mirror ray that keeps the transmitted weight (15.1, slide 16).
                 Vector3 dir = reflect(d, n);
                 if (dot(dir, ng) <= 0) dir = reflect(d, ng);
-                result += wt * trace(spawn(isect, ng, dir, s, ray.depth + 1), media, rng,
-                                     counts);
+                result += wt * trace(spawn(isect, ng, dir, s, wray.depth + 1, ray.time),
+                                     media, sampler, counts);
             }
         }
     }
     return result * atten;
 }
 
-Color WhittedIntegrator::local_color(const Ray& ray, const IsectPoint& isect,
-                                     const Normal3& n, const Color& surface, Rng& rng,
-                                     RayCounts& counts) const {
-    const Material& m = *isect.material;
+Color WhittedIntegrator::local_color(const WhittedRay& wray, const IsectPoint& isect,
+                                     const Normal3& n, const Color& surface,
+                                     Sampler& sampler, RayCounts& counts) const {
+    const ChapterModel& m = isect.material->chapter;
     Color c = m.emission + surface * opt_.ambient * m.ambient;
-    Vector3 view = -ray.direction;
+    Vector3 view = -wray.ray.direction;
     for (const auto& light : scene_.lights) {
         int ns = light->sample_count();
         for (int k = 0; k < ns; ++k) {
             double u1 = 0.5, u2 = 0.5;
-            if (ns > 1) u1 = rng.uniform(), u2 = rng.uniform();
+            if (ns > 1) {
+                Point2 u = sampler.get_2d();
+                u1 = u.x, u2 = u.y;
+            }
             LightSample ls;
             if (!light->sample(isect.point, k, u1, u2, &ls)) continue;
             double cos_l = dot(n, ls.wi);
             if (cos_l <= 0) continue;  // light behind the surface
             Normal3 side = face_forward(isect.geometric_normal, ls.wi);
-            Ray shadow = spawn(isect, side, ls.wi, 1, ray.depth + 1);
-            Color p = penetration(shadow, ls.distance, counts);
+            WhittedRay shadow =
+                spawn(isect, side, ls.wi, 1, wray.depth + 1, wray.ray.time);
+            Color p = penetration(shadow.ray, ls.distance, counts);
             if (p.is_black()) continue;
             Color local = surface * (m.diffuse * cos_l);
             if (m.specular > 0) {
@@ -213,7 +238,7 @@ Color WhittedIntegrator::penetration(const Ray& shadow_ray, double dist,
         if (!scene_.intersect(r, tmin, tmax, &hit)) return p;
         IsectPoint isect;
         scene_.fill(r, hit, &isect);
-        const Material& m = *isect.material;
+        const ChapterModel& m = isect.material->chapter;
         if (m.opacity >= 1) return Color(0);
         p *= m.color->evaluate(isect) * (1 - m.opacity);
         if (p.max_component() < opt_.shadow_cutoff) return Color(0);

@@ -5,22 +5,11 @@
 
 #include <cstdint>
 
+#include "snell/integrators/integrator.h"
 #include "snell/math/color.h"
-#include "snell/math/random.h"
 #include "snell/scene/scene.h"
 
 namespace snell {
-
-// Rays traced, by kind.
-struct RayCounts {
-    uint64_t primary = 0, reflection = 0, refraction = 0, shadow = 0;
-    RayCounts& operator+=(const RayCounts& o) {
-        primary += o.primary, reflection += o.reflection;
-        refraction += o.refraction, shadow += o.shadow;
-        return *this;
-    }
-    uint64_t total() const { return primary + reflection + refraction + shadow; }
-};
 
 // The transmissive objects a ray is inside, innermost last (Schmidt and Budge 2002,
 // "Simple nested dielectrics in ray traced images"): the index on each side of an
@@ -48,13 +37,23 @@ class MediumStack {
     int size_ = 0;
 };
 
-class WhittedIntegrator {
+// The chapter's ray: where it goes, plus its strength (the product of the weights along
+// its path, 15.22's ray importance) and its recursion depth (primary ray = 0).
+struct WhittedRay {
+    Ray ray;
+    double strength = 1;
+    int depth = 0;
+};
+
+class WhittedIntegrator final : public TileIntegrator {
   public:
-    explicit WhittedIntegrator(const Scene& scene);
+    WhittedIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
+                      std::unique_ptr<Filter> filter);
     // Radiance along a primary ray (depth 0).
-    Color radiance(const Ray& ray, Rng& rng, RayCounts& counts) const;
-    // Radiance along any ray, inside the given media.
-    Color trace(const Ray& ray, const MediumStack& media, Rng& rng,
+    Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
+             AovSample* aov) const override;
+    // Radiance along any ray, inside the given media (the chapter's raytrace()).
+    Color trace(const WhittedRay& ray, const MediumStack& media, Sampler& sampler,
                 RayCounts& counts) const;
     // Fraction of light that passes from `from` (leaving shape/prim) along unit `wi` for
     // `dist`: the product of (1 - opacity) * colour over every surface crossed, zero once
@@ -62,10 +61,10 @@ class WhittedIntegrator {
     Color penetration(const Ray& shadow_ray, double dist, RayCounts& counts) const;
 
   private:
-    Color local_color(const Ray& ray, const IsectPoint& isect, const Normal3& n,
-                      const Color& surface, Rng& rng, RayCounts& counts) const;
+    Color local_color(const WhittedRay& ray, const IsectPoint& isect, const Normal3& n,
+                      const Color& surface, Sampler& sampler, RayCounts& counts) const;
+    Color miss(const Ray& ray) const;
 
-    const Scene& scene_;
     const RenderOptions& opt_;
     bool all_opaque_ = true;
 };

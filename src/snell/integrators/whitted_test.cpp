@@ -35,7 +35,7 @@ objects:
   - {type: plane, material: {color: [0.6, 0.7, 0.8], ambient: 0.2, diffuse: 0.7}}
 )";
     auto scene = scene_from(yaml);
-    Film f = test::render_scene(*scene);
+    Image f = test::render_scene(*scene);
     Point3 light(1, 3, 0.5);
     Color c(0.6, 0.7, 0.8), e(7, 5.6, 4.2);
     for (int y = 0; y < f.height; ++y)
@@ -55,7 +55,7 @@ objects:
   - {type: plane, material: {color: 0, ambient: 0, diffuse: 0, specular: 0.5, shininess: 20}}
 )";
     auto scene = scene_from(yaml);
-    Film f = test::render_scene(*scene);
+    Image f = test::render_scene(*scene);
     for (int y = 0; y < f.height; ++y)
         for (int x = 0; x < f.width; ++x) {
             Ray r = scene->camera().generate(x + 0.5, y + 0.5);
@@ -70,7 +70,7 @@ Color shadow_penetration(const std::string& occluders) {
     std::string yaml = std::string(kTopCamera) + "objects:\n" + occluders;
     auto scene = scene_from(yaml);
     scene->prepare();
-    WhittedIntegrator w(*scene);
+    WhittedIntegrator w(*scene, make_scene_sampler(*scene), make_scene_filter(*scene));
     RayCounts counts;
     Ray r(Point3(0, 0, 0), Vector3(0, 1, 0));
     return w.penetration(r, kInfinity, counts);
@@ -121,7 +121,7 @@ objects:
     material: {color: 1, ambient: 0, diffuse: 0, transmit: 1, opacity: )" +
                            std::to_string(opacity) + "}\n";
         auto scene = scene_from(yaml);
-        Film f = test::render_scene(*scene);
+        Image f = test::render_scene(*scene);
         double p = opacity == 0.99 ? 0 : 1 - opacity;  // 0.01 is below the cutoff
         int under = 0;
         for (int y = 0; y < f.height; ++y)
@@ -151,7 +151,7 @@ objects:
   - {type: plane, material: {color: 0, ambient: 0, diffuse: 0, reflect: 1, ior: 1.5, fresnel: true}}
 )";
     auto scene = scene_from(yaml);
-    Film f = test::render_scene(*scene);
+    Image f = test::render_scene(*scene);
     int below = 0;
     for (int y = 0; y < f.height; ++y)
         for (int x = 0; x < f.width; ++x) {
@@ -180,7 +180,7 @@ objects:
     material: {color: 0, ambient: 0, diffuse: 0, transmit: 1, ior: 1, absorption: [0.2, 1, 3]}
 )";
     auto scene = scene_from(yaml);
-    Film f = test::render_scene(*scene);
+    Image f = test::render_scene(*scene);
     Ray r = scene->camera().generate(0.5, 0.5);
     double d = 1.5 / -r.direction.z;  // path length inside the slab
     // Tolerance: secondary rays start 1e-9 (relative) off the surface.
@@ -228,13 +228,13 @@ objects:
 }
 
 TEST(Whitted, AnInnerSurfaceOfTheSameIndexDoesNotRefract) {
-    Film one = render_text(nested("  - {type: sphere, radius: 1.5, material: glass}\n"));
-    Film two =
+    Image one = render_text(nested("  - {type: sphere, radius: 1.5, material: glass}\n"));
+    Image two =
         render_text(nested("  - {type: sphere, radius: 1.5, material: glass}\n"
                            "  - {type: sphere, radius: 0.7, material: glass}\n"));
     EXPECT_LT(test::max_difference(one, two), 1e-9);
     // ... while an inner sphere of another index does.
-    Film other = render_text(nested(
+    Image other = render_text(nested(
         "  - {type: sphere, radius: 1.5, material: glass}\n"
         "  - {type: sphere, radius: 0.7, material: {color: 1, ambient: 0, diffuse: 0, "
         "transmit: 1, ior: 2.4}}\n"));
@@ -242,9 +242,9 @@ TEST(Whitted, AnInnerSurfaceOfTheSameIndexDoesNotRefract) {
 }
 
 TEST(Whitted, TouchingDielectricsOfOneIndexActAsOneBlock) {
-    Film one = render_text(
+    Image one = render_text(
         nested("  - {type: box, min: [-1, -1, -1], max: [1, 1, 1], material: glass}\n"));
-    Film two = render_text(
+    Image two = render_text(
         nested("  - {type: box, min: [-1, -1, -1], max: [0, 1, 1], material: glass}\n"
                "  - {type: box, min: [0, -1, -1], max: [1, 1, 1], material: glass}\n"));
     EXPECT_LT(test::fraction_differing(one, two, 1e-6), 0.01);
@@ -285,7 +285,7 @@ objects:
   - {type: plane, material: {color: 1, ambient: 0, diffuse: 1}}
 )";
     auto scene = scene_from(yaml);
-    Film f = test::render_scene(*scene);
+    Image f = test::render_scene(*scene);
     for (int y = 0; y < f.height; ++y)
         for (int x = 0; x < f.width; ++x) {
             Point3 g = ground_point(*scene, x, y);
@@ -311,7 +311,7 @@ objects:
         s.replace(s.find("SAMPLES"), 7, n);
         return render_text(s);
     };
-    Film hard = with("1"), soft = with("64");
+    Image hard = with("1"), soft = with("64");
     // Hard shadows have only two levels near the disk; soft ones have intermediate
     // values.
     int intermediate_soft = 0;
@@ -342,7 +342,7 @@ objects:
   - {type: plane, material: {color: [0, 1, 0], ambient: 0, diffuse: 1}}
   - {type: box, min: [-2, 0, -2], max: [2, 1, 2], material: {color: 1, ambient: 0, diffuse: 0, transmit: 1, ior: 1.33}}
 )";
-    Film f = test::render_text(yaml);
+    Image f = test::render_text(yaml);
     for (const auto& c : f.pixels) {
         EXPECT_EQ(c.r, 0);
         EXPECT_GT(c.g, 0.5);

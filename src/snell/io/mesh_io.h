@@ -22,11 +22,18 @@ struct MeshError : std::runtime_error {
 // Polygons are fan-triangulated (v0, vi, vi+1). `display_name` is used in messages.
 MeshData read_ply(const std::string& path, const std::string& display_name);
 
-// Per-face MTL materials (Kd as colour) are created with `base` as the template and
-// appended to `materials`; mesh.materials points into them.
+// What an MTL file says of one material (the parts snell reads).
+struct MtlMaterial {
+    std::string name;
+    Color kd{0.8};
+    std::string map_kd;  // relative to the OBJ's folder; "" when none
+    Color ke{0};
+};
+
+// Faces with a `usemtl` get mesh.face_material = their index in *mtls; the rest the index
+// mtls->size() (the object's own material). mesh.materials is left for the caller.
 MeshData read_obj(const std::string& path, const std::string& display_name,
-                  const Material& base,
-                  std::vector<std::shared_ptr<Material>>* materials);
+                  std::vector<MtlMaterial>* mtls);
 
 }  // namespace snell
 

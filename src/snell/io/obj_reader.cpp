@@ -9,8 +9,8 @@
 
 namespace snell {
 
-MeshData read_obj(const std::string& path, const std::string& name, const Material& base,
-                  std::vector<std::shared_ptr<Material>>* materials) {
+MeshData read_obj(const std::string& path, const std::string& name,
+                  std::vector<MtlMaterial>* materials) {
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;  // fan triangulation
     config.vertex_color = false;
@@ -33,12 +33,12 @@ MeshData read_obj(const std::string& path, const std::string& name, const Materi
     bool any_normals = !attrib.normals.empty(), any_uvs = !attrib.texcoords.empty();
     std::vector<uint32_t> mtl_index(mtls.size());
     for (size_t i = 0; i < mtls.size(); ++i) {
-        auto m = std::make_shared<Material>(base);
-        m->name = mtls[i].name;
-        m->color = std::make_shared<ConstantTexture>(
-            Color(mtls[i].diffuse[0], mtls[i].diffuse[1], mtls[i].diffuse[2]));
-        mtl_index[i] = static_cast<uint32_t>(mesh.materials.size());
-        mesh.materials.push_back(m.get());
+        MtlMaterial m;
+        m.name = mtls[i].name;
+        m.kd = Color(mtls[i].diffuse[0], mtls[i].diffuse[1], mtls[i].diffuse[2]);
+        m.map_kd = mtls[i].diffuse_texname;
+        m.ke = Color(mtls[i].emission[0], mtls[i].emission[1], mtls[i].emission[2]);
+        mtl_index[i] = static_cast<uint32_t>(materials->size());
         materials->push_back(m);
     }
     bool per_face = !mtls.empty();
@@ -90,7 +90,7 @@ MeshData read_obj(const std::string& path, const std::string& name, const Materi
                     int mid = f < m.material_ids.size() ? m.material_ids[f] : -1;
                     if (mid < 0 || size_t(mid) >= mtls.size()) {
                         mesh.face_material.push_back(
-                            static_cast<uint32_t>(mesh.materials.size()));
+                            static_cast<uint32_t>(materials->size()));
                     } else {
                         mesh.face_material.push_back(mtl_index[mid]);
                     }
@@ -99,9 +99,6 @@ MeshData read_obj(const std::string& path, const std::string& name, const Materi
             offset += nv;
         }
     }
-    // Faces without a usemtl use the object's own material: one more slot, filled by
-    // the mesh with its own material.
-    if (per_face) mesh.materials.push_back(nullptr);
     return mesh;
 }
 

@@ -11,6 +11,7 @@
 #include "snell/geometry/disk.h"
 #include "snell/geometry/fractal.h"
 #include "snell/geometry/plane.h"
+#include "snell/geometry/rectangle.h"
 #include "snell/geometry/sphere.h"
 #include "snell/geometry/torus.h"
 #include "snell/geometry/triangle_mesh.h"
@@ -28,7 +29,8 @@ constexpr int kMaxNesting = 128;
 const std::vector<std::string> kObjectTypes = {
     "sphere",     "plane",    "box",   "triangle", "mesh",       "cylinder",
     "cone",       "disk",     "torus", "group",    "union",      "intersection",
-    "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches"};
+    "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches",
+    "rectangle"};
 
 std::vector<std::string> keys_of(const std::map<std::string, auto>& m) {
     std::vector<std::string> k;
@@ -51,99 +53,6 @@ void ObjectBuilder::add_named(const Source& src, const YAML::Node& map,
         (definitions ? definition_nodes_ : material_nodes_)[it->first.Scalar()] = {
             src, it->first, it->second};
     }
-}
-
-void ObjectBuilder::build_materials() {
-    for (const auto& [name, n] : material_nodes_) {
-        auto m = read_material(n.src, n.value, name);
-        materials_[name] = m;
-        scene_->materials.push_back(m);
-    }
-}
-
-const Material* ObjectBuilder::material(const Source& src, const YAML::Node& node) {
-    if (node.IsScalar()) {
-        auto it = materials_.find(node.Scalar());
-        if (it == materials_.end())
-            fail_at(src, node,
-                    "undefined material '" + node.Scalar() + "'" +
-                        suggestion(node.Scalar(), keys_of(materials_)));
-        return it->second.get();
-    }
-    auto m = read_material(src, node, "");
-    scene_->materials.push_back(m);
-    return m.get();
-}
-
-std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
-                                                       const YAML::Node& node,
-                                                       const std::string& name) {
-    Params p(src, node, name.empty() ? "material" : "material '" + name + "'");
-    auto m = std::make_shared<Material>();
-    m->name = name;
-    if (YAML::Node c = p.get("color"); c.IsDefined())
-        m->color = read_texture(src, c, "color", true);
-    m->ambient = p.non_negative("ambient", m->ambient);
-    m->diffuse = p.non_negative("diffuse", m->diffuse);
-    m->specular = p.non_negative("specular", m->specular);
-    m->specular_color = p.color("specular_color", m->specular_color);
-    m->shininess = p.non_negative("shininess", m->shininess);
-    m->reflect = p.color("reflect", m->reflect);
-    m->transmit = p.color("transmit", m->transmit);
-    m->ior = p.positive("ior", m->ior);
-    m->fresnel = p.boolean("fresnel", m->fresnel);
-    m->opacity = p.number("opacity", std::clamp(1 - m->transmit.average(), 0.0, 1.0));
-    if (m->opacity < 0 || m->opacity > 1)
-        p.fail("opacity", "expected a number in [0, 1]");
-    m->absorption = p.color("absorption", m->absorption);
-    m->emission = p.color("emission", m->emission);
-    p.finish();
-    return m;
-}
-
-std::shared_ptr<Texture> ObjectBuilder::read_texture(const Source& src,
-                                                     const YAML::Node& node,
-                                                     const std::string& what,
-                                                     bool allow) {
-    if (!node.IsMap() || !allow)
-        return std::make_shared<ConstantTexture>(read_color(src, node, what));
-    Params p(src, node, what + " texture");
-    std::string type = p.choice("type", "", {"checker", "stripes", "image"});
-    std::shared_ptr<Texture> t;
-    if (type == "image") {
-        YAML::Node f = p.require("file");
-        std::string file = p.string("file");
-        fs::path path = fs::path(src.dir) / file;
-        auto it = images_.find(path.string());
-        if (it == images_.end()) {
-            std::error_code ec;
-            if (!fs::is_regular_file(path, ec))
-                fail_at(
-                    src, f,
-                    "image texture: cannot read '" + path.string() + "': no such file");
-            try {
-                it = images_
-                         .emplace(path.string(),
-                                  std::make_shared<Image>(read_image(path.string())))
-                         .first;
-            } catch (const ImageError& e) {
-                fail_at(src, f, std::string("image texture: ") + e.what());
-            }
-        }
-        t = std::make_shared<ImageTexture>(it->second);
-    } else {
-        auto a = p.has("a") ? read_texture(src, p.get("a"), what + ".a", true)
-                            : std::make_shared<ConstantTexture>(Color(1));
-        auto b = p.has("b") ? read_texture(src, p.get("b"), what + ".b", true)
-                            : std::make_shared<ConstantTexture>(Color(0));
-        double scale = p.positive("scale", 1);
-        if (type == "checker")
-            t = std::make_shared<CheckerTexture>(a, b, scale);
-        else
-            t = std::make_shared<StripesTexture>(a, b, scale);
-    }
-    p.finish();
-    return t;
 }
 
 // Entries apply first to last: the first acts on the object first.
@@ -245,6 +154,11 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
                        "each coordinate of max must exceed min's (a box of zero or "
                        "negative size)");
         shape = std::make_unique<Box>(xf, lo, hi);
+    } else if (type == "rectangle") {
+        Point3 corner = q.point("corner", {-0.5, 0, 0.5});
+        Vector3 u = q.vector("u", {1, 0, 0}), v = q.vector("v", {0, 0, -1});
+        if (!(length(cross(u, v)) > 0)) q.fail("v", "u and v span no area");
+        shape = std::make_unique<Rectangle>(xf, corner, u, v);
     } else if (type == "disk") {
         shape = std::make_unique<Disk>(xf, q.positive("radius", 1));
     } else if (type == "cylinder" || type == "cone") {
@@ -327,11 +241,13 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         shape = std::make_unique<Torus>(xf, q.positive("major", 1),
                                         q.positive("minor", 0.25));
     } else if (type == "triangle" || type == "mesh") {
-        build_mesh(q, xf, mat);
+        build_mesh(q, xf, mat, q.has("material"));
     } else if (type == "group") {
         // Inside CSG a group is the union of its members: no separate hierarchy node.
         BoundsKind kind = read_bounds(q, "aabb");
-        if (in_csg_) kind = BoundsKind::kNone;
+        // Inside CSG, and past the deepest instance nesting a hit can record, the
+        // members join the parent's list.
+        if (in_csg_ || instance_depth_ >= kMaxInstanceDepth) kind = BoundsKind::kNone;
         YAML::Node children = q.require("children");
         if (!children.IsSequence())
             fail_at(src, children,
@@ -346,8 +262,10 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
             auto* outer = target_;
             std::vector<std::unique_ptr<Shape>> inner;
             target_ = &inner;
+            ++instance_depth_;
             for (const YAML::Node& c : children)
                 build_object(src, c, Transform(), mat, depth + 1);
+            --instance_depth_;
             target_ = outer;
             if (!inner.empty()) {
                 auto proto = std::make_shared<Prototype>(std::move(inner));
@@ -409,20 +327,30 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         // its acceleration structure is built once.
         auto key = std::make_pair(def, mat);
         auto found = prototypes_.find(key);
-        if (found == prototypes_.end()) {
+        if (found == prototypes_.end() && instance_depth_ < kMaxInstanceDepth) {
             definitions_open_.push_back(def);
             auto* outer = target_;
             std::vector<std::unique_ptr<Shape>> inner;
             target_ = &inner;
+            ++instance_depth_;
             build_object(it->second.src, it->second.value, Transform(), mat, depth + 1);
+            --instance_depth_;
             target_ = outer;
             definitions_open_.pop_back();
             auto proto = std::make_shared<Prototype>(std::move(inner));
             scene_->prototypes.push_back(proto);
             found = prototypes_.emplace(key, proto).first;
         }
-        if (!found->second->shapes().empty())
+        if (found == prototypes_.end() ||
+            instance_depth_ + found->second->levels() > kMaxInstanceDepth) {
+            // Deeper than a hit's instance path can record: this level is built in
+            // place, its transform composed into the definition's objects.
+            definitions_open_.push_back(def);
+            build_object(it->second.src, it->second.value, xf, mat, depth + 1);
+            definitions_open_.pop_back();
+        } else if (!found->second->shapes().empty()) {
             shape = std::make_unique<Instance>(found->second, xf, kind);
+        }
     }
     q.finish();
     if (shape) {
@@ -440,6 +368,35 @@ void ObjectBuilder::add(std::unique_ptr<Shape> shape) {
         scene_->add_shape(std::move(shape));
 }
 
+void ObjectBuilder::mtl_materials(const Source& src, const YAML::Node& where,
+                                  const std::string& dir,
+                                  const std::vector<MtlMaterial>& mtls,
+                                  const Material* inherited, MeshData* mesh) {
+    // Each MTL material is the inherited (or default) chapter material with the file's
+    // diffuse colour or map, specular terms and emission.
+    for (const MtlMaterial& mtl : mtls) {
+        auto m = std::make_shared<PhongMaterial>();
+        if (inherited) m->chapter = inherited->chapter;
+        m->name = mtl.name;
+        if (!mtl.map_kd.empty()) {
+            fs::path tex = fs::path(dir) / mtl.map_kd;
+            m->chapter.color = std::make_shared<ImageTexture>(
+                load_image(src, where, tex.string(), /*srgb=*/true));
+        } else {
+            m->chapter.color = constant_texture(mtl.kd);
+        }
+        if (!mtl.ke.is_black()) {
+            m->chapter.emission = mtl.ke;
+            m->emission = constant_texture(mtl.ke);
+        }
+        mesh->materials.push_back(m.get());
+        scene_->materials.push_back(m);
+    }
+    // Faces without a usemtl take the object's own material: one more slot, filled by
+    // the mesh with its own material.
+    if (!mtls.empty()) mesh->materials.push_back(nullptr);
+}
+
 BoundsKind ObjectBuilder::read_bounds(Params& q, const std::string& def) {
     std::string b = q.choice("bounds", def, {"none", "sphere", "aabb", "obb", "slabs"});
     if (b == "none") return BoundsKind::kNone;
@@ -449,7 +406,8 @@ BoundsKind ObjectBuilder::read_bounds(Params& q, const std::string& def) {
     return BoundsKind::kAabb;
 }
 
-void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* mat) {
+void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* mat,
+                               bool explicit_material) {
     const Source& src = q.source();
     MeshData mesh;
     bool is_triangle = q.node()["type"].Scalar() == "triangle";
@@ -473,9 +431,15 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
                 if (ext == ".ply") {
                     mesh = read_ply(path.string(), path.string());
                 } else if (ext == ".obj") {
-                    Material base = mat ? *mat : Material();
-                    mesh =
-                        read_obj(path.string(), path.string(), base, &scene_->materials);
+                    std::vector<MtlMaterial> mtls;
+                    mesh = read_obj(path.string(), path.string(), &mtls);
+                    if (explicit_material) {
+                        // The scene's own material wins over the file's.
+                        mesh.face_material.clear();
+                    } else {
+                        mtl_materials(src, f, path.parent_path().string(), mtls, mat,
+                                      &mesh);
+                    }
                 } else {
                     fail_at(src, f,
                             "mesh.file: unsupported mesh format '" + ext +

@@ -7,11 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "snell/io/mesh_io.h"
 #include "snell/io/params.h"
 #include "snell/scene/instance.h"
 #include "snell/scene/scene.h"
 
 namespace snell {
+
+// Names of the material types, for messages and the command line.
+const std::vector<std::string>& material_type_names();
 
 class ObjectBuilder {
   public:
@@ -29,15 +33,34 @@ class ObjectBuilder {
         Source src;
         YAML::Node key, value;
     };
+    static std::vector<std::string> keys_of_named(const std::map<std::string, Named>& m) {
+        std::vector<std::string> k;
+        for (const auto& [name, v] : m) k.push_back(name);
+        return k;
+    }
     void build_object(const Source& src, const YAML::Node& node, const Transform& parent,
                       const Material* inherited, int depth);
+    // --- materials (material_builder.cpp) ---
     const Material* material(const Source& src, const YAML::Node& node);
+    // The named material, built on first use (a mix may name one defined after it).
+    const Material* named_material(const Source& src, const YAML::Node& where,
+                                   const std::string& name);
     std::shared_ptr<Material> read_material(const Source& src, const YAML::Node& node,
                                             const std::string& name);
-    std::shared_ptr<Texture> read_texture(const Source& src, const YAML::Node& node,
-                                          const std::string& what, bool allow_texture);
+    TexturePtr read_texture(const Source& src, const YAML::Node& node,
+                            const std::string& what, bool allow_texture,
+                            bool srgb = true);
+    TexturePtr color_texture(Params& p, const std::string& key, const Color& def);
+    FloatTexture float_texture(Params& p, const std::string& key, double def);
+    double index_of_refraction(Params& p, double def);
+    std::shared_ptr<const Image> load_image(const Source& src, const YAML::Node& where,
+                                            const std::string& file, bool srgb);
     Transform read_transform(const Source& src, const YAML::Node& node);
-    void build_mesh(Params& p, const Transform& xf, const Material* mat);
+    void build_mesh(Params& p, const Transform& xf, const Material* mat,
+                    bool explicit_material);
+    void mtl_materials(const Source& src, const YAML::Node& where, const std::string& dir,
+                       const std::vector<MtlMaterial>& mtls, const Material* inherited,
+                       MeshData* mesh);
     // Adds a built shape to the list being filled: the scene's, or a prototype's.
     void add(std::unique_ptr<Shape> shape);
     BoundsKind read_bounds(Params& q, const std::string& def);
@@ -46,9 +69,11 @@ class ObjectBuilder {
     std::map<std::string, Named> material_nodes_, definition_nodes_;
     std::map<std::string, std::shared_ptr<Material>> materials_;
     std::map<std::string, std::shared_ptr<const Image>> images_;
+    std::vector<std::string> materials_open_;                // mix loop detection
     std::vector<std::string> definitions_open_;              // instance loop detection
     std::vector<std::unique_ptr<Shape>>* target_ = nullptr;  // null: the scene itself
     bool in_csg_ = false;                                    // building a CSG child
+    int instance_depth_ = 0;  // prototypes enclosing the object being built
     std::map<std::pair<std::string, const Material*>, std::shared_ptr<Prototype>>
         prototypes_;
 };

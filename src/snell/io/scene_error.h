@@ -5,13 +5,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "snell/scene/input_error.h"
+
 namespace snell {
 
-class SceneError : public std::runtime_error {
+class SceneError : public InputError {
   public:
     // line and column are 1-based; 0 leaves them out.
     SceneError(const std::string& file, int line, int column, const std::string& message)
-        : std::runtime_error(format(file, line, column, message)) {}
+        : InputError(format(file, line, column, message)) {}
 
     static std::string format(const std::string& file, int line, int column,
                               const std::string& message);

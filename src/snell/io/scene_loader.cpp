@@ -8,9 +8,13 @@
 #include <map>
 #include <sstream>
 
+#include "snell/image/filter.h"
+#include "snell/image/image_io.h"
+#include "snell/integrators/integrator.h"
 #include "snell/io/object_builder.h"
 #include "snell/io/params.h"
-#include "snell/render/renderer.h"
+#include "snell/lights/light_sampler.h"
+#include "snell/sampling/sampler.h"
 
 namespace snell {
 namespace fs = std::filesystem;
@@ -144,17 +148,20 @@ class Loader {
         RenderOptions& o = scene_->options;
         for (const auto& [src, node] : blocks_["render"]) {
             Params p(src, node, "render");
-            o.integrator = p.string("integrator", o.integrator);
-            if (!integrator_known(o.integrator)) {
-                std::string known = "whitted";
-                if (o.integrator == "distributed" || o.integrator == "path")
-                    p.fail("integrator",
-                           "the '" + o.integrator +
-                               "' integrator is not available yet; this snell has: " +
-                               known);
-                p.fail("integrator", "expected one of " + known + ", found '" +
-                                         o.integrator + "'" +
-                                         suggestion(o.integrator, {"whitted"}));
+            if (p.has("integrator")) {
+                o.integrator = p.string("integrator");
+                const IntegratorInfo* info = find_integrator(o.integrator);
+                std::vector<std::string> names;
+                for (const IntegratorInfo& i : integrators()) names.emplace_back(i.name);
+                if (!info)
+                    p.fail("integrator", "expected one of " + integrator_list() +
+                                             ", found '" + o.integrator + "'" +
+                                             suggestion(o.integrator, names));
+                if (!info->available)
+                    p.fail("integrator", "the '" + o.integrator +
+                                             "' integrator is not available yet; this "
+                                             "snell has: " +
+                                             integrator_list());
             }
             o.max_depth = static_cast<int>(p.integer("max_depth", o.max_depth, 0, 1000));
             o.min_strength = p.non_negative("min_strength", o.min_strength);
@@ -170,6 +177,19 @@ class Loader {
             o.shadow_cutoff = p.non_negative("shadow_cutoff", o.shadow_cutoff);
             if (o.shadow_cutoff > 1)
                 p.fail("shadow_cutoff", "expected a number in [0, 1]");
+            auto names = [](auto span) {
+                std::vector<std::string> v;
+                for (const char* n : span) v.emplace_back(n);
+                return v;
+            };
+            if (p.has("sampler"))
+                o.sampler = p.choice("sampler", "", names(sampler_names()));
+            o.filter = p.choice("filter", o.filter, names(filter_names()));
+            if (p.has("filter_radius")) o.filter_radius = p.positive("filter_radius");
+            if (p.has("clamp")) o.clamp = p.positive("clamp");
+            o.light_sampler =
+                p.choice("light_sampler", o.light_sampler, names(light_sampler_names()));
+            o.rr_depth = static_cast<int>(p.integer("rr_depth", o.rr_depth, 1, 1000000));
             p.finish();
         }
     }
@@ -203,6 +223,17 @@ class Loader {
             c.aperture = p.non_negative("aperture", c.aperture);
             if (p.has("focus_distance"))
                 c.focus_distance = p.positive("focus_distance"), have_focus = true;
+            if (YAML::Node sh = p.get("shutter"); sh.IsDefined()) {
+                if (!sh.IsSequence() || sh.size() != 2)
+                    fail_at(
+                        src, sh,
+                        "camera.shutter: expected [open, close], found " + describe(sh));
+                c.shutter_open = read_number(src, sh[0], "camera.shutter");
+                c.shutter_close = read_number(src, sh[1], "camera.shutter");
+                if (c.shutter_close < c.shutter_open)
+                    fail_at(src, sh,
+                            "camera.shutter: the shutter closes before it opens");
+            }
             p.finish();
             last_src = src;
             last = node;
@@ -223,12 +254,15 @@ class Loader {
 
     std::unique_ptr<Light> read_light(const Source& src, const YAML::Node& node) {
         Params p(src, node, "light");
-        std::string type = p.choice("type", "", {"point", "directional", "spot", "area"});
+        std::string type =
+            p.choice("type", "", {"point", "directional", "spot", "area", "environment"});
         Params q(src, node, type + " light");
         q.has("type");
         Color e = q.color("color", Color(1)) * q.non_negative("intensity", 1);
+        bool transport = integrator_uses_light_transport(scene_->options.integrator);
         Attenuation att;
-        if (type != "directional") {
+        std::string attenuation_error;
+        if (type != "directional" && type != "environment") {
             if (YAML::Node a = q.get("attenuation"); a.IsDefined()) {
                 Vector3 v = read_vector(src, a, type + " light.attenuation");
                 if (v.x < 0 || v.y < 0 || v.z < 0 || (v.x == 0 && v.y == 0 && v.z == 0))
@@ -237,6 +271,16 @@ class Loader {
                         "attenuation: expected [constant, linear, quadratic] >= 0, not "
                         "all zero");
                 att = {v.x, v.y, v.z};
+                // Light transport falls off with the inverse square of distance; the
+                // chapter's attenuation belongs to its local model only.
+                std::string msg =
+                    "attenuation: the physically based integrators use the inverse-"
+                    "square law; 'attenuation' belongs to the chapter's local model "
+                    "(the whitted integrator): remove it or render with --integrator "
+                    "whitted";
+                if (transport) fail_at(src, a, msg);
+                attenuation_error = SceneError::format(src.file, a.Mark().line + 1,
+                                                       a.Mark().column + 1, msg);
             }
         }
         std::unique_ptr<Light> light;
@@ -255,13 +299,34 @@ class Loader {
                 q.fail("angle", "expected a cone half-angle in (0, 180) degrees");
             light = std::make_unique<SpotLight>(pos, d, angle,
                                                 q.non_negative("falloff", 5), e, att);
-        } else {
+        } else if (type == "area") {
             Point3 corner = q.point("corner");
             Vector3 u = q.vector("u"), v = q.vector("v");
             if (!(length(cross(u, v)) > 0)) q.fail("v", "u and v span no area");
             int samples = static_cast<int>(q.integer("samples", 16, 1, 4096));
-            light = std::make_unique<AreaLight>(corner, u, v, e, samples, att);
+            bool two_sided = q.boolean("two_sided", false);
+            light = std::make_unique<AreaLight>(corner, u, v, e, samples, att, two_sided);
+        } else {
+            std::shared_ptr<const Image> image;
+            if (YAML::Node f = q.get("file"); f.IsDefined()) {
+                fs::path path = fs::path(src.dir) / q.string("file");
+                std::error_code ec;
+                if (!fs::is_regular_file(path, ec))
+                    fail_at(src, f,
+                            "environment.file: cannot read '" + path.string() +
+                                "': no such file");
+                try {
+                    image = std::make_shared<Image>(snell::read_image(path.string()));
+                } catch (const ImageError& err) {
+                    fail_at(src, f, std::string("environment.file: ") + err.what());
+                }
+                if (image->width == 0 || image->height == 0)
+                    fail_at(src, f, "environment.file: the image has no pixels");
+            }
+            double rot = q.number("rotate_y", 0);
+            light = std::make_unique<EnvironmentLight>(e, image, rot);
         }
+        light->local_model_only = attenuation_error;
         q.finish();
         return light;
     }

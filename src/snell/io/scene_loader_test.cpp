@@ -217,7 +217,7 @@ TEST(SceneLoader, DeeplyNestedInputIsRejectedWithAMessage) {
 }
 
 TEST(SceneLoader, NotYetImplementedIntegratorsSaySo) {
-    expect_error(kHead + "render: {integrator: path}\n", 3, 22, {"not available yet"});
+    expect_error(kHead + "render: {integrator: bdpt}\n", 3, 22, {"not available yet"});
 }
 
 TEST(SceneLoader, GroupsComposeTransformsAndInheritMaterials) {
@@ -266,7 +266,7 @@ TEST(SceneLoader, ObjMeshWithMtlColours) {
         ASSERT_TRUE(s->intersect(r, 0, kInfinity, &h));
         IsectPoint i;
         s->fill(r, h, &i);
-        EXPECT_EQ(i.material->color->evaluate(i), expect);
+        EXPECT_EQ(i.material->chapter.color->evaluate(i), expect);
     }
 }
 

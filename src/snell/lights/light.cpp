@@ -2,6 +2,11 @@
 
 #include <cmath>
 
+#include "snell/geometry/shape.h"
+#include "snell/image/image.h"
+#include "snell/sampling/warp.h"
+#include "snell/shading/material.h"
+
 namespace snell {
 namespace {
 
@@ -16,11 +21,127 @@ bool toward(const Point3& from, const Point3& to, const Color& e, const Attenuat
     return true;
 }
 
+// Radiance arriving at ctx from a point source of intensity I at p (I / d^2).
+std::optional<LightLiSample> point_sample(const LightSampleContext& ctx, const Point3& p,
+                                          const Color& intensity) {
+    Vector3 d = p - ctx.p;
+    double d2 = length_squared(d);
+    if (!(d2 > 0)) return std::nullopt;
+    double dist = std::sqrt(d2);
+    return LightLiSample{intensity / d2, d / dist, 1, p, dist};
+}
+
+// cos(max(0, a - b)) and sin(max(0, a - b)) from the sines and cosines of a and b.
+double cos_sub_clamped(double sin_a, double cos_a, double sin_b, double cos_b) {
+    if (cos_a > cos_b) return 1;
+    return cos_a * cos_b + sin_a * sin_b;
+}
+double sin_sub_clamped(double sin_a, double cos_a, double sin_b, double cos_b) {
+    if (cos_a > cos_b) return 0;
+    return sin_a * cos_b - cos_a * sin_b;
+}
+
+double safe_acos(double x) { return std::acos(std::clamp(x, -1.0, 1.0)); }
+
+// The factor by which the affine map m scales the area of a surface element whose unit
+// normal (before the map) is n: |det M| |M^-T n|.
+double area_scale(const Transform& m, const Normal3& n) {
+    const auto& a = m.matrix().m;
+    double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                 a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                 a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    return std::abs(det) * length(m(n));
+}
+
+Vector3 rotate_about(const Vector3& v, const Vector3& axis, double angle) {
+    Vector3 k = normalize(axis);
+    double c = std::cos(angle), s = std::sin(angle);
+    return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));
+}
+
 }  // namespace
+
+// --- light bounds (pbrt-v4's LightBounds and DirectionCone) ---
+
+double LightBounds::importance(const Point3& p, const Normal3& n) const {
+    Point3 pc = bounds.centroid();
+    double d2 = length_squared(p - pc);
+    double half = length(bounds.diagonal()) / 2;
+    d2 = std::max(d2, half * half);  // inside or near the box: no singularity
+    if (!(d2 > 0)) d2 = 1e-30;
+    Vector3 wi = p - pc;
+    double l = length(wi);
+    wi = l > 0 ? wi / l : Vector3(0, 0, 1);
+    double cos_w = dot(w, wi);
+    if (two_sided) cos_w = std::abs(cos_w);
+    double sin_w = safe_sqrt(1 - cos_w * cos_w);
+    // The cone of directions the box subtends from p.
+    double cos_b = -1;
+    double r2 = half * half, dc2 = length_squared(p - pc);
+    if (dc2 > r2) cos_b = safe_sqrt(1 - r2 / dc2);
+    double sin_b = safe_sqrt(1 - cos_b * cos_b);
+    double sin_o = safe_sqrt(1 - cos_theta_o * cos_theta_o);
+    double cos_x = cos_sub_clamped(sin_w, cos_w, sin_o, cos_theta_o);
+    double sin_x = sin_sub_clamped(sin_w, cos_w, sin_o, cos_theta_o);
+    double cos_p = cos_sub_clamped(sin_x, cos_x, sin_b, cos_b);
+    if (cos_p <= cos_theta_e) return 0;
+    double imp = phi * cos_p / d2;
+    if (n.x != 0 || n.y != 0 || n.z != 0) {
+        double cos_i = absdot(wi, n), sin_i = safe_sqrt(1 - cos_i * cos_i);
+        imp *= cos_sub_clamped(sin_i, cos_i, sin_b, cos_b);
+    }
+    return std::max(0.0, imp);
+}
+
+LightBounds unite(const LightBounds& a, const LightBounds& b) {
+    if (a.phi == 0) return b;
+    if (b.phi == 0) return a;
+    LightBounds r;
+    r.bounds = unite(a.bounds, b.bounds);
+    r.phi = a.phi + b.phi;
+    r.two_sided = a.two_sided || b.two_sided;
+    r.cos_theta_e = std::min(a.cos_theta_e, b.cos_theta_e);
+    // The smallest cone holding both cones of normals.
+    double ta = safe_acos(a.cos_theta_o), tb = safe_acos(b.cos_theta_o);
+    double td = safe_acos(dot(a.w, b.w));
+    if (std::min(td + tb, kPi) <= ta) {
+        r.w = a.w, r.cos_theta_o = a.cos_theta_o;
+    } else if (std::min(td + ta, kPi) <= tb) {
+        r.w = b.w, r.cos_theta_o = b.cos_theta_o;
+    } else {
+        double to = (ta + td + tb) / 2;
+        Vector3 axis = cross(a.w, b.w);
+        if (to >= kPi || length_squared(axis) == 0) {
+            r.w = a.w, r.cos_theta_o = -1;
+        } else {
+            r.w = normalize(rotate_about(a.w, axis, to - ta));
+            r.cos_theta_o = std::cos(to);
+        }
+    }
+    return r;
+}
+
+// --- point ---
 
 bool PointLight::sample(const Point3& p, int, double, double, LightSample* s) const {
     return toward(p, p_, e_, att_, s);
 }
+
+std::optional<LightLiSample> PointLight::sample_li(const LightSampleContext& ctx,
+                                                   Point2) const {
+    return point_sample(ctx, p_, e_);
+}
+
+std::optional<LightBounds> PointLight::bounds() const {
+    LightBounds b;
+    b.bounds = Bounds3(p_);
+    b.phi = (e_ * (4 * kPi)).average();
+    b.cos_theta_o = -1;  // every direction
+    b.cos_theta_e = 0;
+    return b;
+}
+
+// --- directional ---
 
 bool DirectionalLight::sample(const Point3&, int, double, double, LightSample* s) const {
     s->wi = to_light_;
@@ -29,14 +150,32 @@ bool DirectionalLight::sample(const Point3&, int, double, double, LightSample* s
     return true;
 }
 
+std::optional<LightLiSample> DirectionalLight::sample_li(const LightSampleContext& ctx,
+                                                         Point2) const {
+    return LightLiSample{e_, to_light_, 1, ctx.p + to_light_ * (2 * scene_radius_),
+                         kInfinity};
+}
+
+void DirectionalLight::preprocess(const Bounds3& b) {
+    if (!b.empty() && b.is_finite())
+        scene_radius_ = std::max(1e-9, length(b.diagonal()) / 2);
+}
+
+// --- spot ---
+
 SpotLight::SpotLight(const Point3& p, const Vector3& direction, double angle_deg,
                      double falloff, const Color& e, Attenuation a)
-    : p_(p),
+    : Light(LightType::kDeltaPosition),
+      p_(p),
       axis_(normalize(direction)),
       cos_angle_(std::cos(radians(angle_deg))),
       falloff_(falloff),
       e_(e),
       att_(a) {}
+
+double SpotLight::profile(double c) const {
+    return c < cos_angle_ ? 0 : std::pow(c, falloff_);
+}
 
 bool SpotLight::sample(const Point3& p, int, double, double, LightSample* s) const {
     if (!toward(p, p_, e_, att_, s)) return false;
@@ -46,9 +185,46 @@ bool SpotLight::sample(const Point3& p, int, double, double, LightSample* s) con
     return true;
 }
 
+std::optional<LightLiSample> SpotLight::sample_li(const LightSampleContext& ctx,
+                                                  Point2) const {
+    auto s = point_sample(ctx, p_, e_);
+    if (!s) return s;
+    double f = profile(-dot(s->wi, axis_));
+    if (f == 0) return std::nullopt;
+    s->L *= f;
+    return s;
+}
+
+Color SpotLight::power() const {
+    // 2 pi times the integral of cos^f over [cos_angle, 1].
+    double c = std::max(0.0, cos_angle_);
+    double integral = (1 - std::pow(c, falloff_ + 1)) / (falloff_ + 1);
+    if (cos_angle_ < 0) integral += 0;  // beyond 90 degrees the profile is cos^f < 0
+    return e_ * (2 * kPi * integral);
+}
+
+std::optional<LightBounds> SpotLight::bounds() const {
+    LightBounds b;
+    b.bounds = Bounds3(p_);
+    b.phi = power().average();
+    b.w = axis_;
+    b.cos_theta_o = cos_angle_;
+    b.cos_theta_e = std::cos(1e-3);  // nothing past the cone
+    return b;
+}
+
+// --- area (the chapter's rectangle) ---
+
 AreaLight::AreaLight(const Point3& corner, const Vector3& u, const Vector3& v,
-                     const Color& e, int samples, Attenuation a)
-    : corner_(corner), u_(u), v_(v), e_(e), samples_(samples), att_(a) {
+                     const Color& e, int samples, Attenuation a, bool two_sided)
+    : Light(LightType::kArea),
+      corner_(corner),
+      u_(u),
+      v_(v),
+      e_(e),
+      samples_(samples),
+      att_(a),
+      two_sided_(two_sided) {
     nx_ = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(samples)))));
     ny_ = (samples + nx_ - 1) / nx_;
 }
@@ -63,6 +239,265 @@ bool AreaLight::sample(const Point3& p, int k, double u1, double u2,
     if (!toward(p, corner_ + u_ * a + v_ * b, e_, att_, s)) return false;
     s->radiance = s->radiance / samples_;
     return true;
+}
+
+// --- an emitting shape ---
+
+ShapeLight::ShapeLight(const Shape* shape, uint32_t prim, const Material* material,
+                       std::shared_ptr<const Transform> world_from_shape)
+    : Light(LightType::kArea),
+      shape_(shape),
+      prim_(prim),
+      material_(material),
+      xf_(std::move(world_from_shape)) {
+    if (xf_) {
+        inv_ = xf_->inverse();
+        const auto& m = xf_->matrix().m;
+        Vector3 c[3];
+        for (int j = 0; j < 3; ++j) c[j] = {m[0][j], m[1][j], m[2][j]};
+        double l0 = length_squared(c[0]);
+        for (int j = 0; j < 3; ++j) {
+            if (std::abs(length_squared(c[j]) - l0) > 1e-12 * l0) similar_ = false;
+            if (std::abs(dot(c[j], c[(j + 1) % 3])) > 1e-12 * l0) similar_ = false;
+        }
+    }
+    // The area as E[1 / pdf] over a fixed stratified set of area samples.
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+            auto s = shape_->sample_area(prim_, {(i + 0.5) / 4, (j + 0.5) / 4});
+            if (!s || !(s->pdf > 0)) continue;
+            double scale = xf_ ? area_scale(*xf_, s->isect.geometric_normal) : 1;
+            sum += scale / s->pdf;
+            ++n;
+        }
+    area_ = n ? sum / n : 0;
+}
+
+void ShapeLight::to_world(IsectPoint* i) const {
+    if (!xf_) return;
+    i->point = (*xf_)(i->point);
+    i->normal = normalize((*xf_)(i->normal));
+    i->geometric_normal = normalize((*xf_)(i->geometric_normal));
+    i->dpdu = (*xf_)(i->dpdu);
+    i->dpdv = (*xf_)(i->dpdv);
+}
+
+IsectPoint ShapeLight::to_shape_frame(const IsectPoint& w) const {
+    IsectPoint i = w;
+    if (!xf_) return i;
+    i.point = inv_(w.point);
+    i.normal = normalize(inv_(w.normal));
+    i.geometric_normal = normalize(inv_(w.geometric_normal));
+    i.dpdu = inv_(w.dpdu);
+    i.dpdv = inv_(w.dpdv);
+    return i;
+}
+
+std::optional<ShapeSample> ShapeLight::sample_world(const Point3& ref, Point2 u) const {
+    if (!xf_ || similar_) {
+        // Solid angles are the same in both frames under a similarity.
+        auto s = shape_->sample_toward(prim_, xf_ ? inv_(ref) : ref, u);
+        if (s) to_world(&s->isect);
+        return s;
+    }
+    // A general affine map: by area, with the map's area scaling, then to solid angle.
+    auto s = shape_->sample_area(prim_, u);
+    if (!s) return s;
+    double scale = area_scale(*xf_, s->isect.geometric_normal);
+    to_world(&s->isect);
+    Vector3 d = s->isect.point - ref;
+    double d2 = length_squared(d);
+    double cos = absdot(s->isect.geometric_normal, d) / std::sqrt(d2);
+    if (!(d2 > 0) || cos == 0) return std::nullopt;
+    s->pdf = s->pdf / scale * d2 / cos;
+    return s;
+}
+
+std::optional<LightLiSample> ShapeLight::sample_li(const LightSampleContext& ctx,
+                                                   Point2 u) const {
+    auto s = sample_world(ctx.p, u);
+    if (!s || !(s->pdf > 0)) return std::nullopt;
+    Vector3 d = s->isect.point - ctx.p;
+    double dist = length(d);
+    if (!(dist > 0)) return std::nullopt;
+    Vector3 wi = d / dist;
+    Color L = material_->emitted(s->isect, -wi);
+    if (L.is_black()) return std::nullopt;
+    return LightLiSample{L, wi, s->pdf, s->isect.point, dist};
+}
+
+double ShapeLight::pdf_li(const LightSampleContext& ctx, const Vector3& wi,
+                          const IsectPoint* on_light) const {
+    if (!on_light) return 0;
+    if (!xf_) return shape_->pdf_toward(prim_, ctx.p, wi, *on_light);
+    IsectPoint local = to_shape_frame(*on_light);
+    if (similar_)
+        return shape_->pdf_toward(prim_, inv_(ctx.p), normalize(inv_(wi)), local);
+    double pa = shape_->pdf_area(prim_, local);
+    double scale = area_scale(*xf_, local.geometric_normal);
+    double d2 = length_squared(on_light->point - ctx.p);
+    double cos = absdot(on_light->geometric_normal, wi);
+    return cos > 0 ? pa / scale * d2 / cos : 0;
+}
+
+Color ShapeLight::L(const IsectPoint& on_light, const Vector3& w) const {
+    return material_->emitted(on_light, w);
+}
+
+Color ShapeLight::power() const {
+    return material_->emission->average() *
+           (kPi * (material_->two_sided ? 2 : 1) * area_);
+}
+
+std::optional<LightBounds> ShapeLight::bounds() const {
+    LightBounds b;
+    Bounds3 box = shape_->bounds(prim_);
+    b.bounds = xf_ ? (*xf_)(box) : box;
+    b.phi = power().average();
+    b.two_sided = material_->two_sided;
+    b.cos_theta_e = 0;  // emission over the hemisphere of each normal
+    b.cos_theta_o = -1;
+    if (shape_->flat()) {
+        // The cone of the shading normals at the corners and the centre.
+        Vector3 sum;
+        std::vector<Vector3> ns;
+        for (Point2 u : {Point2{0, 0}, Point2{1, 0}, Point2{0, 1}, Point2{0.5, 0.5},
+                         Point2{kOneMinusEpsilon, kOneMinusEpsilon}}) {
+            auto s = shape_->sample_area(prim_, u);
+            if (!s) continue;
+            to_world(&s->isect);
+            ns.push_back(Vector3(s->isect.normal));
+            sum += ns.back();
+        }
+        if (!ns.empty() && length_squared(sum) > 0) {
+            b.w = normalize(sum);
+            double c = 1;
+            for (const Vector3& n : ns) c = std::min(c, dot(n, b.w));
+            b.cos_theta_o = std::max(-1.0, c - 1e-6);
+        }
+    }
+    return b;
+}
+
+// --- environment ---
+
+EnvironmentLight::EnvironmentLight(const Color& scale, std::shared_ptr<const Image> image,
+                                   double rotate_y_deg)
+    : Light(LightType::kInfinite),
+      scale_(scale),
+      image_(std::move(image)),
+      cos_r_(std::cos(radians(rotate_y_deg))),
+      sin_r_(std::sin(radians(rotate_y_deg))) {
+    if (!image_ || image_->width == 0 || image_->height == 0) {
+        image_.reset();
+        return;
+    }
+    // Pixel weights: the largest channel mean over the pixel and its neighbours (so the
+    // bilinear lookup is never non-zero where the density is zero), times sin(theta).
+    int w = image_->width, h = image_->height;
+    std::vector<Real> f(size_t(w) * h);
+    for (int y = 0; y < h; ++y) {
+        double sin_t = std::sin(kPi * (y + 0.5) / h);
+        for (int x = 0; x < w; ++x) {
+            double m = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    int yy = std::clamp(y + dy, 0, h - 1), xx = ((x + dx) % w + w) % w;
+                    m = std::max(m, image_->at(xx, yy).average());
+                }
+            f[size_t(y) * w + x] = m * sin_t;
+        }
+    }
+    dist_ = std::make_unique<Distribution2D>(f, w, h);
+}
+
+EnvironmentLight::~EnvironmentLight() = default;
+
+Vector3 EnvironmentLight::to_local(const Vector3& w) const {
+    // The inverse of rotate_y: world directions into the map's frame.
+    return {w.x * cos_r_ - w.z * sin_r_, w.y, w.x * sin_r_ + w.z * cos_r_};
+}
+
+Vector3 EnvironmentLight::to_world(const Vector3& w) const {
+    return {w.x * cos_r_ + w.z * sin_r_, w.y, -w.x * sin_r_ + w.z * cos_r_};
+}
+
+Color EnvironmentLight::radiance(const Vector3& dir) const {
+    if (!image_) return scale_;
+    Vector3 d = to_local(normalize(dir));
+    double theta = std::acos(std::clamp(d.y, -1.0, 1.0));
+    double phi = std::atan2(d.x, -d.z);  // 0 toward -z, pi/2 toward +x
+    double u = 0.5 + phi / (2 * kPi), v = theta / kPi;
+    // Bilinear, wrapping in u, clamped in v; texel centres at (i + 0.5) / size.
+    const Image& im = *image_;
+    double x = u * im.width - 0.5, y = v * im.height - 0.5;
+    double fx = std::floor(x), fy = std::floor(y);
+    double ax = x - fx, ay = y - fy;
+    int x0 = ((static_cast<int>(fx) % im.width) + im.width) % im.width;
+    int x1 = (x0 + 1) % im.width;
+    int y0 = std::clamp(static_cast<int>(fy), 0, im.height - 1);
+    int y1 = std::clamp(static_cast<int>(fy) + 1, 0, im.height - 1);
+    Color c = (im.at(x0, y0) * (1 - ax) + im.at(x1, y0) * ax) * (1 - ay) +
+              (im.at(x0, y1) * (1 - ax) + im.at(x1, y1) * ax) * ay;
+    return c * scale_;
+}
+
+Color EnvironmentLight::Le(const Ray& ray) const { return radiance(ray.direction); }
+
+std::optional<LightLiSample> EnvironmentLight::sample_li(const LightSampleContext& ctx,
+                                                         Point2 u) const {
+    Vector3 wi;
+    double pdf;
+    if (!dist_) {
+        wi = sample_uniform_sphere(u);
+        pdf = kInv4Pi;
+    } else {
+        double pdf_uv;
+        Point2 uv = dist_->sample(u, &pdf_uv);
+        double theta = uv.y * kPi, phi = (uv.x - 0.5) * 2 * kPi;
+        double st = std::sin(theta);
+        if (!(st > 0) || !(pdf_uv > 0)) return std::nullopt;
+        wi = to_world({st * std::sin(phi), std::cos(theta), -st * std::cos(phi)});
+        pdf = pdf_uv / (2 * kPi * kPi * st);
+    }
+    return LightLiSample{radiance(wi), wi, pdf, ctx.p + wi * (2 * radius_), kInfinity};
+}
+
+double EnvironmentLight::pdf_li(const LightSampleContext&, const Vector3& wi,
+                                const IsectPoint*) const {
+    if (!dist_) return kInv4Pi;
+    Vector3 d = to_local(normalize(wi));
+    double theta = std::acos(std::clamp(d.y, -1.0, 1.0));
+    double st = std::sin(theta);
+    if (!(st > 0)) return 0;
+    double phi = std::atan2(d.x, -d.z);
+    Point2 uv{0.5 + phi / (2 * kPi), theta / kPi};
+    return dist_->pdf(uv) / (2 * kPi * kPi * st);
+}
+
+Color EnvironmentLight::power() const {
+    // 4 pi^2 r^2 times the mean radiance over the sphere.
+    Color mean = scale_;
+    if (image_) {
+        Color sum;
+        double wsum = 0;
+        for (int y = 0; y < image_->height; ++y) {
+            double st = std::sin(kPi * (y + 0.5) / image_->height);
+            for (int x = 0; x < image_->width; ++x) sum += image_->at(x, y) * st;
+            wsum += st * image_->width;
+        }
+        mean = wsum > 0 ? sum / wsum * scale_ : Color(0);
+    }
+    return mean * (4 * kPi * kPi * radius_ * radius_);
+}
+
+void EnvironmentLight::preprocess(const Bounds3& b) {
+    if (!b.empty() && b.is_finite()) {
+        center_ = b.centroid();
+        radius_ = std::max(1e-9, length(b.diagonal()) / 2);
+    }
 }
 
 }  // namespace snell

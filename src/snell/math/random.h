@@ -1,8 +1,10 @@
-// Deterministic random numbers: PCG32 (O'Neill 2014), seeded per pixel from the scene's
-// seed so that an image does not depend on which thread rendered which tile.
+// Deterministic random numbers: PCG32 (O'Neill 2014), and hashes that derive independent
+// seeds from (scene seed, pixel, sample index, dimension), so that an image does not
+// depend on which thread or process rendered which sample.
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 
 namespace snell {
 
@@ -12,6 +14,13 @@ constexpr uint64_t mix64(uint64_t x) {
     x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
     x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
     return x ^ (x >> 31);
+}
+
+// A hash of several 64-bit values (order matters).
+constexpr uint64_t hash_values(std::initializer_list<uint64_t> values) {
+    uint64_t h = 0x243F6A8885A308D3ull;
+    for (uint64_t v : values) h = mix64(h ^ mix64(v));
+    return h;
 }
 
 class Rng {

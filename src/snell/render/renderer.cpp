@@ -1,77 +1,39 @@
 #include "snell/render/renderer.h"
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <condition_variable>
 #include <mutex>
-#include <stdexcept>
 #include <thread>
 
-#include "snell/math/random.h"
+#include "snell/scene/input_error.h"
 
 namespace snell {
-namespace {
 
-constexpr int kTile = 16;
-
-// Position of sample k of n inside a pixel: the centre for one sample, otherwise a
-// jittered cell of a ceil(sqrt(n))-wide grid of strata.
-void sample_position(int k, int n, Rng& rng, double* sx, double* sy) {
-    if (n == 1) {
-        *sx = *sy = 0.5;
-        return;
-    }
-    int nx = static_cast<int>(std::ceil(std::sqrt(double(n))));
-    int ny = (n + nx - 1) / nx;
-    *sx = (k % nx + rng.uniform()) / nx;
-    *sy = (k / nx + rng.uniform()) / ny;
-}
-
-}  // namespace
-
-bool integrator_known(const std::string& name) { return name == "whitted"; }
-
-Film render(const Scene& scene, RenderStats* stats, const ProgressFn& progress) {
+Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stats) {
     const RenderOptions& opt = scene.options;
-    if (!integrator_known(opt.integrator))
-        throw std::invalid_argument("unknown integrator '" + opt.integrator + "'");
-    WhittedIntegrator integrator(scene);
-    const Camera& camera = scene.camera();
-    Film film(opt.width, opt.height);
-    int tiles_x = (opt.width + kTile - 1) / kTile,
-        tiles_y = (opt.height + kTile - 1) / kTile;
-    int tiles = tiles_x * tiles_y;
+    const IntegratorInfo* info = find_integrator(opt.integrator);
+    if (!info || !info->available)
+        throw InputError("snell: error: the integrator '" + opt.integrator +
+                         "' is not available; this snell has: " + integrator_list());
+    std::unique_ptr<Integrator> integrator = info->create(scene);
+    uint64_t first = req.first_sample;
+    uint64_t end = req.end_sample ? req.end_sample : uint64_t(opt.samples);
+    bool timed = req.time_limit > 0;
+    if ((timed || first != 0) && !integrator->splittable())
+        throw InputError(
+            "snell: error: the 'jittered' sampler draws each pixel's samples as one "
+            "stream, so it cannot render them in passes or ranges (--time-limit); choose "
+            "render.sampler: independent, stratified or sobol");
+    Film film(opt.width, opt.height, req.aovs);
     int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
-    tbb::enumerable_thread_specific<RayCounts> counts;
-    std::atomic<int> done{0};
-    bool lens = scene.camera_desc.aperture > 0;
-
-    auto render_tile = [&](int tile) {
-        RayCounts& rc = counts.local();
-        int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-        int x1 = std::min(x0 + kTile, opt.width), y1 = std::min(y0 + kTile, opt.height);
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) {
-                uint64_t pixel = uint64_t(y) * opt.width + x;
-                Rng rng(mix64(opt.seed) ^ pixel, pixel);
-                Color sum;
-                for (int s = 0; s < opt.samples; ++s) {
-                    double sx, sy, lu = 0.5, lv = 0.5;
-                    sample_position(s, opt.samples, rng, &sx, &sy);
-                    if (lens) lu = rng.uniform(), lv = rng.uniform();
-                    sum += integrator.radiance(camera.generate(x + sx, y + sy, lu, lv),
-                                               rng, rc);
-                }
-                film.at(x, y) = sum / opt.samples;
-            }
-        done.fetch_add(1, std::memory_order_relaxed);
-    };
+    std::vector<ThreadStats> per_thread;
+    std::atomic<uint64_t> done{0};
+    uint64_t pixels = uint64_t(opt.width) * opt.height;
+    std::atomic<uint64_t> passes_done{first};
 
     auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] {
@@ -80,10 +42,38 @@ Film render(const Scene& scene, RenderStats* stats, const ProgressFn& progress) 
     };
     tbb::task_arena arena(threads);
     auto work = [&] {
-        arena.execute(
-            [&] { tbb::parallel_for(0, tiles, [&](int t) { render_tile(t); }); });
+        arena.execute([&] {
+            if (!timed) {
+                integrator->render(first, end, &film, &done, &per_thread);
+                passes_done = end;
+                return;
+            }
+            // Passes of growing size (1, 2, 4 ... 16 samples), stopping at the first
+            // that ends past the limit, or at end_sample when one is given.
+            uint64_t s = first, size = 1;
+            uint64_t stop = req.end_sample ? req.end_sample : uint64_t(1) << 22;
+            while (s < stop) {
+                uint64_t e = std::min(stop, s + size);
+                integrator->render(s, e, &film, &done, &per_thread);
+                s = e;
+                passes_done = s;
+                if (elapsed() >= req.time_limit) break;
+                size = std::min<uint64_t>(size * 2, 16);
+            }
+        });
     };
-    if (progress) {
+    auto report = [&] {
+        double t = elapsed();
+        Progress p;
+        p.elapsed = t;
+        uint64_t d = done.load();
+        p.samples_per_second = t > 0 ? d / t : 0;
+        p.samples_per_pixel = passes_done.load();
+        p.fraction = timed ? std::min(1.0, t / req.time_limit)
+                           : double(d) / std::max<uint64_t>(1, pixels * (end - first));
+        req.progress(p);
+    };
+    if (req.progress) {
         std::mutex mu;
         std::condition_variable cv;
         bool finished = false;
@@ -101,22 +91,33 @@ Film render(const Scene& scene, RenderStats* stats, const ProgressFn& progress) 
         std::unique_lock lock(mu);
         while (
             !cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return finished; }))
-            progress(double(done.load()) / tiles, elapsed());
+            report();
         lock.unlock();
         worker.join();
         if (error) std::rethrow_exception(error);
-        progress(1.0, elapsed());
+        report();
     } else {
         work();
     }
     if (stats) {
+        *stats = RenderStats();
         stats->render_seconds = elapsed();
         stats->build_seconds = scene.build_seconds();
         stats->threads = threads;
-        stats->rays = RayCounts();
-        for (const RayCounts& c : counts) stats->rays += c;
+        stats->samples_per_pixel = passes_done.load() - first;
+        for (const ThreadStats& t : per_thread) {
+            stats->rays += t.rays;
+            stats->nonfinite += t.nonfinite;
+            stats->clamped += t.clamped;
+        }
     }
     return film;
+}
+
+Image render(const Scene& scene, RenderStats* stats, const ProgressFn& progress) {
+    RenderRequest req;
+    req.progress = progress;
+    return render_film(scene, req, stats).image();
 }
 
 }  // namespace snell

@@ -1,11 +1,13 @@
-// Renders a prepared scene: 16x16 tiles on every core (oneTBB), each pixel from its own
-// seeded random stream, so the image is bit-identical for any thread count.
+// Renders a prepared scene with the integrator its options name: the whole sample range
+// at once, or (with a time limit) in passes until the limit is passed, on every core or
+// the threads asked for, reporting progress. Films of any sample ranges merge exactly,
+// so the image is the same for any thread count and any split of the samples.
 #pragma once
 
 #include <functional>
 
 #include "snell/image/film.h"
-#include "snell/integrators/whitted.h"
+#include "snell/integrators/integrator.h"
 #include "snell/scene/scene.h"
 
 namespace snell {
@@ -15,16 +17,34 @@ struct RenderStats {
     double render_seconds = 0;
     double build_seconds = 0;
     int threads = 1;
+    uint64_t samples_per_pixel = 0;  // rendered (a time limit decides it)
+    uint64_t nonfinite = 0;          // NaN or infinite samples dropped
+    uint64_t clamped = 0;            // samples scaled down
 };
 
-// Called from the calling thread about five times a second with the fraction done.
-using ProgressFn = std::function<void(double fraction, double elapsed_seconds)>;
+struct Progress {
+    double fraction = 0;         // of the samples asked for (a time limit: of the time)
+    double elapsed = 0;          // seconds
+    double samples_per_second;   // pixel samples
+    uint64_t samples_per_pixel;  // finished passes' total
+};
+// Called from the calling thread about five times a second.
+using ProgressFn = std::function<void(const Progress&)>;
 
-// Names of the available integrators.
-bool integrator_known(const std::string& name);
+struct RenderRequest {
+    uint64_t first_sample = 0;  // render samples [first_sample, end_sample) ...
+    uint64_t end_sample = 0;    // ... 0: the scene's render.samples
+    double time_limit = 0;      // seconds; > 0: passes from first_sample until past it
+    uint32_t aovs = 0;          // AovBits to keep
+    ProgressFn progress;
+};
 
-// The scene must be prepared. Throws std::invalid_argument for an unknown integrator.
-Film render(const Scene& scene, RenderStats* stats = nullptr,
-            const ProgressFn& progress = {});
+// The scene must be prepared. Throws InputError for what the integrator cannot do
+// (an unknown name, a time limit with a sampler that cannot split its samples).
+Film render_film(const Scene& scene, const RenderRequest& request,
+                 RenderStats* stats = nullptr);
+// The whole image.
+Image render(const Scene& scene, RenderStats* stats = nullptr,
+             const ProgressFn& progress = {});
 
 }  // namespace snell

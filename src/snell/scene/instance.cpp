@@ -46,6 +46,8 @@ Prototype::Prototype(std::vector<std::unique_ptr<Shape>> shapes)
         s->id = static_cast<uint32_t>(i);
         ptrs_.push_back(s);
         triangles_ += s->triangle_count();
+        if (auto* inst = dynamic_cast<const Instance*>(s))
+            levels_ = std::max(levels_, 1 + inst->prototype().levels());
         for (uint32_t p = 0; p < s->primitive_count(); ++p) {
             Bounds3 b = s->bounds(p);
             if (!b.is_finite()) {
@@ -175,27 +177,23 @@ bool Instance::intersect(const Ray& ray, uint32_t, Real tmin, Real tmax,
     if (!enter(ray, local, tmin, tmax)) return false;
     ShapeHit h;
     if (!proto_->aggregate().intersect(local, tmin, tmax, &h)) return false;
-    hit->t = h.t;
-    hit->u = h.u;
-    hit->v = h.v;
+    hit->push(h);
     return true;
 }
 
 void Instance::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const {
-    // Find the inner hit again (the search is deterministic) rather than carry a path of
-    // ids through every level: this runs once per shaded hit, not per ray tested.
+    // The hit carries its path into the prototype: fill the inner surface directly.
     Ray local = local_from_world_(ray);
     local.origin_shape = local.skip_shape = kNoShape;
-    ShapeHit h;
-    Real lo = std::nextafter(hit.t, -kInfinity), hi = std::nextafter(hit.t, kInfinity);
-    if (!proto_->aggregate().intersect(local, lo, hi, &h))
-        proto_->aggregate().intersect(local, 0, hi, &h);
+    ShapeHit h = hit.below();
     const Shape& inner = *proto_->shapes()[h.shape];
     inner.fill(local, h, isect);
     isect->t = hit.t;
     isect->point = world_from_local_(isect->point);
     isect->normal = normalize(world_from_local_(isect->normal));
     isect->geometric_normal = normalize(world_from_local_(isect->geometric_normal));
+    isect->dpdu = world_from_local_(isect->dpdu);
+    isect->dpdv = world_from_local_(isect->dpdv);
     isect->object_key = mix64(isect->object_key * 0x9E3779B97F4A7C15ull + id + 1);
     isect->shape = id;
     isect->prim = 0;

@@ -38,6 +38,9 @@ class Prototype {
     const Bounds3& bounds() const { return bounds_; }  // in the prototype's own frame
     bool bounded() const { return bounded_; }
     uint64_t triangle_count() const { return triangles_; }
+    // Levels of instances a hit through an instance of this prototype records: one
+    // for the instance, plus the deepest instance inside.
+    int levels() const { return levels_; }
     // Corners of every primitive's box: what bounding spheres and slabs enclose.
     const std::vector<Point3>& hull() const { return hull_; }
 
@@ -48,6 +51,7 @@ class Prototype {
     Bounds3 bounds_;
     bool bounded_ = true;
     uint64_t triangles_ = 0;
+    int levels_ = 1;
     std::vector<Point3> hull_;
 };
 
@@ -62,6 +66,7 @@ class Instance final : public Shape {
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
     uint64_t triangle_count() const override { return proto_->triangle_count(); }
     const Prototype& prototype() const { return *proto_; }
+    const Transform& world_from_local() const { return world_from_local_; }
 
   private:
     // The bounding-volume test of this instance's kind, counted.

@@ -35,13 +35,13 @@ objects:
 }
 
 TEST(Instance, EveryBoundingVolumeGivesTheSameImageAndRejectsRays) {
-    Film ref = test::render_text(groups("none"), "none");
+    Image ref = test::render_text(groups("none"), "none");
     for (const char* kind : {"sphere", "aabb", "obb", "slabs"}) {
         SCOPED_TRACE(kind);
         bounds_stats_reset();
         // Exhaustive search at the top, so that the volumes alone cull (slide 46); under
         // a BVH an AABB never rejects what the BVH's own box let through.
-        Film f = test::render_text(groups(kind), "none");
+        Image f = test::render_text(groups(kind), "none");
         EXPECT_LT(test::max_difference(ref, f), 1e-12);
         BoundsStats s = bounds_stats_total();
         int k = static_cast<int>(std::string(kind) == "sphere" ? BoundsKind::kSphere
@@ -98,14 +98,14 @@ image: {width: 48, height: 36}
 camera: {position: [0, 3, 8], look_at: [0, 0.5, 0]}
 lights: [{type: point, position: [3, 6, 5]}]
 )";
-    Film flat = test::render_text(head + R"(
+    Image flat = test::render_text(head + R"(
 objects:
   - {type: sphere, radius: 0.4, transform: [{translate: [0.5, 0, 0]}, {rotate_y: 45}, {translate: [-1, 0, 0]}]}
   - {type: sphere, radius: 0.4, transform: [{translate: [-0.5, 0, 0]}, {rotate_y: 45}, {translate: [-1, 0, 0]}]}
   - {type: sphere, radius: 0.4, transform: [{translate: [0.5, 0, 0]}, {rotate_y: 45}, {translate: [1, 0, 0]}]}
   - {type: sphere, radius: 0.4, transform: [{translate: [-0.5, 0, 0]}, {rotate_y: 45}, {translate: [1, 0, 0]}]}
 )");
-    Film nested = test::render_text(head + R"(
+    Image nested = test::render_text(head + R"(
 definitions:
   ball: {type: sphere, radius: 0.4}
   pair:
@@ -128,13 +128,13 @@ camera: {position: [0, 0.5, 6], look_at: [0, 0, 0]}
 render: {background: [0.3, 0.5, 0.9], max_depth: 8}
 materials: {glass: {color: 1, ambient: 0, diffuse: 0, transmit: 1, reflect: 1, ior: 1.5, fresnel: true}}
 )";
-    Film plain = test::render_text(head + R"(
+    Image plain = test::render_text(head + R"(
 objects:
   - {type: plane, point: [0, -1, 0], material: {color: {type: checker, a: 1, b: 0.2, scale: 0.5}}}
   - {type: sphere, radius: 0.8, material: glass, transform: [{translate: [-0.5, 0, 0]}]}
   - {type: sphere, radius: 0.8, material: glass, transform: [{translate: [0.5, 0, -0.3]}]}
 )");
-    Film inst = test::render_text(head + R"(
+    Image inst = test::render_text(head + R"(
 definitions: {ball: {type: sphere, radius: 0.8, material: glass}}
 objects:
   - {type: plane, point: [0, -1, 0], material: {color: {type: checker, a: 1, b: 0.2, scale: 0.5}}}

@@ -21,6 +21,13 @@ struct RenderOptions {
     uint64_t seed = 0;
     double shadow_cutoff = 0.02;
     int threads = 0;  // 0: every core
+    // Light transport and sampling (docs/scene-format.md, "render").
+    std::string sampler;  // "": the integrator's default
+    std::string filter = "box";
+    double filter_radius = 0;  // 0: the filter's default
+    double clamp = 0;          // > 0: a sample's largest channel is scaled down to this
+    std::string light_sampler = "bvh";
+    int rr_depth = 3;  // Russian roulette from this depth on (camera hit = 0)
 };
 
 // Largest image the renderer accepts (pixels), checked before anything is allocated.

@@ -4,12 +4,14 @@
 
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "snell/accel/aggregate.h"
 #include "snell/camera/camera.h"
 #include "snell/geometry/shape.h"
 #include "snell/lights/light.h"
+#include "snell/lights/light_sampler.h"
 #include "snell/scene/instance.h"
 #include "snell/scene/render_options.h"
 #include "snell/shading/material.h"
@@ -34,7 +36,10 @@ class Scene {
     const Material* default_material();
 
     // Builds the camera for options.width x options.height and the accelerator named by
-    // options.accelerator; returns false for an unknown accelerator name.
+    // options.accelerator; returns false for an unknown accelerator name. For a
+    // physically based integrator it also makes area lights into emitting surfaces and
+    // gathers every emitter into the lights that light transport samples; it throws
+    // InputError when a light sets what only the chapter's model reads (attenuation).
     bool prepare();
     bool prepared() const { return aggregate_ != nullptr; }
     const Camera& camera() const { return camera_; }
@@ -51,6 +56,20 @@ class Scene {
         shapes_[hit.shape]->fill(ray, hit, isect);
     }
 
+    // --- light transport (after prepare() for a physically based integrator) ---
+    // Every light a path can sample: point, spot, directional and environment lights,
+    // and one per emitting primitive (area lights' surfaces, emissive objects).
+    const std::vector<const Light*>& transport_lights() const { return transport_; }
+    // The lights rays reach by escaping (environments; directional lights' Le is 0).
+    const std::vector<const Light*>& infinite_lights() const { return infinite_; }
+    const LightSampler* light_sampler() const { return light_sampler_.get(); }
+    // The light of an emitting primitive a ray hit, or null (an emitter lights can't
+    // sample: inside CSG, or of a shape without area sampling).
+    const Light* area_light(const ShapeHit& hit) const;
+    // The scene's environment light, if it has one (the Whitted integrator's rays that
+    // escape see it).
+    const Light* environment() const { return environment_; }
+
     // Counts and bounds for `snell info`.
     uint64_t primitive_count() const;
     uint64_t triangle_count() const;
@@ -58,12 +77,31 @@ class Scene {
     bool has_unbounded() const;
 
   private:
+    void add_area_light_surfaces();
+    void gather_transport_lights();
+    void gather_emitters(const std::vector<const Shape*>& shapes,
+                         std::vector<ShapeHit::Level>& prefix,
+                         std::shared_ptr<const Transform> xf);
+
     std::vector<std::unique_ptr<Shape>> shapes_;
     std::vector<const Shape*> shape_ptrs_;
     std::shared_ptr<Material> default_material_;
     Camera camera_;
     std::unique_ptr<Aggregate> aggregate_;
     double build_seconds_ = 0;
+    // Shapes from first_area_shape_ on are area lights' surfaces (added once, seen only
+    // by the physically based integrators).
+    size_t first_area_shape_ = 0;
+    bool area_shapes_added_ = false;
+    std::vector<std::unique_ptr<Light>> owned_lights_;  // emitters, the background
+    std::vector<const Light*> transport_, infinite_;
+    std::unique_ptr<LightSampler> light_sampler_;
+    std::unordered_map<uint64_t, const Light*> emitter_of_;  // hit path -> light
+    const Light* environment_ = nullptr;
 };
+
+// Whether the named integrator reads materials as BSDFs and lights radiometrically
+// (defined with the table of integrators).
+bool integrator_uses_light_transport(const std::string& name);
 
 }  // namespace snell

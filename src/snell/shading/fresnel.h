@@ -1,6 +1,7 @@
 // Reflection and refraction at an interface between dielectrics (15.1-15.14).
 #pragma once
 
+#include <algorithm>
 #include <optional>
 
 #include "snell/math/vector.h"
@@ -27,5 +28,33 @@ struct FresnelAmplitudes {
     double rs, rp;
 };
 std::optional<FresnelAmplitudes> fresnel_amplitudes(double cos_i, double n1, double n2);
+
+}  // namespace snell
+
+#include "snell/math/color.h"
+
+namespace snell {
+
+// Unpolarized Fresnel reflectance of a conductor of complex index eta + i k (relative to
+// the outside medium), for the cosine of the incidence angle: the exact formula, per
+// channel.
+double fresnel_complex(double cos_i, double eta, double k);
+Color fresnel_complex(double cos_i, const Color& eta, const Color& k);
+
+// Schlick's approximation F0 + (1 - F0) (1 - cos)^5.
+inline Color fresnel_schlick(double cos_i, const Color& f0) {
+    double m = std::clamp(1 - cos_i, 0.0, 1.0), m5 = m * m * m * m * m;
+    return f0 + (Color(1) - f0) * m5;
+}
+
+// Reflectance of a dielectric interface of relative index eta (inside over outside) for
+// light arriving from outside at cos_i; eta < 1 gives the view from the denser side.
+inline double fresnel_dielectric(double cos_i, double eta) {
+    return fresnel_dielectric(cos_i, 1.0, eta);
+}
+
+// The cosine-weighted hemispherical average of the dielectric reflectance,
+// 2 * integral_0^1 F(mu, eta) mu dmu, by quadrature (accurate to 1e-7).
+double fresnel_diffuse_reflectance(double eta);
 
 }  // namespace snell

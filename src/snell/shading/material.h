@@ -1,20 +1,26 @@
-// The chapter's material: the local model's coefficients (k_a, k_d, k_s, shininess), the
-// weights of the mirror and refracted rays (k_refl, k_refr), the index of refraction of
-// the inside, the shadow opacity alpha, Beer-Lambert absorption and emission.
+// Materials: what a surface is made of. Every material carries two readings of itself:
+// the chapter's local model (ChapterModel: k_a, k_d, k_s, mirror and refraction weights,
+// opacity), which the Whitted integrator reads exactly as the chapter defines it, and
+// lobes of a BSDF (shading/bsdf.h), which the physically based integrators build at a hit
+// from the material's textures. Any material may emit (an area light) and perturb the
+// shading normal (normal and bump maps).
 #pragma once
 
 #include <memory>
 #include <string>
 
+#include "snell/geometry/interaction.h"
 #include "snell/math/color.h"
+#include "snell/shading/bsdf.h"
 #include "snell/shading/texture.h"
 
 namespace snell {
 
-class Material {
-  public:
-    std::string name;
-    std::shared_ptr<Texture> color = std::make_shared<ConstantTexture>(Color(0.8));
+// The chapter's material (slides 21-26 and 15.1-15.14): the local model's coefficients,
+// the weights of the mirror and refracted rays, the inside's index, the shadow opacity
+// alpha, Beer-Lambert absorption and emission.
+struct ChapterModel {
+    TexturePtr color = constant_texture(Color(0.8));
     double ambient = 0.1;  // k_a
     double diffuse = 0.9;  // k_d
     double specular = 0;   // k_s
@@ -29,6 +35,175 @@ class Material {
     Color emission{0};
 
     bool transmissive() const { return transmit.max_component() > 0; }
+};
+
+// What an integrator knows when it asks for a BSDF.
+struct MaterialContext {
+    TransportMode mode = TransportMode::kRadiance;
+    // Index of refraction on the outside of the surface hit (the side its normal points
+    // to): the medium the integrator's index stack has there.
+    double exterior_ior = 1;
+};
+
+class Material {
+  public:
+    virtual ~Material() = default;
+    virtual const char* type_name() const = 0;
+    // Adds this material's lobes at the hit, each times `weight`, to `bsdf`.
+    virtual void add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
+                           const Color& weight, Bsdf* bsdf) const = 0;
+    // The index of refraction inside, when the material bounds a refracting medium (a
+    // solid of glass); 0 for opaque surfaces and thin sheets.
+    virtual double interior_ior() const { return 0; }
+    // Beer-Lambert absorption inside a refracting medium, per unit length.
+    virtual Color interior_absorption() const { return chapter.absorption; }
+
+    // The reflectance the chapter's ambient term multiplies (the distributed
+    // integrator's stand-in for diffuse interreflection): k_a times the diffuse albedo.
+    virtual Color ambient_reflectance(const IsectPoint&, const Bsdf& bsdf) const {
+        return bsdf.diffuse_albedo() * chapter.ambient;
+    }
+
+    bool emissive() const { return emission != nullptr; }
+    // Radiance emitted at the hit toward w (one-sided along the normal unless
+    // two_sided).
+    Color emitted(const IsectPoint& isect, const Vector3& w) const;
+
+    std::string name;
+    ChapterModel chapter;
+    TexturePtr emission;  // radiance; null when the material does not emit
+    bool two_sided = false;
+    TexturePtr normal_map;  // tangent-space normals, RGB in [0,1] -> [-1,1]
+    FloatTexture bump;      // a height field over (u, v) in the scene's length unit
+};
+
+// The BSDF at a hit: the shading frame (from the shading normal and dpdu, perturbed by
+// the material's normal or bump map) and the material's lobes.
+Bsdf make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext& ctx);
+
+// The chapter's material under the physically based integrators (the contract's
+// reading): Lambertian reflectance diffuse * color, a normalized Phong lobe specular *
+// specular_color of exponent shininess, a mirror of reflectance `reflect`; with transmit
+// > 0, a smooth dielectric of index ior whose reflection is reflect * R and transmission
+// transmit * (1 - R) (Fresnel always applies).
+class PhongMaterial final : public Material {
+  public:
+    const char* type_name() const override { return "phong"; }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+    double interior_ior() const override {
+        return chapter.transmissive() ? chapter.ior : 0;
+    }
+    Color ambient_reflectance(const IsectPoint& isect, const Bsdf&) const override {
+        return chapter.color->evaluate(isect) * chapter.ambient;  // k_a C, as 15.x
+    }
+};
+
+class DiffuseMaterial final : public Material {
+  public:
+    explicit DiffuseMaterial(TexturePtr reflectance)
+        : reflectance_(std::move(reflectance)) {}
+    const char* type_name() const override { return "diffuse"; }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+
+  private:
+    TexturePtr reflectance_;
+};
+
+// A conductor of complex index eta + i k (RGB), smooth or Trowbridge-Reitz rough with
+// anisotropic roughness (alpha along dpdu and dpdv).
+class ConductorMaterial final : public Material {
+  public:
+    ConductorMaterial(TexturePtr eta, TexturePtr k, FloatTexture ru, FloatTexture rv)
+        : eta_(std::move(eta)),
+          k_(std::move(k)),
+          ru_(std::move(ru)),
+          rv_(std::move(rv)) {}
+    const char* type_name() const override { return "conductor"; }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+
+  private:
+    TexturePtr eta_, k_;
+    FloatTexture ru_, rv_;
+};
+
+class DielectricMaterial final : public Material {
+  public:
+    DielectricMaterial(double ior, FloatTexture ru, FloatTexture rv, bool thin,
+                       TexturePtr tint)
+        : ior_(ior),
+          ru_(std::move(ru)),
+          rv_(std::move(rv)),
+          thin_(thin),
+          tint_(std::move(tint)) {}
+    const char* type_name() const override { return "dielectric"; }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+    double interior_ior() const override { return thin_ ? 0 : ior_; }
+
+  private:
+    double ior_;
+    FloatTexture ru_, rv_;
+    bool thin_;
+    TexturePtr tint_;  // colours the transmitted light (1: clear)
+};
+
+class PlasticMaterial final : public Material {
+  public:
+    PlasticMaterial(TexturePtr reflectance, double ior, FloatTexture roughness);
+    const char* type_name() const override { return "plastic"; }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+
+  private:
+    TexturePtr kd_;
+    double ior_, fdr_int_;
+    FloatTexture roughness_;
+    const float* table_ = nullptr;  // coat albedo for a constant roughness
+};
+
+// (1 - amount) * a + amount * b, lobe by lobe.
+class MixMaterial final : public Material {
+  public:
+    MixMaterial(const Material* a, const Material* b, FloatTexture amount)
+        : a_(a), b_(b), amount_(std::move(amount)) {}
+    const char* type_name() const override { return "mix"; }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+    double interior_ior() const override;
+
+  private:
+    const Material *a_, *b_;
+    FloatTexture amount_;
+};
+
+// glTF 2.0's metallic-roughness model (the specification's Appendix B): a mix, by
+// `metallic`, of a metal with Schlick's F0 = base_color and a dielectric of index `ior`
+// (a specular layer over a Lambertian base_color); `transmission` turns that much of
+// the dielectric's base into a rough refraction tinted by base_color. Roughness is
+// glTF's perceptual roughness: alpha = roughness^2.
+class PrincipledMaterial final : public Material {
+  public:
+    PrincipledMaterial(TexturePtr base, FloatTexture metallic, FloatTexture roughness,
+                       FloatTexture transmission, double ior)
+        : base_(std::move(base)),
+          metallic_(std::move(metallic)),
+          roughness_(std::move(roughness)),
+          transmission_(std::move(transmission)),
+          ior_(ior) {}
+    const char* type_name() const override { return "principled"; }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+    double interior_ior() const override {
+        return transmission_.average() > 0 ? ior_ : 0;
+    }
+
+  private:
+    TexturePtr base_;
+    FloatTexture metallic_, roughness_, transmission_;
+    double ior_;
 };
 
 }  // namespace snell

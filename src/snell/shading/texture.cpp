@@ -16,6 +16,13 @@ Color StripesTexture::evaluate(const IsectPoint& isect) const {
     return (s & 1) == 0 ? a_->evaluate(isect) : b_->evaluate(isect);
 }
 
+ImageTexture::ImageTexture(std::shared_ptr<const Image> image)
+    : image_(std::move(image)) {
+    Color sum;
+    for (const Color& c : image_->pixels) sum += c;
+    if (!image_->pixels.empty()) average_ = sum / double(image_->pixels.size());
+}
+
 Color ImageTexture::evaluate(const IsectPoint& isect) const {
     return lookup(isect.uv.x, isect.uv.y);
 }

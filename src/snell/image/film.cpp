@@ -1,0 +1,137 @@
+#include "snell/image/film.h"
+
+#include <cassert>
+#include <cmath>
+
+namespace snell {
+namespace {
+
+constexpr double kScale = 0x1p72, kInvScale = 0x1p-72;
+
+__int128 to_fixed(double v) { return static_cast<__int128>(v * kScale); }
+double from_fixed(__int128 f) { return static_cast<double>(f) * kInvScale; }
+double luminance(const Color& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
+
+}  // namespace
+
+Film::Film(int width, int height, uint32_t aovs)
+    : width_(width),
+      height_(height),
+      aovs_(aovs),
+      sums_(size_t(width) * height),
+      count_(size_t(width) * height, 0) {
+    if (aovs_ != 0) aov_sums_.resize(sums_.size());
+}
+
+void Film::add_sample(int x, int y, const Color& L, double w, const AovSample* aov) {
+    size_t i = index(x, y);
+    Sums& s = sums_[i];
+    for (int c = 0; c < 3; ++c) s.rgb[c] += to_fixed(L[c] * w);
+    s.weight += to_fixed(w);
+    ++count_[i];
+    if (aovs_ == 0) return;
+    AovSums& a = aov_sums_[i];
+    if (aov) {
+        for (int c = 0; c < 3; ++c) {
+            a.albedo[c] += to_fixed(aov->albedo[c] * w);
+            a.normal[c] += to_fixed(aov->normal[c] * w);
+        }
+        a.depth += to_fixed(std::min(aov->depth, kMaxSampleValue) * w);
+    }
+    double l = luminance(L);
+    a.lum += to_fixed(l);
+    a.lum2 += to_fixed(std::min(l * l, kMaxSampleValue));
+}
+
+void Film::merge(const Film& o) {
+    assert(o.width_ == width_ && o.height_ == height_ && o.aovs_ == aovs_);
+    for (size_t i = 0; i < sums_.size(); ++i) {
+        for (int c = 0; c < 3; ++c) sums_[i].rgb[c] += o.sums_[i].rgb[c];
+        sums_[i].weight += o.sums_[i].weight;
+        count_[i] += o.count_[i];
+    }
+    for (size_t i = 0; i < aov_sums_.size(); ++i) {
+        AovSums& a = aov_sums_[i];
+        const AovSums& b = o.aov_sums_[i];
+        for (int c = 0; c < 3; ++c) {
+            a.albedo[c] += b.albedo[c];
+            a.normal[c] += b.normal[c];
+        }
+        a.depth += b.depth;
+        a.lum += b.lum;
+        a.lum2 += b.lum2;
+    }
+}
+
+Color Film::pixel(int x, int y) const {
+    const Sums& s = sums_[index(x, y)];
+    double w = from_fixed(s.weight);
+    if (w == 0) return Color(0);
+    return {from_fixed(s.rgb[0]) / w, from_fixed(s.rgb[1]) / w, from_fixed(s.rgb[2]) / w};
+}
+
+uint64_t Film::total_samples() const {
+    uint64_t n = 0;
+    for (uint32_t c : count_) n += c;
+    return n;
+}
+
+Image Film::image() const {
+    Image im(width_, height_);
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) im.at(x, y) = pixel(x, y);
+    return im;
+}
+
+std::vector<ImageLayer> Film::aov_layers() const {
+    std::vector<ImageLayer> out;
+    auto layer = [&](const char* name, std::vector<std::string> ch, auto value) {
+        ImageLayer l{name, std::move(ch), Image(width_, height_)};
+        for (size_t i = 0; i < sums_.size(); ++i) {
+            double w = from_fixed(sums_[i].weight);
+            l.image.pixels[i] = value(aov_sums_[i], w, count_[i]);
+        }
+        out.push_back(std::move(l));
+    };
+    auto avg = [](const Fixed* f, double w) {
+        if (w == 0) return Color(0);
+        return Color(from_fixed(f[0]) / w, from_fixed(f[1]) / w, from_fixed(f[2]) / w);
+    };
+    if (aovs_ & kAovAlbedo)
+        layer("albedo", {"R", "G", "B"},
+              [&](const AovSums& a, double w, uint32_t) { return avg(a.albedo, w); });
+    if (aovs_ & kAovNormal)
+        layer("normal", {"X", "Y", "Z"},
+              [&](const AovSums& a, double w, uint32_t) { return avg(a.normal, w); });
+    if (aovs_ & kAovDepth)
+        layer("depth", {"Z"}, [&](const AovSums& a, double w, uint32_t) {
+            return Color(w == 0 ? 0 : from_fixed(a.depth) / w);
+        });
+    if (aovs_ & kAovVariance)
+        layer("variance", {"Y"}, [&](const AovSums& a, double, uint32_t n) {
+            if (n < 2) return Color(0);
+            double s = from_fixed(a.lum), s2 = from_fixed(a.lum2);
+            double var = std::max(0.0, (s2 - s * s / n) / (n - 1));  // of one sample
+            return Color(var / n);                                   // of the mean
+        });
+    return out;
+}
+
+bool Film::operator==(const Film& o) const {
+    if (width_ != o.width_ || height_ != o.height_ || aovs_ != o.aovs_) return false;
+    for (size_t i = 0; i < sums_.size(); ++i) {
+        for (int c = 0; c < 3; ++c)
+            if (sums_[i].rgb[c] != o.sums_[i].rgb[c]) return false;
+        if (sums_[i].weight != o.sums_[i].weight || count_[i] != o.count_[i])
+            return false;
+    }
+    for (size_t i = 0; i < aov_sums_.size(); ++i) {
+        const AovSums &a = aov_sums_[i], &b = o.aov_sums_[i];
+        for (int c = 0; c < 3; ++c)
+            if (a.albedo[c] != b.albedo[c] || a.normal[c] != b.normal[c]) return false;
+        if (a.depth != b.depth || a.lum != b.lum || a.lum2 != b.lum2) return false;
+    }
+    return true;
+}
+
+}  // namespace snell

@@ -1,0 +1,96 @@
+#include "snell/integrators/integrator.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+namespace snell {
+namespace {
+
+constexpr int kTile = 16;
+
+}  // namespace
+
+TileIntegrator::TileIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
+                               std::unique_ptr<Filter> filter)
+    : Integrator(scene), sampler_(std::move(sampler)), filter_(std::move(filter)) {}
+
+void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
+                            std::atomic<uint64_t>* done,
+                            std::vector<ThreadStats>* stats) {
+    const Camera& camera = scene_.camera();
+    const RenderOptions& opt = scene_.options;
+    int width = film->width(), height = film->height();
+    int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+    bool lens = camera.has_lens(), moving = camera.has_shutter();
+    bool aovs = film->aovs() != 0;
+    double clamp = opt.clamp > 0 ? std::min(opt.clamp, kMaxSampleValue) : kMaxSampleValue;
+    tbb::enumerable_thread_specific<ThreadStats> thread_stats;
+    tbb::enumerable_thread_specific<std::unique_ptr<Sampler>> samplers(
+        [this] { return sampler_->clone(); });
+
+    auto render_tile = [&](int tile) {
+        Sampler& sampler = *samplers.local();
+        ThreadStats& ts = thread_stats.local();
+        int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+        int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x)
+                for (uint64_t i = first; i < end; ++i) {
+                    sampler.start_pixel_sample({x, y}, i);
+                    FilterSample fs = filter_->sample(sampler.get_pixel_2d());
+                    Point2 lu{0.5, 0.5};
+                    if (lens) lu = sampler.get_2d();
+                    double t = moving ? sampler.get_1d() : 0;
+                    Ray ray = camera.generate(x + fs.p.x, y + fs.p.y, lu.x, lu.y);
+                    ray.time = camera.time(t);
+                    AovSample aov;
+                    Color L = li(ray, sampler, ts, aovs ? &aov : nullptr);
+                    if (!std::isfinite(L.r) || !std::isfinite(L.g) ||
+                        !std::isfinite(L.b)) {
+                        ++ts.nonfinite;  // never reaches the film
+                        continue;
+                    }
+                    double m = std::max({std::abs(L.r), std::abs(L.g), std::abs(L.b)});
+                    if (m > clamp) {
+                        L *= clamp / m;
+                        ++ts.clamped;
+                    }
+                    film->add_sample(x, y, L, fs.weight, aovs ? &aov : nullptr);
+                }
+        done->fetch_add(uint64_t(x1 - x0) * (y1 - y0) * (end - first),
+                        std::memory_order_relaxed);
+    };
+    tbb::parallel_for(0, tiles_x * tiles_y, [&](int t) { render_tile(t); });
+    for (const ThreadStats& s : thread_stats) stats->push_back(s);
+}
+
+std::unique_ptr<Sampler> make_scene_sampler(const Scene& scene) {
+    const RenderOptions& o = scene.options;
+    std::string name = o.sampler;
+    if (name.empty()) {
+        const IntegratorInfo* info = find_integrator(o.integrator);
+        name = info ? info->sampler : "independent";
+    }
+    return make_sampler(name, o.samples, o.seed, o.width);
+}
+
+std::unique_ptr<Filter> make_scene_filter(const Scene& scene) {
+    return make_filter(scene.options.filter, scene.options.filter_radius);
+}
+
+std::string integrator_list() {
+    std::string s;
+    for (const IntegratorInfo& i : integrators())
+        if (i.available) s += (s.empty() ? "" : ", ") + std::string(i.name);
+    return s;
+}
+
+const IntegratorInfo* find_integrator(std::string_view name) {
+    for (const IntegratorInfo& i : integrators())
+        if (name == i.name) return &i;
+    return nullptr;
+}
+
+}  // namespace snell

@@ -1,0 +1,98 @@
+// Integrators: how a render turns rays into radiance (pbrt-v4's Integrator and
+// ImageTileIntegrator). An Integrator renders a range of sample indices of every pixel
+// into a Film; TileIntegrator owns that loop: tiles on every core, per pixel and sample
+// the sampler positioned at (pixel, index), a camera ray through a position drawn from
+// the reconstruction filter, the radiance li() returns, checked and added to the film.
+// Every number a sample uses is a function of (seed, pixel, index, dimension), so any
+// split of the sample range (threads, passes, processes) sums to the same film.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "snell/image/film.h"
+#include "snell/image/filter.h"
+#include "snell/sampling/sampler.h"
+#include "snell/scene/scene.h"
+
+namespace snell {
+
+// Rays traced, by kind.
+struct RayCounts {
+    uint64_t primary = 0;     // camera rays
+    uint64_t reflection = 0;  // the chapter's mirror rays; reflected path segments
+    uint64_t refraction = 0;  // refracted rays and transmitted path segments
+    uint64_t shadow = 0;      // shadow rays (occlusion tests toward lights)
+    RayCounts& operator+=(const RayCounts& o) {
+        primary += o.primary, reflection += o.reflection;
+        refraction += o.refraction, shadow += o.shadow;
+        return *this;
+    }
+    uint64_t total() const { return primary + reflection + refraction + shadow; }
+};
+
+// What one thread of a render accumulates; never shared, so it needs no atomics.
+struct alignas(64) ThreadStats {
+    RayCounts rays;
+    uint64_t nonfinite = 0;  // samples dropped because they were NaN or infinite
+    uint64_t clamped = 0;    // samples scaled down to render.clamp or the film's limit
+};
+
+class Integrator {
+  public:
+    explicit Integrator(const Scene& scene) : scene_(scene) {}
+    virtual ~Integrator() = default;
+    // Adds samples [first, end) of every pixel to `film` (of the scene's image size).
+    // `done` counts finished pixel-samples, for progress; `stats` gets one entry per
+    // thread that took part.
+    virtual void render(uint64_t first, uint64_t end, Film* film,
+                        std::atomic<uint64_t>* done, std::vector<ThreadStats>* stats) = 0;
+    // Whether render() may be given a range that does not start at 0.
+    virtual bool splittable() const { return true; }
+
+  protected:
+    const Scene& scene_;
+};
+
+class TileIntegrator : public Integrator {
+  public:
+    TileIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
+                   std::unique_ptr<Filter> filter);
+    void render(uint64_t first, uint64_t end, Film* film, std::atomic<uint64_t>* done,
+                std::vector<ThreadStats>* stats) override;
+    bool splittable() const override { return sampler_->splittable(); }
+
+    // Radiance along a camera ray. `aov`, when not null, receives what the first hit
+    // shows (albedo, normal, depth).
+    virtual Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
+                     AovSample* aov) const = 0;
+
+  protected:
+    std::unique_ptr<Sampler> sampler_;
+    std::unique_ptr<Filter> filter_;
+};
+
+// The table of integrators: the one place their names appear.
+struct IntegratorInfo {
+    const char* name;
+    const char* summary;
+    bool physically_based;  // reads materials as BSDFs and lights radiometrically
+    const char* sampler;    // its default sampler
+    bool available;         // false: named by the contract, not built yet
+    std::unique_ptr<Integrator> (*create)(const Scene& scene);
+};
+std::span<const IntegratorInfo> integrators();
+// The entry for `name`, or null.
+const IntegratorInfo* find_integrator(std::string_view name);
+// "whitted, distributed, path": the available names, for messages.
+std::string integrator_list();
+
+// The sampler and filter a scene's options ask for (defaults per integrator).
+std::unique_ptr<Sampler> make_scene_sampler(const Scene& scene);
+std::unique_ptr<Filter> make_scene_filter(const Scene& scene);
+
+}  // namespace snell

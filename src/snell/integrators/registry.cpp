@@ -1,0 +1,38 @@
+// The table of integrators (one line each): the loader, the command line and the
+// renderer read names, defaults and constructors from here.
+#include "snell/integrators/distributed.h"
+#include "snell/integrators/integrator.h"
+#include "snell/integrators/path.h"
+#include "snell/integrators/whitted.h"
+
+namespace snell {
+namespace {
+
+template <class T>
+std::unique_ptr<Integrator> create(const Scene& scene) {
+    return std::make_unique<T>(scene, make_scene_sampler(scene),
+                               make_scene_filter(scene));
+}
+
+const IntegratorInfo kIntegrators[] = {
+    {"whitted", "the chapter's recursive ray tracer (Whitted 1980)", false, "jittered",
+     true, create<WhittedIntegrator>},
+    {"distributed", "distributed ray tracing (Cook, Porter and Carpenter 1984)", true,
+     "stratified", true, create<DistributedIntegrator>},
+    {"path", "unidirectional path tracing with next-event estimation and MIS", true,
+     "sobol", true, create<PathIntegrator>},
+    {"bdpt", "bidirectional path tracing (not built yet)", true, "sobol", false, nullptr},
+    {"sppm", "stochastic progressive photon mapping (not built yet)", true, "sobol",
+     false, nullptr},
+};
+
+}  // namespace
+
+std::span<const IntegratorInfo> integrators() { return kIntegrators; }
+
+bool integrator_uses_light_transport(const std::string& name) {
+    const IntegratorInfo* i = find_integrator(name);
+    return i && i->physically_based;
+}
+
+}  // namespace snell

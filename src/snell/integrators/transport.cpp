@@ -1,0 +1,126 @@
+#include "snell/integrators/transport.h"
+
+#include <cmath>
+
+#include "snell/sampling/warp.h"
+
+namespace snell {
+
+TransportIntegrator::TransportIntegrator(const Scene& scene,
+                                         std::unique_ptr<Sampler> sampler,
+                                         std::unique_ptr<Filter> filter)
+    : TileIntegrator(scene, std::move(sampler), std::move(filter)), opt_(scene.options) {}
+
+void TransportIntegrator::make_vertex(const Ray& ray, const ShapeHit& hit,
+                                      const MediumStack& media, Vertex* v) const {
+    scene_.fill(ray, hit, &v->isect);
+    const IsectPoint& isect = v->isect;
+    const Material& m = *isect.material;
+    v->entering = dot(ray.direction, isect.geometric_normal) < 0;
+    MaterialContext ctx;
+    // The index on the normal's side: where the ray is now when it enters, what lies
+    // behind this object's medium when it leaves.
+    if (v->entering || !media.contains(isect.object_key)) {
+        ctx.exterior_ior = media.ior();
+    } else {
+        MediumStack behind = media;
+        behind.remove(isect.object_key);
+        ctx.exterior_ior = behind.ior();
+    }
+    v->bsdf = make_bsdf(m, isect, ctx);
+}
+
+void TransportIntegrator::cross(const Vertex& v, MediumStack* media) const {
+    const Material& m = *v.isect.material;
+    double ior = m.interior_ior();
+    if (ior <= 0) return;  // an opaque surface or a thin sheet: no medium inside
+    if (v.entering)
+        media->push({v.isect.object_key, ior, m.interior_absorption()});
+    else
+        media->remove(v.isect.object_key);
+}
+
+Ray TransportIntegrator::spawn(const IsectPoint& isect, const Vector3& dir, double time) {
+    Normal3 side = face_forward(isect.geometric_normal, dir);
+    Ray r(isect.point + Vector3(side) * isect.error, dir);
+    r.time = time;
+    r.origin_shape = isect.shape;
+    r.origin_prim = isect.prim;
+    return r;
+}
+
+Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, double time,
+                                         Sampler& sampler, RayCounts& counts,
+                                         SampleLobes mis_lobes) const {
+    const IsectPoint& isect = v.isect;
+    LightSampleContext ctx{isect.point, isect.geometric_normal};
+    double ul = sampler.get_1d();
+    Point2 u = sampler.get_2d();
+    const LightSampler* ls = scene_.light_sampler();
+    if (!ls) return {};
+    auto chosen = ls->sample(ctx, ul);
+    if (!chosen || !(chosen->pmf > 0)) return {};
+    auto li = chosen->light->sample_li(ctx, u);
+    if (!li || !(li->pdf > 0) || li->L.is_black()) return {};
+    Vector3 ns(v.bsdf.frame().z);
+    Color f = v.bsdf.f(wo, li->wi) * absdot(li->wi, ns);
+    if (f.is_black()) return {};
+    // The shadow ray stops just short of the light's surface.
+    Ray shadow = spawn(isect, li->wi, time);
+    ++counts.shadow;
+    double tmax = std::isinf(li->distance)
+                      ? kInfinity
+                      : length(li->p_light - shadow.origin) * (1 - 1e-9);
+    if (scene_.occluded(shadow, 0, tmax)) return {};
+    double p_light = chosen->pmf * li->pdf;
+    if (chosen->light->is_delta()) return f * li->L / p_light;
+    // MIS (power heuristic) for the lobes BSDF sampling also covers.
+    double p_bsdf = v.bsdf.pdf(wo, li->wi, TransportMode::kRadiance, mis_lobes);
+    double w = power_heuristic(1, p_light, 1, p_bsdf);
+    if (mis_lobes == SampleLobes::kAll) return f * li->L * (w / p_light);
+    Color f_mis =
+        v.bsdf.f(wo, li->wi, TransportMode::kRadiance, mis_lobes) * absdot(li->wi, ns);
+    return ((f - f_mis) + f_mis * w) * li->L / p_light;
+}
+
+Color TransportIntegrator::emitted_hit(const Ray& ray, const ShapeHit& hit,
+                                       const IsectPoint& isect, bool count_all,
+                                       const LightSampleContext& prev,
+                                       double bsdf_pdf) const {
+    const Material& m = *isect.material;
+    if (!m.emissive()) return {};
+    Color Le = m.emitted(isect, -ray.direction);
+    if (Le.is_black() || count_all) return Le;
+    // A light the light sampler could have chosen: weigh against that choice.
+    const Light* light = scene_.area_light(hit);
+    if (!light) return Le;
+    const LightSampler* ls = scene_.light_sampler();
+    double p_light = ls->pmf(prev, light) * light->pdf_li(prev, ray.direction, &isect);
+    return Le * power_heuristic(1, bsdf_pdf, 1, p_light);
+}
+
+Color TransportIntegrator::emitted_escape(const Ray& ray, bool count_all,
+                                          const LightSampleContext& prev,
+                                          double bsdf_pdf) const {
+    Color L;
+    const LightSampler* ls = scene_.light_sampler();
+    for (const Light* env : scene_.infinite_lights()) {
+        Color Le = env->Le(ray);
+        if (Le.is_black()) continue;
+        if (count_all) {
+            L += Le;
+            continue;
+        }
+        double p_light = ls->pmf(prev, env) * env->pdf_li(prev, ray.direction, nullptr);
+        L += Le * power_heuristic(1, bsdf_pdf, 1, p_light);
+    }
+    return L;
+}
+
+void TransportIntegrator::record_aov(const Vertex& v, double t, AovSample* aov) {
+    aov->albedo = v.bsdf.albedo();
+    aov->normal = Vector3(v.bsdf.frame().z);
+    aov->depth = t;
+}
+
+}  // namespace snell

@@ -1,0 +1,310 @@
+// Materials and textures from their scene descriptions (ObjectBuilder's half that reads
+// `materials:` and `material:`): the chapter's material, the physically based types, and
+// each type's reading under the chapter's local model for the Whitted integrator.
+#include <algorithm>
+#include <filesystem>
+
+#include "snell/image/image_io.h"
+#include "snell/io/object_builder.h"
+#include "snell/shading/fresnel.h"
+#include "snell/shading/metals.h"
+
+namespace snell {
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kMaterialTypes = {
+    "phong", "diffuse", "conductor", "dielectric", "plastic", "mix", "principled"};
+
+// The Phong exponent whose lobe is about as wide as a Trowbridge-Reitz lobe of alpha
+// (Walter et al. 2007's correspondence 2 / alpha^2 - 2), for the Whitted reading.
+double phong_exponent(double alpha) {
+    return std::clamp(2 / std::max(alpha * alpha, 1e-4) - 2, 1.0, 10000.0);
+}
+
+double f0_of(double ior) { return (ior - 1) * (ior - 1) / ((ior + 1) * (ior + 1)); }
+
+}  // namespace
+
+const std::vector<std::string>& material_type_names() { return kMaterialTypes; }
+
+void ObjectBuilder::build_materials() {
+    for (const auto& [name, n] : material_nodes_) named_material(n.src, n.key, name);
+}
+
+const Material* ObjectBuilder::named_material(const Source& src, const YAML::Node& where,
+                                              const std::string& name) {
+    if (auto it = materials_.find(name); it != materials_.end()) return it->second.get();
+    auto node = material_nodes_.find(name);
+    if (node == material_nodes_.end())
+        fail_at(src, where,
+                "undefined material '" + name + "'" +
+                    suggestion(name, keys_of_named(material_nodes_)));
+    if (std::find(materials_open_.begin(), materials_open_.end(), name) !=
+        materials_open_.end())
+        fail_at(src, where, "material loop: '" + name + "' mixes itself");
+    materials_open_.push_back(name);
+    auto m = read_material(node->second.src, node->second.value, name);
+    materials_open_.pop_back();
+    materials_[name] = m;
+    scene_->materials.push_back(m);
+    return m.get();
+}
+
+const Material* ObjectBuilder::material(const Source& src, const YAML::Node& node) {
+    if (node.IsScalar()) return named_material(src, node, node.Scalar());
+    auto m = read_material(src, node, "");
+    scene_->materials.push_back(m);
+    return m.get();
+}
+
+std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
+                                                       const YAML::Node& node,
+                                                       const std::string& name) {
+    std::string what = name.empty() ? "material" : "material '" + name + "'";
+    Params p(src, node, what);
+    std::string type = p.choice("type", "phong", kMaterialTypes);
+    std::shared_ptr<Material> m;
+    ChapterModel c;  // the Whitted integrator's reading of the non-chapter types
+    auto roughness_pair = [&](double def, FloatTexture* u, FloatTexture* v) {
+        FloatTexture r = float_texture(p, "roughness", def);
+        *u = p.has("roughness_u") ? float_texture(p, "roughness_u", def) : r;
+        *v = p.has("roughness_v") ? float_texture(p, "roughness_v", def) : r;
+        return r;
+    };
+    if (type == "phong") {
+        auto pm = std::make_shared<PhongMaterial>();
+        ChapterModel& k = pm->chapter;
+        if (YAML::Node cn = p.get("color"); cn.IsDefined())
+            k.color = read_texture(src, cn, "color", true);
+        k.ambient = p.non_negative("ambient", k.ambient);
+        k.diffuse = p.non_negative("diffuse", k.diffuse);
+        k.specular = p.non_negative("specular", k.specular);
+        k.specular_color = p.color("specular_color", k.specular_color);
+        k.shininess = p.non_negative("shininess", k.shininess);
+        k.reflect = p.color("reflect", k.reflect);
+        k.transmit = p.color("transmit", k.transmit);
+        k.ior = p.positive("ior", k.ior);
+        k.fresnel = p.boolean("fresnel", k.fresnel);
+        k.opacity = p.number("opacity", std::clamp(1 - k.transmit.average(), 0.0, 1.0));
+        if (k.opacity < 0 || k.opacity > 1)
+            p.fail("opacity", "expected a number in [0, 1]");
+        k.absorption = p.color("absorption", k.absorption);
+        k.emission = p.color("emission", k.emission);
+        if (!k.emission.is_black()) pm->emission = constant_texture(k.emission);
+        m = pm;
+        c = k;
+    } else if (type == "diffuse") {
+        TexturePtr r = color_texture(p, "reflectance", Color(0.8));
+        m = std::make_shared<DiffuseMaterial>(r);
+        c.color = r;
+        c.diffuse = 1;
+        c.ambient = 1;
+    } else if (type == "conductor") {
+        Color eta, k;
+        TexturePtr te, tk;
+        if (p.has("metal")) {
+            std::string metal = p.choice("metal", "Cu", metal_names());
+            if (p.has("eta") || p.has("k"))
+                p.fail("metal", "give either 'metal' or 'eta' and 'k', not both");
+            auto rgb = metal_rgb(metal);
+            te = constant_texture(rgb->eta);
+            tk = constant_texture(rgb->k);
+        } else if (p.has("eta") || p.has("k")) {
+            te = color_texture(p, "eta", Color(1));
+            tk = color_texture(p, "k", Color(0));
+        } else {
+            auto rgb = metal_rgb("Cu");  // pbrt-v4's default conductor
+            te = constant_texture(rgb->eta);
+            tk = constant_texture(rgb->k);
+        }
+        FloatTexture ru, rv;
+        FloatTexture r = roughness_pair(0, &ru, &rv);
+        m = std::make_shared<ConductorMaterial>(te, tk, ru, rv);
+        Color f0 = fresnel_complex(1.0, te->average(), tk->average());
+        c.color = constant_texture(f0);
+        c.diffuse = 0;
+        c.ambient = 1;
+        if (std::max(ru.average(), rv.average()) < 1e-3) {
+            c.reflect = f0;
+        } else {
+            c.specular = 1;
+            c.specular_color = f0;
+            c.shininess = phong_exponent(r.average());
+        }
+    } else if (type == "dielectric") {
+        double ior = index_of_refraction(p, 1.5);
+        FloatTexture ru, rv;
+        roughness_pair(0, &ru, &rv);
+        bool thin = p.boolean("thin", false);
+        TexturePtr tint = p.has("tint") ? color_texture(p, "tint", Color(1)) : nullptr;
+        auto dm = std::make_shared<DielectricMaterial>(ior, ru, rv, thin, tint);
+        dm->chapter.absorption = p.color("absorption", Color(0));
+        c.absorption = dm->chapter.absorption;
+        m = dm;
+        c.color = constant_texture(Color(1));
+        c.diffuse = 0;
+        c.ambient = 0;
+        c.reflect = Color(1);
+        c.transmit = tint ? tint->average() : Color(1);
+        c.ior = thin ? 1 : ior;
+        c.fresnel = true;
+        c.opacity = 0;
+    } else if (type == "plastic") {
+        TexturePtr r = color_texture(p, "reflectance", Color(0.8));
+        double ior = index_of_refraction(p, 1.5);
+        FloatTexture rough = float_texture(p, "roughness", 0);
+        m = std::make_shared<PlasticMaterial>(r, ior, rough);
+        c.color = r;
+        c.diffuse = 1;
+        c.ambient = 1;
+        if (rough.average() < 1e-3) {
+            c.reflect = Color(f0_of(ior));
+        } else {
+            c.specular = f0_of(ior);
+            c.shininess = phong_exponent(rough.average());
+        }
+    } else if (type == "mix") {
+        YAML::Node list = p.require("materials");
+        if (!list.IsSequence() || list.size() != 2)
+            fail_at(src, list,
+                    "mix.materials: expected a list of two material names, found " +
+                        describe(list));
+        const Material* a = material(src, list[0]);
+        const Material* b = material(src, list[1]);
+        FloatTexture amount = float_texture(p, "amount", 0.5);
+        double t = amount.average();
+        if (t < 0 || t > 1) p.fail("amount", "expected an amount in [0, 1]");
+        m = std::make_shared<MixMaterial>(a, b, amount);
+        c = (t < 0.5 ? a : b)->chapter;
+    } else {  // principled
+        TexturePtr base = color_texture(p, "base_color", Color(0.8));
+        FloatTexture metallic = float_texture(p, "metallic", 0);
+        FloatTexture rough = float_texture(p, "roughness", 0.5);
+        FloatTexture trans = float_texture(p, "transmission", 0);
+        double ior = index_of_refraction(p, 1.5);
+        for (const char* k : {"metallic", "transmission", "roughness"}) {
+            double v = (std::string(k) == "metallic"       ? metallic
+                        : std::string(k) == "transmission" ? trans
+                                                           : rough)
+                           .average();
+            if (v < 0 || v > 1)
+                p.fail(k, std::string(k) + ": expected a number in [0, 1]");
+        }
+        m = std::make_shared<PrincipledMaterial>(base, metallic, rough, trans, ior);
+        double mt = metallic.average(), tr = trans.average(), a = rough.average();
+        Color b = base->average();
+        c.color = base;
+        c.diffuse = (1 - mt) * (1 - tr);
+        c.ambient = 1;
+        c.specular = a > 0.03 ? 1 : 0;
+        c.specular_color = b * mt + Color(f0_of(ior)) * (1 - mt);
+        c.shininess = phong_exponent(a * a);
+        if (a <= 0.03) c.reflect = b * mt + Color(f0_of(ior)) * (1 - mt);
+        c.transmit = b * ((1 - mt) * tr);
+        c.ior = ior;
+        c.fresnel = tr > 0;
+        c.opacity = 1 - (1 - mt) * tr;
+    }
+    if (type != "phong") {
+        // Every type may emit; the chapter's model adds the mean as a local term.
+        if (p.has("emission")) {
+            TexturePtr e = color_texture(p, "emission", Color(0));
+            if (!e->average().is_black() || !e->constant()) m->emission = e;
+            c.emission = e->average();
+        }
+        m->chapter = c;
+    }
+    m->name = name;
+    m->two_sided = p.boolean("two_sided", false);
+    if (YAML::Node n = p.get("normal_map"); n.IsDefined()) {
+        if (p.has("bump")) p.fail("bump", "give either 'normal_map' or 'bump', not both");
+        if (n.IsScalar()) {
+            m->normal_map = std::make_shared<ImageTexture>(
+                load_image(src, n, n.Scalar(), /*srgb=*/false));
+        } else {
+            m->normal_map = read_texture(src, n, "normal_map", true, /*srgb=*/false);
+        }
+    }
+    if (p.has("bump")) m->bump = float_texture(p, "bump", 0);
+    p.finish();
+    return m;
+}
+
+double ObjectBuilder::index_of_refraction(Params& p, double def) {
+    double ior = p.number("ior", def);
+    if (!(ior >= 1))
+        p.fail("ior",
+               "expected an index of refraction >= 1, found " + describe(p.get("ior")));
+    return ior;
+}
+
+TexturePtr ObjectBuilder::color_texture(Params& p, const std::string& key,
+                                        const Color& def) {
+    YAML::Node n = p.get(key);
+    if (!n.IsDefined()) return constant_texture(def);
+    return read_texture(p.source(), n, key, true);
+}
+
+FloatTexture ObjectBuilder::float_texture(Params& p, const std::string& key, double def) {
+    YAML::Node n = p.get(key);
+    if (!n.IsDefined()) return FloatTexture(def);
+    FloatTexture t;
+    if (n.IsScalar()) {
+        t = FloatTexture(read_number(p.source(), n, key));
+    } else {
+        t = FloatTexture(read_texture(p.source(), n, key, true));
+    }
+    bool non_negative = key.rfind("roughness", 0) == 0 || key == "amount";
+    if (non_negative && t.constant() && t.average() < 0)
+        fail_at(p.source(), n, key + ": expected a number >= 0, found " + describe(n));
+    return t;
+}
+
+std::shared_ptr<const Image> ObjectBuilder::load_image(const Source& src,
+                                                       const YAML::Node& where,
+                                                       const std::string& file,
+                                                       bool srgb) {
+    fs::path path = fs::path(src.dir) / file;
+    std::string key = path.string() + (srgb ? "" : "#linear");
+    auto it = images_.find(key);
+    if (it != images_.end()) return it->second;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        fail_at(src, where,
+                "cannot read the image '" + path.string() + "': no such file");
+    try {
+        auto im = std::make_shared<Image>(read_image(path.string(), srgb));
+        images_.emplace(key, im);
+        return im;
+    } catch (const ImageError& e) {
+        fail_at(src, where, std::string("image: ") + e.what());
+    }
+}
+
+TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node,
+                                       const std::string& what, bool allow, bool srgb) {
+    if (!node.IsMap() || !allow) return constant_texture(read_color(src, node, what));
+    Params p(src, node, what + " texture");
+    std::string type = p.choice("type", "", {"checker", "stripes", "image"});
+    TexturePtr t;
+    if (type == "image") {
+        YAML::Node f = p.require("file");
+        t = std::make_shared<ImageTexture>(load_image(src, f, p.string("file"), srgb));
+    } else {
+        auto a = p.has("a") ? read_texture(src, p.get("a"), what + ".a", true, srgb)
+                            : constant_texture(Color(1));
+        auto b = p.has("b") ? read_texture(src, p.get("b"), what + ".b", true, srgb)
+                            : constant_texture(Color(0));
+        double scale = p.positive("scale", 1);
+        if (type == "checker")
+            t = std::make_shared<CheckerTexture>(a, b, scale);
+        else
+            t = std::make_shared<StripesTexture>(a, b, scale);
+    }
+    p.finish();
+    return t;
+}
+
+}  // namespace snell

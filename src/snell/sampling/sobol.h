@@ -1,0 +1,52 @@
+// The first two dimensions of Sobol's (0,2)-sequence in base 2 and hash-based Owen
+// scrambling (Laine and Karras 2011; the hash of Burley 2020, "Practical Hash-based Owen
+// Scrambling"). Any aligned block of 2^k consecutive points of the scrambled sequence is
+// a (0,k,2)-net: every elementary interval of area 2^-k holds exactly one point.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace snell::sobol {
+
+inline uint32_t reverse_bits(uint32_t x) {
+    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+    x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
+    return (x >> 16) | (x << 16);
+}
+
+// Dimension 0 is the van der Corput radical inverse: the index's bits reversed.
+inline uint32_t dim0(uint32_t index) { return reverse_bits(index); }
+
+// Dimension 1: generator matrix from the primitive polynomial x + 1 (direction numbers
+// v_k = v_{k-1} ^ (v_{k-1} >> 1), v_1 = 2^31), i.e. Pascal's triangle mod 2.
+inline uint32_t dim1(uint32_t index) {
+    static constexpr std::array<uint32_t, 32> v = [] {
+        std::array<uint32_t, 32> d{};
+        d[0] = 1u << 31;
+        for (int k = 1; k < 32; ++k) d[k] = d[k - 1] ^ (d[k - 1] >> 1);
+        return d;
+    }();
+    uint32_t x = 0;
+    for (int k = 0; index != 0; ++k, index >>= 1)
+        if (index & 1) x ^= v[k];
+    return x;
+}
+
+// A random permutation of the binary fractions that keeps every aligned dyadic interval
+// an aligned dyadic interval (a nested uniform scramble), chosen by `seed`.
+inline uint32_t owen_scramble(uint32_t x, uint32_t seed) {
+    x = reverse_bits(x);
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return reverse_bits(x);
+}
+
+inline double to_unit(uint32_t x) { return x * 0x1p-32; }
+
+}  // namespace snell::sobol

@@ -1,0 +1,182 @@
+// Scattering lobes in the shading frame (z = shading normal, pointing out of the surface
+// as the geometric normal does): each gives f(wo, wi), samples wi with its pdf (solid
+// angle), and the pdf of a given wi, with wo and wi pointing away from the surface (the
+// convention of pbrt-v4 and Mitsuba 3). A lobe is a plain value (no allocation per hit):
+// Bsdf holds them in a std::variant.
+#pragma once
+
+#include <optional>
+#include <variant>
+
+#include "snell/math/color.h"
+#include "snell/math/vector.h"
+#include "snell/shading/microfacet.h"
+
+namespace snell {
+
+// Radiance flows from lights to the camera; importance the other way. Refraction scales
+// radiance by 1 / eta^2 (pbrt-v4's TransportMode).
+enum class TransportMode { kRadiance, kImportance };
+
+enum BxdfFlags : uint32_t {
+    kBxdfReflection = 1,
+    kBxdfTransmission = 2,
+    kBxdfDiffuse = 4,
+    kBxdfGlossy = 8,
+    kBxdfSpecular = 16,
+};
+
+struct BsdfSample {
+    Color f;         // for a specular lobe: its weight per unit "delta", with pdf below
+    Vector3 wi;      // unit
+    double pdf = 0;  // solid angle; for a specular lobe the probability of choosing it
+    uint32_t flags = 0;
+    double eta = 1;  // relative index crossed by a transmitted sample (for roulette)
+    bool specular() const { return flags & kBxdfSpecular; }
+    bool transmission() const { return flags & kBxdfTransmission; }
+};
+
+// Which lobes a sample may come from.
+enum class SampleLobes { kAll, kNonDiffuse };
+
+// Lambert: R / pi, two-sided (the surface scatters back into the side it was hit from).
+struct LambertLobe {
+    Color r;
+    uint32_t flags() const { return kBxdfReflection | kBxdfDiffuse; }
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    Color albedo() const { return r; }
+};
+
+// The chapter's highlight made a BRDF: the normalized modified Phong lobe of Lafortune
+// and Willems 1994, ks (n + 2) / (2 pi) cos^n(alpha), alpha between wi and wo mirrored.
+struct PhongLobe {
+    Color ks;
+    double exponent;
+    uint32_t flags() const { return kBxdfReflection | kBxdfGlossy; }
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    Color albedo() const { return ks; }
+};
+
+// A mirror of constant reflectance r (the chapter's k_refl).
+struct MirrorLobe {
+    Color r;
+    uint32_t flags() const { return kBxdfReflection | kBxdfSpecular; }
+    Color f(const Vector3&, const Vector3&, TransportMode) const { return {}; }
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode) const;
+    double pdf(const Vector3&, const Vector3&, TransportMode) const { return 0; }
+    Color albedo() const { return r; }
+};
+
+// A conductor of complex index eta + i k: a mirror when smooth, else a Trowbridge-Reitz
+// microfacet BRDF, with the exact Fresnel reflectance (or Schlick's, from F0, for the
+// principled material's metal).
+struct ConductorLobe {
+    Color eta, k;
+    TrowbridgeReitz mf;
+    bool schlick = false;  // eta holds F0
+    uint32_t flags() const {
+        return kBxdfReflection | (mf.effectively_smooth() ? kBxdfSpecular : kBxdfGlossy);
+    }
+    Color fresnel(double cos_i) const;
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    Color albedo() const { return fresnel(1); }
+};
+
+// An interface between dielectrics of relative index eta (inside over outside, the
+// inside being below the shading normal): smooth, or rough (Walter et al. 2007 with
+// visible-normal sampling), with exact Fresnel and total internal reflection. The
+// reflected and transmitted parts may be tinted (the chapter's `transmit` colour).
+struct DielectricLobe {
+    double eta;
+    TrowbridgeReitz mf;
+    Color tint_r{1}, tint_t{1};
+    uint32_t flags() const {
+        return kBxdfReflection | kBxdfTransmission |
+               (mf.effectively_smooth() ? kBxdfSpecular : kBxdfGlossy);
+    }
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode mode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+    Color albedo() const { return (tint_r + tint_t) * 0.5; }
+};
+
+// A thin dielectric sheet (a window pane): the two interfaces' infinite internal
+// reflections summed, R' = R + T^2 R / (1 - R^2), and light passing straight through.
+struct ThinDielectricLobe {
+    double eta;
+    uint32_t flags() const { return kBxdfReflection | kBxdfTransmission | kBxdfSpecular; }
+    Color f(const Vector3&, const Vector3&, TransportMode) const { return {}; }
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode) const;
+    double pdf(const Vector3&, const Vector3&, TransportMode) const { return 0; }
+    Color albedo() const { return Color(1); }
+};
+
+// A dielectric coat of index eta over a Lambertian base of reflectance kd (plastic,
+// after Weidlich and Wilkie 2007 and Mitsuba's `plastic`/`roughplastic`): the coat
+// reflects F (smooth) or a microfacet lobe (rough); light entering the coat reaches
+// the base, and the part the coat reflects back down is scattered again, which sums to
+//   f_d = (1 - E(wo)) (1 - E(wi)) kd / (pi eta^2 (1 - kd Fdr_int)),
+// with E the coat's directional reflectance (F for a smooth coat, a tabulated albedo for
+// a rough one) and Fdr_int the internal diffuse reflectance of the interface. For a
+// smooth coat over a white base this conserves energy exactly.
+struct PlasticLobe {
+    Color kd;
+    double eta;
+    TrowbridgeReitz mf;
+    double fdr_int;
+    const float* coat_albedo = nullptr;  // E(cos) at kCoatTable points (rough coats)
+    static constexpr int kCoatTable = 64;
+    uint32_t flags() const {
+        return kBxdfReflection | kBxdfDiffuse |
+               (mf.effectively_smooth() ? kBxdfSpecular : kBxdfGlossy);
+    }
+    double coat_reflectance(double cos_theta) const;
+    double specular_probability(const Vector3& wo) const;
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    Color albedo() const;
+};
+
+// The dielectric part of glTF 2.0's metallic-roughness model (its Appendix B): a
+// Trowbridge-Reitz specular layer weighted by Schlick's F(v.h) with F0 from the index,
+// over a Lambertian base weighted by 1 - F(v.h).
+struct GltfDielectricLobe {
+    Color base;
+    double f0;
+    TrowbridgeReitz mf;
+    uint32_t flags() const {
+        return kBxdfReflection | kBxdfDiffuse |
+               (mf.effectively_smooth() ? kBxdfSpecular : kBxdfGlossy);
+    }
+    double specular_probability(const Vector3& wo) const;
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    Color albedo() const { return base; }
+};
+
+using Lobe =
+    std::variant<LambertLobe, PhongLobe, MirrorLobe, ConductorLobe, DielectricLobe,
+                 ThinDielectricLobe, PlasticLobe, GltfDielectricLobe>;
+
+// Directional albedo of a rough dielectric coat (reflection only), tabulated at
+// PlasticLobe::kCoatTable cosines by quadrature; shared by materials with equal
+// parameters.
+const float* coat_albedo_table(double eta, double alpha);
+
+}  // namespace snell

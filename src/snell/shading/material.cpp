@@ -1,0 +1,156 @@
+#include "snell/shading/material.h"
+
+#include <cmath>
+
+#include "snell/shading/fresnel.h"
+
+namespace snell {
+namespace {
+
+// The normal of a bump-mapped surface: the displaced point p + h(u, v) n differentiated
+// by forward differences in (u, v) (Blinn 1978; pbrt-v4's BumpMap, without the
+// curvature term dn/du, which the shapes do not supply).
+Normal3 bumped_normal(const FloatTexture& bump, const IsectPoint& isect) {
+    if (length_squared(isect.dpdu) == 0 || length_squared(isect.dpdv) == 0)
+        return isect.normal;
+    constexpr double kDelta = 0.0005;
+    double h0 = bump.evaluate(isect);
+    IsectPoint s = isect;
+    s.uv.x += kDelta;
+    s.point = isect.point + isect.dpdu * kDelta;
+    double hu = bump.evaluate(s);
+    s = isect;
+    s.uv.y += kDelta;
+    s.point = isect.point + isect.dpdv * kDelta;
+    double hv = bump.evaluate(s);
+    Vector3 n(isect.normal);
+    Vector3 du = isect.dpdu + n * ((hu - h0) / kDelta);
+    Vector3 dv = isect.dpdv + n * ((hv - h0) / kDelta);
+    Vector3 b = cross(du, dv);
+    if (!(length_squared(b) > 0)) return isect.normal;
+    b = normalize(b);
+    return Normal3(dot(b, n) < 0 ? -b : b);
+}
+
+// A tangent-space normal map: RGB in [0,1] read as a direction in (dpdu, bitangent, n).
+Normal3 mapped_normal(const Texture& map, const IsectPoint& isect) {
+    Color c = map.evaluate(isect);
+    Vector3 v(2 * c.r - 1, 2 * c.g - 1, 2 * c.b - 1);
+    if (!(length_squared(v) > 0)) return isect.normal;
+    Frame f = Frame::from_z_tangent(Vector3(isect.normal), isect.dpdu);
+    Vector3 n = normalize(f.from_local(normalize(v)));
+    return Normal3(n);
+}
+
+TrowbridgeReitz roughness(const FloatTexture& u, const FloatTexture& v,
+                          const IsectPoint& isect) {
+    return TrowbridgeReitz(std::max(0.0, u.evaluate(isect)),
+                           std::max(0.0, v.evaluate(isect)));
+}
+
+}  // namespace
+
+Color Material::emitted(const IsectPoint& isect, const Vector3& w) const {
+    if (!emission) return {};
+    if (!two_sided && dot(isect.normal, w) <= 0) return {};
+    return emission->evaluate(isect);
+}
+
+Bsdf make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext& ctx) {
+    Normal3 n = isect.normal;
+    if (m.bump)
+        n = bumped_normal(m.bump, isect);
+    else if (m.normal_map)
+        n = mapped_normal(*m.normal_map, isect);
+    Bsdf bsdf(Frame::from_z_tangent(Vector3(n), isect.dpdu), isect.geometric_normal);
+    m.add_lobes(isect, ctx, Color(1), &bsdf);
+    return bsdf;
+}
+
+void PhongMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
+                              const Color& w, Bsdf* bsdf) const {
+    const ChapterModel& c = chapter;
+    if (c.diffuse > 0) bsdf->add(LambertLobe{c.color->evaluate(isect) * c.diffuse}, w);
+    if (c.specular > 0)
+        bsdf->add(PhongLobe{c.specular_color * c.specular, c.shininess}, w);
+    if (c.transmissive()) {
+        DielectricLobe d{c.ior / ctx.exterior_ior, TrowbridgeReitz(), c.reflect,
+                         c.transmit};
+        bsdf->add(d, w);
+    } else if (!c.reflect.is_black()) {
+        bsdf->add(MirrorLobe{c.reflect}, w);
+    }
+}
+
+void DiffuseMaterial::add_lobes(const IsectPoint& isect, const MaterialContext&,
+                                const Color& w, Bsdf* bsdf) const {
+    bsdf->add(LambertLobe{reflectance_->evaluate(isect)}, w);
+}
+
+void ConductorMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
+                                  const Color& w, Bsdf* bsdf) const {
+    // The index relative to the medium outside.
+    double e = ctx.exterior_ior;
+    ConductorLobe l{eta_->evaluate(isect) / e, k_->evaluate(isect) / e,
+                    roughness(ru_, rv_, isect)};
+    bsdf->add(l, w);
+}
+
+void DielectricMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
+                                   const Color& w, Bsdf* bsdf) const {
+    Color tint = tint_ ? tint_->evaluate(isect) : Color(1);
+    if (thin_) {
+        bsdf->add(ThinDielectricLobe{ior_}, w * tint);
+        return;
+    }
+    bsdf->add(DielectricLobe{ior_ / ctx.exterior_ior, roughness(ru_, rv_, isect),
+                             Color(1), tint},
+              w);
+}
+
+PlasticMaterial::PlasticMaterial(TexturePtr reflectance, double ior, FloatTexture r)
+    : kd_(std::move(reflectance)), ior_(ior), roughness_(std::move(r)) {
+    // Light inside the coat meets it from the denser side: relative index 1 / ior.
+    fdr_int_ = fresnel_diffuse_reflectance(1 / ior_);
+    if (const Color* c = roughness_.constant(); c && roughness_.pick(*c) >= 1e-3)
+        table_ = coat_albedo_table(ior_, roughness_.pick(*c));
+}
+
+void PlasticMaterial::add_lobes(const IsectPoint& isect, const MaterialContext&,
+                                const Color& w, Bsdf* bsdf) const {
+    double a = std::max(0.0, roughness_.evaluate(isect));
+    PlasticLobe l{kd_->evaluate(isect), ior_, TrowbridgeReitz(a, a), fdr_int_, table_};
+    if (!l.mf.effectively_smooth() && !table_) l.coat_albedo = coat_albedo_table(ior_, a);
+    bsdf->add(l, w);
+}
+
+void MixMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
+                            const Color& w, Bsdf* bsdf) const {
+    double t = std::clamp(amount_.evaluate(isect), 0.0, 1.0);
+    if (t < 1) a_->add_lobes(isect, ctx, w * (1 - t), bsdf);
+    if (t > 0) b_->add_lobes(isect, ctx, w * t, bsdf);
+}
+
+double MixMaterial::interior_ior() const {
+    double a = a_->interior_ior(), b = b_->interior_ior();
+    return a > 0 ? a : b;
+}
+
+void PrincipledMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
+                                   const Color& w, Bsdf* bsdf) const {
+    Color base = base_->evaluate(isect);
+    double m = std::clamp(metallic_.evaluate(isect), 0.0, 1.0);
+    double r = std::clamp(roughness_.evaluate(isect), 0.0, 1.0);
+    double t = std::clamp(transmission_.evaluate(isect), 0.0, 1.0);
+    TrowbridgeReitz mf(r * r, r * r);
+    if (m > 0) bsdf->add(ConductorLobe{base, Color(0), mf, true}, w * m);
+    if ((1 - m) * t > 0)
+        bsdf->add(DielectricLobe{ior_ / ctx.exterior_ior, mf, Color(1), base},
+                  w * ((1 - m) * t));
+    if ((1 - m) * (1 - t) > 0) {
+        double f0 = sqr((ior_ - 1) / (ior_ + 1));
+        bsdf->add(GltfDielectricLobe{base, f0, mf}, w * ((1 - m) * (1 - t)));
+    }
+}
+
+}  // namespace snell
