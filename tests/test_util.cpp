@@ -78,6 +78,60 @@ Transform random_affine(Rng& rng) {
     return Transform::translate({u(), u(), u()}) * t;
 }
 
+double gamma_q(double a, double x) {
+    if (x <= 0) return 1;
+    double gln = std::lgamma(a);
+    if (x < a + 1) {
+        // The series for P(a, x).
+        double ap = a, sum = 1 / a, del = sum;
+        for (int n = 0; n < 100000; ++n) {
+            ap += 1;
+            del *= x / ap;
+            sum += del;
+            if (std::abs(del) < std::abs(sum) * 1e-15) break;
+        }
+        return 1 - sum * std::exp(-x + a * std::log(x) - gln);
+    }
+    // The continued fraction for Q(a, x) (modified Lentz).
+    double tiny = 1e-300, b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
+    for (int i = 1; i < 100000; ++i) {
+        double an = -i * (i - a);
+        b += 2;
+        d = an * d + b;
+        if (std::abs(d) < tiny) d = tiny;
+        c = b + an / c;
+        if (std::abs(c) < tiny) c = tiny;
+        d = 1 / d;
+        double del = d * c;
+        h *= del;
+        if (std::abs(del - 1) < 1e-15) break;
+    }
+    return std::exp(-x + a * std::log(x) - gln) * h;
+}
+
+double chi_square_p(const std::vector<double>& observed,
+                    const std::vector<double>& expected) {
+    double chi2 = 0, pool_o = 0, pool_e = 0;
+    int cells = 0;
+    for (size_t i = 0; i < observed.size(); ++i) {
+        if (expected[i] < 5) {
+            pool_o += observed[i];
+            pool_e += expected[i];
+            continue;
+        }
+        chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
+        ++cells;
+    }
+    if (pool_e > 0 || pool_o > 0) {
+        // An observed count where almost nothing was expected is a failure outright.
+        if (pool_e < 1e-9) return pool_o > 0 ? 0 : 1;
+        chi2 += (pool_o - pool_e) * (pool_o - pool_e) / pool_e;
+        ++cells;
+    }
+    if (cells < 2) return 1;
+    return gamma_q((cells - 1) / 2.0, chi2 / 2);
+}
+
 int run(const std::string& command, std::string* output) {
     std::string cmd = command + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");

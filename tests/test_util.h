@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "snell/image/film.h"
 #include "snell/math/random.h"
@@ -27,6 +28,15 @@ double fraction_differing(const Image& a, const Image& b, double tol);
 
 // A random affine map: rotations, a non-uniform scale in [0.3, 1.8], a translation.
 Transform random_affine(Rng& rng);
+
+// --- statistics for sampling tests ---
+// The regularized upper incomplete gamma function Q(a, x) = Gamma(a, x) / Gamma(a).
+double gamma_q(double a, double x);
+// Pearson's chi-square test of observed counts against expected counts (cells expected
+// below 5 are pooled, as Mitsuba's ChiSquareTest does): the p-value of the hypothesis
+// that the counts follow the expected frequencies.
+double chi_square_p(const std::vector<double>& observed,
+                    const std::vector<double>& expected);
 
 // Runs a shell command; returns its exit status, stdout+stderr in *output.
 int run(const std::string& command, std::string* output = nullptr);

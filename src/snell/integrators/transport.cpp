@@ -9,7 +9,11 @@ namespace snell {
 TransportIntegrator::TransportIntegrator(const Scene& scene,
                                          std::unique_ptr<Sampler> sampler,
                                          std::unique_ptr<Filter> filter)
-    : TileIntegrator(scene, std::move(sampler), std::move(filter)), opt_(scene.options) {}
+    : TileIntegrator(scene, std::move(sampler), std::move(filter)),
+      opt_(scene.options),
+      strategy_(opt_.strategy == "light"  ? Strategy::kLight
+                : opt_.strategy == "bsdf" ? Strategy::kBsdf
+                                          : Strategy::kMis) {}
 
 void TransportIntegrator::make_vertex(const Ray& ray, const ShapeHit& hit,
                                       const MediumStack& media, Vertex* v) const {
@@ -60,6 +64,8 @@ Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, dou
     if (!ls) return {};
     auto chosen = ls->sample(ctx, ul);
     if (!chosen || !(chosen->pmf > 0)) return {};
+    // BSDF sampling alone cannot find delta lights: they keep their light samples.
+    if (strategy_ == Strategy::kBsdf && !chosen->light->is_delta()) return {};
     auto li = chosen->light->sample_li(ctx, u);
     if (!li || !(li->pdf > 0) || li->L.is_black()) return {};
     Vector3 ns(v.bsdf.frame().z);
@@ -73,7 +79,8 @@ Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, dou
                       : length(li->p_light - shadow.origin) * (1 - 1e-9);
     if (scene_.occluded(shadow, 0, tmax)) return {};
     double p_light = chosen->pmf * li->pdf;
-    if (chosen->light->is_delta()) return f * li->L / p_light;
+    if (chosen->light->is_delta() || strategy_ == Strategy::kLight)
+        return f * li->L / p_light;
     // MIS (power heuristic) for the lobes BSDF sampling also covers.
     double p_bsdf = v.bsdf.pdf(wo, li->wi, TransportMode::kRadiance, mis_lobes);
     double w = power_heuristic(1, p_light, 1, p_bsdf);
@@ -93,7 +100,8 @@ Color TransportIntegrator::emitted_hit(const Ray& ray, const ShapeHit& hit,
     if (Le.is_black() || count_all) return Le;
     // A light the light sampler could have chosen: weigh against that choice.
     const Light* light = scene_.area_light(hit);
-    if (!light) return Le;
+    if (!light || strategy_ == Strategy::kBsdf) return Le;
+    if (strategy_ == Strategy::kLight) return {};  // light samples found it
     const LightSampler* ls = scene_.light_sampler();
     double p_light = ls->pmf(prev, light) * light->pdf_li(prev, ray.direction, &isect);
     return Le * power_heuristic(1, bsdf_pdf, 1, p_light);
@@ -107,10 +115,11 @@ Color TransportIntegrator::emitted_escape(const Ray& ray, bool count_all,
     for (const Light* env : scene_.infinite_lights()) {
         Color Le = env->Le(ray);
         if (Le.is_black()) continue;
-        if (count_all) {
+        if (count_all || strategy_ == Strategy::kBsdf) {
             L += Le;
             continue;
         }
+        if (strategy_ == Strategy::kLight) continue;
         double p_light = ls->pmf(prev, env) * env->pdf_li(prev, ray.direction, nullptr);
         L += Le * power_heuristic(1, bsdf_pdf, 1, p_light);
     }

@@ -47,6 +47,7 @@ class TransportIntegrator : public TileIntegrator {
     static void record_aov(const Vertex& v, double t, AovSample* aov);
 
     const RenderOptions& opt_;
+    enum class Strategy { kMis, kLight, kBsdf } strategy_;
 };
 
 }  // namespace snell

@@ -190,6 +190,7 @@ class Loader {
             o.light_sampler =
                 p.choice("light_sampler", o.light_sampler, names(light_sampler_names()));
             o.rr_depth = static_cast<int>(p.integer("rr_depth", o.rr_depth, 1, 1000000));
+            o.strategy = p.choice("strategy", o.strategy, {"mis", "light", "bsdf"});
             p.finish();
         }
     }

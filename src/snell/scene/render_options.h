@@ -28,6 +28,10 @@ struct RenderOptions {
     double clamp = 0;          // > 0: a sample's largest channel is scaled down to this
     std::string light_sampler = "bvh";
     int rr_depth = 3;  // Russian roulette from this depth on (camera hit = 0)
+    // How direct light is estimated: "mis" (both and multiple importance sampling),
+    // "light" (light samples only), "bsdf" (BSDF samples only, delta lights excepted):
+    // the three estimators of Veach's thesis, for teaching and for tests.
+    std::string strategy = "mis";
 };
 
 // Largest image the renderer accepts (pixels), checked before anything is allocated.

@@ -1,0 +1,260 @@
+// BSDFs checked as Mitsuba's and pbrt-v4's suites check them: sampling against the
+// density by a chi-square test over the sphere, the sampled value and density against
+// eval and pdf, reciprocity, and energy (no lobe reflects more than it receives).
+#include "snell/shading/bsdf.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "snell/math/random.h"
+#include "snell/sampling/warp.h"
+#include "snell/shading/fresnel.h"
+#include "snell/shading/metals.h"
+#include "test_util.h"
+
+namespace snell {
+namespace {
+
+Vector3 direction(double theta_deg, double phi_deg) {
+    double t = radians(theta_deg), p = radians(phi_deg);
+    return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
+}
+
+Bsdf make(const std::vector<std::pair<Lobe, Color>>& lobes) {
+    Bsdf b(Frame(), Normal3(0, 0, 1));
+    for (const auto& [l, w] : lobes) b.add(l, w);
+    return b;
+}
+
+struct Case {
+    std::string name;
+    Bsdf bsdf;
+    std::vector<Vector3> wo;
+    TransportMode mode = TransportMode::kRadiance;
+};
+
+std::vector<Case> cases() {
+    auto au = metal_rgb("Au");
+    double fdr = fresnel_diffuse_reflectance(1 / 1.5);
+    static const float* table = coat_albedo_table(1.5, 0.25);
+    std::vector<Vector3> up = {direction(30, 20), direction(72, 200)};
+    std::vector<Vector3> both = {direction(35, 10), direction(70, 250),
+                                 direction(140, 40), direction(100, 300)};
+    return {
+        {"lambert", make({{LambertLobe{Color(0.7)}, Color(1)}}), up},
+        {"lambert seen from below",
+         make({{LambertLobe{Color(0.7)}, Color(1)}}),
+         {direction(150, 45)}},
+        {"phong", make({{PhongLobe{Color(0.5), 20}, Color(1)}}), up},
+        {"rough conductor", make({{ConductorLobe{au->eta, au->k, {0.3, 0.3}}, Color(1)}}),
+         up},
+        {"anisotropic conductor",
+         make({{ConductorLobe{au->eta, au->k, {0.12, 0.45}}, Color(1)}}), up},
+        {"rough dielectric", make({{DielectricLobe{1.5, {0.3, 0.3}}, Color(1)}}), both},
+        {"rough dielectric, importance",
+         make({{DielectricLobe{1.5, {0.3, 0.3}}, Color(1)}}), both,
+         TransportMode::kImportance},
+        {"rough dielectric below 1",
+         make({{DielectricLobe{1 / 1.33, {0.25, 0.4}}, Color(1)}}), both},
+        {"smooth plastic's base",
+         make({{PlasticLobe{Color(0.6, 0.5, 0.4), 1.5, {}, fdr}, Color(1)}}), up},
+        {"rough plastic",
+         make({{PlasticLobe{Color(0.6, 0.5, 0.4), 1.5, {0.25, 0.25}, fdr, table},
+                Color(1)}}),
+         up},
+        {"glTF dielectric",
+         make({{GltfDielectricLobe{Color(0.5), 0.04, {0.3, 0.3}}, Color(1)}}), up},
+        {"a mix of lobes",
+         make({{LambertLobe{Color(0.8)}, Color(0.3)},
+               {ConductorLobe{au->eta, au->k, {0.2, 0.2}}, Color(0.7)},
+               {MirrorLobe{Color(0.5)}, Color(0.2)}}),
+         up},
+    };
+}
+
+// Equal-area cells over the sphere: cos(theta) in nt bands, phi in np sectors.
+constexpr int kNt = 16, kNp = 32;
+int cell(const Vector3& w) {
+    double c = std::clamp(w.z, -1.0, 1.0);
+    int t = std::min(kNt - 1, static_cast<int>((c + 1) / 2 * kNt));
+    double phi = std::atan2(w.y, w.x) + kPi;
+    int p = std::min(kNp - 1, static_cast<int>(phi / (2 * kPi) * kNp));
+    return t * kNp + p;
+}
+
+TEST(Bsdf, SamplesFollowTheirDensity) {
+    const int n = 200000;
+    int tests = 0;
+    for (const Case& c : cases()) tests += static_cast<int>(c.wo.size());
+    for (const Case& c : cases())
+        for (const Vector3& wo : c.wo) {
+            SCOPED_TRACE(c.name + ", wo.z = " + std::to_string(wo.z));
+            Rng rng(7);
+            std::vector<double> observed(kNt * kNp, 0), expected(kNt * kNp, 0);
+            for (int i = 0; i < n; ++i) {
+                double uc = rng.uniform();
+                Point2 u{rng.uniform(), rng.uniform()};
+                auto s = c.bsdf.sample(wo, uc, u, c.mode);
+                if (!s || s->specular()) continue;
+                observed[cell(s->wi)] += 1;
+            }
+            // The density integrated over each cell (24x24 midpoints: grazing refraction
+            // has features 8x8 misses).
+            const int k = 24;
+            for (int t = 0; t < kNt; ++t)
+                for (int p = 0; p < kNp; ++p) {
+                    double sum = 0;
+                    for (int a = 0; a < k; ++a)
+                        for (int b = 0; b < k; ++b) {
+                            double cz = -1 + 2 * (t + (a + 0.5) / k) / kNt;
+                            double phi = 2 * kPi * (p + (b + 0.5) / k) / kNp - kPi;
+                            double sz = safe_sqrt(1 - cz * cz);
+                            Vector3 wi(sz * std::cos(phi), sz * std::sin(phi), cz);
+                            sum += c.bsdf.pdf(wo, wi, c.mode);
+                        }
+                    double area = (2.0 / kNt) * (2 * kPi / kNp);
+                    expected[t * kNp + p] = sum / (k * k) * area * n;
+                }
+            double p = test::chi_square_p(observed, expected);
+            EXPECT_GT(p, 0.01 / tests) << "chi-square rejects the sampler";
+        }
+}
+
+TEST(Bsdf, SampledValuesAgreeWithEvalAndPdf) {
+    for (const Case& c : cases())
+        for (const Vector3& wo : c.wo) {
+            SCOPED_TRACE(c.name);
+            Rng rng(11);
+            for (int i = 0; i < 2000; ++i) {
+                double uc = rng.uniform();
+                Point2 u{rng.uniform(), rng.uniform()};
+                auto s = c.bsdf.sample(wo, uc, u, c.mode);
+                if (!s || s->specular()) continue;
+                Color f = c.bsdf.f(wo, s->wi, c.mode);
+                double pdf = c.bsdf.pdf(wo, s->wi, c.mode);
+                for (int ch = 0; ch < 3; ++ch)
+                    ASSERT_NEAR(s->f[ch], f[ch], 1e-9 * (1 + std::abs(f[ch])));
+                ASSERT_NEAR(s->pdf, pdf, 1e-9 * (1 + pdf));
+                ASSERT_GT(pdf, 0);
+            }
+        }
+}
+
+TEST(Bsdf, Reciprocity) {
+    // f(wo, wi) n_i^2 = f(wi, wo) n_o^2 (Veach 1997, 5.2), n the index on each side.
+    Rng rng(13);
+    for (const Case& c : cases()) {
+        if (c.mode != TransportMode::kRadiance) continue;
+        SCOPED_TRACE(c.name);
+        for (int i = 0; i < 500; ++i) {
+            Vector3 a = sample_uniform_sphere({rng.uniform(), rng.uniform()});
+            Vector3 b = sample_uniform_sphere({rng.uniform(), rng.uniform()});
+            double na = 1, nb = 1;
+            if (c.name.find("dielectric") != std::string::npos &&
+                c.name.find("glTF") == std::string::npos) {
+                double eta = c.name.find("below") != std::string::npos ? 1 / 1.33 : 1.5;
+                na = a.z > 0 ? 1 : eta;
+                nb = b.z > 0 ? 1 : eta;
+            }
+            Color fab = c.bsdf.f(a, b), fba = c.bsdf.f(b, a);
+            for (int ch = 0; ch < 3; ++ch)
+                EXPECT_NEAR(fab[ch] * nb * nb, fba[ch] * na * na,
+                            1e-9 * (1 + std::abs(fab[ch] * nb * nb)));
+        }
+    }
+}
+
+// The directional albedo E[f cos / pdf] (delta lobes included), from `n` samples.
+double albedo(const Bsdf& b, const Vector3& wo, TransportMode mode, int n, double* se) {
+    Rng rng(17);
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+        double uc = rng.uniform();
+        Point2 u{rng.uniform(), rng.uniform()};
+        auto s = b.sample(wo, uc, u, mode);
+        double v = s ? s->f.average() * std::abs(s->wi.z) / s->pdf : 0;
+        sum += v;
+        sum2 += v * v;
+    }
+    double m = sum / n;
+    *se = std::sqrt(std::max(0.0, sum2 / n - m * m) / n);
+    return m;
+}
+
+TEST(Bsdf, NoLobeReflectsMoreThanItReceives) {
+    for (const Case& c : cases()) {
+        if (c.name == "phong" || c.name == "a mix of lobes") continue;  // user-weighted
+        for (const Vector3& wo : c.wo) {
+            SCOPED_TRACE(c.name);
+            double se;
+            // Energy (flux) is what is conserved across a refraction: importance mode.
+            double a = albedo(c.bsdf, wo, TransportMode::kImportance, 100000, &se);
+            EXPECT_LE(a, 1 + 4 * se + 1e-3);
+        }
+    }
+}
+
+TEST(Bsdf, LosslessLobesConserveEnergyExactly) {
+    double fdr = fresnel_diffuse_reflectance(1 / 1.5);
+    struct Lossless {
+        const char* name;
+        Bsdf bsdf;
+    } lobes[] = {
+        {"lambert", make({{LambertLobe{Color(1)}, Color(1)}})},
+        {"mirror", make({{MirrorLobe{Color(1)}, Color(1)}})},
+        {"smooth dielectric", make({{DielectricLobe{1.5, {}}, Color(1)}})},
+        {"thin dielectric", make({{ThinDielectricLobe{1.5}, Color(1)}})},
+        {"smooth plastic, white base",
+         make({{PlasticLobe{Color(1), 1.5, {}, fdr}, Color(1)}})},
+    };
+    for (const auto& l : lobes)
+        for (double theta : {5.0, 45.0, 80.0, 130.0}) {
+            SCOPED_TRACE(std::string(l.name) + " at " + std::to_string(theta));
+            if (theta > 90 && std::string(l.name).find("dielectric") == std::string::npos)
+                continue;
+            double se;
+            double a = albedo(l.bsdf, direction(theta, 30), TransportMode::kImportance,
+                              200000, &se);
+            EXPECT_NEAR(a, 1, 4 * se + 1e-4);
+        }
+}
+
+TEST(Fresnel, DiffuseReflectanceMatchesPublishedValuesAndReciprocity) {
+    // The hemispherical-cosine average for n = 1.5: about 0.092 from outside and 0.596
+    // from inside (Egan and Hilgeman 1979's fit gives 0.0918 and 0.5965).
+    double ext = fresnel_diffuse_reflectance(1.5),
+           in = fresnel_diffuse_reflectance(1 / 1.5);
+    EXPECT_NEAR(ext, 0.0918, 5e-4);
+    EXPECT_NEAR(in, 0.5965, 5e-4);
+    // What enters from all directions leaves in all directions: 1 - F_in = (1 - F_ext) /
+    // n^2.
+    for (double n : {1.2, 1.33, 1.5, 2.4})
+        EXPECT_NEAR(1 - fresnel_diffuse_reflectance(1 / n),
+                    (1 - fresnel_diffuse_reflectance(n)) / (n * n), 1e-6);
+}
+
+TEST(Fresnel, ComplexIndexReducesToTheDielectricAndMatchesMeasuredGold) {
+    for (double c : {0.05, 0.3, 0.7, 1.0})
+        EXPECT_NEAR(fresnel_complex(c, 1.5, 0.0), fresnel_dielectric(c, 1.0, 1.5), 1e-12);
+    // Gold at normal incidence: R = ((n - 1)^2 + k^2) / ((n + 1)^2 + k^2); at 650 nm
+    // (n = 0.166, k = 3.15) about 0.95, at 450 nm (n = 1.50, k = 1.88) about 0.38.
+    auto r = [](double n, double k) {
+        return ((n - 1) * (n - 1) + k * k) / ((n + 1) * (n + 1) + k * k);
+    };
+    auto red = metal_spectral("Au", 652.5), blue = metal_spectral("Au", 450.9);
+    EXPECT_NEAR(fresnel_complex(1.0, red->eta, red->k), r(red->eta, red->k), 1e-12);
+    EXPECT_GT(fresnel_complex(1.0, red->eta, red->k), 0.93);
+    EXPECT_LT(fresnel_complex(1.0, blue->eta, blue->k), 0.45);
+    // Its RGB reduction is yellow: red above green above blue.
+    auto au = metal_rgb("Au");
+    Color f0 = fresnel_complex(1.0, au->eta, au->k);
+    EXPECT_GT(f0.r, f0.g);
+    EXPECT_GT(f0.g, f0.b);
+}
+
+}  // namespace
+}  // namespace snell
