@@ -15,3 +15,7 @@ if(embree_FOUND)
 else()
   message(STATUS "snell-bench: Embree not found, benchmarking snell alone")
 endif()
+
+# Means and RMSE of images, for the comparison scripts (bench/cornell.sh).
+add_executable(snell-imgstat imgstat.cpp)
+target_link_libraries(snell-imgstat PRIVATE snell_lib)

@@ -109,6 +109,42 @@ TEST(Transport, IrradianceUnderASphericalLight) {
     }
 }
 
+TEST(Transport, LightSamplesOfGrazingLightsAreNotShadowedByTheLightItself) {
+    // A large mesh floor (its offsets scale with its extent) lit by a rectangle that it
+    // sees at a grazing angle: a shadow ray aimed along the sampled direction from the
+    // offset origin meets the light's plane just before the sampled point, so light
+    // samples were blocked by the light itself. The radiance at the point below the
+    // camera is rho / pi times the irradiance, integrated here over the rectangle.
+    const double rho = 0.5, Le = 50, h = 20;
+    std::string yaml = R"(
+version: 1
+image: {width: 5, height: 5}
+camera: {position: [0, 50, 0], look_at: [0, 0, 0], up: [0, 0, -1], fov: 0.2}
+render: {integrator: path, samples: 4096, max_depth: 0, strategy: STRATEGY}
+objects:
+  - {type: mesh, positions: [[-1000, 0, -1000], [1000, 0, -1000], [1000, 0, 1000], [-1000, 0, 1000]],
+     indices: [[0, 3, 2, 1]], material: {type: diffuse, reflectance: 0.5}}
+  - {type: rectangle, corner: [150, 20, -50], u: [100, 0, 0], v: [0, 0, 100],
+     material: {type: diffuse, reflectance: 0, emission: 50}}
+)";
+    double E = 0;
+    const int n = 400;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            double x = 150 + 100 * (i + 0.5) / n, z = -50 + 100 * (j + 0.5) / n;
+            double d2 = x * x + h * h + z * z;
+            E += Le * (h / std::sqrt(d2)) * (h / std::sqrt(d2)) / d2 * (100.0 / n) *
+                 (100.0 / n);
+        }
+    double expect = rho / kPi * E;
+    for (const char* strategy : {"light", "mis"}) {
+        std::string y = yaml;
+        y.replace(y.find("STRATEGY"), 8, strategy);
+        EXPECT_NEAR(region_mean(render_yaml(y), 0, 0, 5, 5), expect, 0.01 * expect)
+            << strategy;
+    }
+}
+
 TEST(Transport, DiffusePlaneUnderAUniformSky) {
     // Radiance rho * L from the upper hemisphere alone (the plane hides the lower).
     std::string yaml = R"(

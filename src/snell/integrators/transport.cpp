@@ -71,12 +71,20 @@ Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, dou
     Vector3 ns(v.bsdf.frame().z);
     Color f = v.bsdf.f(wo, li->wi) * absdot(li->wi, ns);
     if (f.is_black()) return {};
-    // The shadow ray stops just short of the light's surface.
+    // The shadow ray: from the offset origin to the light's point itself (pbrt's
+    // SpawnRayTo), stopping just short of the light's surface. Aiming along wi from the
+    // offset origin instead would meet the light's plane before that point, and every
+    // grazing light sample would shadow itself.
     Ray shadow = spawn(isect, li->wi, time);
+    double tmax = kInfinity;
+    if (!std::isinf(li->distance)) {
+        Vector3 d = li->p_light - shadow.origin;
+        double len = length(d);
+        if (!(len > 0)) return {};
+        shadow.direction = d / len;
+        tmax = len * (1 - 1e-9);
+    }
     ++counts.shadow;
-    double tmax = std::isinf(li->distance)
-                      ? kInfinity
-                      : length(li->p_light - shadow.origin) * (1 - 1e-9);
     if (scene_.occluded(shadow, 0, tmax)) return {};
     double p_light = chosen->pmf * li->pdf;
     if (chosen->light->is_delta() || strategy_ == Strategy::kLight)

@@ -164,6 +164,9 @@ std::optional<SampledLight> BvhLightSampler::sample(const LightSampleContext& ct
     u = clamp_u((u - p_inf) / (1 - p_inf));
     double pmf = 1 - p_inf;
     uint32_t n = 0;
+    // A child is chosen only with non-zero importance; a root that is a leaf is checked.
+    if (nodes_[0].leaf && nodes_[0].bounds.importance(ctx.p, ctx.n) <= 0)
+        return std::nullopt;
     while (!nodes_[n].leaf) {
         const Node &a = nodes_[n + 1], &b = nodes_[nodes_[n].child_or_light];
         double ia = a.bounds.importance(ctx.p, ctx.n),
@@ -180,7 +183,6 @@ std::optional<SampledLight> BvhLightSampler::sample(const LightSampleContext& ct
             u = clamp_u((u - pa) / (1 - pa));
         }
     }
-    if (nodes_[n].bounds.importance(ctx.p, ctx.n) <= 0) return std::nullopt;
     return SampledLight{lights_[nodes_[n].child_or_light], pmf};
 }
 

@@ -114,13 +114,15 @@ Point2 StratifiedSampler::get_2d() {
 // --- sobol ---
 
 void SobolSampler::start_pixel_sample(Pixel p, uint64_t index) {
-    pixel_ = p;
+    pixel_hash_ = hash_values({seed_, pixel_key(p)});
     index_ = static_cast<uint32_t>(index);
     dim_ = 0;
 }
 
 Point2 SobolSampler::get_2d() {
-    uint64_t h = hash_values({seed_, pixel_key(pixel_), uint64_t(dim_++)});
+    // Three independent 32-bit seeds for this (pixel, dimension): the index shuffle and
+    // the two coordinates' scrambles.
+    uint64_t h = mix64(pixel_hash_ + 0x9E3779B97F4A7C15ull * uint64_t(++dim_));
     uint32_t i = sobol::owen_scramble(index_, static_cast<uint32_t>(h));
     uint32_t x = sobol::owen_scramble(sobol::dim0(i), static_cast<uint32_t>(h >> 32));
     uint32_t y = sobol::owen_scramble(sobol::dim1(i), static_cast<uint32_t>(mix64(h)));
@@ -128,7 +130,7 @@ Point2 SobolSampler::get_2d() {
 }
 
 double SobolSampler::get_1d() {
-    uint64_t h = hash_values({seed_, pixel_key(pixel_), uint64_t(dim_++)});
+    uint64_t h = mix64(pixel_hash_ + 0x9E3779B97F4A7C15ull * uint64_t(++dim_));
     uint32_t i = sobol::owen_scramble(index_, static_cast<uint32_t>(h));
     return sobol::to_unit(sobol::owen_scramble(sobol::dim0(i), uint32_t(h >> 32)));
 }

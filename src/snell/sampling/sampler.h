@@ -103,7 +103,7 @@ class SobolSampler final : public Sampler {
     Point2 get_2d() override;
 
   private:
-    Pixel pixel_;
+    uint64_t pixel_hash_ = 0;
     uint32_t index_ = 0;
     int dim_ = 0;
 };

@@ -21,18 +21,25 @@ inline uint32_t reverse_bits(uint32_t x) {
 inline uint32_t dim0(uint32_t index) { return reverse_bits(index); }
 
 // Dimension 1: generator matrix from the primitive polynomial x + 1 (direction numbers
-// v_k = v_{k-1} ^ (v_{k-1} >> 1), v_1 = 2^31), i.e. Pascal's triangle mod 2.
+// v_k = v_{k-1} ^ (v_{k-1} >> 1), v_1 = 2^31), i.e. Pascal's triangle mod 2; applied a
+// byte at a time through tables of the XORs of every subset of eight columns.
 inline uint32_t dim1(uint32_t index) {
-    static constexpr std::array<uint32_t, 32> v = [] {
-        std::array<uint32_t, 32> d{};
-        d[0] = 1u << 31;
-        for (int k = 1; k < 32; ++k) d[k] = d[k - 1] ^ (d[k - 1] >> 1);
-        return d;
+    static constexpr std::array<std::array<uint32_t, 256>, 4> table = [] {
+        std::array<uint32_t, 32> v{};
+        v[0] = 1u << 31;
+        for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+        std::array<std::array<uint32_t, 256>, 4> t{};
+        for (int byte = 0; byte < 4; ++byte)
+            for (int b = 0; b < 256; ++b) {
+                uint32_t x = 0;
+                for (int k = 0; k < 8; ++k)
+                    if (b & (1 << k)) x ^= v[byte * 8 + k];
+                t[byte][b] = x;
+            }
+        return t;
     }();
-    uint32_t x = 0;
-    for (int k = 0; index != 0; ++k, index >>= 1)
-        if (index & 1) x ^= v[k];
-    return x;
+    return table[0][index & 255] ^ table[1][(index >> 8) & 255] ^
+           table[2][(index >> 16) & 255] ^ table[3][index >> 24];
 }
 
 // A random permutation of the binary fractions that keeps every aligned dyadic interval
