@@ -31,7 +31,7 @@ void TransportIntegrator::make_vertex(const Ray& ray, const ShapeHit& hit,
         behind.remove(isect.object_key);
         ctx.exterior_ior = behind.ior();
     }
-    v->bsdf = make_bsdf(m, isect, ctx);
+    make_bsdf(m, isect, ctx, &v->bsdf);
 }
 
 void TransportIntegrator::cross(const Vertex& v, MediumStack* media) const {

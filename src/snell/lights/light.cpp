@@ -63,24 +63,36 @@ Vector3 rotate_about(const Vector3& v, const Vector3& axis, double angle) {
 
 // --- light bounds (pbrt-v4's LightBounds and DirectionCone) ---
 
+void LightBounds::prepare() {
+    center_ = bounds.centroid();
+    radius2_ = length_squared(bounds.diagonal()) / 4;
+    sin_theta_o_ = safe_sqrt(1 - cos_theta_o * cos_theta_o);
+}
+
 double LightBounds::importance(const Point3& p, const Normal3& n) const {
-    Point3 pc = bounds.centroid();
-    double d2 = length_squared(p - pc);
-    double half = length(bounds.diagonal()) / 2;
-    d2 = std::max(d2, half * half);  // inside or near the box: no singularity
+    if (radius2_ < 0) {
+        LightBounds b = *this;
+        b.prepare();
+        return b.importance(p, n);
+    }
+    const Point3& pc = center_;
+    double dc2 = length_squared(p - pc);
+    double d2 = std::max(dc2, radius2_);  // inside or near the box: no singularity
     if (!(d2 > 0)) d2 = 1e-30;
     Vector3 wi = p - pc;
-    double l = length(wi);
+    double l = std::sqrt(dc2);
     wi = l > 0 ? wi / l : Vector3(0, 0, 1);
     double cos_w = dot(w, wi);
     if (two_sided) cos_w = std::abs(cos_w);
     double sin_w = safe_sqrt(1 - cos_w * cos_w);
     // The cone of directions the box subtends from p.
-    double cos_b = -1;
-    double r2 = half * half, dc2 = length_squared(p - pc);
-    if (dc2 > r2) cos_b = safe_sqrt(1 - r2 / dc2);
-    double sin_b = safe_sqrt(1 - cos_b * cos_b);
-    double sin_o = safe_sqrt(1 - cos_theta_o * cos_theta_o);
+    double cos_b = -1, sin_b = 0;
+    if (dc2 > radius2_) {
+        double s2 = radius2_ / dc2;
+        cos_b = safe_sqrt(1 - s2);
+        sin_b = std::sqrt(s2);
+    }
+    double sin_o = sin_theta_o_;
     double cos_x = cos_sub_clamped(sin_w, cos_w, sin_o, cos_theta_o);
     double sin_x = sin_sub_clamped(sin_w, cos_w, sin_o, cos_theta_o);
     double cos_p = cos_sub_clamped(sin_x, cos_x, sin_b, cos_b);

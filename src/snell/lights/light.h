@@ -67,6 +67,11 @@ struct LightBounds {
     bool two_sided = false;
     // An estimate of the light's contribution at p (normal n, zero in a medium).
     double importance(const Point3& p, const Normal3& n) const;
+    // Caches the bounds' centre and radius and the cone's sine, which importance()
+    // otherwise recomputes each call.
+    void prepare();
+    Point3 center_;
+    double radius2_ = -1, sin_theta_o_ = 0;
 };
 LightBounds unite(const LightBounds& a, const LightBounds& b);
 

@@ -72,6 +72,7 @@ uint32_t BvhLightSampler::build(std::vector<std::pair<uint32_t, LightBounds>>& i
         // uniting their bounds; this needs 2^63 lights).
         LightBounds b = items[begin].second;
         for (size_t i = begin + 1; i < end; ++i) b = unite(b, items[i].second);
+        b.prepare();
         nodes_.push_back({b, items[begin].first, true});
         trail_[items[begin].first] = trail;
         in_tree_[items[begin].first] = 1;
@@ -147,6 +148,7 @@ uint32_t BvhLightSampler::build(std::vector<std::pair<uint32_t, LightBounds>>& i
     uint32_t second = build(items, mid, end, trail | (uint64_t(1) << depth), depth + 1);
     nodes_[me].child_or_light = second;
     nodes_[me].bounds = unite(nodes_[me + 1].bounds, nodes_[second].bounds);
+    nodes_[me].bounds.prepare();
     return me;
 }
 

@@ -124,7 +124,7 @@ Point2 SobolSampler::get_2d() {
     // the two coordinates' scrambles.
     uint64_t h = mix64(pixel_hash_ + 0x9E3779B97F4A7C15ull * uint64_t(++dim_));
     uint32_t i = sobol::owen_scramble(index_, static_cast<uint32_t>(h));
-    uint32_t x = sobol::owen_scramble(sobol::dim0(i), static_cast<uint32_t>(h >> 32));
+    uint32_t x = sobol::scrambled_dim0(i, static_cast<uint32_t>(h >> 32));
     uint32_t y = sobol::owen_scramble(sobol::dim1(i), static_cast<uint32_t>(mix64(h)));
     return {sobol::to_unit(x), sobol::to_unit(y)};
 }
@@ -132,7 +132,7 @@ Point2 SobolSampler::get_2d() {
 double SobolSampler::get_1d() {
     uint64_t h = mix64(pixel_hash_ + 0x9E3779B97F4A7C15ull * uint64_t(++dim_));
     uint32_t i = sobol::owen_scramble(index_, static_cast<uint32_t>(h));
-    return sobol::to_unit(sobol::owen_scramble(sobol::dim0(i), uint32_t(h >> 32)));
+    return sobol::to_unit(sobol::scrambled_dim0(i, uint32_t(h >> 32)));
 }
 
 // --- jittered (the chapter's pixel grid) ---

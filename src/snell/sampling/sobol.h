@@ -13,8 +13,7 @@ inline uint32_t reverse_bits(uint32_t x) {
     x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
     x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
     x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
-    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
-    return (x >> 16) | (x << 16);
+    return __builtin_bswap32(x);
 }
 
 // Dimension 0 is the van der Corput radical inverse: the index's bits reversed.
@@ -42,16 +41,26 @@ inline uint32_t dim1(uint32_t index) {
            table[2][(index >> 16) & 255] ^ table[3][index >> 24];
 }
 
-// A random permutation of the binary fractions that keeps every aligned dyadic interval
-// an aligned dyadic interval (a nested uniform scramble), chosen by `seed`.
-inline uint32_t owen_scramble(uint32_t x, uint32_t seed) {
-    x = reverse_bits(x);
+// Laine and Karras's permutation of bit-reversed values: each bit flipped by a hash of
+// the bits before it (the lower ones, here), with Burley's constants.
+inline uint32_t laine_karras(uint32_t x, uint32_t seed) {
     x += seed;
     x ^= x * 0x6c50b47cu;
     x ^= x * 0xb82f1e52u;
     x ^= x * 0xc7afe638u;
     x ^= x * 0x8d22f6e6u;
-    return reverse_bits(x);
+    return x;
+}
+
+// A random permutation of the binary fractions that keeps every aligned dyadic interval
+// an aligned dyadic interval (a nested uniform scramble), chosen by `seed`.
+inline uint32_t owen_scramble(uint32_t x, uint32_t seed) {
+    return reverse_bits(laine_karras(reverse_bits(x), seed));
+}
+
+// owen_scramble(dim0(i), seed), with the two reversals of dim0 cancelled.
+inline uint32_t scrambled_dim0(uint32_t i, uint32_t seed) {
+    return reverse_bits(laine_karras(i, seed));
 }
 
 inline double to_unit(uint32_t x) { return x * 0x1p-32; }

@@ -20,6 +20,12 @@ class Bsdf {
     Bsdf() = default;
     // `shading`: the frame of the shading normal; `ng`: the geometric normal (unit).
     Bsdf(const Frame& shading, const Normal3& ng) : frame_(shading), ng_(ng) {}
+    // Empties the BSDF for another point (the lobes' storage is reused untouched).
+    void reset(const Frame& shading, const Normal3& ng) {
+        frame_ = shading;
+        ng_ = ng;
+        n_ = 0;
+    }
 
     // Adds weight * lobe; lobes beyond kMaxLobes are dropped (the weight goes nowhere).
     void add(const Lobe& lobe, const Color& weight);
@@ -60,7 +66,7 @@ class Bsdf {
 
     Frame frame_;
     Normal3 ng_;
-    std::array<Component, kMaxLobes> c_{};
+    Component c_[kMaxLobes];  // the first n_ are set; no per-point zeroing
     int n_ = 0;
 };
 

@@ -56,14 +56,20 @@ Color Material::emitted(const IsectPoint& isect, const Vector3& w) const {
     return emission->evaluate(isect);
 }
 
-Bsdf make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext& ctx) {
+void make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext& ctx,
+               Bsdf* bsdf) {
     Normal3 n = isect.normal;
     if (m.bump)
         n = bumped_normal(m.bump, isect);
     else if (m.normal_map)
         n = mapped_normal(*m.normal_map, isect);
-    Bsdf bsdf(Frame::from_z_tangent(Vector3(n), isect.dpdu), isect.geometric_normal);
-    m.add_lobes(isect, ctx, Color(1), &bsdf);
+    bsdf->reset(Frame::from_z_tangent(Vector3(n), isect.dpdu), isect.geometric_normal);
+    m.add_lobes(isect, ctx, Color(1), bsdf);
+}
+
+Bsdf make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext& ctx) {
+    Bsdf bsdf;
+    make_bsdf(m, isect, ctx, &bsdf);
     return bsdf;
 }
 

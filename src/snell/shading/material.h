@@ -80,6 +80,9 @@ class Material {
 // The BSDF at a hit: the shading frame (from the shading normal and dpdu, perturbed by
 // the material's normal or bump map) and the material's lobes.
 Bsdf make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext& ctx);
+// The same, built in place (a BSDF holds its lobes inline, so this saves copying them).
+void make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext& ctx,
+               Bsdf* bsdf);
 
 // The chapter's material under the physically based integrators (the contract's
 // reading): Lambertian reflectance diffuse * color, a normalized Phong lobe specular *
