@@ -2,6 +2,7 @@
 // no output file touched by a failed run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -84,6 +85,77 @@ TEST(Cli, OverridesAndStats) {
     EXPECT_NE(log.find("rays: primary 64"), std::string::npos) << log;  // 8 * 4 * 2 spp
     EXPECT_NE(log.find("rays per second"), std::string::npos);
     EXPECT_NE(log.find("accelerator: none, build"), std::string::npos);
+}
+
+const char* kPathScene = R"(version: 1
+image: {width: 16, height: 12}
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+render: {integrator: path, samples: 4}
+lights: [{type: environment, color: 0.5}]
+objects: [{type: sphere, material: {type: diffuse, reflectance: [0.2, 0.4, 0.6]}}]
+)";
+
+TEST(Cli, ArbitraryOutputVariablesGoIntoTheExrOrBesideThePfm) {
+    std::string scene = write_file("aov.yaml", kPathScene);
+    std::string exr = test::temp_dir() + "/aov.exr", log;
+    ASSERT_EQ(test::run(snell_cmd("render " + scene + " -o " + exr +
+                                  " --aov albedo,normal,depth,variance --quiet"),
+                        &log),
+              0)
+        << log;
+    auto channels = exr_channels(exr);
+    for (const char* c : {"R", "G", "B", "albedo.R", "albedo.G", "albedo.B", "normal.X",
+                          "normal.Y", "normal.Z", "depth.Z", "variance.Y"})
+        EXPECT_NE(std::find(channels.begin(), channels.end(), c), channels.end()) << c;
+    // The sphere's centre: albedo its reflectance, normal toward the camera, depth 4.
+    Image albedo = read_exr_layer(exr, "albedo", {"R", "G", "B"});
+    Image normal = read_exr_layer(exr, "normal", {"X", "Y", "Z"});
+    Image depth = read_exr_layer(exr, "depth", {"Z"});
+    EXPECT_NEAR(albedo.at(8, 6).g, 0.4, 1e-6);
+    EXPECT_NEAR(normal.at(8, 6).b, 1, 0.05);
+    EXPECT_NEAR(depth.at(8, 6).r, 4, 0.05);
+    // PFM: one file per layer beside the image.
+    std::string pfm = test::temp_dir() + "/aov.pfm";
+    ASSERT_EQ(
+        test::run(snell_cmd("render " + scene + " -o " + pfm + " --aov depth --quiet"),
+                  &log),
+        0)
+        << log;
+    EXPECT_TRUE(fs::exists(test::temp_dir() + "/aov.depth.pfm"));
+    // PNG cannot hold them; an unknown name is refused.
+    EXPECT_EQ(test::run(snell_cmd("render " + scene + " -o x.png --aov depth"), &log), 2);
+    EXPECT_EQ(test::run(snell_cmd("render " + scene + " -o x.exr --aov colour"), &log),
+              2);
+    EXPECT_NE(log.find("colour"), std::string::npos) << log;
+}
+
+TEST(Cli, ATimeLimitRendersWholePassesUntilItPasses) {
+    std::string scene = write_file("timed.yaml", kPathScene);
+    std::string out = test::temp_dir() + "/timed.exr", log;
+    ASSERT_EQ(test::run(snell_cmd("render " + scene + " -o " + out +
+                                  " --time-limit 0.3 --samples 100000 --stats"),
+                        &log),
+              0)
+        << log;
+    // Passes of 1, 2, 4, 8, 16, 16, ... samples: the count is a sum of them.
+    auto at = log.find("samples: ");
+    ASSERT_NE(at, std::string::npos) << log;
+    long spp = std::stol(log.substr(at + 9));
+    EXPECT_GT(spp, 0);
+    EXPECT_LT(spp, 100000);
+    EXPECT_TRUE(spp < 31 ? (spp & (spp + 1)) == 0 : (spp - 31) % 16 == 0) << spp;
+    // The image is the one --samples gives for that count, bit for bit.
+    std::string exact = test::temp_dir() + "/exact.exr";
+    ASSERT_EQ(test::run(snell_cmd("render " + scene + " -o " + exact +
+                                  " --quiet --samples " + std::to_string(spp)),
+                        &log),
+              0);
+    EXPECT_EQ(test::max_difference(read_image(out), read_image(exact)), 0);
+    // The chapter's jittered sampler cannot be split into passes: a clear refusal.
+    std::string whitted = write_file("timed_whitted.yaml", kScene);
+    EXPECT_EQ(
+        test::run(snell_cmd("render " + whitted + " -o x.png --time-limit 1"), &log), 2);
+    EXPECT_NE(log.find("jittered"), std::string::npos) << log;
 }
 
 TEST(Cli, DefaultOutputIsTheScenesName) {

@@ -240,6 +240,28 @@ TEST(Transport, MisConvergesWithTheLowestError) {
     EXPECT_LT(err[0], err[2]);
 }
 
+TEST(Transport, MotionBlurAveragesOverTheShutter) {
+    // A bright bar 0.2 wide crossing 2 units of a black view during the shutter: a
+    // point on its path sees it for a tenth of the time.
+    std::string yaml = R"(
+version: 1
+image: {width: 41, height: 11}
+camera: {position: [0, 0, 10], look_at: [0, 0, 0], fov: 20, shutter: [0, 1]}
+render: {integrator: path, samples: 400, max_depth: 0}
+objects:
+  - {type: rectangle, corner: [-0.1, -1, 0], u: [0.2, 0, 0], v: [0, 2, 0],
+     material: {type: diffuse, reflectance: 0, emission: 5},
+     transform: [{translate: [-1, 0, 0]}], transform_end: [{translate: [1, 0, 0]}]}
+)";
+    Image im = render_yaml(yaml);
+    // The middle columns lie on the path; their mean is 5 * 0.2 / 2.
+    EXPECT_NEAR(region_mean(im, 16, 2, 25, 9), 0.5, 0.01);
+    // Without a shutter the bar stands at its start and the middle is dark.
+    std::string still = yaml;
+    still.replace(still.find(", shutter: [0, 1]"), 17, "");
+    EXPECT_EQ(region_mean(render_yaml(still), 16, 2, 25, 9), 0);
+}
+
 TEST(Transport, IdenticalOnEveryThreadCountAndEverySplit) {
     std::string yaml = R"(
 version: 1

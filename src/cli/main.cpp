@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
     render->add_option("--height", r.height, "image height in pixels")
         ->check(CLI::Range(1, snell::kMaxImageSide));
     render->add_option("--samples", r.samples, "samples per pixel")
-        ->check(CLI::Range(1, 1 << 16));
+        ->check(CLI::Range(1, 1 << 22));
     render->add_option("--threads", r.threads, "threads (0: all cores)")
         ->check(CLI::Range(0, 1024));
     render->add_option("--accel", r.accel, "accelerator")

@@ -45,6 +45,8 @@ class Shape {
     // Every point where the whole line o + t d meets this single-primitive shape, in
     // order (CSG needs them all). The default asks intersect() again past each point.
     virtual void surface_points(const Ray& ray, std::vector<ShapeHit>* out) const;
+    // Levels of instances a hit through this shape records (0: a plain shape).
+    virtual int instance_levels() const { return 0; }
     // Number of triangles (for statistics).
     virtual uint64_t triangle_count() const { return 0; }
     // For a triangle primitive: its vertices, so accelerators can flatten it and test it

@@ -121,6 +121,34 @@ void write_exr(const Image& film, const std::string& path,
     }
 }
 
+Image read_exr_channels(const std::string& path, const std::vector<std::string>& names) {
+    try {
+        Imf::InputFile file(path.c_str());
+        Imath::Box2i dw = file.header().dataWindow();
+        Image im;
+        im.width = dw.max.x - dw.min.x + 1;
+        im.height = dw.max.y - dw.min.y + 1;
+        std::vector<float> ch[3];
+        Imf::FrameBuffer fb;
+        for (size_t c = 0; c < names.size() && c < 3; ++c) {
+            ch[c].assign(size_t(im.width) * im.height, 0.f);
+            char* base = reinterpret_cast<char*>(ch[c].data()) -
+                         (dw.min.x + size_t(dw.min.y) * im.width) * sizeof(float);
+            fb.insert(names[c], Imf::Slice(Imf::FLOAT, base, sizeof(float),
+                                           sizeof(float) * im.width, 1, 1, 0.0));
+        }
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+        im.pixels.resize(size_t(im.width) * im.height);
+        for (size_t i = 0; i < im.pixels.size(); ++i)
+            im.pixels[i] = {ch[0].empty() ? 0 : ch[0][i], ch[1].empty() ? 0 : ch[1][i],
+                            ch[2].empty() ? 0 : ch[2][i]};
+        return im;
+    } catch (const std::exception& e) {
+        throw ImageError("cannot read '" + path + "': " + e.what());
+    }
+}
+
 Image read_exr(const std::string& path) {
     try {
         Imf::InputFile file(path.c_str());
@@ -167,6 +195,26 @@ void write_image_layer_pfm(const ImageLayer& l, const fs::path& target) {
 }
 
 }  // namespace
+
+std::vector<std::string> exr_channels(const std::string& path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        std::vector<std::string> out;
+        for (auto it = file.header().channels().begin();
+             it != file.header().channels().end(); ++it)
+            out.emplace_back(it.name());
+        return out;
+    } catch (const std::exception& e) {
+        throw ImageError("cannot read '" + path + "': " + e.what());
+    }
+}
+
+Image read_exr_layer(const std::string& path, const std::string& layer,
+                     const std::vector<std::string>& channels) {
+    std::vector<std::string> names;
+    for (const auto& c : channels) names.push_back(layer + "." + c);
+    return read_exr_channels(path, names);
+}
 
 void write_image(const Image& film, const std::string& path,
                  const std::vector<ImageLayer>& layers) {

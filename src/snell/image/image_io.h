@@ -29,6 +29,13 @@ void write_image(const Image& image, const std::string& path,
 // false: normal maps hold plain numbers). Throws ImageError.
 Image read_image(const std::string& path, bool srgb = true);
 
+// The channel names of an EXR file ("R", "G", "B", "albedo.R", ...). Throws ImageError.
+std::vector<std::string> exr_channels(const std::string& path);
+// One layer of an EXR (its channels "layer.X" in the order given, up to three; missing
+// ones read as 0). Throws ImageError.
+Image read_exr_layer(const std::string& path, const std::string& layer,
+                     const std::vector<std::string>& channels);
+
 // sRGB transfer functions (IEC 61966-2-1).
 double srgb_encode(double linear);
 double srgb_decode(double encoded);

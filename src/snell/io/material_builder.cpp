@@ -189,8 +189,7 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
                         : std::string(k) == "transmission" ? trans
                                                            : rough)
                            .average();
-            if (v < 0 || v > 1)
-                p.fail(k, std::string(k) + ": expected a number in [0, 1]");
+            if (v < 0 || v > 1) p.fail(k, "expected a number in [0, 1]");
         }
         m = std::make_shared<PrincipledMaterial>(base, metallic, rough, trans, ior);
         double mt = metallic.average(), tr = trans.average(), a = rough.average();

@@ -132,11 +132,21 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
     Params q(src, node, type);
     q.has("type");
     std::string name = q.string("name", "");
+    YAML::Node tnode = q.get("transform"), tend = q.get("transform_end"),
+               keys = q.get("keyframes");
+    bool rebuilding = moving_node_ && moving_node_->is(node);
+    if ((tend.IsDefined() || keys.IsDefined()) && !rebuilding) {
+        build_moving(q, parent, inherited, depth);
+        return;
+    }
     const Material* mat =
         q.has("material") ? material(src, q.get("material")) : inherited;
     Transform xf = parent;
-    if (YAML::Node t = q.get("transform"); t.IsDefined())
-        xf = parent * read_transform(src, t);
+    if (rebuilding) {
+        moving_node_ = nullptr;  // the object in its own frame; the motion is above it
+    } else if (tnode.IsDefined()) {
+        xf = parent * read_transform(src, tnode);
+    }
 
     std::unique_ptr<Shape> shape;
     if (type == "sphere") {
@@ -358,6 +368,65 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         shape->name = name;
         add(std::move(shape));
     }
+}
+
+void ObjectBuilder::build_moving(Params& q, const Transform& parent,
+                                 const Material* inherited, int depth) {
+    const Source& src = q.source();
+    YAML::Node tnode = q.get("transform"), tend = q.get("transform_end"),
+               keys = q.get("keyframes");
+    if (in_csg_)
+        q.fail(tend.IsDefined() ? "transform_end" : "keyframes",
+               "a CSG child cannot move (move the whole CSG object instead)");
+    std::vector<AnimatedTransform::Keyframe> frames;
+    if (keys.IsDefined()) {
+        if (tend.IsDefined() || tnode.IsDefined())
+            q.fail("keyframes",
+                   "give either 'keyframes' or 'transform' and "
+                   "'transform_end', not both");
+        if (!keys.IsSequence() || keys.size() == 0)
+            fail_at(src, keys,
+                    "keyframes: expected a list of {time, transform}, found " +
+                        describe(keys));
+        for (const YAML::Node& k : keys) {
+            Params kp(src, k, "keyframe");
+            double t = kp.number("time");
+            YAML::Node kt = kp.get("transform");
+            Transform x = kt.IsDefined() ? read_transform(src, kt) : Transform();
+            kp.finish();
+            if (!frames.empty() && !(t > frames.back().time))
+                fail_at(src, k, "keyframes: the times must increase");
+            frames.push_back({t, x});
+        }
+    } else {
+        // transform at the shutter's opening, transform_end at its closing.
+        const CameraDesc& cam = scene_->camera_desc;
+        Transform start = tnode.IsDefined() ? read_transform(src, tnode) : Transform();
+        Transform end = read_transform(src, tend);
+        frames.push_back({cam.shutter_open, start});
+        if (cam.shutter_close > cam.shutter_open)
+            frames.push_back({cam.shutter_close, end});
+    }
+    if (instance_depth_ >= kMaxInstanceDepth)
+        q.fail("the moving object is nested too deeply in groups and instances");
+    // The object itself, in its own frame, into a prototype that the motion places.
+    auto* outer = target_;
+    std::vector<std::unique_ptr<Shape>> inner;
+    target_ = &inner;
+    moving_node_ = &q.node();
+    ++instance_depth_;
+    build_object(src, q.node(), Transform(), inherited, depth + 1);
+    --instance_depth_;
+    moving_node_ = nullptr;
+    target_ = outer;
+    if (inner.empty()) return;
+    auto proto = std::make_shared<Prototype>(std::move(inner));
+    scene_->prototypes.push_back(proto);
+    auto shape = std::make_unique<MovingInstance>(proto, parent,
+                                                  AnimatedTransform(std::move(frames)));
+    shape->material = inherited;
+    shape->name = q.string("name", "");
+    add(std::move(shape));
 }
 
 void ObjectBuilder::add(std::unique_ptr<Shape> shape) {

@@ -56,6 +56,8 @@ class ObjectBuilder {
     std::shared_ptr<const Image> load_image(const Source& src, const YAML::Node& where,
                                             const std::string& file, bool srgb);
     Transform read_transform(const Source& src, const YAML::Node& node);
+    void build_moving(Params& q, const Transform& parent, const Material* inherited,
+                      int depth);
     void build_mesh(Params& p, const Transform& xf, const Material* mat,
                     bool explicit_material);
     void mtl_materials(const Source& src, const YAML::Node& where, const std::string& dir,
@@ -74,6 +76,9 @@ class ObjectBuilder {
     std::vector<std::unique_ptr<Shape>>* target_ = nullptr;  // null: the scene itself
     bool in_csg_ = false;                                    // building a CSG child
     int instance_depth_ = 0;  // prototypes enclosing the object being built
+    // A moving object is built twice: as the moving instance, then itself, in its own
+    // frame, inside it; this is the node of the second build.
+    const YAML::Node* moving_node_ = nullptr;
     std::map<std::pair<std::string, const Material*>, std::shared_ptr<Prototype>>
         prototypes_;
 };

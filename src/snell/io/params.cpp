@@ -107,6 +107,19 @@ Params::Params(const Source& src, const YAML::Node& node, std::string what)
     : src_(src), node_(node), what_(std::move(what)) {
     if (!node.IsMap())
         fail_at(src, node, what_ + ": expected a mapping, found " + describe(node));
+    // YAML forbids a key twice in one mapping, but yaml-cpp keeps the first silently.
+    std::vector<std::pair<std::string, YAML::Mark>> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+        if (!it->first.IsScalar()) continue;
+        const std::string& k = it->first.Scalar();
+        for (const auto& [name, mark] : seen)
+            if (name == k)
+                fail_at(src, it->first,
+                        what_ + ": the key '" + k + "' appears twice (first at line " +
+                            std::to_string(mark.line + 1) + ", column " +
+                            std::to_string(mark.column + 1) + ")");
+        seen.emplace_back(k, it->first.Mark());
+    }
 }
 
 bool Params::has(const std::string& key) {

@@ -170,7 +170,7 @@ class Loader {
             o.accelerator = p.choice("accelerator", o.accelerator, accels);
             o.background = p.color("background", o.background);
             o.ambient = p.color("ambient", o.ambient);
-            o.samples = static_cast<int>(p.integer("samples", o.samples, 1, 1 << 16));
+            o.samples = static_cast<int>(p.integer("samples", o.samples, 1, 1 << 22));
             o.seed =
                 static_cast<uint64_t>(p.integer("seed", static_cast<long long>(o.seed), 0,
                                                 std::numeric_limits<long long>::max()));

@@ -220,6 +220,81 @@ TEST(SceneLoader, NotYetImplementedIntegratorsSaySo) {
     expect_error(kHead + "render: {integrator: bdpt}\n", 3, 22, {"not available yet"});
 }
 
+TEST(SceneLoader, PhysicallyBasedKeysAreChecked) {
+    const std::string path = kHead + "render: {integrator: path}\n";
+    expect_error(path +
+                     "objects: [{type: sphere, material: {type: conductor, roughness: "
+                     "-0.1}}]\n",
+                 4, 65, {"roughness", ">= 0"});
+    expect_error(
+        path + "objects: [{type: sphere, material: {type: dielectric, ior: 0.8}}]\n", 4,
+        60, {"index of refraction >= 1", "0.8"});
+    expect_error(
+        path + "objects: [{type: sphere, material: {type: plastic, ior: 0.5}}]\n", 4, 57,
+        {"index of refraction >= 1"});
+    expect_error(
+        path + "objects: [{type: sphere, material: {type: conductor, metal: Pt}}]\n", 4,
+        61, {"expected one of", "Au"});
+    expect_error(path + "objects: [{type: sphere, material: {type: difuse}}]\n", 4, 43,
+                 {"did you mean 'diffuse'"});
+    expect_error(path +
+                     "objects: [{type: sphere, material: {type: principled, metallic: "
+                     "2}}]\n",
+                 4, 65, {"metallic", "[0, 1]"});
+    expect_error(
+        path + "objects: [{type: sphere, material: {type: mix, materials: [a]}}]\n", 4,
+        59, {"two material names"});
+    expect_error(path + "materials: {a: {type: mix, materials: [a, a]}}\n", 4, 40,
+                 {"material loop"});
+    expect_error(path + "lights: [{type: environment, file: missing.exr}]\n", 4, 36,
+                 {"environment.file", "missing.exr"});
+    expect_error(kHead + "render: {integrator: path, filter: sinc}\n", 3, 36,
+                 {"expected one of", "mitchell"});
+    expect_error(kHead + "render: {sampler: halton}\n", 3, 19, {"sobol"});
+    expect_error(
+        "version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0], shutter: "
+        "[1, 0]}\n",
+        2, 60, {"closes before it opens"});
+    // A key given twice in one mapping: both places named.
+    expect_error(kHead + "camera: {fov: 40}\n", 3, 1,
+                 {"'camera' appears twice", "line 2, column 1"});
+    expect_error(kHead + "objects: [{type: sphere, radius: 1, radius: 2}]\n", 3, 37,
+                 {"'radius' appears twice", "column 26"});
+    // The chapter's attenuation has no place in light transport.
+    expect_error(path +
+                     "lights: [{type: point, position: [0, 1, 0], attenuation: [1, 0.1, "
+                     "0]}]\n",
+                 4, 58, {"attenuation", "inverse-square"});
+    // Under Whitted it still loads; asking for a path tracer later reports its place.
+    auto s = test::scene_from(kHead +
+                              "lights: [{type: point, position: [0, 1, 0], attenuation: "
+                              "[1, 0.1, 0]}]\nobjects: [{type: sphere}]\n");
+    s->options.integrator = "path";
+    try {
+        s->prepare();
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("test.yaml:3:58: error: attenuation"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(SceneLoader, MovingObjectsAreChecked) {
+    expect_error(
+        kHead + "objects: [{type: sphere, keyframes: [{time: 1}, {time: 0.5}]}]\n", 3, 49,
+        {"times must increase"});
+    expect_error(kHead + "objects: [{type: sphere, keyframes: 3}]\n", 3, 37,
+                 {"list of {time, transform}"});
+    expect_error(kHead +
+                     "objects: [{type: union, children: [{type: sphere, transform_end: "
+                     "[{translate: [1, 0, 0]}]}]}]\n",
+                 3, 66, {"CSG child cannot move"});
+    auto s = test::scene_from(
+        kHead + "objects: [{type: sphere, transform_end: [{translate: [1, 0, 0]}]}]\n");
+    EXPECT_EQ(std::string(s->shapes()[0]->type_name()), "moving instance");
+}
+
 TEST(SceneLoader, GroupsComposeTransformsAndInheritMaterials) {
     auto s = test::scene_from(kHead + R"(
 materials: {red: {color: [1, 0, 0]}, blue: {color: [0, 0, 1]}}

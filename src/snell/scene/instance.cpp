@@ -46,8 +46,7 @@ Prototype::Prototype(std::vector<std::unique_ptr<Shape>> shapes)
         s->id = static_cast<uint32_t>(i);
         ptrs_.push_back(s);
         triangles_ += s->triangle_count();
-        if (auto* inst = dynamic_cast<const Instance*>(s))
-            levels_ = std::max(levels_, 1 + inst->prototype().levels());
+        levels_ = std::max(levels_, 1 + s->instance_levels());
         for (uint32_t p = 0; p < s->primitive_count(); ++p) {
             Bounds3 b = s->bounds(p);
             if (!b.is_finite()) {
@@ -194,6 +193,47 @@ void Instance::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) cons
     isect->geometric_normal = normalize(world_from_local_(isect->geometric_normal));
     isect->dpdu = world_from_local_(isect->dpdu);
     isect->dpdv = world_from_local_(isect->dpdv);
+    isect->object_key = mix64(isect->object_key * 0x9E3779B97F4A7C15ull + id + 1);
+    isect->shape = id;
+    isect->prim = 0;
+    Bounds3 b = world_bounds_;
+    isect->error = kOffsetScale * (max_abs_component(isect->point) +
+                                   (b.is_finite() ? length(b.diagonal()) : 0));
+}
+
+MovingInstance::MovingInstance(std::shared_ptr<const Prototype> proto,
+                               const Transform& parent, AnimatedTransform motion)
+    : proto_(std::move(proto)), parent_(parent), motion_(std::move(motion)) {
+    if (!proto_->bounded()) {
+        world_bounds_ = Bounds3({-kInfinity, -kInfinity, -kInfinity},
+                                {kInfinity, kInfinity, kInfinity});
+        return;
+    }
+    world_bounds_ = parent_(motion_.motion_bounds(proto_->bounds()));
+}
+
+bool MovingInstance::intersect(const Ray& ray, uint32_t, Real tmin, Real tmax,
+                               ShapeHit* hit) const {
+    Ray local = world_from_local(ray.time).inverse()(ray);
+    local.origin_shape = local.skip_shape = kNoShape;
+    ShapeHit h;
+    if (!proto_->aggregate().intersect(local, tmin, tmax, &h)) return false;
+    hit->push(h);
+    return true;
+}
+
+void MovingInstance::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const {
+    Transform w = world_from_local(ray.time);
+    Ray local = w.inverse()(ray);
+    local.origin_shape = local.skip_shape = kNoShape;
+    ShapeHit h = hit.below();
+    proto_->shapes()[h.shape]->fill(local, h, isect);
+    isect->t = hit.t;
+    isect->point = w(isect->point);
+    isect->normal = normalize(w(isect->normal));
+    isect->geometric_normal = normalize(w(isect->geometric_normal));
+    isect->dpdu = w(isect->dpdu);
+    isect->dpdv = w(isect->dpdv);
     isect->object_key = mix64(isect->object_key * 0x9E3779B97F4A7C15ull + id + 1);
     isect->shape = id;
     isect->prim = 0;

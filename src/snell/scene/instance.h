@@ -12,6 +12,7 @@
 
 #include "snell/accel/aggregate.h"
 #include "snell/geometry/shape.h"
+#include "snell/math/animated_transform.h"
 
 namespace snell {
 
@@ -67,6 +68,7 @@ class Instance final : public Shape {
     uint64_t triangle_count() const override { return proto_->triangle_count(); }
     const Prototype& prototype() const { return *proto_; }
     const Transform& world_from_local() const { return world_from_local_; }
+    int instance_levels() const override { return proto_->levels(); }
 
   private:
     // The bounding-volume test of this instance's kind, counted.
@@ -79,6 +81,31 @@ class Instance final : public Shape {
     Point3 sphere_center_;
     Real sphere_radius_ = 0;
     std::array<Real, 7> slab_lo_{}, slab_hi_{};
+};
+
+// A prototype placed by a transform that moves over the shutter interval (motion blur):
+// each ray sees it where it is at the ray's time. The accelerator above holds the box of
+// everywhere it goes.
+class MovingInstance final : public Shape {
+  public:
+    MovingInstance(std::shared_ptr<const Prototype> proto, const Transform& parent,
+                   AnimatedTransform motion);
+    const char* type_name() const override { return "moving instance"; }
+    Bounds3 bounds(uint32_t) const override { return world_bounds_; }
+    bool intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax,
+                   ShapeHit* hit) const override;
+    void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const override;
+    uint64_t triangle_count() const override { return proto_->triangle_count(); }
+    int instance_levels() const override { return proto_->levels(); }
+    const Prototype& prototype() const { return *proto_; }
+    // The prototype's placement at time t.
+    Transform world_from_local(Real t) const { return parent_ * motion_.at(t); }
+
+  private:
+    std::shared_ptr<const Prototype> proto_;
+    Transform parent_;
+    AnimatedTransform motion_;
+    Bounds3 world_bounds_;
 };
 
 }  // namespace snell
