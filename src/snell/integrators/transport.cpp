@@ -69,8 +69,13 @@ Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, dou
     auto li = chosen->light->sample_li(ctx, u);
     if (!li || !(li->pdf > 0) || li->L.is_black()) return {};
     Vector3 ns(v.bsdf.frame().z);
-    Color f = v.bsdf.f(wo, li->wi) * absdot(li->wi, ns);
-    if (f.is_black()) return {};
+    double p_bsdf;
+    Color f = v.bsdf.eval(wo, li->wi, &p_bsdf, TransportMode::kRadiance, mis_lobes);
+    Color f_all = mis_lobes == SampleLobes::kAll ? f : v.bsdf.f(wo, li->wi);
+    double cos = absdot(li->wi, ns);
+    f_all *= cos;
+    f *= cos;
+    if (f_all.is_black()) return {};
     // The shadow ray: from the offset origin to the light's point itself (pbrt's
     // SpawnRayTo), stopping just short of the light's surface. Aiming along wi from the
     // offset origin instead would meet the light's plane before that point, and every
@@ -88,14 +93,11 @@ Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, dou
     if (scene_.occluded(shadow, 0, tmax)) return {};
     double p_light = chosen->pmf * li->pdf;
     if (chosen->light->is_delta() || strategy_ == Strategy::kLight)
-        return f * li->L / p_light;
-    // MIS (power heuristic) for the lobes BSDF sampling also covers.
-    double p_bsdf = v.bsdf.pdf(wo, li->wi, TransportMode::kRadiance, mis_lobes);
+        return f_all * li->L / p_light;
+    // MIS (power heuristic) for the lobes BSDF sampling also covers (f); the rest of the
+    // BSDF (f_all - f) only light samples reach.
     double w = power_heuristic(1, p_light, 1, p_bsdf);
-    if (mis_lobes == SampleLobes::kAll) return f * li->L * (w / p_light);
-    Color f_mis =
-        v.bsdf.f(wo, li->wi, TransportMode::kRadiance, mis_lobes) * absdot(li->wi, ns);
-    return ((f - f_mis) + f_mis * w) * li->L / p_light;
+    return ((f_all - f) + f * w) * li->L / p_light;
 }
 
 Color TransportIntegrator::emitted_hit(const Ray& ray, const ShapeHit& hit,

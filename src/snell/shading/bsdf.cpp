@@ -38,6 +38,12 @@ bool Bsdf::has_non_specular() const {
     return false;
 }
 
+int Bsdf::eligible_count(SampleLobes lobes) const {
+    int n = 0;
+    for (int i = 0; i < n_; ++i) n += eligible(c_[i].flags, lobes);
+    return n;
+}
+
 double Bsdf::select_total(SampleLobes lobes) const {
     double t = 0;
     for (int i = 0; i < n_; ++i)
@@ -109,6 +115,9 @@ std::optional<BsdfSample> Bsdf::sample(const Vector3& wo_w, double uc, Point2 u,
         // A delta lobe: no other lobe can produce this direction.
         s->f = s->f * c.weight;
         s->pdf *= pk;
+    } else if (pk == 1 && eligible_count(lobes) == 1) {
+        // The only lobe: its own value and density are the sum's.
+        s->f = s->f * c.weight;
     } else {
         // The whole sum and the mixture density at the sampled direction.
         Vector3 wi_world = to_world(wi);
@@ -118,6 +127,31 @@ std::optional<BsdfSample> Bsdf::sample(const Vector3& wo_w, double uc, Point2 u,
     }
     s->wi = to_world(wi);
     return s;
+}
+
+Color Bsdf::eval(const Vector3& wo_w, const Vector3& wi_w, double* pdf_out,
+                 TransportMode mode, SampleLobes lobes) const {
+    Vector3 wo = to_local(wo_w), wi = to_local(wi_w);
+    *pdf_out = 0;
+    if (wo.z == 0) return {};
+    double total = select_total(lobes);
+    Color r;
+    double p = 0;
+    for (int i = 0; i < n_; ++i) {
+        const Component& c = c_[i];
+        if (!eligible(c.flags, lobes)) continue;
+        if ((c.flags & (kBxdfDiffuse | kBxdfGlossy)) == 0) continue;
+        bool flip = two_sided(c.flags) && wo.z < 0;
+        Vector3 o = flip ? flip_z(wo) : wo, in = flip ? flip_z(wi) : wi;
+        std::visit(
+            [&](const auto& l) {
+                r += c.weight * l.f(o, in, mode);
+                if (total > 0) p += c.select / total * l.pdf(o, in, mode);
+            },
+            c.lobe);
+    }
+    *pdf_out = p;
+    return r;
 }
 
 Color Bsdf::albedo() const {

@@ -47,6 +47,10 @@ class Bsdf {
     std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
                                      TransportMode mode = TransportMode::kRadiance,
                                      SampleLobes lobes = SampleLobes::kAll) const;
+    // f and pdf together (one pass over the lobes): the value, and *pdf the density.
+    Color eval(const Vector3& wo, const Vector3& wi, double* pdf,
+               TransportMode mode = TransportMode::kRadiance,
+               SampleLobes lobes = SampleLobes::kAll) const;
     // The density with which sample() returns wi (no delta lobes).
     double pdf(const Vector3& wo, const Vector3& wi,
                TransportMode mode = TransportMode::kRadiance,
@@ -63,6 +67,7 @@ class Bsdf {
         uint32_t flags;
     };
     double select_total(SampleLobes lobes) const;
+    int eligible_count(SampleLobes lobes) const;
 
     Frame frame_;
     Normal3 ng_;
