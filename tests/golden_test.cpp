@@ -2,7 +2,8 @@
 // reference in tests/golden/ (made by scripts/update-golden.sh, checked by eye). The
 // analytic tests prove correctness; these catch unintended change anywhere.
 // Tolerance: at most 1% of pixels may differ by more than 2 of 255 sRGB steps (glass
-// seen at grazing angles is chaotic), and no more than 0.1% by more than 32.
+// seen at grazing angles is chaotic), and no more than 0.1% by more than 32. Scenes
+// render at most 16 samples per pixel here and in the script.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -18,6 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kGoldenWidth = 160;
+constexpr int kGoldenSamples = 16;
 
 TEST(Golden, EveryExampleSceneMatchesItsReference) {
     int scenes = 0;
@@ -34,6 +36,9 @@ TEST(Golden, EveryExampleSceneMatchesItsReference) {
             h = kGoldenWidth * scene->options.height / scene->options.width;
         scene->options.width = w;
         scene->options.height = h;
+        // Path-traced scenes at a few samples: the image is deterministic, so this
+        // catches change as surely as a converged one, at a fraction of the time.
+        scene->options.samples = std::min(scene->options.samples, kGoldenSamples);
         Image f = test::render_scene(*scene);
         Image ref = read_image(golden);
         ASSERT_EQ(ref.width, w);
