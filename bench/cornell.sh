@@ -5,8 +5,10 @@
 # (default "256 512"): Cycles and snell at SPP samples (default 64), 8 bounces, 2
 # threads, box filter, no denoising, no clamping: wall time and samples per second of
 # each (Cycles' own sampling time, from its log; snell's render time); then the means
-# and RMSE of both against a Cycles reference of REF_SPP samples (default 1024), and
-# snell's RMSE when it gets the time Cycles took (--time-limit). Prints a Markdown table.
+# of both against a Cycles reference of REF_SPP samples (default 1024), the RMSE of each
+# against its own renderer's reference (its noise: two renderers' images also differ by
+# how they triangulate the box's non-planar quads) and against Cycles', and snell's RMSE
+# when it gets the time Cycles took (--time-limit). Prints a Markdown table.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mesh_dir=${1:?usage: bench/cornell.sh MESH_DIR [SIZES] [SPP] [REF_SPP]}
@@ -40,11 +42,13 @@ snell_time() {  # size samples out.exr [extra args] -> seconds
   "$snell" render scenes/cornell.yaml --width "$1" --height "$1" --samples "$2" --threads 2 \
     -o "$3" "${@:4}" 2>&1 | sed -n 's/.* in \([0-9.]*\) s on.*/\1/p'
 }
-echo "| size | spp | Cycles s | snell s | Cycles samples/s | snell samples/s | snell/Cycles | mean vs ref (R G B), snell | mean vs ref, Cycles | RMSE snell | RMSE Cycles | RMSE snell at Cycles' time |"
+echo "| size | spp | Cycles s | snell s | Cycles samples/s | snell samples/s | snell/Cycles | snell's mean vs Cycles' reference (R G B) | Cycles' mean vs its reference | RMSE snell (own ref; Cycles' ref) | RMSE Cycles (own ref) | RMSE snell at Cycles' time (own ref) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 for size in $sizes; do
   ref="$out/ref_$size.exr"
+  sref="$out/sref_$size.exr"
   if [ ! -f "$ref" ]; then cycles "$size" "$ref_spp" 2 7 "$ref" > /dev/null; fi
+  if [ ! -f "$sref" ]; then snell_time "$size" "$ref_spp" "$sref" --seed 99 > /dev/null; fi
   # Interleaved: Cycles, snell, Cycles, snell; the medians of two are their means.
   c1=$(cycles "$size" "$spp" 2 1 "$out/c_$size.exr"); s1=$(snell_time "$size" "$spp" "$out/s_$size.exr")
   c2=$(cycles "$size" "$spp" 2 1 "$out/c_$size.exr"); s2=$(snell_time "$size" "$spp" "$out/s_$size.exr")
@@ -54,9 +58,9 @@ for size in $sizes; do
     --samples 1000000 --threads 2 -o "$out/st_$size.exr" --quiet
   sm=$("$stat" "$out/s_$size.exr" "$ref" | sed -n 's/relative mean difference //p')
   cm=$("$stat" "$out/c_$size.exr" "$ref" | sed -n 's/relative mean difference //p')
-  sr=$("$stat" "$out/s_$size.exr" "$ref" | sed -n 's/rmse //p')
+  sr="$("$stat" "$out/s_$size.exr" "$sref" | sed -n 's/rmse //p'); $("$stat" "$out/s_$size.exr" "$ref" | sed -n 's/rmse //p')"
   cr=$("$stat" "$out/c_$size.exr" "$ref" | sed -n 's/rmse //p')
-  tr=$("$stat" "$out/st_$size.exr" "$ref" | sed -n 's/rmse //p')
+  tr=$("$stat" "$out/st_$size.exr" "$sref" | sed -n 's/rmse //p')
   python3 - "$size" "$spp" "$ct" "$st" "$px" "$sm" "$cm" "$sr" "$cr" "$tr" <<'PY'
 import sys
 size, spp, ct, st, px, sm, cm, sr, cr, tr = sys.argv[1:]

@@ -136,6 +136,8 @@ TEST(Render, EveryExampleSceneIsIdenticalUnderEveryAccelerator) {
             auto scene = load_scene_file(entry.path().string());
             scene->options.width = 64;
             scene->options.height = 40;
+            // Path-traced scenes at a few samples: the same numbers under each structure.
+            scene->options.samples = std::min(scene->options.samples, 4);
             Image f = test::render_scene(*scene, accel);
             if (ref.pixels.empty())
                 ref = f;

@@ -145,6 +145,53 @@ objects:
     }
 }
 
+TEST(Transport, PointSpotAndDirectionalLightsInPhysicalUnits) {
+    // Radiance of a Lambertian plane of albedo rho: rho / pi times the irradiance,
+    // I / h^2 below a point light of intensity I at height h, I cos(phi)^falloff / h^2
+    // on a spot's axis (phi = 0), E for a directional light of irradiance E.
+    std::string head = R"(
+version: 1
+image: {width: 3, height: 3}
+camera: {position: [0, 1, 0.001], look_at: [0, 0, 0], fov: 0.5}
+render: {integrator: path, samples: 1024, max_depth: 0}
+objects: [{type: plane, material: {type: diffuse, reflectance: 0.6}}]
+)";
+    double rho = 0.6;
+    Image point = render_yaml(
+        head +
+        "lights: [{type: point, position: [0, 2, 0], color: [1, 2, 3], intensity: 5}]\n");
+    EXPECT_NEAR(point.at(1, 1).g, rho / kPi * 10 / 4, 1e-3);
+    Image spot =
+        render_yaml(head +
+                    "lights: [{type: spot, position: [0, 2, 0], direction: [0, -1, 0], "
+                    "angle: 20, intensity: 8}]\n");
+    EXPECT_NEAR(spot.at(1, 1).r, rho / kPi * 8 / 4, 1e-3);
+    Image sun =
+        render_yaml(head +
+                    "lights: [{type: directional, direction: [0, -1, 0], intensity: "
+                    "2}]\n");
+    EXPECT_NEAR(sun.at(1, 1).b, rho / kPi * 2, 1e-6);
+    // The chapter's area light is a surface of radiance L under light transport: seen
+    // from below it is L, and only from the side u x v points to.
+    Image area = render_yaml(head +
+                             "lights: [{type: area, corner: [-1, 2, -1], u: [2, 0, 0], "
+                             "v: [0, 0, 2], intensity: 3}]\n");
+    double E = 0;
+    const int n = 400;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            double x = -1 + 2 * (i + 0.5) / n, z = -1 + 2 * (j + 0.5) / n,
+                   d2 = x * x + 4 + z * z;
+            E += 3 * 4 / (d2 * d2) * (2.0 / n) *
+                 (2.0 / n);  // L cos cos / d^2, cos = 2 / d
+        }
+    EXPECT_NEAR(area.at(1, 1).r, rho / kPi * E, 0.01 * rho / kPi * E);
+    Image up = render_yaml(head +
+                           "lights: [{type: area, corner: [-1, 2, -1], u: [0, 0, 2], "
+                           "v: [2, 0, 0], intensity: 3}]\n");
+    EXPECT_EQ(up.at(1, 1).r, 0);
+}
+
 TEST(Transport, DiffusePlaneUnderAUniformSky) {
     // Radiance rho * L from the upper hemisphere alone (the plane hides the lower).
     std::string yaml = R"(

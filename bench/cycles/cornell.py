@@ -56,10 +56,17 @@ def material(name):
     nt.nodes.clear()
     outn = nt.nodes.new("ShaderNodeOutputMaterial")
     if name == "light":
-        # Emission plus the luminaire's own diffuse reflectance (0.78, as the data).
+        # Emission plus the luminaire's own diffuse reflectance (0.78, as the data). The
+        # emission is one-sided, as in snell and Mitsuba (Cycles' is two-sided unless told:
+        # its back would light the ceiling through the 0.5 mm gap, a bright rim).
         em = nt.nodes.new("ShaderNodeEmission")
         em.inputs["Color"].default_value = (*LIGHT, 1)
-        em.inputs["Strength"].default_value = 1.0
+        geo = nt.nodes.new("ShaderNodeNewGeometry")
+        inv = nt.nodes.new("ShaderNodeMath")
+        inv.operation = "SUBTRACT"
+        inv.inputs[0].default_value = 1.0
+        nt.links.new(geo.outputs["Backfacing"], inv.inputs[1])
+        nt.links.new(inv.outputs[0], em.inputs["Strength"])
         d = nt.nodes.new("ShaderNodeBsdfDiffuse")
         d.inputs["Color"].default_value = (0.78, 0.78, 0.78, 1)
         d.inputs["Roughness"].default_value = 0.0

@@ -151,4 +151,100 @@ std::optional<ShapeSample> TriangleMesh::sample_area(uint32_t prim, Point2 u) co
     return s;
 }
 
+namespace {
+
+// Solid angles in this range are sampled on the sphere; outside it, by area (pbrt-v4's
+// bounds: below, the spherical triangle is numerically delicate and area sampling is as
+// good; above, it nearly covers the hemisphere).
+constexpr Real kMinSphericalSolidAngle = 3e-4, kMaxSphericalSolidAngle = 6.22;
+
+// The solid angle of the triangle abc seen from p (Van Oosterom and Strackee 1983).
+Real spherical_triangle_area(const Vector3& a, const Vector3& b, const Vector3& c) {
+    return std::abs(
+        2 * std::atan2(dot(a, cross(b, c)), 1 + dot(a, b) + dot(a, c) + dot(b, c)));
+}
+
+Vector3 gram_schmidt(const Vector3& v, const Vector3& w) { return v - w * dot(v, w); }
+
+}  // namespace
+
+std::optional<ShapeSample> TriangleMesh::sample_toward(uint32_t prim, const Point3& ref,
+                                                       Point2 u) const {
+    const auto& f = indices_[prim];
+    const Point3 &p0 = positions_[f[0]], &p1 = positions_[f[1]], &p2 = positions_[f[2]];
+    Vector3 a = p0 - ref, b = p1 - ref, c = p2 - ref;
+    if (!(length_squared(a) > 0 && length_squared(b) > 0 && length_squared(c) > 0))
+        return Shape::sample_toward(prim, ref, u);
+    a = normalize(a), b = normalize(b), c = normalize(c);
+    Real sa = spherical_triangle_area(a, b, c);
+    if (!(sa >= kMinSphericalSolidAngle && sa <= kMaxSphericalSolidAngle))
+        return Shape::sample_toward(prim, ref, u);
+    // Arvo's method: choose the sub-triangle of area u0 * A by the vertex c' on the arc
+    // from a to c, then the point on the arc from b to c' by u1. The angle alpha at a
+    // enters only through its cosine and sine (from the planes' normals) and the area A
+    // is the one above, so one sine-cosine pair is the whole trigonometry.
+    Vector3 nab = cross(a, b), nca = cross(c, a);
+    if (length_squared(nab) == 0 || length_squared(nca) == 0 ||
+        length_squared(cross(b, c)) == 0)
+        return Shape::sample_toward(prim, ref, u);
+    nab = normalize(nab), nca = normalize(nca);
+    Real cos_alpha = std::clamp(-dot(nab, nca), Real(-1), Real(1));
+    Real sin_alpha = safe_sqrt(1 - cos_alpha * cos_alpha);
+    Real A = sa;
+    // phi = A' - alpha with A' = pi + u0 A: sin(phi) = -sin(u0 A - alpha), likewise cos.
+    Real s_ua = std::sin(u.x * A), c_ua = std::cos(u.x * A);
+    Real sin_phi = -(s_ua * cos_alpha - c_ua * sin_alpha);
+    Real cos_phi = -(c_ua * cos_alpha + s_ua * sin_alpha);
+    Real k1 = cos_phi + cos_alpha, k2 = sin_phi - sin_alpha * dot(a, b);
+    Real denom = (k2 * sin_phi + k1 * cos_phi) * sin_alpha;
+    Real cos_bp =
+        denom != 0 ? (k2 + (k2 * cos_phi - k1 * sin_phi) * cos_alpha) / denom : 1;
+    cos_bp = std::clamp(cos_bp, Real(-1), Real(1));
+    Real sin_bp = safe_sqrt(1 - cos_bp * cos_bp);
+    Vector3 ca = gram_schmidt(c, a);
+    if (!(length_squared(ca) > 0)) return Shape::sample_toward(prim, ref, u);
+    Vector3 cp = a * cos_bp + normalize(ca) * sin_bp;
+    Real cos_t = 1 - u.y * (1 - dot(cp, b));
+    Real sin_t = safe_sqrt(1 - cos_t * cos_t);
+    Vector3 cpb = gram_schmidt(cp, b);
+    if (!(length_squared(cpb) > 0)) return Shape::sample_toward(prim, ref, u);
+    Vector3 w = normalize(b * cos_t + normalize(cpb) * sin_t);
+    // Where the direction meets the triangle: its barycentrics (Moller-Trumbore).
+    Vector3 e1 = p1 - p0, e2 = p2 - p0;
+    Vector3 s1 = cross(w, e2);
+    Real det = dot(s1, e1);
+    if (det == 0) return Shape::sample_toward(prim, ref, u);
+    Vector3 d = ref - p0;
+    Real b1 = dot(d, s1) / det;
+    Real b2 = dot(w, cross(d, e1)) / det;
+    b1 = std::clamp(b1, Real(0), Real(1));
+    b2 = std::clamp(b2, Real(0), Real(1));
+    if (b1 + b2 > 1) {
+        Real t = b1 + b2;
+        b1 /= t, b2 /= t;
+    }
+    ShapeSample s;
+    fill_at(prim, b1, b2, &s.isect);
+    s.pdf = 1 / A;
+    return s;
+}
+
+Real TriangleMesh::pdf_toward(uint32_t prim, const Point3& ref, const Vector3& wi,
+                              const IsectPoint& on_shape) const {
+    const auto& f = indices_[prim];
+    Vector3 a = positions_[f[0]] - ref, b = positions_[f[1]] - ref,
+            c = positions_[f[2]] - ref;
+    if (!(length_squared(a) > 0 && length_squared(b) > 0 && length_squared(c) > 0))
+        return Shape::pdf_toward(prim, ref, wi, on_shape);
+    Real sa = spherical_triangle_area(normalize(a), normalize(b), normalize(c));
+    if (!(sa >= kMinSphericalSolidAngle && sa <= kMaxSphericalSolidAngle))
+        return Shape::pdf_toward(prim, ref, wi, on_shape);
+    // The same degenerate cases sample() falls back from fall back here.
+    Vector3 na = normalize(a), nb = normalize(b), nc = normalize(c);
+    if (length_squared(cross(na, nb)) == 0 || length_squared(cross(nb, nc)) == 0 ||
+        length_squared(cross(nc, na)) == 0)
+        return Shape::pdf_toward(prim, ref, wi, on_shape);
+    return 1 / sa;
+}
+
 }  // namespace snell

@@ -50,6 +50,13 @@ class TriangleMesh final : public Shape {
     Real pdf_area(uint32_t prim, const IsectPoint&) const override {
         return 1 / area(prim);
     }
+    // Uniform over the spherical triangle the triangle subtends at ref (Arvo 1995, as
+    // pbrt-v4's Triangle::Sample): light from a large nearby triangle arrives with far
+    // less variance than by area. Very small and very large solid angles sample by area.
+    std::optional<ShapeSample> sample_toward(uint32_t prim, const Point3& ref,
+                                             Point2 u) const override;
+    Real pdf_toward(uint32_t prim, const Point3& ref, const Vector3& wi,
+                    const IsectPoint& on_shape) const override;
     // The material of one triangle (per-face materials from an OBJ's MTL).
     const Material* material_of(uint32_t prim) const {
         const Material* m =

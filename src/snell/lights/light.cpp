@@ -66,6 +66,7 @@ Vector3 rotate_about(const Vector3& v, const Vector3& axis, double angle) {
 void LightBounds::prepare() {
     center_ = bounds.centroid();
     radius2_ = length_squared(bounds.diagonal()) / 4;
+    diag_half_ = std::sqrt(radius2_);
     sin_theta_o_ = safe_sqrt(1 - cos_theta_o * cos_theta_o);
 }
 
@@ -77,7 +78,20 @@ double LightBounds::importance(const Point3& p, const Normal3& n) const {
     }
     const Point3& pc = center_;
     double dc2 = length_squared(p - pc);
-    double d2 = std::max(dc2, radius2_);  // inside or near the box: no singularity
+    // The squared distance: pbrt-v4 takes the centre's, which makes a large node near p
+    // look as dim as if all its lights sat at its centre; the nearest point's makes it
+    // look as bright as if they sat there. Their geometric mean estimates the sum of
+    // 1 / d^2 over a node's lights better than either (on ten thousand lights over a
+    // plane, the relative error at 4 samples fell from 0.27 with the centre and 0.14
+    // with the nearest point to 0.09: src/snell/integrators/integrator_test.cpp). The
+    // floor is pbrt-v4's guard against the singularity, half the diagonal (a length, as
+    // there).
+    double q2 = 0;
+    for (int a = 0; a < 3; ++a) {
+        double v = std::max({bounds.lo[a] - p[a], 0.0, p[a] - bounds.hi[a]});
+        q2 += v * v;
+    }
+    double d2 = std::max(std::sqrt(q2 * dc2), diag_half_);
     if (!(d2 > 0)) d2 = 1e-30;
     Vector3 wi = p - pc;
     double l = std::sqrt(dc2);

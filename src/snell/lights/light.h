@@ -71,7 +71,7 @@ struct LightBounds {
     // otherwise recomputes each call.
     void prepare();
     Point3 center_;
-    double radius2_ = -1, sin_theta_o_ = 0;
+    double radius2_ = -1, diag_half_ = 0, sin_theta_o_ = 0;
 };
 LightBounds unite(const LightBounds& a, const LightBounds& b);
 
