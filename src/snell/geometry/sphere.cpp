@@ -62,11 +62,15 @@ void Sphere::set_uv(const Vector3& dir, IsectPoint* isect) const {
     Real theta = std::acos(std::clamp(dir.y, Real(-1), Real(1)));
     isect->uv = {phi / (2 * kPi), 1 - theta / kPi};
     // p = c + r (cos phi sin theta, cos theta, -sin phi sin theta), phi = 2 pi u,
-    // theta = pi (1 - v).
-    Real st = std::sin(theta), ct = std::cos(theta), sp = std::sin(phi),
-         cp = std::cos(phi);
-    Vector3 dpdu = Vector3(-sp * st, 0, -cp * st) * (2 * kPi * radius_);
-    Vector3 dpdv = Vector3(cp * ct, -st, -sp * ct) * (-kPi * radius_);
+    // theta = pi (1 - v); the derivatives written in the direction's own coordinates
+    // (dir = (cos phi sin theta, cos theta, -sin phi sin theta)), without trigonometry.
+    Vector3 dpdu = Vector3(dir.z, 0, -dir.x) * (2 * kPi * radius_);
+    Real st = std::sqrt(dir.x * dir.x + dir.z * dir.z);
+    Vector3 dpdv;
+    if (st > 0) {
+        Real k = dir.y / st;  // cos theta / sin theta
+        dpdv = Vector3(dir.x * k, -st, dir.z * k) * (-kPi * radius_);
+    }
     isect->dpdu = world_from_object_(dpdu);
     isect->dpdv = world_from_object_(dpdv);
 }

@@ -8,8 +8,22 @@ namespace {
 
 constexpr double kScale = 0x1p72, kInvScale = 0x1p-72;
 
-__int128 to_fixed(double v) { return static_cast<__int128>(v * kScale); }
-double from_fixed(__int128 f) { return static_cast<double>(f) * kInvScale; }
+// The conversions split the 128 bits in two 64-bit halves, which the processor converts
+// directly (the library's __int128 conversions cost several times as much, per sample).
+__int128 to_fixed(double v) {
+    double x = v * kScale;  // |x| < 2^127: the film's limits keep it there
+    double hi = std::floor(x * 0x1p-64);
+    double lo = x - hi * 0x1p64;  // exact: in [0, 2^64)
+    return static_cast<__int128>(static_cast<int64_t>(hi)) * (__int128(1) << 64) +
+           static_cast<__int128>(static_cast<uint64_t>(lo));
+}
+// Exact for any value a single sample put there (the round trip of one sample is the
+// identity); for sums, within an ulp, and always the same for the same bits.
+double from_fixed(__int128 f) {
+    int64_t hi = static_cast<int64_t>(f >> 64);
+    uint64_t lo = static_cast<uint64_t>(f);
+    return (static_cast<double>(hi) * 0x1p64 + static_cast<double>(lo)) * kInvScale;
+}
 double luminance(const Color& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 
 }  // namespace
