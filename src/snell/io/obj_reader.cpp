@@ -56,11 +56,27 @@ MeshData read_obj(const std::string& path, const std::string& name,
                 if (it == vertex_of.end()) {
                     if (idx.vertex_index < 0 ||
                         size_t(idx.vertex_index) * 3 + 2 >= attrib.vertices.size())
-                        throw MeshError(name + ": error: a face names a missing vertex");
+                        throw MeshError(name + ": error: a face names vertex " +
+                                        std::to_string(idx.vertex_index + 1) +
+                                        ", but the file has " +
+                                        std::to_string(attrib.vertices.size() / 3));
                     uint32_t id = static_cast<uint32_t>(mesh.positions.size());
                     const auto& v = attrib.vertices;
                     size_t vi = size_t(idx.vertex_index) * 3;
                     mesh.positions.emplace_back(v[vi], v[vi + 1], v[vi + 2]);
+                    if (idx.normal_index >= 0 &&
+                        size_t(idx.normal_index) * 3 + 2 >= attrib.normals.size())
+                        throw MeshError(name + ": error: a face names normal " +
+                                        std::to_string(idx.normal_index + 1) +
+                                        ", but the file has " +
+                                        std::to_string(attrib.normals.size() / 3));
+                    if (idx.texcoord_index >= 0 &&
+                        size_t(idx.texcoord_index) * 2 + 1 >= attrib.texcoords.size())
+                        throw MeshError(name +
+                                        ": error: a face names texture coordinate " +
+                                        std::to_string(idx.texcoord_index + 1) +
+                                        ", but the file has " +
+                                        std::to_string(attrib.texcoords.size() / 2));
                     if (any_normals) {
                         if (idx.normal_index >= 0) {
                             size_t ni = size_t(idx.normal_index) * 3;

@@ -300,6 +300,11 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
             build_object(src, c, xf, mat, depth + 1);
             target_ = outer;
             in_csg_ = outer_csg;
+            if (built.empty())
+                fail_at(src, c,
+                        type +
+                            ": this child holds no solid (an empty group, or an "
+                            "instance of an empty definition)");
             for (const auto& s : built)
                 if (!s->closed())
                     fail_at(

@@ -4,6 +4,7 @@
 // elements and properties are skipped.
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -61,6 +62,17 @@ struct Element {
 
 enum class Format { kAscii, kLittle, kBig };
 
+// A value read from the data, for messages: integers as integers.
+std::string number(double v) {
+    if (std::isnan(v)) return "NaN";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    if (v == std::floor(v) && std::abs(v) < 1e15)
+        return std::to_string(static_cast<long long>(v));
+    std::ostringstream o;
+    o << v;
+    return o.str();
+}
+
 class Reader {
   public:
     Reader(std::istream& in, Format f, std::string name)
@@ -117,9 +129,30 @@ class Reader {
                 return 0;
         }
     }
+    // The error, placed: the line of an ASCII file, the byte offset of a binary one.
     [[noreturn]] void fail(const std::string& msg) const {
-        throw MeshError(name_ + ": error: " + msg);
+        in_.clear();
+        std::streamoff at = in_.tellg();
+        if (at < 0) throw MeshError(name_ + ": error: " + msg);
+        if (format_ != Format::kAscii)
+            throw MeshError(name_ + ": error: at byte " + std::to_string(at) + ": " +
+                            msg);
+        // Count the lines up to where reading stopped.
+        in_.seekg(0);
+        long line = 1;
+        char c;
+        for (std::streamoff i = 0; i < at && in_.get(c); ++i) line += c == '\n';
+        throw MeshError(name_ + ":" + std::to_string(line) + ": error: " + msg);
     }
+    // Bytes left to read.
+    uint64_t remaining() const {
+        std::streampos here = in_.tellg();
+        in_.seekg(0, std::ios::end);
+        std::streampos end = in_.tellg();
+        in_.seekg(here);
+        return here < 0 || end < here ? 0 : uint64_t(end - here);
+    }
+    bool ascii() const { return format_ == Format::kAscii; }
 
   private:
     std::istream& in_;
@@ -222,6 +255,18 @@ MeshData read_ply(const std::string& path, const std::string& name) {
             rd.fail("the vertex element lacks x, y or z");
         if (face && ifc < 0) rd.fail("the face element lacks vertex_indices");
         if (vertex && e.count > (uint64_t(1) << 31)) rd.fail("too many vertices");
+        // What the rest of the file can hold: each item takes at least its fixed-size
+        // properties' bytes (binary) or two characters a value (ASCII), so a header
+        // that promises more is refused before anything is allocated for it.
+        uint64_t min_bytes = 0;
+        for (const Property& p : e.props)
+            min_bytes += rd.ascii() ? 2 : type_size(p.is_list() ? p.count_type : p.type);
+        uint64_t left = rd.remaining();
+        if (min_bytes > 0 && e.count > left / min_bytes)
+            rd.fail("the header declares " + std::to_string(e.count) + " " + e.name +
+                    " items, but the " + std::to_string(left) +
+                    " bytes left in the file hold at most " +
+                    std::to_string(left / min_bytes));
         bool normals = vertex && inx >= 0 && iny >= 0 && inz >= 0,
              uvs = vertex && iu >= 0 && iv >= 0;
         if (vertex) {
@@ -239,17 +284,17 @@ MeshData read_ply(const std::string& path, const std::string& name) {
                     continue;
                 }
                 double cnt = rd.read(p.count_type);
-                if (cnt < 0 || cnt > 1e6)
-                    rd.fail("a list of " + std::to_string(cnt) + " items");
+                if (!(cnt >= 0 && cnt <= 1e6) || cnt != std::floor(cnt))
+                    rd.fail("a list of " + number(cnt) + " items");
                 bool keep = face && static_cast<int>(i) == ifc;
                 if (keep) poly.clear();
                 for (int j = 0; j < static_cast<int>(cnt); ++j) {
                     double v = rd.read(p.type);
                     if (keep) {
-                        if (v < 0 || v >= double(mesh.positions.size()))
+                        if (!(v >= 0 && v < double(mesh.positions.size())) ||
+                            v != std::floor(v))
                             rd.fail("face " + std::to_string(k) + " names vertex " +
-                                    std::to_string(static_cast<long long>(v)) +
-                                    ", but there are " +
+                                    number(v) + ", but there are " +
                                     std::to_string(mesh.positions.size()) + " vertices");
                         poly.push_back(static_cast<uint32_t>(v));
                     }

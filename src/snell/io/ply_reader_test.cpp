@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -123,14 +124,45 @@ TEST(Ply, MalformedFilesAreErrorsWithTheirPlace) {
            "bad.ply:4: error: unknown property type 'floot'");
     expect("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n",
            "no 'end_header'");
+    // Truncated data: the header promises more than the file holds (caught before
+    // anything is allocated for it), or a value is cut short.
     expect(
         "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
         "property float z\nend_header\n0 0 0\n",
-        "expected a number");
+        "bad.ply:8: error: the header declares 2 vertex items, but the 6 bytes left");
+    expect(
+        "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+        "property float z\nend_header\n0 0 0\n1 1 x\n",
+        "bad.ply:9: error: expected a number");
     expect(
         "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
         "property float y\nproperty float z\nend_header\nabc",
+        "bad.ply: error: at byte 115: the header declares 2 vertex items");
+    expect(
+        "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+        "property float y\nproperty float z\nelement face 1\nproperty list uchar int "
+        "vertex_indices\nend_header\n" +
+            std::string(12, '\0') + "\x03",
         "the data ends early");
+    // A header claiming 2^31 - 1 vertices over a few bytes: an error, not a 48 GB
+    // allocation.
+    expect(
+        "ply\nformat binary_little_endian 1.0\nelement vertex 2147483647\nproperty "
+        "float x\nproperty float y\nproperty float z\nend_header\n" +
+            std::string(24, '\0'),
+        "the header declares 2147483647 vertex items");
+    // A NaN or fractional index in a binary list (float indices are legal PLY).
+    auto face_with = [](float index) {
+        std::string t =
+            "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+            "property float y\nproperty float z\nelement face 1\nproperty list uchar "
+            "float vertex_indices\nend_header\n" +
+            std::string(36, '\0') + "\x03";
+        for (float v : {0.f, 1.f, index}) t.append(reinterpret_cast<const char*>(&v), 4);
+        return t;
+    };
+    expect(face_with(std::nanf("")), "face 0 names vertex NaN, but there are 3 vertices");
+    expect(face_with(1.5f), "face 0 names vertex 1.5");
     expect("ply\nformat ascii 1.0\nelement vertex 1\nproperty float y\nend_header\n0\n",
            "lacks x, y or z");
 }

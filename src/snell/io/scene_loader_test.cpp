@@ -133,6 +133,18 @@ TEST(SceneLoader, MeshIndicesOutOfRange) {
                  3, 76, {"out of range"});
     expect_error(kHead + "objects: [{type: mesh, file: bad_index.ply}]\n", 3, 30,
                  {"bad_index.ply", "names vertex 7", "3 vertices"});
+    expect_error(kHead + "objects: [{type: mesh, file: bad_normal.obj}]\n", 3, 30,
+                 {"bad_normal.obj", "names normal 5", "has 1"});
+    expect_error(kHead + "objects: [{type: mesh, file: bad_texcoord.obj}]\n", 3, 30,
+                 {"bad_texcoord.obj", "names texture coordinate 9", "has 1"});
+}
+
+TEST(SceneLoader, CsgChildWithoutASolid) {
+    expect_error(kHead +
+                     "definitions: {nothing: {type: group, children: []}}\n"
+                     "objects: [{type: difference, children: [{type: sphere}, "
+                     "{type: instance, of: nothing}]}]\n",
+                 4, 57, {"holds no solid"});
 }
 
 TEST(SceneLoader, UndefinedNames) {
