@@ -9,9 +9,13 @@ namespace {
 // formula) is accurate when the orbit leaves.
 constexpr Real kEscape = 16;
 constexpr int kMaxSteps = 4000;
+constexpr int kSkinSteps = 32;
+constexpr int kMaxInsideSteps = 1 << 20;
 // Steps of a fraction of the estimate: at finite iteration counts the estimate is a close
 // but not a strict lower bound, and full steps overshoot thin parts.
 constexpr Real kStepFactor = 0.6;
+// ShapeHit::u of a point where the ray leaves the set (fill orients the normal by it).
+constexpr Real kLeaving = 1;
 
 }  // namespace
 
@@ -20,7 +24,8 @@ DistanceEstimated::DistanceEstimated(const Transform& world_from_object,
     : TransformedShape(world_from_object),
       bound_radius_(bound_radius),
       iterations_(iterations),
-      epsilon_(accuracy * bound_radius) {
+      // A tolerance below 1e-9 of the set's size is beyond double precision marching.
+      epsilon_(std::max(accuracy, 1e-9) * bound_radius) {
     init_extent();
 }
 
@@ -36,18 +41,62 @@ bool DistanceEstimated::bounding_interval(const Ray& r, Real* t0, Real* t1) cons
     return true;
 }
 
-bool DistanceEstimated::march(const Ray& r, Real t0, Real t1, Real* t_hit) const {
+DistanceEstimated::March DistanceEstimated::march(const Ray& r, Real t0, Real t1,
+                                                  Real* t_hit) const {
     Real len = length(r.direction);  // object space: t and distance differ by this
-    Real t = t0;
-    for (int i = 0; i < kMaxSteps && t < t1; ++i) {
-        Real d = distance(r.at(t));
-        if (d < epsilon_) {
-            *t_hit = t;
-            return true;
-        }
-        t += kStepFactor * d / len;
+    Real t = t0, eps_t = epsilon_ / len;
+    Real d = distance(r.at(t));  // 0 exactly where the orbit stays bounded: inside
+    // A ray leaving a surface point starts within the tolerance of the set, where the
+    // estimate alone would stop it at once: it first steps out of that skin, a
+    // tolerance at a time. Entering the set on the way means it set off inward (Hart
+    // 1996: the tolerance decides both).
+    for (int k = 0; k < kSkinSteps && t < t1 && d > 0 && d < 2 * epsilon_; ++k) {
+        t += eps_t;
+        d = distance(r.at(t));
     }
-    return false;
+    if (d <= 0) {
+        *t_hit = t;
+        return March::kInside;
+    }
+    Real t_prev = t;
+    for (int i = 0; i < kMaxSteps && t < t1; ++i) {
+        if (d < epsilon_) {
+            // At finite iterations the estimate is not a strict bound, and a step can
+            // land inside the set: the surface is then where the orbit starts to escape
+            // between the last point outside and this one.
+            if (d <= 0) {
+                Real lo = t_prev, hi = t;
+                for (int k = 0; k < 48 && hi - lo > 0.01 * eps_t; ++k)
+                    ((inside(r.at((lo + hi) / 2))) ? hi : lo) = (lo + hi) / 2;
+                t = lo;
+            }
+            *t_hit = t;
+            return March::kSurface;
+        }
+        t_prev = t;
+        t += std::max(kStepFactor * d, epsilon_) / len;
+        d = distance(r.at(t));
+    }
+    return March::kMiss;
+}
+
+Real DistanceEstimated::walk_out(const Ray& r, Real t, Real t1) const {
+    // Through the inside, in steps that grow from the tolerance to 16 tolerances (so
+    // that a CSG solid's whole interior is not crossed a tolerance at a time), then
+    // bisection back to where the orbit escapes.
+    Real len = length(r.direction), eps_t = epsilon_ / len, step = eps_t;
+    for (int i = 0; i < kMaxInsideSteps && t < t1; ++i) {
+        Real next = t + step;
+        if (!inside(r.at(next))) {
+            Real lo = t, hi = next;
+            for (int k = 0; k < 48 && hi - lo > 0.01 * eps_t; ++k)
+                ((inside(r.at((lo + hi) / 2))) ? lo : hi) = (lo + hi) / 2;
+            return hi;
+        }
+        t = next;
+        step = std::min(step * 1.25, 16 * eps_t);
+    }
+    return t1;
 }
 
 bool DistanceEstimated::intersect(const Ray& world_ray, uint32_t, Real tmin, Real tmax,
@@ -58,26 +107,34 @@ bool DistanceEstimated::intersect(const Ray& world_ray, uint32_t, Real tmin, Rea
     t0 = std::max(tmin, t0);
     t1 = std::min(tmax, t1);
     if (!(t0 < t1)) return false;
-    // A ray starting inside the set (a secondary ray leaving its surface from within)
-    // first leaves it; surfaces from inside are found by the escape test.
-    if (inside(r.at(t0))) {
-        Real len = length(r.direction), step = epsilon_ / len;
-        for (Real t = t0 + step; t < t1; t += step)
-            if (!inside(r.at(t))) {
-                Real lo = t - step, hi = t;
-                for (int k = 0; k < 40; ++k)
-                    ((inside(r.at((lo + hi) / 2))) ? lo : hi) = (lo + hi) / 2;
-                if (hi <= tmin) continue;
-                hit->t = hi;
-                return true;
-            }
-        return false;
+    Real eps_t = epsilon_ / length(r.direction);
+    Real t = t0;
+    for (int guard = 0; guard < 64; ++guard) {
+        Real th;
+        March m = march(r, t, t1, &th);
+        if (m == March::kMiss) return false;
+        if (m == March::kSurface) {
+            if (!(th > tmin && th < tmax)) return false;
+            hit->t = th;
+            hit->u = hit->v = 0;
+            return true;
+        }
+        // Inside, from the start or a few tolerances on: the surface the ray leaves is
+        // a hit (refraction and CSG find surfaces from inside this way), unless it lies
+        // within a few tolerances of the start: a sheet thinner than the tolerance, or
+        // the surface point the ray set off from.
+        Real exit = walk_out(r, th, t1);
+        if (exit >= t1) return false;
+        if (exit - t0 > 4 * eps_t) {
+            if (!(exit > tmin && exit < tmax)) return false;
+            hit->t = exit;
+            hit->u = kLeaving;
+            hit->v = 0;
+            return true;
+        }
+        t = exit;
     }
-    Real t;
-    if (!march(r, t0, t1, &t) || !(t > tmin && t < tmax)) return false;
-    hit->t = t;
-    hit->u = hit->v = 0;
-    return true;
+    return false;
 }
 
 void DistanceEstimated::surface_points(const Ray& world_ray,
@@ -86,19 +143,28 @@ void DistanceEstimated::surface_points(const Ray& world_ray,
     Ray r = object_from_world_(world_ray);
     Real t, t1;
     if (!bounding_interval(r, &t, &t1)) return;
-    Real len = length(r.direction), step = epsilon_ / len;
+    Real eps_t = epsilon_ / length(r.direction);
+    size_t first = out->size();
     for (int guard = 0; guard < 256 && t < t1; ++guard) {
         Real th;
-        if (!march(r, t, t1, &th)) return;
-        ShapeHit in;
-        in.t = th;
-        out->push_back(in);
-        Real u = th + step;
-        while (u < t1 && inside(r.at(u))) u += step;
+        March m = march(r, t, t1, &th);
+        if (m == March::kMiss) return;
+        Real from = th + eps_t;
+        if (m == March::kInside && out->size() > first) {
+            // Back in within the tolerance of the last exit: one stretch of solid.
+            out->pop_back();
+            from = th;
+        } else {
+            ShapeHit in;
+            in.t = th;
+            out->push_back(in);
+        }
+        Real u = walk_out(r, from, t1);
         ShapeHit leave;
         leave.t = std::min(u, t1);
+        leave.u = kLeaving;
         out->push_back(leave);
-        t = u + step;
+        t = u + eps_t;
     }
 }
 
@@ -106,16 +172,28 @@ void DistanceEstimated::fill(const Ray& world_ray, const ShapeHit& hit,
                              IsectPoint* isect) const {
     Ray r = object_from_world_(world_ray);
     Point3 p = r.at(hit.t);
+    // The gradient of the estimate, taken a tolerance back on the side the ray came
+    // from: there every sample is outside the set, where the estimate is smooth (at the
+    // hit itself some samples fall inside, where it reads 0).
+    bool leaving = hit.u == kLeaving;
+    Vector3 d = normalize(r.direction);
+    Point3 q = p + d * (leaving ? epsilon_ : -epsilon_);
     Real h = epsilon_ * 0.5;
-    Vector3 g(distance(p + Vector3(h, 0, 0)) - distance(p - Vector3(h, 0, 0)),
-              distance(p + Vector3(0, h, 0)) - distance(p - Vector3(0, h, 0)),
-              distance(p + Vector3(0, 0, h)) - distance(p - Vector3(0, 0, h)));
-    Normal3 n =
-        length_squared(g) > 0 ? Normal3(normalize(g)) : Normal3(-normalize(r.direction));
+    Vector3 g(distance(q + Vector3(h, 0, 0)) - distance(q - Vector3(h, 0, 0)),
+              distance(q + Vector3(0, h, 0)) - distance(q - Vector3(0, h, 0)),
+              distance(q + Vector3(0, 0, h)) - distance(q - Vector3(0, 0, h)));
+    Vector3 out = leaving ? d : -d;  // the side of the surface the outside is on
+    Vector3 nv = length_squared(g) > 0 ? normalize(g) : out;
+    // The ray crossed from outside to inside (or back), so the outward normal faces the
+    // outside end of the ray; an estimate on a fractal's rough skin can say otherwise,
+    // and is then mirrored across the plane normal to the ray.
+    if (dot(nv, out) <= 0) nv = nv - d * (2 * dot(nv, d));
+    if (!(dot(nv, out) > 1e-6)) nv = out;
+    Normal3 n(normalize(nv));
     finish(world_ray, hit, p, n, isect);
-    // Offsets must clear the marching tolerance, not only rounding.
-    isect->error = std::max(isect->error,
-                            2 * epsilon_ * length(world_from_object_(Vector3(1, 0, 0))));
+    // Rays leaving the point need only clear rounding: march() steps them out of the
+    // tolerance's skin along their own line (an offset along the normal would move them
+    // sideways by as much, onto another part of a surface rough at every scale).
     Vector3 dir = normalize(Vector3(p.x, p.y, p.z) + Vector3(1e-300, 0, 0));
     Real phi = std::atan2(-dir.z, dir.x);
     if (phi < 0) phi += 2 * kPi;

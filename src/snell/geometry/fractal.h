@@ -39,8 +39,13 @@ class DistanceEstimated : public TransformedShape {
   private:
     // The part of the (object-space) line inside the bounding sphere.
     bool bounding_interval(const Ray& r, Real* t0, Real* t1) const;
-    // Marches from t0 (object-space ray) to the first surface point before t1.
-    bool march(const Ray& r, Real t0, Real t1, Real* t) const;
+    enum class March { kMiss, kSurface, kInside };
+    // Marches from t0 (object-space ray) to the first surface point before t1; or finds
+    // the ray inside the set at t0 or within the tolerance's skin after it.
+    March march(const Ray& r, Real t0, Real t1, Real* t) const;
+    // From a point inside the set at t, the t where the ray leaves it (t1 if it does not
+    // before t1).
+    Real walk_out(const Ray& r, Real t, Real t1) const;
 };
 
 // Quaternion Julia set: z <- z^2 + c, with the 3D slice (x, y, z, slice) of 4D space.

@@ -6,6 +6,7 @@
 #include "snell/geometry/box.h"
 #include "snell/geometry/csg.h"
 #include "snell/math/random.h"
+#include "test_util.h"
 
 namespace snell {
 namespace {
@@ -93,6 +94,77 @@ TEST(Mandelbulb, IsAClosedSolidForCsg) {
     Ray cut(Point3(-3, 0.1, 0.2), Vector3(1, 0, 0));
     half.crossings(cut, &xs, &start);
     EXPECT_TRUE(xs.empty());
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+// With the only light at the eye, every visible point is lit: a black pixel on the set
+// is a surface point whose shadow ray found the set again (the defect of rays leaving a
+// distance-estimated surface inside the marching tolerance).
+void no_self_shadowing(const std::string& object) {
+    auto scene = test::scene_from(
+        "version: 1\nimage: {width: 120, height: 120}\n"
+        "camera: {position: [0, 0.3, 3.2], look_at: [0, 0, 0], "
+        "fov: 40}\n"
+        "lights: [{type: point, position: [0, 0.3, 3.2]}]\n"
+        "objects:\n  - " +
+        object + "\n");
+    Image im = test::render_scene(*scene);
+    int on_set = 0, black = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+            Ray r = scene->camera().generate(x + 0.5, y + 0.5);
+            ShapeHit h;
+            if (!scene->intersect(r, 0, kInfinity, &h)) continue;
+            ++on_set;
+            black += im.at(x, y).max_component() == 0;
+        }
+    EXPECT_GT(on_set, 1000);
+    EXPECT_LT(black, on_set / 200) << black << " of " << on_set << " pixels are black";
+}
+
+TEST(Fractal, SurfacesDoNotShadowThemselves) {
+    no_self_shadowing(
+        "{type: julia, c: [-0.2, 0.6, 0.2, 0], accuracy: 1e-4, material: {color: 1, "
+        "ambient: 0}}");
+    no_self_shadowing(
+        "{type: mandelbulb, power: 8, iterations: 10, accuracy: 1e-4, transform: "
+        "[{scale: "
+        "1.3}], material: {color: 1, ambient: 0}}");
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+// A fractal inside a group, and instanced twice, renders as the same fractal alone
+// (a fractal under a group's transform once crashed the renderer).
+TEST(Fractal, InGroupsAndInstancesAsAlone) {
+    const std::string head =
+        "version: 1\nimage: {width: 48, height: 48}\n"
+        "camera: {position: [0, 0, 4], look_at: [0, 0, 0], fov: 40}\n"
+        "lights: [{type: point, position: [2, 3, 4]}]\n";
+    const std::string julia = "{type: julia, c: [-0.2, 0.6, 0.2, 0], accuracy: 1e-3}";
+    Image alone = test::render_text(head + "objects: [" + julia + "]\n");
+    Image grouped = test::render_text(
+        head +
+        "objects: [{type: group, transform: [{translate: [0, 0, 0]}], children: [" +
+        julia + "]}]\n");
+    Image instanced = test::render_text(
+        head + "definitions: {j: {type: group, children: [" + julia +
+        "]}}\nobjects: [{type: instance, of: j}, {type: instance, of: j, transform: "
+        "[{translate: [0, 0, -40]}]}]\n");
+    EXPECT_LT(test::max_difference(alone, grouped), 1e-9);
+    EXPECT_LT(test::fraction_differing(alone, instanced, 1e-3), 0.002);
+    int lit = 0;
+    for (const Color& c : alone.pixels) lit += c.max_component() > 0.2;
+    EXPECT_GT(lit, 200);
 }
 
 }  // namespace
