@@ -52,6 +52,19 @@ TEST(Cli, BadCommandLinesExitWithTwo) {
     EXPECT_NE(out.find("out.bmp"), std::string::npos);
 }
 
+TEST(Cli, TheMemoryLimitIsCheckedBeforeAllocating) {
+    std::string out;
+    EXPECT_EQ(test::run(snell_cmd("render --width 8192 --height 8192 --memory-limit 100M "
+                                  "-o never.png"),
+                        &out),
+              2);
+    EXPECT_NE(out.find("8192x8192 pixels needs"), std::string::npos) << out;
+    EXPECT_NE(out.find("memory limit of 100 MiB"), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists("never.png"));
+    EXPECT_EQ(test::run(snell_cmd("render --memory-limit lots"), &out), 2);
+    EXPECT_NE(out.find("--memory-limit: cannot read 'lots'"), std::string::npos) << out;
+}
+
 TEST(Cli, RendersEveryFormat) {
     std::string scene = write_file("s.yaml", kScene);
     for (const char* ext : {"png", "exr", "pfm", "ppm"}) {

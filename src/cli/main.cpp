@@ -3,9 +3,11 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <optional>
 
 #include "snell/accel/aggregate.h"
@@ -16,12 +18,21 @@
 #include "snell/sampling/sampler.h"
 #include "snell/scene/input_error.h"
 #include "snell/scene/instance.h"
+#include "snell/util/memory_limit.h"
 #include "snell/version.h"
 
 namespace {
 
+// SIGINT or SIGTERM while an image is being written: remove its temporary file (the old
+// image, if any, is untouched), then die of the signal as usual.
+extern "C" void on_terminating_signal(int sig) {
+    snell::remove_partial_output();
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+}
+
 struct RenderArgs {
-    std::string scene, out, accel, integrator, sampler, aov;
+    std::string scene, out, accel, integrator, sampler, aov, memory_limit;
     std::optional<int> width, height, samples, threads, max_depth;
     std::optional<long long> seed;
     std::optional<double> time_limit;
@@ -71,12 +82,19 @@ std::unique_ptr<snell::Scene> load(const std::string& path) {
 }
 
 int cmd_render(const RenderArgs& a) {
-    auto scene = load(a.scene);
-    snell::RenderOptions& o = scene->options;
     auto bad = [](const std::string& msg) {
         std::cerr << "snell: error: " << msg << "\n";
         return 2;
     };
+    if (!a.memory_limit.empty()) {
+        auto bytes = snell::parse_memory_size(a.memory_limit);
+        if (!bytes)
+            return bad("--memory-limit: cannot read '" + a.memory_limit +
+                       "' (expected a size such as 512M, 4G or 1.5GiB)");
+        snell::set_memory_limit(*bytes);
+    }
+    auto scene = load(a.scene);
+    snell::RenderOptions& o = scene->options;
     if (a.width) o.width = *a.width;
     if (a.height) o.height = *a.height;
     if (a.samples) o.samples = *a.samples;
@@ -102,6 +120,12 @@ int cmd_render(const RenderArgs& a) {
                        "' (expected albedo, normal, depth, variance)");
         aovs = *mask;
     }
+    if (std::string m =
+            snell::over_memory_limit(snell::Film::bytes_needed(o.width, o.height, aovs),
+                                     "an image of " + std::to_string(o.width) + "x" +
+                                         std::to_string(o.height) + " pixels");
+        !m.empty())
+        return bad(m);
     std::string out = a.out.empty() ? scene->name + ".png" : a.out;
     std::string format = snell::image_format_for(out);
     if (format.empty())
@@ -208,6 +232,8 @@ int cmd_info(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::signal(SIGINT, on_terminating_signal);
+    std::signal(SIGTERM, on_terminating_signal);
     CLI::App app{"snell: a ray tracer after Graphics & Visualization, ch. 15", "snell"};
     app.set_version_flag("--version", std::string("snell ") + SNELL_VERSION);
     app.require_subcommand(1);
@@ -244,6 +270,9 @@ int main(int argc, char** argv) {
     render->add_option("--max-depth", r.max_depth, "maximum recursion depth")
         ->check(CLI::Range(0, 1000));
     render->add_option("--seed", r.seed, "random seed")->check(CLI::NonNegativeNumber);
+    render->add_option("--memory-limit", r.memory_limit,
+                       "largest film, texture or mesh to allocate, e.g. 4G (default: "
+                       "half the physical memory)");
     render->add_flag("--quiet", r.quiet, "no progress or summary");
     render->add_flag("--stats", r.stats,
                      "print ray counts, rays per second and build time");
@@ -262,6 +291,10 @@ int main(int argc, char** argv) {
         return cmd_info(info_scene);
     } catch (const snell::InputError& e) {
         std::cerr << e.what() << "\n";
+        return 2;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "snell: error: out of memory (--memory-limit SIZE rejects images, "
+                     "textures and meshes larger than SIZE before allocating them)\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "snell: error: " << e.what() << "\n";

@@ -3,6 +3,8 @@
 // the axes, starting on surfaces, and through degenerate triangles.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "snell/accel/aggregate.h"
 #include "snell/accel/cpu.h"
 #include "snell/accel/grid.h"
@@ -171,6 +173,46 @@ TEST_P(Accelerators, HandleEmptyAndSinglePrimitiveScenes) {
     ASSERT_TRUE(b->intersect(r, 0, kInfinity, &h));
     EXPECT_NEAR(h.t, 4, 1e-12);
     EXPECT_FALSE(b->occluded(r, 0, 3.9));
+}
+
+// Rays no shader should make, but which a NaN or an overflow can: every accelerator ends
+// its walk (a grid once stepped forever on a NaN direction) and finds nothing it should
+// not.
+TEST_P(Accelerators, EndOnNonFiniteAndHugeRays) {
+    Scene scene;
+    Rng rng(7);
+    MeshData m;
+    for (int i = 0; i < 200; ++i) {
+        Point3 c(rng.uniform() * 4 - 2, rng.uniform() * 4 - 2, rng.uniform() * 4 - 2);
+        uint32_t k = static_cast<uint32_t>(m.positions.size());
+        m.positions.push_back(c);
+        m.positions.push_back(c + Vector3(0.3, 0, 0));
+        m.positions.push_back(c + Vector3(0, 0.3, 0));
+        m.indices.push_back({k, k + 1, k + 2});
+    }
+    scene.add_shape(std::make_unique<TriangleMesh>(Transform(), std::move(m)));
+    scene.add_shape(std::make_unique<Sphere>(Transform(), Point3(0, 0, 0), 0.5));
+    auto a = make_tested(GetParam(), scene.shapes());
+    const Real nan = std::numeric_limits<Real>::quiet_NaN(), inf = kInfinity;
+    const Ray rays[] = {
+        Ray(Point3(0, 0, -5), Vector3(nan, 0, 1)),
+        Ray(Point3(nan, 0, -5), Vector3(0, 0, 1)),
+        Ray(Point3(0, 0, -5), Vector3(inf, 0, 1)),
+        Ray(Point3(0, 0, -inf), Vector3(0, 0, 1)),
+        Ray(Point3(0, 0, -5), Vector3(nan, nan, nan)),
+        Ray(Point3(0, 0, -5), Vector3(0, 0, 0)),
+    };
+    for (const Ray& r : rays) {
+        ShapeHit h;
+        EXPECT_FALSE(a->intersect(r, 0, kInfinity, &h) && std::isnan(h.t));
+        EXPECT_FALSE(a->occluded(r, 0, kInfinity));
+    }
+    // Far but finite: the sphere is still found from 1e300 away.
+    ShapeHit h;
+    Ray far(Point3(0, 0, -1e300), Vector3(0, 0, 1));
+    (void)a->intersect(far, 0, kInfinity, &h);
+    Ray tiny(Point3(0, 0, -5), Vector3(0, 0, 1e-100));
+    EXPECT_TRUE(a->intersect(tiny, 0, kInfinity, &h));
 }
 
 // Sparse scenes, where grids skip whole empty cubes of blocks and octrees have large

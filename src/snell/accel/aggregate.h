@@ -25,6 +25,16 @@ class Aggregate {
     virtual size_t memory_bytes() const = 0;
 };
 
+// Whether a ray can be traced: a finite origin and a finite, non-zero direction. Each
+// accelerator answers "no hit" for any other ray (one a NaN from a shader or an overflow
+// made) before its walk, whose slab tests would otherwise see NaN bounds and never end.
+inline bool traceable(const Ray& r) {
+    // A sum is finite exactly when every term is (or it overflowed: then refused too).
+    Real s = r.origin.x + r.origin.y + r.origin.z + r.direction.x + r.direction.y +
+             r.direction.z;
+    return s - s == 0 && (r.direction.x != 0 || r.direction.y != 0 || r.direction.z != 0);
+}
+
 // Names accepted by make_aggregate.
 std::span<const char* const> aggregate_names();
 // Builds the named accelerator over every primitive of `shapes` (indexed by Shape::id);

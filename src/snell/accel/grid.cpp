@@ -236,6 +236,7 @@ template <bool kAnyHit>
 #endif
 
 bool Grid::intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
+    if (!traceable(ray)) return false;
 #if SNELL_X86_DISPATCH
     if (avx2_) return traverse_avx2<false>(ray, tmin, tmax, hit);
 #endif
@@ -243,6 +244,7 @@ bool Grid::intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const 
 }
 
 bool Grid::occluded(const Ray& ray, Real tmin, Real tmax) const {
+    if (!traceable(ray)) return false;
     ShapeHit h;
 #if SNELL_X86_DISPATCH
     if (avx2_) return traverse_avx2<true>(ray, tmin, tmax, &h);

@@ -276,10 +276,12 @@ bool Octree::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const
 }
 
 bool Octree::intersect(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const {
+    if (!traceable(ray)) return false;
     return traverse<false>(ray, tmin, tmax, hit);
 }
 
 bool Octree::occluded(const Ray& ray, Real tmin, Real tmax) const {
+    if (!traceable(ray)) return false;
     ShapeHit h;
     return traverse<true>(ray, tmin, tmax, &h);
 }

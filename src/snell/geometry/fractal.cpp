@@ -81,10 +81,13 @@ DistanceEstimated::March DistanceEstimated::march(const Ray& r, Real t0, Real t1
 }
 
 Real DistanceEstimated::walk_out(const Ray& r, Real t, Real t1) const {
-    // Through the inside, in steps that grow from the tolerance to 16 tolerances (so
-    // that a CSG solid's whole interior is not crossed a tolerance at a time), then
-    // bisection back to where the orbit escapes.
+    // Through the inside, in steps that grow from the tolerance (so that a CSG solid's
+    // whole interior is not crossed a tolerance at a time), then bisection back to
+    // where the orbit escapes.
     Real len = length(r.direction), eps_t = epsilon_ / len, step = eps_t;
+    // At most 16 tolerances, or a thousandth of the set's size where that is more: the
+    // interior has no distance estimate, and a gap narrower than a step can be missed.
+    Real max_step = std::max(16 * epsilon_, 1e-3 * bound_radius_) / len;
     for (int i = 0; i < kMaxInsideSteps && t < t1; ++i) {
         Real next = t + step;
         if (!inside(r.at(next))) {
@@ -94,7 +97,7 @@ Real DistanceEstimated::walk_out(const Ray& r, Real t, Real t1) const {
             return hi;
         }
         t = next;
-        step = std::min(step * 1.25, 16 * eps_t);
+        step = std::min(step * 1.25, max_step);
     }
     return t1;
 }

@@ -28,6 +28,12 @@ double luminance(const Color& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 *
 
 }  // namespace
 
+uint64_t Film::bytes_needed(int width, int height, uint32_t aovs) {
+    uint64_t per_pixel = sizeof(Sums) + sizeof(uint32_t) + (aovs ? sizeof(AovSums) : 0) +
+                         sizeof(Color);  // and the image made from it
+    return uint64_t(width) * uint64_t(height) * per_pixel;
+}
+
 Film::Film(int width, int height, uint32_t aovs)
     : width_(width),
       height_(height),

@@ -37,6 +37,8 @@ class Film {
   public:
     Film() = default;
     Film(int width, int height, uint32_t aovs = 0);
+    // The bytes a film of this size holds (the memory limit is checked against it).
+    static uint64_t bytes_needed(int width, int height, uint32_t aovs);
     int width() const { return width_; }
     int height() const { return height_; }
     uint32_t aovs() const { return aovs_; }

@@ -8,8 +8,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -29,6 +33,8 @@
 #endif
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
+
+#include "snell/util/memory_limit.h"
 #if defined(__GNUC__)
 #pragma GCC diagnostic pop
 #endif
@@ -60,6 +66,24 @@ std::string image_format_for(const std::string& path) {
 
 namespace {
 
+// Before decoding: an image must have pixels, and its decoded form (the pixels and one
+// decoding buffer of floats) must fit the memory limit.
+// The temporary file being written, for remove_partial_output(): a fixed buffer, since
+// a signal handler may only read it.
+char g_partial[4096];
+std::atomic<bool> g_partial_set{false};
+
+void check_image_size(const std::string& path, int64_t width, int64_t height) {
+    if (width <= 0 || height <= 0)
+        throw ImageError("cannot read image '" + path + "': it has no pixels (" +
+                         std::to_string(width) + "x" + std::to_string(height) + ")");
+    std::string m = over_memory_limit(
+        uint64_t(width) * uint64_t(height) * (sizeof(Color) + 3 * sizeof(float)),
+        "the image '" + path + "' (" + std::to_string(width) + "x" +
+            std::to_string(height) + ")");
+    if (!m.empty()) throw ImageError(m);
+}
+
 std::vector<unsigned char> srgb_bytes(const Image& film) {
     std::vector<unsigned char> b(film.pixels.size() * 3);
     for (size_t i = 0; i < film.pixels.size(); ++i)
@@ -69,11 +93,14 @@ std::vector<unsigned char> srgb_bytes(const Image& film) {
 
 void write_binary(const std::string& path, const std::string& header, const void* data,
                   size_t bytes) {
+    errno = 0;
     std::ofstream f(path, std::ios::binary);
     f << header;
     f.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
     f.close();
-    if (!f) throw ImageError("cannot write '" + path + "'");
+    if (!f)
+        throw ImageError("cannot write '" + path +
+                         "': " + (errno ? std::strerror(errno) : "write failed"));
 }
 
 void write_pfm(const Image& film, const std::string& path, int channels = 3) {
@@ -125,6 +152,8 @@ Image read_exr_channels(const std::string& path, const std::vector<std::string>&
     try {
         Imf::InputFile file(path.c_str());
         Imath::Box2i dw = file.header().dataWindow();
+        check_image_size(path, int64_t(dw.max.x) - dw.min.x + 1,
+                         int64_t(dw.max.y) - dw.min.y + 1);
         Image im;
         im.width = dw.max.x - dw.min.x + 1;
         im.height = dw.max.y - dw.min.y + 1;
@@ -153,6 +182,8 @@ Image read_exr(const std::string& path) {
     try {
         Imf::InputFile file(path.c_str());
         Imath::Box2i dw = file.header().dataWindow();
+        check_image_size(path, int64_t(dw.max.x) - dw.min.x + 1,
+                         int64_t(dw.max.y) - dw.min.y + 1);
         Image im;
         im.width = dw.max.x - dw.min.x + 1;
         im.height = dw.max.y - dw.min.y + 1;
@@ -196,6 +227,19 @@ void write_image_layer_pfm(const ImageLayer& l, const fs::path& target) {
 
 }  // namespace
 
+PartialOutput::PartialOutput(const std::string& path) {
+    g_partial_set.store(false);
+    if (path.size() >= sizeof g_partial) return;  // too long to keep: left alone
+    std::memcpy(g_partial, path.c_str(), path.size() + 1);
+    g_partial_set.store(true);
+}
+
+PartialOutput::~PartialOutput() { g_partial_set.store(false); }
+
+void remove_partial_output() noexcept {
+    if (g_partial_set.exchange(false)) ::unlink(g_partial);
+}
+
 std::vector<std::string> exr_channels(const std::string& path) {
     try {
         Imf::InputFile file(path.c_str());
@@ -226,12 +270,18 @@ void write_image(const Image& film, const std::string& path,
     // Same folder, so the rename is atomic; the extension kept for the EXR library.
     fs::path tmp = target.parent_path() / (".snell-" + std::to_string(::getpid()) + "-" +
                                            target.filename().string() + ".tmp." + format);
+    PartialOutput partial(tmp.string());
     try {
         if (format == "png") {
             auto bytes = srgb_bytes(film);
-            if (!stbi_write_png(tmp.c_str(), film.width, film.height, 3, bytes.data(),
-                                film.width * 3))
-                throw ImageError("cannot write '" + path + "'");
+            // Encoded in memory and written by us: stbi_write_png ignores write errors.
+            int len = 0;
+            std::unique_ptr<unsigned char, void (*)(void*)> png(
+                stbi_write_png_to_mem(bytes.data(), film.width * 3, film.width,
+                                      film.height, 3, &len),
+                std::free);
+            if (!png) throw ImageError("cannot write '" + path + "': out of memory");
+            write_binary(tmp.string(), "", png.get(), size_t(len));
         } else if (format == "ppm") {
             auto bytes = srgb_bytes(film);
             std::string header = "P6\n" + std::to_string(film.width) + " " +
@@ -253,6 +303,14 @@ void write_image(const Image& film, const std::string& path,
                 write_image_layer_pfm(l, lp);
             }
         }
+    } catch (const ImageError& e) {
+        // Named by the file asked for, not the temporary one.
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        std::string m = e.what();
+        for (size_t at; (at = m.find(tmp.string())) != std::string::npos;)
+            m.replace(at, tmp.string().size(), path);
+        throw ImageError(m);
     } catch (...) {
         std::error_code ec;
         fs::remove(tmp, ec);
@@ -266,6 +324,9 @@ Image read_image(const std::string& path, bool srgb) {
     if (ext == ".exr") return read_exr(path);
     Image im;
     int n = 0;
+    if (!stbi_info(path.c_str(), &im.width, &im.height, &n))
+        throw ImageError("cannot read image '" + path + "': " + stbi_failure_reason());
+    check_image_size(path, im.width, im.height);
     if (stbi_is_hdr(path.c_str())) {
         std::unique_ptr<float, void (*)(void*)> data(
             stbi_loadf(path.c_str(), &im.width, &im.height, &n, 3), stbi_image_free);

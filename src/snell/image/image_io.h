@@ -25,6 +25,20 @@ std::string image_format_for(const std::string& path);
 void write_image(const Image& image, const std::string& path,
                  const std::vector<ImageLayer>& layers = {});
 
+// Removes the temporary file an interrupted write_image leaves: for a SIGINT or SIGTERM
+// handler (async-signal-safe: one unlink of a path stored before the write began).
+void remove_partial_output() noexcept;
+
+// Marks `path` as the file being written until destroyed (write_image uses it; public
+// for tests of the handler).
+class PartialOutput {
+  public:
+    explicit PartialOutput(const std::string& path);
+    ~PartialOutput();
+    PartialOutput(const PartialOutput&) = delete;
+    PartialOutput& operator=(const PartialOutput&) = delete;
+};
+
 // Reads an image as linear RGB (8-bit files are decoded from sRGB unless `srgb` is
 // false: normal maps hold plain numbers). Throws ImageError.
 Image read_image(const std::string& path, bool srgb = true);

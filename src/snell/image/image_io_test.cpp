@@ -1,12 +1,15 @@
 #include "snell/image/image_io.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "snell/math/random.h"
+#include "snell/util/memory_limit.h"
 #include "test_util.h"
 
 namespace snell {
@@ -95,6 +98,104 @@ TEST(ImageIo, AFailedWriteLeavesTheExistingFileAlone) {
     // No temporary files are left behind.
     for (const auto& e : std::filesystem::directory_iterator(dir))
         EXPECT_EQ(e.path().filename().string().find(".snell-"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+std::string write_bytes(const std::string& name, const std::string& bytes) {
+    std::string path = test::temp_dir() + "/" + name;
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+}
+
+TEST(ImageIo, AnImageWithoutPixelsIsAnError) {
+    // A Radiance header declaring 0x0 (once a division by zero in the texture lookup).
+    std::string path =
+        write_bytes("zero.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 0 +X 0\n");
+    try {
+        read_image(path);
+        FAIL() << "no error";
+    } catch (const ImageError& e) {
+        EXPECT_NE(std::string(e.what()).find("zero.hdr"), std::string::npos) << e.what();
+    }
+}
+
+// A PNG of 16000x16000 pixels that is only its header: the size is checked against the
+// memory limit before anything is decoded.
+TEST(ImageIo, DeclaredSizesAreCheckedAgainstTheMemoryLimit) {
+    auto be32 = [](uint32_t v) {
+        return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+    };
+    std::string ihdr =
+        "IHDR" + be32(16000) + be32(16000) + std::string("\x08\x02\0\0\0", 5);
+    uint32_t crc = 0xffffffffu;  // CRC-32 of the chunk type and data
+    for (unsigned char c : ihdr) {
+        crc ^= c;
+        for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1)));
+    }
+    std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + ihdr + be32(~crc);
+    std::string path = write_bytes("huge.png", png);
+    uint64_t old = memory_limit();
+    set_memory_limit(1ull << 30);
+    try {
+        read_image(path);
+        ADD_FAILURE() << "no error";
+    } catch (const ImageError& e) {
+        std::string m = e.what();
+        EXPECT_NE(m.find("16000x16000"), std::string::npos) << m;
+        EXPECT_NE(m.find("memory limit of 1 GiB"), std::string::npos) << m;
+    }
+    set_memory_limit(old);
+}
+
+// A file size limit stands in for a full disk: the write fails, says so with the
+// system's reason, and the image that was there is untouched.
+TEST(ImageIo, AFullDiskFailsTheWriteAndKeepsTheOldFile) {
+    std::string dir = test::temp_dir();
+    for (const char* ext : {"png", "ppm", "pfm", "exr"}) {
+        std::string path = dir + "/full." + ext;
+        write_image(random_film(4, 4, 1), path);
+        auto before = std::filesystem::file_size(path);
+        std::signal(SIGXFSZ, SIG_IGN);
+        rlimit old{}, small{};
+        getrlimit(RLIMIT_FSIZE, &old);
+        small = old;
+        small.rlim_cur = 1024;
+        setrlimit(RLIMIT_FSIZE, &small);
+        bool threw = false;
+        try {
+            write_image(random_film(200, 200, 2), path);  // far over 1 KiB
+        } catch (const ImageError& e) {
+            threw = true;
+            EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+        }
+        setrlimit(RLIMIT_FSIZE, &old);
+        EXPECT_TRUE(threw) << ext;
+        EXPECT_EQ(std::filesystem::file_size(path), before) << ext;
+        if (std::string(ext) == "png" || std::string(ext) == "exr") {
+            EXPECT_EQ(read_image(path).width, 4) << ext;
+        }
+        for (const auto& e : std::filesystem::directory_iterator(dir))
+            EXPECT_EQ(e.path().filename().string().find(".snell-"), std::string::npos)
+                << e.path();
+    }
+}
+
+TEST(ImageIo, TheSignalHandlerRemovesThePartialFile) {
+    std::string path = write_bytes(".snell-partial.tmp", "half an image");
+    {
+        PartialOutput p(path);
+        remove_partial_output();
+    }
+    EXPECT_FALSE(std::filesystem::exists(path));
+    std::string kept = write_bytes("kept.tmp", "x");
+    { PartialOutput p(kept); }
+    remove_partial_output();  // nothing pending any more
+    EXPECT_TRUE(std::filesystem::exists(kept));
 }
 
 }  // namespace

@@ -25,6 +25,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kMaxNesting = 128;
+// Object nodes one scene may expand to. YAML aliases repeat their node in full each time
+// they are used, so a small file can name an exponential number of objects; instances
+// of a definition share one copy and are not counted here.
+constexpr uint64_t kMaxObjects = uint64_t(1) << 22;
 
 const std::vector<std::string> kObjectTypes = {
     "sphere",     "plane",    "box",   "triangle", "mesh",       "cylinder",
@@ -113,8 +117,35 @@ Transform ObjectBuilder::read_transform(const Source& src, const YAML::Node& nod
     return xf;
 }
 
+void ObjectBuilder::count(const Source& src, const YAML::Node& node) {
+    // Counted before anything is built: an alias bomb would otherwise take minutes and
+    // gigabytes to reach the limit.
+    objects_counted_ += expanded_size(src, node, 0);
+    if (objects_counted_ > kMaxObjects)
+        fail_at(src, node,
+                "the scene expands to more than " + std::to_string(kMaxObjects) +
+                    " objects (each use of a YAML alias repeats its node in full; to "
+                    "repeat an object, make it a definition and use instances)");
+}
+
 void ObjectBuilder::build(const Source& src, const YAML::Node& node) {
     build_object(src, node, Transform(), nullptr, 0);
+}
+
+uint64_t ObjectBuilder::expanded_size(const Source& src, const YAML::Node& node,
+                                      int depth) {
+    if (!node.IsMap() || depth > kMaxNesting) return 1;
+    YAML::Node children = node["children"];
+    if (!children.IsDefined() || !children.IsSequence()) return 1;
+    // The nodes an alias names are one node: its size is counted once per file offset.
+    auto key = std::make_pair(src.file, node.Mark().pos);
+    if (auto it = expanded_sizes_.find(key); it != expanded_sizes_.end())
+        return it->second;
+    uint64_t n = 1;
+    for (const YAML::Node& c : children)
+        n = std::min(n + expanded_size(src, c, depth + 1), kMaxObjects + 1);
+    expanded_sizes_.emplace(key, n);
+    return n;
 }
 
 void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
@@ -348,6 +379,7 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
             std::vector<std::unique_ptr<Shape>> inner;
             target_ = &inner;
             ++instance_depth_;
+            count(it->second.src, it->second.value);
             build_object(it->second.src, it->second.value, Transform(), mat, depth + 1);
             --instance_depth_;
             target_ = outer;
@@ -361,6 +393,7 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
             // Deeper than a hit's instance path can record: this level is built in
             // place, its transform composed into the definition's objects.
             definitions_open_.push_back(def);
+            count(it->second.src, it->second.value);
             build_object(it->second.src, it->second.value, xf, mat, depth + 1);
             definitions_open_.pop_back();
         } else if (!found->second->shapes().empty()) {

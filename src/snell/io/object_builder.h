@@ -25,6 +25,9 @@ class ObjectBuilder {
     void add_named(const Source& src, const YAML::Node& map, bool definitions);
     // Builds every named material (so that an unused one with an error is reported too).
     void build_materials();
+    // Counts the object nodes a top-level object expands to, before any is built: more
+    // than kMaxObjects in all is an error at the object that passes the limit.
+    void count(const Source& src, const YAML::Node& node);
     // Builds one top-level object (and its children) into the scene.
     void build(const Source& src, const YAML::Node& node);
 
@@ -40,6 +43,9 @@ class ObjectBuilder {
     }
     void build_object(const Source& src, const YAML::Node& node, const Transform& parent,
                       const Material* inherited, int depth);
+    // The object nodes `node` expands to, counting each use of an alias (saturating
+    // past the limit).
+    uint64_t expanded_size(const Source& src, const YAML::Node& node, int depth);
     // --- materials (material_builder.cpp) ---
     const Material* material(const Source& src, const YAML::Node& node);
     // The named material, built on first use (a mix may name one defined after it).
@@ -68,6 +74,8 @@ class ObjectBuilder {
     BoundsKind read_bounds(Params& q, const std::string& def);
 
     Scene* scene_;
+    uint64_t objects_counted_ = 0;  // object nodes the top-level objects expand to
+    std::map<std::pair<std::string, int>, uint64_t> expanded_sizes_;
     std::map<std::string, Named> material_nodes_, definition_nodes_;
     std::map<std::string, std::shared_ptr<Material>> materials_;
     std::map<std::string, std::shared_ptr<const Image>> images_;

@@ -66,6 +66,12 @@ double read_number(const Source& src, const YAML::Node& node, const std::string&
         fail_at(src, node, what + ": expected a number, found " + describe(node));
     if (!std::isfinite(v))
         fail_at(src, node, what + ": expected a finite number, found " + describe(node));
+    if (std::abs(v) > kMaxSceneNumber)
+        fail_at(src, node,
+                what +
+                    ": expected a number of magnitude at most 1e30 (larger ones "
+                    "overflow once squared), found " +
+                    describe(node));
     return v;
 }
 

@@ -35,6 +35,11 @@ std::optional<std::string> nearest_name(const std::string& name,
 // " (did you mean 'x'?)" or "".
 std::string suggestion(const std::string& name, const std::vector<std::string>& known);
 
+// Every number a scene gives is finite and at most this in magnitude, so that squared
+// lengths and the products of transforms stay finite (a camera at 1e308 once made a NaN
+// view direction, and a grid walk that never ended).
+constexpr double kMaxSceneNumber = 1e30;
+
 // Scalars read from a node.
 double read_number(const Source& src, const YAML::Node& node, const std::string& what);
 long long read_integer(const Source& src, const YAML::Node& node,

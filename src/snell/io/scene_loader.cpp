@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "snell/image/film.h"
 #include "snell/image/filter.h"
 #include "snell/image/image_io.h"
 #include "snell/integrators/integrator.h"
@@ -15,6 +16,7 @@
 #include "snell/io/params.h"
 #include "snell/lights/light_sampler.h"
 #include "snell/sampling/sampler.h"
+#include "snell/util/memory_limit.h"
 
 namespace snell {
 namespace fs = std::filesystem;
@@ -100,6 +102,8 @@ class Loader {
         for (const auto& [src, list] : lists_["lights"])
             for (const auto& l : list) scene_->lights.push_back(read_light(src, l));
         for (const auto& [src, list] : lists_["objects"])
+            for (const auto& o : list) objects_.count(src, o);
+        for (const auto& [src, list] : lists_["objects"])
             for (const auto& o : list) objects_.build(src, o);
     }
 
@@ -140,6 +144,12 @@ class Loader {
                 p.fail("an image of " + std::to_string(o.width) + "x" +
                        std::to_string(o.height) + " pixels is larger than the limit of " +
                        std::to_string(kMaxPixels) + " pixels");
+            if (std::string m =
+                    over_memory_limit(Film::bytes_needed(o.width, o.height, 0),
+                                      "an image of " + std::to_string(o.width) + "x" +
+                                          std::to_string(o.height) + " pixels");
+                !m.empty())
+                p.fail(m);
             p.finish();
         }
     }

@@ -108,6 +108,10 @@ TEST(SceneLoader, NanAndInfinity) {
                  {"finite number", "'.nan'"});
     expect_error(kHead + "objects: [{type: sphere, center: [0, .inf, 0]}]\n", 3, 38,
                  {"finite number"});
+    // Finite, but a NaN view direction once it is normalized.
+    expect_error(
+        "version: 1\ncamera: {position: [0, 0, 1e308], look_at: [0, 0, -1e308]}\n", 2, 27,
+        {"magnitude at most 1e30", "'1e308'"});
 }
 
 TEST(SceneLoader, MissingAndUnreadableFilesAreNamed) {
@@ -120,6 +124,8 @@ TEST(SceneLoader, MissingAndUnreadableFilesAreNamed) {
     expect_error(kHead + "include: [nothing_here.yaml]\n", 3, 11, {"nothing_here.yaml"});
     expect_error(kHead + "objects: [{type: mesh, file: mesh.stl}]\n", 3, 30,
                  {"unsupported mesh format '.stl'"});
+    expect_error(kHead + "materials: {m: {color: {type: image, file: zero.hdr}}}\n", 3,
+                 44, {"zero.hdr", "no pixels"});
 }
 
 TEST(SceneLoader, MeshIndicesOutOfRange) {
@@ -176,6 +182,29 @@ TEST(SceneLoader, IncludesMergeBeforeTheFilesOwnEntries) {
     EXPECT_EQ(s->options.samples, 2);    // the includer overrides...
     EXPECT_EQ(s->shapes().size(), 2u);   // ...and adds to the objects
     EXPECT_EQ(s->lights.size(), 1u);
+}
+
+// 30 anchors, each a group of two aliases of the one before: 2^30 objects from a 2 KB
+// file. Counted before anything is built, so the error comes at once.
+TEST(SceneLoader, AliasBombsAreBoundedBeforeBuilding) {
+    std::string in_objects = kHead + "objects:\n  - &a0 {type: sphere}\n";
+    std::string in_definitions = kHead + "definitions:\n  d0: &a0 {type: sphere}\n";
+    for (int i = 1; i <= 30; ++i) {
+        std::string group = "{type: group, children: [*a" + std::to_string(i - 1) +
+                            ", *a" + std::to_string(i - 1) + "]}\n";
+        in_objects += "  - &a" + std::to_string(i) + " " + group;
+        in_definitions +=
+            "  d" + std::to_string(i) + ": &a" + std::to_string(i) + " " + group;
+    }
+    in_definitions += "objects: [{type: instance, of: d30}]\n";
+    // a0..a21 hold 2^22 - 1 + 22 objects: a21 (line 25) passes the limit.
+    expect_error(in_objects, 25, 5,
+                 {"expands to more than 4194304 objects", "instances"});
+    expect_error(in_definitions, 34, 8, {"expands to more than 4194304 objects"});
+    // Sharing through aliases below the limit is fine.
+    EXPECT_EQ(load_error(kHead + "objects:\n  - &a {type: sphere}\n  - {type: group, "
+                                 "children: [*a, *a, *a]}\n"),
+              "");
 }
 
 TEST(SceneLoader, InstanceLoops) {

@@ -29,6 +29,7 @@ Color ImageTexture::evaluate(const IsectPoint& isect) const {
 
 Color ImageTexture::lookup(double u, double v) const {
     const Image& im = *image_;
+    if (im.pixels.empty() || !std::isfinite(u) || !std::isfinite(v)) return average_;
     // Texel centres at (i + 0.5) / width; v = 0 at the bottom.
     double x = (u - std::floor(u)) * im.width - 0.5;
     double y = (1 - (v - std::floor(v))) * im.height - 0.5;
