@@ -52,6 +52,66 @@ TEST(Cli, BadCommandLinesExitWithTwo) {
     EXPECT_NE(out.find("out.bmp"), std::string::npos);
 }
 
+TEST(Cli, MisspeltCommandsAndOptionsGetTheNearestName) {
+    std::string out;
+    EXPECT_EQ(test::run(snell_cmd("rendr"), &out), 2);
+    EXPECT_NE(out.find("unknown command 'rendr' (did you mean 'render'?)"),
+              std::string::npos)
+        << out;
+    EXPECT_EQ(test::run(snell_cmd("render --widht 10"), &out), 2);
+    EXPECT_NE(out.find("unknown option '--widht' (did you mean '--width'?)"),
+              std::string::npos)
+        << out;
+    for (const char* seed : {"1e30", "-3", "99999999999999999999999", "x"}) {
+        EXPECT_EQ(test::run(snell_cmd(std::string("render --seed ") + seed), &out), 2);
+        EXPECT_NE(out.find("--seed: expected a whole number"), std::string::npos) << out;
+    }
+}
+
+TEST(Cli, SeveralScenesAndStandardInput) {
+    std::string a = write_file("first.yaml", kScene);
+    std::string b = write_file("second.yaml", kScene);
+    std::string dir = test::temp_dir() + "/many";
+    std::string out;
+    ASSERT_EQ(
+        test::run(snell_cmd("render " + a + " " + b + " -o " + dir + " --quiet"), &out),
+        0)
+        << out;
+    EXPECT_EQ(read_image(dir + "/first.png").width, 20);
+    EXPECT_EQ(read_image(dir + "/second.png").width, 20);
+    // One bad scene: the others still render, the status is the bad one's.
+    std::string broken = write_file("broken.yaml", "version: 1\n");
+    EXPECT_EQ(
+        test::run(snell_cmd("render " + broken + " " + a + " -o " + dir + "/x"), &out),
+        2);
+    EXPECT_TRUE(fs::exists(dir + "/x/first.png"));
+    EXPECT_EQ(test::run(snell_cmd("render " + a + " " + b + " -o one.png"), &out), 2);
+    EXPECT_NE(out.find("names a folder"), std::string::npos) << out;
+    std::string piped = test::temp_dir() + "/piped.png";
+    ASSERT_EQ(test::run("cat " + a + " | " + snell_cmd("render - -o " + piped), &out), 0)
+        << out;
+    EXPECT_EQ(read_image(piped).height, 10);
+}
+
+TEST(Cli, AWarningForASceneWithoutLights) {
+    std::string dark = write_file("dark.yaml",
+                                  "version: 1\ncamera: {position: [0, 0, 5], "
+                                  "look_at: [0, 0, 0]}\nobjects: [{type: "
+                                  "sphere}]\n");
+    std::string out;
+    EXPECT_EQ(test::run(snell_cmd("render " + dark + " -o " + test::temp_dir() +
+                                  "/dark.png --width 8 --height 8"),
+                        &out),
+              0);
+    EXPECT_NE(out.find("warning: " + dark + " has no lights"), std::string::npos) << out;
+    std::string lit = write_file("lit.yaml", kScene);
+    EXPECT_EQ(
+        test::run(snell_cmd("render " + lit + " -o " + test::temp_dir() + "/lit.png"),
+                  &out),
+        0);
+    EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+}
+
 TEST(Cli, TheMemoryLimitIsCheckedBeforeAllocating) {
     std::string out;
     EXPECT_EQ(test::run(snell_cmd("render --width 8192 --height 8192 --memory-limit 100M "

@@ -3,15 +3,18 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <iterator>
 #include <new>
 #include <optional>
 
 #include "snell/accel/aggregate.h"
 #include "snell/image/image_io.h"
+#include "snell/io/params.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
 #include "snell/render/renderer.h"
@@ -32,9 +35,9 @@ extern "C" void on_terminating_signal(int sig) {
 }
 
 struct RenderArgs {
-    std::string scene, out, accel, integrator, sampler, aov, memory_limit;
+    std::vector<std::string> scenes;
+    std::string out, accel, integrator, sampler, aov, memory_limit, seed;
     std::optional<int> width, height, samples, threads, max_depth;
-    std::optional<long long> seed;
     std::optional<double> time_limit;
     bool quiet = false, stats = false;
 };
@@ -75,32 +78,48 @@ std::string format_time(double s) {
     return buf;
 }
 
+// "" is the built-in demo, "-" the standard input (relative paths from the current
+// folder), anything else a file.
 std::unique_ptr<snell::Scene> load(const std::string& path) {
     if (path.empty())
         return snell::load_scene_string(snell::demo_scene_text(), "whitted.yaml", ".");
+    if (path == "-") {
+        std::string text((std::istreambuf_iterator<char>(std::cin)),
+                         std::istreambuf_iterator<char>());
+        return snell::load_scene_string(text, "stdin.yaml", ".");
+    }
     return snell::load_scene_file(path);
 }
 
-int cmd_render(const RenderArgs& a) {
-    auto bad = [](const std::string& msg) {
-        std::cerr << "snell: error: " << msg << "\n";
-        return 2;
-    };
-    if (!a.memory_limit.empty()) {
-        auto bytes = snell::parse_memory_size(a.memory_limit);
-        if (!bytes)
-            return bad("--memory-limit: cannot read '" + a.memory_limit +
-                       "' (expected a size such as 512M, 4G or 1.5GiB)");
-        snell::set_memory_limit(*bytes);
-    }
-    auto scene = load(a.scene);
+int bad(const std::string& msg) {
+    std::cerr << "snell: error: " << msg << "\n";
+    return 2;
+}
+
+// Renders one scene to `out` ("" for the scene's name with .png).
+int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string out) {
+    auto scene = load(scene_path);
     snell::RenderOptions& o = scene->options;
     if (a.width) o.width = *a.width;
     if (a.height) o.height = *a.height;
     if (a.samples) o.samples = *a.samples;
     if (a.threads) o.threads = *a.threads;
     if (a.max_depth) o.max_depth = *a.max_depth;
-    if (a.seed) o.seed = static_cast<uint64_t>(*a.seed);
+    if (!a.seed.empty()) {
+        size_t used = 0;
+        unsigned long long v = 0;
+        try {
+            v = std::stoull(a.seed, &used);
+        } catch (...) {
+            used = 0;
+        }
+        if (a.seed[0] == '-' || used != a.seed.size() || used == 0)
+            return bad(
+                "--seed: expected a whole number from 0 to 18446744073709551615, "
+                "found '" +
+                a.seed + "'");
+        o.seed = v;
+    }
     if (!a.accel.empty()) o.accelerator = a.accel;
     if (!a.integrator.empty()) o.integrator = a.integrator;
     if (!a.sampler.empty()) o.sampler = a.sampler;
@@ -126,7 +145,7 @@ int cmd_render(const RenderArgs& a) {
                                          std::to_string(o.height) + " pixels");
         !m.empty())
         return bad(m);
-    std::string out = a.out.empty() ? scene->name + ".png" : a.out;
+    if (out.empty()) out = scene->name + ".png";
     std::string format = snell::image_format_for(out);
     if (format.empty())
         return bad("cannot tell the format of '" + out +
@@ -136,6 +155,11 @@ int cmd_render(const RenderArgs& a) {
             "--aov needs an .exr output (layers) or .pfm (files beside it), not '" + out +
             "'");
     if (!scene->prepare()) return bad("unknown accelerator '" + o.accelerator + "'");
+    if (!a.quiet && scene->lights.empty() && scene->transport_lights().empty())
+        std::fprintf(stderr,
+                     "snell: warning: %s has no lights: only the ambient term, emission "
+                     "and the background will show\n",
+                     scene_path.empty() ? "the scene" : scene_path.c_str());
 
     bool tty = isatty(STDERR_FILENO) && !a.quiet;
     snell::RenderRequest req;
@@ -240,8 +264,11 @@ int main(int argc, char** argv) {
     RenderArgs r;
     auto* render =
         app.add_subcommand("render", "render a scene (the built-in demo without SCENE)");
-    render->add_option("SCENE", r.scene, "scene file (YAML or JSON)");
-    render->add_option("-o,--output", r.out, "output image: .png, .exr, .pfm or .ppm");
+    render->add_option("SCENE", r.scenes,
+                       "scene files (YAML or JSON; - reads standard input)");
+    render->add_option("-o,--output", r.out,
+                       "output image: .png, .exr, .pfm or .ppm (a folder for several "
+                       "scenes)");
     render->add_option("--width", r.width, "image width in pixels")
         ->check(CLI::Range(1, snell::kMaxImageSide));
     render->add_option("--height", r.height, "image height in pixels")
@@ -269,7 +296,7 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     render->add_option("--max-depth", r.max_depth, "maximum recursion depth")
         ->check(CLI::Range(0, 1000));
-    render->add_option("--seed", r.seed, "random seed")->check(CLI::NonNegativeNumber);
+    render->add_option("--seed", r.seed, "random seed, 0 to 2^64 - 1");
     render->add_option("--memory-limit", r.memory_limit,
                        "largest film, texture or mesh to allocate, e.g. 4G (default: "
                        "half the physical memory)");
@@ -280,15 +307,85 @@ int main(int argc, char** argv) {
     auto* info =
         app.add_subcommand("info", "validate a scene and print its counts and bounds");
     info->add_option("SCENE", info_scene, "scene file")->required();
+    // An unknown command, or a misspelt option, with the nearest known one.
+    std::vector<std::string> commands = {"render", "info"};
+    if (argc > 1 && argv[1][0] != '-' &&
+        std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+        auto near = snell::nearest_name(argv[1], commands);
+        return bad(std::string("unknown command '") + argv[1] + "'" +
+                   (near ? " (did you mean '" + *near + "'?)" : "") +
+                   "; the commands are render and info (snell --help)");
+    }
     try {
         app.parse(argc, argv);
+    } catch (const CLI::ExtrasError& e) {
+        std::vector<std::string> known;
+        for (const CLI::App* sub : {render, info})
+            for (const CLI::Option* opt : sub->get_options())
+                for (const std::string& n : opt->get_lnames()) known.push_back("--" + n);
+        for (int i = 1; i < argc; ++i) {
+            std::string arg = argv[i];
+            std::string name = arg.substr(0, arg.find('='));
+            if (name.rfind("--", 0) == 0 &&
+                std::find(known.begin(), known.end(), name) == known.end()) {
+                auto near = snell::nearest_name(name, known);
+                return bad("unknown option '" + name + "'" +
+                           (near ? " (did you mean '" + *near + "'?)" : "") +
+                           " (snell render --help lists them)");
+            }
+        }
+        int code = app.exit(e);
+        return code == 0 ? 0 : 2;
     } catch (const CLI::ParseError& e) {
         int code = app.exit(e);
         return code == 0 ? 0 : 2;
     }
     try {
-        if (*render) return cmd_render(r);
-        return cmd_info(info_scene);
+        if (*info) return cmd_info(info_scene);
+        if (!r.memory_limit.empty()) {
+            auto bytes = snell::parse_memory_size(r.memory_limit);
+            if (!bytes)
+                return bad("--memory-limit: cannot read '" + r.memory_limit +
+                           "' (expected a size such as 512M, 4G or 1.5GiB)");
+            snell::set_memory_limit(*bytes);
+        }
+        if (r.scenes.size() <= 1)
+            return cmd_render(r, r.scenes.empty() ? "" : r.scenes[0], r.out);
+        // Several scenes: each to OUT/<its name>.png (OUT: a folder, made if missing),
+        // every one attempted; the status is the worst of theirs.
+        if (std::count(r.scenes.begin(), r.scenes.end(), "-") > 0)
+            return bad("standard input (-) can be the only scene of a call");
+        std::string dir = r.out.empty() ? "." : r.out;
+        if (!snell::image_format_for(dir).empty())
+            return bad(
+                "with several scenes, -o names a folder (each image is the "
+                "scene's name with .png), not the file '" +
+                dir + "'");
+        std::error_code ec;
+        std::filesystem::create_directories(dir, ec);
+        if (!std::filesystem::is_directory(dir))
+            return bad("with several scenes, -o names a folder; '" + dir +
+                       "' is not one" + (ec ? " (" + ec.message() + ")" : ""));
+        int status = 0;
+        for (const std::string& path : r.scenes) {
+            int st;
+            std::string out = (std::filesystem::path(dir) /
+                               (std::filesystem::path(path).stem().string() + ".png"))
+                                  .string();
+            try {
+                st = cmd_render(r, path, out);
+            } catch (const snell::InputError& e) {
+                std::cerr << e.what() << "\n";
+                st = 2;
+            } catch (const std::bad_alloc&) {
+                st = bad("out of memory rendering " + path);
+            } catch (const std::exception& e) {
+                std::cerr << "snell: error: " << e.what() << "\n";
+                st = 1;
+            }
+            status = std::max(status, st);
+        }
+        return status;
     } catch (const snell::InputError& e) {
         std::cerr << e.what() << "\n";
         return 2;

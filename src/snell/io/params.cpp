@@ -1,8 +1,11 @@
 #include "snell/io/params.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
+
+#include "snell/image/image_io.h"
 
 namespace snell {
 
@@ -92,7 +95,41 @@ Vector3 read_vector(const Source& src, const YAML::Node& node, const std::string
 }
 
 Color read_color(const Source& src, const YAML::Node& node, const std::string& what) {
+    if (node.IsScalar() && !node.Scalar().empty() && node.Scalar()[0] == '#') {
+        // '#rrggbb' (or '#rgb'), sRGB-encoded as on the web and in colour pickers:
+        // decoded to the linear values snell computes with.
+        const std::string& h = node.Scalar();
+        auto hex = [](char c) {
+            return std::isdigit(static_cast<unsigned char>(c)) ? c - '0'
+                   : (c >= 'a' && c <= 'f')                    ? c - 'a' + 10
+                   : (c >= 'A' && c <= 'F')                    ? c - 'A' + 10
+                                                               : -1;
+        };
+        bool ok = h.size() == 7 || h.size() == 4;
+        for (size_t i = 1; ok && i < h.size(); ++i) ok = hex(h[i]) >= 0;
+        if (!ok)
+            fail_at(src, node,
+                    what +
+                        ": expected a colour '#rrggbb' or '#rgb' (hexadecimal digits), "
+                        "found " +
+                        describe(node));
+        double c[3];
+        for (int i = 0; i < 3; ++i) {
+            int v = h.size() == 7 ? hex(h[1 + 2 * i]) * 16 + hex(h[2 + 2 * i])
+                                  : hex(h[1 + i]) * 17;
+            c[i] = srgb_decode(v / 255.0);
+        }
+        return {c[0], c[1], c[2]};
+    }
     if (node.IsScalar()) {
+        YAML::Node probe = node;
+        double unused;
+        if (!YAML::convert<double>::decode(probe, unused))
+            fail_at(src, node,
+                    what +
+                        ": expected a colour: [r, g, b] (linear), a number (grey) or "
+                        "'#rrggbb' (sRGB), found " +
+                        describe(node));
         double s = read_number(src, node, what);
         if (s < 0)
             fail_at(src, node,
@@ -101,7 +138,9 @@ Color read_color(const Source& src, const YAML::Node& node, const std::string& w
     }
     if (!node.IsSequence() || node.size() != 3)
         fail_at(src, node,
-                what + ": expected a colour ([r, g, b] or a number), found " +
+                what +
+                    ": expected a colour: [r, g, b] (linear), a number (grey) or "
+                    "'#rrggbb' (sRGB), found " +
                     describe(node));
     Vector3 v = read_vector(src, node, what);
     for (int i = 0; i < 3; ++i)

@@ -75,6 +75,28 @@ TEST(SceneLoader, UnknownTypesSuggestTheNearestName) {
                  {"'bhv'", "did you mean 'bvh'"});
 }
 
+TEST(SceneLoader, HexColoursAreSrgb) {
+    auto s = test::scene_from(kHead +
+                              "materials: {m: {specular_color: '#ff8000'}, n: "
+                              "{specular_color: '#FFF'}}\nobjects: [{type: sphere, "
+                              "material: m}, {type: sphere, material: n}]\n");
+    ASSERT_EQ(s->materials.size(), 2u);
+    for (const auto& m : s->materials) {
+        Color c = m->chapter.specular_color;
+        if (c.g > 0.5) {
+            EXPECT_EQ(c, Color(1));
+        } else {
+            EXPECT_DOUBLE_EQ(c.r, 1);
+            EXPECT_NEAR(c.g, 0.2158605, 1e-6);  // sRGB 128/255 decoded
+            EXPECT_DOUBLE_EQ(c.b, 0);
+        }
+    }
+    expect_error(kHead + "materials: {m: {specular_color: '#ff80'}}\n", 3, 33,
+                 {"'#rrggbb' or '#rgb'", "'#ff80'"});
+    expect_error(kHead + "materials: {m: {specular_color: red}}\n", 3, 33,
+                 {"[r, g, b] (linear), a number (grey) or '#rrggbb' (sRGB)", "'red'"});
+}
+
 TEST(SceneLoader, WrongValueTypes) {
     expect_error(kHead + "objects: [{type: sphere, radius: big}]\n", 3, 34,
                  {"sphere.radius: expected a number, found 'big'"});
