@@ -66,7 +66,11 @@ struct IsectPoint {
     uint32_t shape = kNoShape;  // the primitive: shape and index inside it
     uint32_t prim = 0;
     const Material* material = nullptr;
-    Real error = 0;           // scale of the rounding error in `point`: offsets exceed it
+    Real error = 0;  // scale of the rounding error in `point`: offsets exceed it
+    // Where shadow rays leaving on the shading normal's side start, relative to `point`:
+    // on a smooth triangle, the lift onto the surface its vertex normals describe
+    // (Hanika 2021); zero elsewhere. RenderOptions::terminator_offset switches it off.
+    Vector3 terminator_offset;
     uint64_t object_key = 0;  // identifies the object across instances (media tracking)
 };
 

@@ -97,8 +97,24 @@ void TriangleMesh::fill_at(uint32_t prim, Real b1, Real b2, IsectPoint* isect) c
     Vector3 ng = cross(p1 - p0, p2 - p0);
     isect->geometric_normal = Normal3(normalize(ng));
     if (!normals_.empty()) {
-        Normal3 n = normals_[f[0]] * b0 + normals_[f[1]] * b1 + normals_[f[2]] * b2;
+        const Normal3 &n0 = normals_[f[0]], &n1 = normals_[f[1]], &n2 = normals_[f[2]];
+        Normal3 n = n0 * b0 + n1 * b1 + n2 * b2;
         isect->normal = length_squared(n) > 0 ? normalize(n) : isect->geometric_normal;
+        // Hanika's offset: the point lifted above each vertex's tangent plane it lies
+        // below, the lifts blended by the barycentrics (a point above every plane, on a
+        // locally concave surface, stays where it is).
+        Vector3 lift;
+        const Point3* p[3] = {&p0, &p1, &p2};
+        const Normal3* nv[3] = {&n0, &n1, &n2};
+        const Real b[3] = {b0, b1, b2};
+        for (int k = 0; k < 3; ++k) {
+            Real len2 = length_squared(*nv[k]);
+            if (!(len2 > 0)) continue;
+            Vector3 nk = Vector3(*nv[k]) / std::sqrt(len2);
+            Real below = std::min(Real(0), dot(isect->point - *p[k], nk));
+            lift -= nk * (b[k] * below);
+        }
+        isect->terminator_offset = lift;
     } else {
         isect->normal = isect->geometric_normal;
     }

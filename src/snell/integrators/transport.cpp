@@ -81,6 +81,8 @@ Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, dou
     // offset origin instead would meet the light's plane before that point, and every
     // grazing light sample would shadow itself.
     Ray shadow = spawn(isect, li->wi, time);
+    if (opt_.terminator_offset && dot(li->wi, Vector3(isect.normal)) > 0)
+        shadow.origin += isect.terminator_offset;  // Hanika 2021; zero unless smooth
     double tmax = kInfinity;
     if (!std::isinf(li->distance)) {
         Vector3 d = li->p_light - shadow.origin;

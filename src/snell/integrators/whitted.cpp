@@ -210,7 +210,23 @@ Color WhittedIntegrator::local_color(const WhittedRay& wray, const IsectPoint& i
             Normal3 side = face_forward(isect.geometric_normal, ls.wi);
             WhittedRay shadow =
                 spawn(isect, side, ls.wi, 1, wray.depth + 1, wray.ray.time);
-            Color p = penetration(shadow.ray, ls.distance, counts);
+            double dist = ls.distance;
+            if (opt_.terminator_offset && dot(ls.wi, Vector3(isect.normal)) > 0 &&
+                length_squared(isect.terminator_offset) > 0) {
+                // From the smooth surface the normals describe, to the same light point.
+                Ray& r = shadow.ray;
+                if (std::isinf(dist)) {
+                    r.origin += isect.terminator_offset;
+                } else {
+                    Point3 target = isect.point + ls.wi * dist;
+                    r.origin += isect.terminator_offset;
+                    Vector3 d = target - r.origin;
+                    dist = length(d);
+                    if (!(dist > 0)) continue;
+                    r.direction = d / dist;
+                }
+            }
+            Color p = penetration(shadow.ray, dist, counts);
             if (p.is_black()) continue;
             Color local = surface * (m.diffuse * cos_l);
             if (m.specular > 0) {

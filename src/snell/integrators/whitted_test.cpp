@@ -351,3 +351,57 @@ objects:
 
 }  // namespace
 }  // namespace snell
+
+namespace snell {
+namespace {
+
+// A coarse smooth icosphere (320 faces) against the sphere it approximates, lit from
+// the side: without the terminator offset the flat triangles shadow each other in steps
+// along the shadow line; with it (the default) the shadow line follows the smooth
+// shading. Counted: the pixels lit on the analytic sphere but dark on the mesh.
+double terminator_error(const std::string& integrator, const std::string& mode) {
+    std::string head =
+        "version: 1\nimage: {width: 160, height: 160}\n"
+        "camera: {position: [0, 0, 4], look_at: [0, 0, 0], fov: 36}\n"
+        "render: {integrator: " +
+        integrator + ", shadow_terminator: " + mode +
+        ", max_depth: 1, ambient: 0}\n"
+        "lights: [{type: directional, direction: [-1, -0.2, -0.15]}]\n"
+        "materials: {m: {color: 0.8, diffuse: 1, ambient: 0, specular: "
+        "0}}\n";
+    auto mesh =
+        test::scene_from(head + "objects: [{type: mesh, file: " + test::source_dir() +
+                         "/scenes/assets/icosphere.ply, material: m}]\n");
+    auto sphere = test::scene_from(head + "objects: [{type: sphere, material: m}]\n");
+    Image a = test::render_scene(*mesh), b = test::render_scene(*sphere);
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            Ray r = mesh->camera().generate(x + 0.5, y + 0.5);
+            ShapeHit h1, h2;
+            if (!mesh->intersect(r, 0, kInfinity, &h1) ||
+                !sphere->intersect(r, 0, kInfinity, &h2))
+                continue;
+            // Lit on the sphere, but dark on the mesh: its own triangles shadow it.
+            sum += b.at(x, y).g > 0.05 && a.at(x, y).g < 0.25 * b.at(x, y).g;
+            ++n;
+        }
+    EXPECT_GT(n, 2000);
+    return sum;
+}
+
+// (The physically based integrators take no light from below a triangle's own plane,
+// as pbrt and Mitsuba do, so a convex mesh cannot shadow itself there; the offset
+// applies to their shadow rays all the same, for concave meshes.)
+TEST(Whitted, TheShadowTerminatorOfASmoothMeshIsSmooth) {
+    for (const char* integrator : {"whitted"}) {
+        double off = terminator_error(integrator, "none");
+        double on = terminator_error(integrator, "offset");
+        EXPECT_GT(off, 20) << integrator;
+        EXPECT_LT(on, 0.25 * off) << integrator << ": offset " << on << ", none " << off;
+    }
+}
+
+}  // namespace
+}  // namespace snell

@@ -201,6 +201,9 @@ class Loader {
                 p.choice("light_sampler", o.light_sampler, names(light_sampler_names()));
             o.rr_depth = static_cast<int>(p.integer("rr_depth", o.rr_depth, 1, 1000000));
             o.strategy = p.choice("strategy", o.strategy, {"mis", "light", "bsdf"});
+            o.terminator_offset = p.choice("shadow_terminator",
+                                           o.terminator_offset ? "offset" : "none",
+                                           {"offset", "none"}) == "offset";
             p.finish();
         }
     }

@@ -75,6 +75,14 @@ TEST(SceneLoader, UnknownTypesSuggestTheNearestName) {
                  {"'bhv'", "did you mean 'bvh'"});
 }
 
+TEST(SceneLoader, TheShadowTerminatorSwitch) {
+    EXPECT_TRUE(test::scene_from(kHead)->options.terminator_offset);
+    EXPECT_FALSE(test::scene_from(kHead + "render: {shadow_terminator: none}\n")
+                     ->options.terminator_offset);
+    expect_error(kHead + "render: {shadow_terminator: hanika}\n", 3, 29,
+                 {"expected one of offset, none", "'hanika'"});
+}
+
 TEST(SceneLoader, HexColoursAreSrgb) {
     auto s = test::scene_from(kHead +
                               "materials: {m: {specular_color: '#ff8000'}, n: "

@@ -193,6 +193,7 @@ void Instance::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) cons
     isect->geometric_normal = normalize(world_from_local_(isect->geometric_normal));
     isect->dpdu = world_from_local_(isect->dpdu);
     isect->dpdv = world_from_local_(isect->dpdv);
+    isect->terminator_offset = world_from_local_(isect->terminator_offset);
     isect->object_key = mix64(isect->object_key * 0x9E3779B97F4A7C15ull + id + 1);
     isect->shape = id;
     isect->prim = 0;
@@ -234,6 +235,7 @@ void MovingInstance::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect
     isect->geometric_normal = normalize(w(isect->geometric_normal));
     isect->dpdu = w(isect->dpdu);
     isect->dpdv = w(isect->dpdv);
+    isect->terminator_offset = w(isect->terminator_offset);
     isect->object_key = mix64(isect->object_key * 0x9E3779B97F4A7C15ull + id + 1);
     isect->shape = id;
     isect->prim = 0;

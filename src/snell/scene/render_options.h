@@ -32,6 +32,11 @@ struct RenderOptions {
     // "light" (light samples only), "bsdf" (BSDF samples only, delta lights excepted):
     // the three estimators of Veach's thesis, for teaching and for tests.
     std::string strategy = "mis";
+    // Shadow rays from smooth (normal-interpolated) triangles start on the curved
+    // surface the vertex normals describe, not on the flat triangle (Hanika 2021,
+    // "Hacking the shadow terminator"): the shadow line of a coarse smooth mesh is then
+    // smooth instead of stair-stepped. "none": the flat triangle, as before.
+    bool terminator_offset = true;
 };
 
 // Largest image the renderer accepts (pixels), checked before anything is allocated.

@@ -53,6 +53,7 @@ class Scene {
         return aggregate_->occluded(ray, tmin, tmax);
     }
     void fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const {
+        isect->terminator_offset = Vector3();  // only smooth triangles set it
         shapes_[hit.shape]->fill(ray, hit, isect);
     }
 
