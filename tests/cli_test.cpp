@@ -112,6 +112,23 @@ TEST(Cli, AWarningForASceneWithoutLights) {
     EXPECT_EQ(out.find("warning"), std::string::npos) << out;
 }
 
+// Group bounds under --stats: with no accelerator the AABBs cull (slide 46); under the
+// BVH they reject nothing, since the BVH's boxes are the same boxes, and say so.
+TEST(Cli, BoundingVolumeStatisticsExplainAabbsUnderAnAccelerator) {
+    std::string scene = test::source_dir() + "/scenes/instances.yaml", out;
+    std::string args = "render " + scene + " --width 48 --height 36 --stats -o " +
+                       test::temp_dir() + "/inst.png";
+    ASSERT_EQ(test::run(snell_cmd(args + " --accel none"), &out), 0) << out;
+    size_t at = out.find("bounding volume aabb: ");
+    ASSERT_NE(at, std::string::npos) << out;
+    EXPECT_EQ(out.find(" 0 rejections", at), std::string::npos) << out;
+    ASSERT_EQ(test::run(snell_cmd(args), &out), 0) << out;
+    EXPECT_NE(out.find("0 rejections (0.0%) (the accelerator's boxes, which are these, "
+                       "cull first)"),
+              std::string::npos)
+        << out;
+}
+
 TEST(Cli, TheMemoryLimitIsCheckedBeforeAllocating) {
     std::string out;
     EXPECT_EQ(test::run(snell_cmd("render --width 8192 --height 8192 --memory-limit 100M "

@@ -224,10 +224,18 @@ int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string o
         for (int k = 1; k < snell::kBoundsKinds; ++k)
             if (bv.tests[k] > 0)
                 std::fprintf(
-                    stderr, "bounding volume %s: %llu tests, %llu rejections (%.1f%%)\n",
+                    stderr,
+                    "bounding volume %s: %llu tests, %llu rejections (%.1f%%)%s\n",
                     snell::bounds_kind_name(static_cast<snell::BoundsKind>(k)),
                     (unsigned long long)bv.tests[k], (unsigned long long)bv.rejections[k],
-                    100.0 * bv.rejections[k] / bv.tests[k]);
+                    100.0 * bv.rejections[k] / bv.tests[k],
+                    // The accelerators' own boxes are these AABBs: what they let
+                    // through, the AABB cannot reject (slide 46's culling then happens
+                    // in the accelerator; --accel none shows the volume's own).
+                    k == static_cast<int>(snell::BoundsKind::kAabb) &&
+                            o.accelerator != "none"
+                        ? " (the accelerator's boxes, which are these, cull first)"
+                        : "");
     }
     return 0;
 }
