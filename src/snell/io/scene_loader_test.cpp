@@ -416,5 +416,39 @@ TEST(SceneLoader, ObjMeshWithMtlColours) {
     }
 }
 
+// The colour a ray down the z axis at (x, y) sees on the scene's surface.
+Color surface_colour(Scene& s, double x, double y) {
+    Ray r(Point3(x, y, 5), Vector3(0, 0, -1));
+    ShapeHit h;
+    EXPECT_TRUE(s.intersect(r, 0, kInfinity, &h));
+    IsectPoint i;
+    s.fill(r, h, &i);
+    return i.material->chapter.color->evaluate(i);
+}
+
+// The scene's material on a mesh wins over the file's MTL colours (an MTL Kd once
+// replaced an image texture the scene gave).
+TEST(SceneLoader, TheScenesMaterialWinsOverTheMtl) {
+    auto s = test::scene_from(
+        kHead +
+        "objects: [{type: mesh, file: two_quads.obj, material: {color: {type: "
+        "image, file: blue_white.png}}}]\n");
+    s->prepare();
+    Color left = surface_colour(*s, -0.5, 0.5), right = surface_colour(*s, 0.5, 0.5);
+    EXPECT_NE(left, Color(1, 0, 0));
+    EXPECT_NE(right, Color(0, 1, 0));
+    EXPECT_GT(left.b, 0.5);  // the image's colours, not the MTL's
+}
+
+// map_Kd is an image texture, decoded from sRGB, winning over Kd.
+TEST(SceneLoader, MtlImageMapsAreTextures) {
+    auto s =
+        test::scene_from(kHead + "objects: [{type: mesh, file: textured_quad.obj}]\n");
+    s->prepare();
+    // Texel centres of the 2x1 map: u = 0.25 blue, u = 0.75 white.
+    EXPECT_EQ(surface_colour(*s, 0.25, 0.5), Color(0, 0, 1));
+    EXPECT_EQ(surface_colour(*s, 0.75, 0.5), Color(1, 1, 1));
+}
+
 }  // namespace
 }  // namespace snell
