@@ -11,10 +11,17 @@ endif()
 option(SNELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SNELL_BENCH "Build the benchmarks in bench/" ON)
 option(SNELL_WERROR "Treat warnings as errors" OFF)
+option(SNELL_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang), with ASan and UBSan" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(SNELL_WERROR)
   add_compile_options(-Werror)
+endif()
+if(SNELL_FUZZ)
+  # Coverage for libFuzzer in every object; the harnesses link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 if(SNELL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -40,6 +47,11 @@ add_library(snell_lib STATIC ${SNELL_SOURCES} ${CMAKE_BINARY_DIR}/generated/demo
 set_target_properties(snell_lib PROPERTIES OUTPUT_NAME snell)
 target_include_directories(snell_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(snell_lib SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+if(SNELL_SANITIZE OR SNELL_FUZZ)
+  # Third-party stb: see the file's comment for the one check it is spared.
+  set_source_files_properties(src/snell/image/stb_impl.cpp PROPERTIES
+                              COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
+endif()
 target_link_libraries(snell_lib PUBLIC yaml-cpp TBB::tbb
                       PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR)
 
@@ -49,8 +61,8 @@ target_link_libraries(snell PRIVATE snell_lib CLI11::CLI11)
 # Tests live beside the code (src/snell/*/*_test.cpp) and in tests/; one binary.
 enable_testing()
 file(GLOB SNELL_TESTS CONFIGURE_DEPENDS src/snell/*/*_test.cpp tests/*_test.cpp)
-add_executable(snell_tests ${SNELL_TESTS} tests/test_util.cpp)
-target_include_directories(snell_tests PRIVATE tests)
+add_executable(snell_tests ${SNELL_TESTS} tests/test_util.cpp fuzz/targets.cpp)
+target_include_directories(snell_tests PRIVATE tests fuzz)
 target_link_libraries(snell_tests PRIVATE snell_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(snell_tests PRIVATE
   SNELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -63,4 +75,8 @@ if(SNELL_BENCH)
   add_subdirectory(bench)
   target_compile_definitions(snell_tests PRIVATE SNELL_BENCH_BINARY="$<TARGET_FILE:snell-bench>")
   add_dependencies(snell_tests snell-bench)
+endif()
+
+if(SNELL_FUZZ)
+  add_subdirectory(fuzz)
 endif()

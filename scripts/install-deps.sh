@@ -14,6 +14,7 @@ packages=(
   libbenchmark-dev       # bench/
   libembree-dev          # bench/: Embree 3 as the ray-casting yardstick
   python3                # bench/: scene generators
+  clang                  # fuzz/: libFuzzer harnesses (-fsanitize=fuzzer)
 )
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi

@@ -5,6 +5,8 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <stb/stb_image.h>  // implemented in stb_impl.cpp
+#include <stb/stb_image_write.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,25 +21,11 @@
 #include <memory>
 #include <vector>
 
-#define STB_IMAGE_IMPLEMENTATION
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STBI_NO_GIF
-#define STBI_NO_PSD
-#define STBI_NO_PIC
-#define STBI_NO_PNM
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wunused-but-set-variable"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#endif
-#include <stb/stb_image.h>
-#include <stb/stb_image_write.h>
-
 #include "snell/util/memory_limit.h"
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+
+extern "C" unsigned char* snell_stbi_write_png_to_mem(const unsigned char* pixels,
+                                                      int stride, int x, int y, int n,
+                                                      int* out_len);
 
 namespace snell {
 namespace fs = std::filesystem;
@@ -277,8 +265,8 @@ void write_image(const Image& film, const std::string& path,
             // Encoded in memory and written by us: stbi_write_png ignores write errors.
             int len = 0;
             std::unique_ptr<unsigned char, void (*)(void*)> png(
-                stbi_write_png_to_mem(bytes.data(), film.width * 3, film.width,
-                                      film.height, 3, &len),
+                snell_stbi_write_png_to_mem(bytes.data(), film.width * 3, film.width,
+                                            film.height, 3, &len),
                 std::free);
             if (!png) throw ImageError("cannot write '" + path + "': out of memory");
             write_binary(tmp.string(), "", png.get(), size_t(len));
@@ -318,10 +306,30 @@ void write_image(const Image& film, const std::string& path,
     }
 }
 
+// The format of an image file from its first bytes: "png", "jpeg", "hdr", "exr" or "".
+std::string sniff_image_format(const std::string& path) {
+    char head[10] = {};
+    std::ifstream f(path, std::ios::binary);
+    f.read(head, sizeof head);
+    std::string h(head, static_cast<size_t>(f.gcount()));
+    if (h.rfind("\x89PNG\r\n\x1a\n", 0) == 0) return "png";
+    if (h.rfind("\xff\xd8\xff", 0) == 0) return "jpeg";
+    if (h.rfind("#?RADIANCE", 0) == 0 || h.rfind("#?RGBE", 0) == 0) return "hdr";
+    if (h.rfind(std::string("\x76\x2f\x31\x01", 4), 0) == 0) return "exr";
+    return "";
+}
+
 Image read_image(const std::string& path, bool srgb) {
-    std::string ext = fs::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (ext == ".exr") return read_exr(path);
+    // Only the formats snell documents reach a decoder (stb_image would also try GIF,
+    // PSD, PIC, TGA...: code no scene needs, and more to go wrong on hostile input).
+    std::string format = sniff_image_format(path);
+    if (format.empty()) {
+        std::ifstream probe(path, std::ios::binary);
+        throw ImageError("cannot read image '" + path + "': " +
+                         (probe ? "not a PNG, JPEG, Radiance HDR or OpenEXR file"
+                                : std::string(std::strerror(errno))));
+    }
+    if (format == "exr") return read_exr(path);
     Image im;
     int n = 0;
     if (!stbi_info(path.c_str(), &im.width, &im.height, &n))

@@ -7,6 +7,16 @@
 #include "snell/io/mesh_io.h"
 
 namespace snell {
+namespace {
+
+// A number as the file may have written it (any double, not only an int's range).
+std::string number(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+}  // namespace
 
 std::vector<std::array<Point3, 16>> read_bpt(const std::string& path,
                                              const std::string& name) {
@@ -23,9 +33,12 @@ std::vector<std::array<Point3, 16>> read_bpt(const std::string& path,
         while (ls >> word) {
             char* end = nullptr;
             double v = std::strtod(word.c_str(), &end);
-            if (end == word.c_str() || *end != 0 || !std::isfinite(v))
+            if (end == word.c_str() || *end != 0 || !std::isfinite(v) ||
+                std::abs(v) > 1e30)
                 throw MeshError(name + ":" + std::to_string(line_no) +
-                                ": error: expected a number, found '" + word + "'");
+                                ": error: expected a finite number of magnitude at most "
+                                "1e30, found '" +
+                                word + "'");
             tokens.emplace_back(v, line_no);
         }
     }
@@ -46,9 +59,8 @@ std::vector<std::array<Point3, 16>> read_bpt(const std::string& path,
         auto [dv, l2] = next("the patch's v degree");
         if (du != 3 || dv != 3)
             throw MeshError(name + ":" + std::to_string(l1) + ": error: patch " +
-                            std::to_string(k) + " has degrees " +
-                            std::to_string(int(du)) + " " + std::to_string(int(dv)) +
-                            ": only bicubic (3 3) patches are supported");
+                            std::to_string(k) + " has degrees " + number(du) + " " +
+                            number(dv) + ": only bicubic (3 3) patches are supported");
         (void)l2;
         std::array<Point3, 16> net;
         for (int i = 0; i < 16; ++i) {

@@ -102,7 +102,6 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         c.diffuse = 1;
         c.ambient = 1;
     } else if (type == "conductor") {
-        Color eta, k;
         TexturePtr te, tk;
         if (p.has("metal")) {
             std::string metal = p.choice("metal", "Cu", metal_names());

@@ -36,7 +36,8 @@ const std::vector<std::string> kObjectTypes = {
     "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches",
     "rectangle"};
 
-std::vector<std::string> keys_of(const std::map<std::string, auto>& m) {
+template <class T>
+std::vector<std::string> keys_of(const std::map<std::string, T>& m) {
     std::vector<std::string> k;
     for (const auto& [name, v] : m) k.push_back(name);
     return k;

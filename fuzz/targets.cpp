@@ -1,0 +1,118 @@
+#include "targets.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "snell/image/image_io.h"
+#include "snell/io/mesh_io.h"
+#include "snell/io/scene_error.h"
+#include "snell/io/scene_loader.h"
+#include "snell/render/renderer.h"
+#include "snell/scene/input_error.h"
+#include "snell/util/memory_limit.h"
+
+namespace snell::fuzz {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Inputs that are files go through a file of this process's own, as a user's would.
+std::string scratch_file(const std::string& extension, const uint8_t* data, size_t size) {
+    fs::path dir =
+        fs::temp_directory_path() / ("snell-fuzz-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    fs::path path = dir / ("input" + extension);
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    return path.string();
+}
+
+// Every target runs under a small memory limit: a declared size past it must be an
+// error, never an allocation.
+void limit_memory() { set_memory_limit(uint64_t(256) << 20); }
+
+void scene(const uint8_t* data, size_t size) {
+    limit_memory();
+    std::string text(reinterpret_cast<const char*>(data), size);
+    try {
+        // Relative paths start at the example scenes' folder, so that seeds' meshes,
+        // textures and includes resolve.
+        auto s = load_scene_string(text, "fuzz.yaml", SNELL_SOURCE_DIR "/scenes");
+        // A few pixels of a short render: the loader's output must also be renderable.
+        RenderOptions& o = s->options;
+        o.width = std::min(o.width, 6);
+        o.height = std::min(o.height, 4);
+        o.samples = 1;
+        o.max_depth = std::min(o.max_depth, 3);
+        o.threads = 1;
+        if (!s->prepare()) return;
+        RenderRequest req;
+        (void)render_film(*s, req, nullptr);
+    } catch (const InputError&) {
+    }
+}
+
+void ply(const uint8_t* data, size_t size) {
+    limit_memory();
+    try {
+        (void)read_ply(scratch_file(".ply", data, size), "fuzz.ply");
+    } catch (const MeshError&) {
+    }
+}
+
+void obj(const uint8_t* data, size_t size) {
+    limit_memory();
+    // The first line after a "#mtl" marker, if any, is the MTL file the OBJ names.
+    std::string text(reinterpret_cast<const char*>(data), size);
+    std::string mtl;
+    if (size_t at = text.find("\n#mtl\n"); at != std::string::npos) {
+        mtl = text.substr(at + 6);
+        text.resize(at);
+    }
+    std::string obj_path =
+        scratch_file(".obj", reinterpret_cast<const uint8_t*>(text.data()), text.size());
+    scratch_file(".mtl", reinterpret_cast<const uint8_t*>(mtl.data()), mtl.size());
+    try {
+        std::vector<MtlMaterial> mtls;
+        (void)read_obj(obj_path, "fuzz.obj", &mtls);
+    } catch (const MeshError&) {
+    }
+}
+
+void bpt(const uint8_t* data, size_t size) {
+    limit_memory();
+    try {
+        (void)read_bpt(scratch_file(".bpt", data, size), "fuzz.bpt");
+    } catch (const MeshError&) {
+    }
+}
+
+void image(const uint8_t* data, size_t size) {
+    limit_memory();
+    try {
+        Image im = read_image(scratch_file(".img", data, size));
+        // Every pixel is read, so that a decode shorter than the image is found.
+        if (im.pixels.size() != size_t(im.width) * size_t(im.height)) std::abort();
+        volatile double sum = 0;
+        for (const Color& c : im.pixels) sum = sum + c.r + c.g + c.b;
+    } catch (const ImageError&) {
+    }
+}
+
+}  // namespace
+
+const std::vector<Target>& targets() {
+    static const std::vector<Target> t = {
+        {"scene", scene}, {"ply", ply}, {"obj", obj}, {"bpt", bpt}, {"image", image}};
+    return t;
+}
+
+const Target* find_target(const std::string& name) {
+    for (const Target& t : targets())
+        if (name == t.name) return &t;
+    return nullptr;
+}
+
+}  // namespace snell::fuzz

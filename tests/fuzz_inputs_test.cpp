@@ -1,0 +1,48 @@
+// Every committed fuzzing seed and regression input (fuzz/seeds, fuzz/regressions),
+// through the same targets libFuzzer drives: each must end in a result or an input
+// error, never a crash, a sanitizer report or another exception. This runs in every
+// build, with or without clang, so the regressions stay fixed.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "targets.h"
+#include "test_util.h"
+
+namespace snell {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<uint8_t> bytes_of(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+TEST(FuzzInputs, EverySeedAndRegressionIsHandled) {
+    size_t inputs = 0;
+    for (const auto& target : fuzz::targets()) {
+        for (const char* kind : {"seeds", "regressions"}) {
+            fs::path dir = fs::path(test::source_dir()) / "fuzz" / kind / target.name;
+            ASSERT_TRUE(fs::is_directory(dir)) << dir;
+            for (const auto& e : fs::directory_iterator(dir)) {
+                SCOPED_TRACE(e.path().string());
+                std::vector<uint8_t> data = bytes_of(e.path());
+                EXPECT_NO_THROW(target.run(data.data(), data.size()));
+                ++inputs;
+            }
+        }
+    }
+    EXPECT_GE(inputs, 25u);
+}
+
+TEST(FuzzInputs, TargetsAreFoundByName) {
+    for (const char* name : {"scene", "ply", "obj", "bpt", "image"})
+        EXPECT_NE(fuzz::find_target(name), nullptr) << name;
+    EXPECT_EQ(fuzz::find_target("nothing"), nullptr);
+}
+
+}  // namespace
+}  // namespace snell
