@@ -129,6 +129,30 @@ TEST(Cli, BoundingVolumeStatisticsExplainAabbsUnderAnAccelerator) {
         << out;
 }
 
+TEST(Cli, ExposureAndToneCurveChangeOnlyThePng) {
+    std::string scene = write_file("tm.yaml", kScene), dir = test::temp_dir(), out;
+    ASSERT_EQ(
+        test::run(snell_cmd("render " + scene + " -o " + dir + "/a.png --quiet"), &out),
+        0);
+    ASSERT_EQ(test::run(snell_cmd("render " + scene + " -o " + dir +
+                                  "/b.png --exposure 2 --tonemap reinhard --quiet"),
+                        &out),
+              0);
+    ASSERT_EQ(
+        test::run(snell_cmd("render " + scene + " -o " + dir + "/a.exr --quiet"), &out),
+        0);
+    ASSERT_EQ(test::run(snell_cmd("render " + scene + " -o " + dir +
+                                  "/b.exr --exposure 2 --quiet"),
+                        &out),
+              0);
+    EXPECT_GT(
+        test::max_difference(read_image(dir + "/a.png"), read_image(dir + "/b.png")),
+        0.05);
+    EXPECT_EQ(
+        test::max_difference(read_image(dir + "/a.exr"), read_image(dir + "/b.exr")), 0);
+    EXPECT_EQ(test::run(snell_cmd("render --tonemap aces"), &out), 2);
+}
+
 TEST(Cli, TheMemoryLimitIsCheckedBeforeAllocating) {
     std::string out;
     EXPECT_EQ(test::run(snell_cmd("render --width 8192 --height 8192 --memory-limit 100M "

@@ -38,7 +38,8 @@ struct RenderArgs {
     std::vector<std::string> scenes;
     std::string out, accel, integrator, sampler, aov, memory_limit, seed;
     std::optional<int> width, height, samples, threads, max_depth;
-    std::optional<double> time_limit;
+    std::optional<double> time_limit, exposure;
+    std::string tonemap;
     bool quiet = false, stats = false;
 };
 
@@ -123,6 +124,8 @@ int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string o
     if (!a.accel.empty()) o.accelerator = a.accel;
     if (!a.integrator.empty()) o.integrator = a.integrator;
     if (!a.sampler.empty()) o.sampler = a.sampler;
+    if (a.exposure) o.exposure = *a.exposure;
+    if (!a.tonemap.empty()) o.tonemap = a.tonemap;
     if (int64_t(o.width) * o.height > snell::kMaxPixels)
         return bad("an image of " + std::to_string(o.width) + "x" +
                    std::to_string(o.height) + " pixels is larger than the limit");
@@ -183,7 +186,11 @@ int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string o
     snell::bounds_stats_reset();
     snell::Film film = snell::render_film(*scene, req, &stats);
     if (tty) std::fprintf(stderr, "\n");
-    snell::write_image(film.image(), out, film.aov_layers());
+    snell::DisplayTransform display;
+    display.exposure = o.exposure;
+    display.tonemap =
+        snell::tonemap_from_name(o.tonemap).value_or(snell::ToneMap::kClamp);
+    snell::write_image(film.image(), out, film.aov_layers(), display);
     double total = static_cast<double>(stats.rays.total());
     if (!a.quiet)
         std::fprintf(
@@ -302,6 +309,10 @@ int main(int argc, char** argv) {
                      "render passes until this many seconds have passed (--samples: "
                      "at most that many)")
         ->check(CLI::PositiveNumber);
+    render->add_option("--exposure", r.exposure, "stops of exposure for .png and .ppm")
+        ->check(CLI::Range(-64.0, 64.0));
+    render->add_option("--tonemap", r.tonemap, "tone curve for .png and .ppm")
+        ->check(CLI::IsMember(names_of(snell::tonemap_names())));
     render->add_option("--max-depth", r.max_depth, "maximum recursion depth")
         ->check(CLI::Range(0, 1000));
     render->add_option("--seed", r.seed, "random seed, 0 to 2^64 - 1");

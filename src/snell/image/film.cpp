@@ -24,7 +24,7 @@ double from_fixed(__int128 f) {
     uint64_t lo = static_cast<uint64_t>(f);
     return (static_cast<double>(hi) * 0x1p64 + static_cast<double>(lo)) * kInvScale;
 }
-double luminance(const Color& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
+double luminance(const Color& c) { return c.luminance(); }
 
 }  // namespace
 

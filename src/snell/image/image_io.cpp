@@ -72,10 +72,13 @@ void check_image_size(const std::string& path, int64_t width, int64_t height) {
     if (!m.empty()) throw ImageError(m);
 }
 
-std::vector<unsigned char> srgb_bytes(const Image& film) {
+std::vector<unsigned char> srgb_bytes(const Image& film,
+                                      const DisplayTransform& display) {
     std::vector<unsigned char> b(film.pixels.size() * 3);
-    for (size_t i = 0; i < film.pixels.size(); ++i)
-        for (int c = 0; c < 3; ++c) b[i * 3 + c] = to_srgb8(film.pixels[i][c]);
+    for (size_t i = 0; i < film.pixels.size(); ++i) {
+        Color d = display.apply(film.pixels[i]);
+        for (int c = 0; c < 3; ++c) b[i * 3 + c] = to_srgb8(d[c]);
+    }
     return b;
 }
 
@@ -249,7 +252,7 @@ Image read_exr_layer(const std::string& path, const std::string& layer,
 }
 
 void write_image(const Image& film, const std::string& path,
-                 const std::vector<ImageLayer>& layers) {
+                 const std::vector<ImageLayer>& layers, const DisplayTransform& display) {
     std::string format = image_format_for(path);
     if (format.empty())
         throw ImageError("cannot tell the format of '" + path +
@@ -261,7 +264,7 @@ void write_image(const Image& film, const std::string& path,
     PartialOutput partial(tmp.string());
     try {
         if (format == "png") {
-            auto bytes = srgb_bytes(film);
+            auto bytes = srgb_bytes(film, display);
             // Encoded in memory and written by us: stbi_write_png ignores write errors.
             int len = 0;
             std::unique_ptr<unsigned char, void (*)(void*)> png(
@@ -271,7 +274,7 @@ void write_image(const Image& film, const std::string& path,
             if (!png) throw ImageError("cannot write '" + path + "': out of memory");
             write_binary(tmp.string(), "", png.get(), size_t(len));
         } else if (format == "ppm") {
-            auto bytes = srgb_bytes(film);
+            auto bytes = srgb_bytes(film, display);
             std::string header = "P6\n" + std::to_string(film.width) + " " +
                                  std::to_string(film.height) + "\n255\n";
             write_binary(tmp.string(), header, bytes.data(), bytes.size());

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "snell/image/image.h"
+#include "snell/image/tonemap.h"
 
 namespace snell {
 
@@ -21,9 +22,11 @@ std::string image_format_for(const std::string& path);
 // Writes `image` to `path` through a temporary file in the same folder, renamed over
 // `path` only once complete: a failure never leaves a partial or truncated file. Extra
 // layers (AOVs) go into the same EXR, or beside a PFM as NAME.layer.pfm; other formats
-// do not take them. Throws ImageError.
+// do not take them. 8-bit formats show the image through `display` (exposure, tone
+// curve); EXR and PFM hold the radiance exactly. Throws ImageError.
 void write_image(const Image& image, const std::string& path,
-                 const std::vector<ImageLayer>& layers = {});
+                 const std::vector<ImageLayer>& layers = {},
+                 const DisplayTransform& display = {});
 
 // Removes the temporary file an interrupted write_image leaves: for a SIGINT or SIGTERM
 // handler (async-signal-safe: one unlink of a path stored before the write began).

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "snell/image/image_io.h"
 
@@ -204,6 +205,16 @@ double Params::number(const std::string& key) {
 double Params::positive(const std::string& key, double def) {
     double v = number(key, def);
     if (!(v > 0)) fail(key, "expected a number > 0, found " + describe(get(key)));
+    return v;
+}
+
+double Params::number_in(const std::string& key, double lo, double hi) {
+    double v = number(key);
+    if (!(v >= lo && v <= hi)) {
+        std::ostringstream range;
+        range << "expected a number in [" << lo << ", " << hi << "], found ";
+        fail(key, range.str() + describe(get(key)));
+    }
     return v;
 }
 

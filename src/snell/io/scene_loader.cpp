@@ -10,6 +10,7 @@
 
 #include "snell/image/film.h"
 #include "snell/image/filter.h"
+#include "snell/image/tonemap.h"
 #include "snell/image/image_io.h"
 #include "snell/integrators/integrator.h"
 #include "snell/io/object_builder.h"
@@ -201,6 +202,8 @@ class Loader {
                 p.choice("light_sampler", o.light_sampler, names(light_sampler_names()));
             o.rr_depth = static_cast<int>(p.integer("rr_depth", o.rr_depth, 1, 1000000));
             o.strategy = p.choice("strategy", o.strategy, {"mis", "light", "bsdf"});
+            if (p.has("exposure")) o.exposure = p.number_in("exposure", -64, 64);
+            o.tonemap = p.choice("tonemap", o.tonemap, names(tonemap_names()));
             o.terminator_offset = p.choice("shadow_terminator",
                                            o.terminator_offset ? "offset" : "none",
                                            {"offset", "none"}) == "offset";

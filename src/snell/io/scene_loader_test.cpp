@@ -83,6 +83,15 @@ TEST(SceneLoader, TheShadowTerminatorSwitch) {
                  {"expected one of offset, none", "'hanika'"});
 }
 
+TEST(SceneLoader, ExposureAndToneCurve) {
+    auto s = test::scene_from(kHead + "render: {exposure: -1.5, tonemap: filmic}\n");
+    EXPECT_EQ(s->options.exposure, -1.5);
+    EXPECT_EQ(s->options.tonemap, "filmic");
+    EXPECT_EQ(test::scene_from(kHead)->options.tonemap, "clamp");
+    expect_error(kHead + "render: {tonemap: aces}\n", 3, 19, {"reinhard", "filmic"});
+    expect_error(kHead + "render: {exposure: 100}\n", 3, 20, {"[-64, 64]"});
+}
+
 TEST(SceneLoader, HexColoursAreSrgb) {
     auto s = test::scene_from(kHead +
                               "materials: {m: {specular_color: '#ff8000'}, n: "

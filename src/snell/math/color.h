@@ -29,6 +29,8 @@ struct Color {
     constexpr bool operator==(const Color&) const = default;
     constexpr double max_component() const { return std::max({r, g, b}); }
     constexpr double average() const { return (r + g + b) / 3; }
+    // Relative luminance Y of linear sRGB (Rec. 709 primaries, D65).
+    constexpr double luminance() const { return 0.2126 * r + 0.7152 * g + 0.0722 * b; }
     constexpr bool is_black() const { return r == 0 && g == 0 && b == 0; }
 };
 constexpr Color operator*(double s, const Color& c) { return c * s; }

@@ -37,6 +37,9 @@ struct RenderOptions {
     // "Hacking the shadow terminator"): the shadow line of a coarse smooth mesh is then
     // smooth instead of stair-stepped. "none": the flat triangle, as before.
     bool terminator_offset = true;
+    // What 8-bit outputs show (image/tonemap.h): exposure in stops, then a tone curve.
+    double exposure = 0;
+    std::string tonemap = "clamp";
 };
 
 // Largest image the renderer accepts (pixels), checked before anything is allocated.
