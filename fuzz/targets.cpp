@@ -30,11 +30,16 @@ std::string scratch_file(const std::string& extension, const uint8_t* data, size
 }
 
 // Every target runs under a small memory limit: a declared size past it must be an
-// error, never an allocation.
-void limit_memory() { set_memory_limit(uint64_t(256) << 20); }
+// error, never an allocation. The caller's limit is restored afterwards (the test suite
+// runs the targets in its own process).
+struct SmallMemoryLimit {
+    uint64_t saved = memory_limit();
+    SmallMemoryLimit() { set_memory_limit(uint64_t(64) << 20); }
+    ~SmallMemoryLimit() { set_memory_limit(saved); }
+};
 
 void scene(const uint8_t* data, size_t size) {
-    limit_memory();
+    SmallMemoryLimit limit;
     std::string text(reinterpret_cast<const char*>(data), size);
     try {
         // Relative paths start at the example scenes' folder, so that seeds' meshes,
@@ -55,7 +60,7 @@ void scene(const uint8_t* data, size_t size) {
 }
 
 void ply(const uint8_t* data, size_t size) {
-    limit_memory();
+    SmallMemoryLimit limit;
     try {
         (void)read_ply(scratch_file(".ply", data, size), "fuzz.ply");
     } catch (const MeshError&) {
@@ -63,7 +68,7 @@ void ply(const uint8_t* data, size_t size) {
 }
 
 void obj(const uint8_t* data, size_t size) {
-    limit_memory();
+    SmallMemoryLimit limit;
     // The first line after a "#mtl" marker, if any, is the MTL file the OBJ names.
     std::string text(reinterpret_cast<const char*>(data), size);
     std::string mtl;
@@ -82,7 +87,7 @@ void obj(const uint8_t* data, size_t size) {
 }
 
 void bpt(const uint8_t* data, size_t size) {
-    limit_memory();
+    SmallMemoryLimit limit;
     try {
         (void)read_bpt(scratch_file(".bpt", data, size), "fuzz.bpt");
     } catch (const MeshError&) {
@@ -90,7 +95,7 @@ void bpt(const uint8_t* data, size_t size) {
 }
 
 void image(const uint8_t* data, size_t size) {
-    limit_memory();
+    SmallMemoryLimit limit;
     try {
         Image im = read_image(scratch_file(".img", data, size));
         // Every pixel is read, so that a decode shorter than the image is found.

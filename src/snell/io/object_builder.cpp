@@ -18,6 +18,7 @@
 #include "snell/image/image_io.h"
 #include "snell/io/mesh_io.h"
 #include "snell/scene/instance.h"
+#include "snell/util/memory_limit.h"
 
 namespace snell {
 namespace fs = std::filesystem;
@@ -29,6 +30,7 @@ constexpr int kMaxNesting = 128;
 // they are used, so a small file can name an exponential number of objects; instances
 // of a definition share one copy and are not counted here.
 constexpr uint64_t kMaxObjects = uint64_t(1) << 22;
+constexpr uint64_t kBytesPerObject = 1024;
 
 const std::vector<std::string> kObjectTypes = {
     "sphere",     "plane",    "box",   "triangle", "mesh",       "cylinder",
@@ -127,6 +129,13 @@ void ObjectBuilder::count(const Source& src, const YAML::Node& node) {
                 "the scene expands to more than " + std::to_string(kMaxObjects) +
                     " objects (each use of a YAML alias repeats its node in full; to "
                     "repeat an object, make it a definition and use instances)");
+    // And what they take: about a kilobyte each (shape, transforms, the accelerator's
+    // share), against the memory limit.
+    if (std::string m = over_memory_limit(
+            objects_counted_ * kBytesPerObject,
+            "the scene's " + std::to_string(objects_counted_) + " objects");
+        !m.empty())
+        fail_at(src, node, m);
 }
 
 void ObjectBuilder::build(const Source& src, const YAML::Node& node) {
@@ -136,15 +145,20 @@ void ObjectBuilder::build(const Source& src, const YAML::Node& node) {
 uint64_t ObjectBuilder::expanded_size(const Source& src, const YAML::Node& node,
                                       int depth) {
     if (!node.IsMap() || depth > kMaxNesting) return 1;
-    YAML::Node children = node["children"];
-    if (!children.IsDefined() || !children.IsSequence()) return 1;
     // The nodes an alias names are one node: its size is counted once per file offset.
     auto key = std::make_pair(src.file, node.Mark().pos);
     if (auto it = expanded_sizes_.find(key); it != expanded_sizes_.end())
         return it->second;
+    // Every list of mappings under any key counts, not only `children`: the count comes
+    // before any check, so a misspelt key or type must not hide what is below it.
     uint64_t n = 1;
-    for (const YAML::Node& c : children)
-        n = std::min(n + expanded_size(src, c, depth + 1), kMaxObjects + 1);
+    for (auto it = node.begin(); it != node.end(); ++it) {
+        const YAML::Node& v = it->second;
+        if (!v.IsSequence()) continue;
+        for (const YAML::Node& c : v)
+            if (c.IsMap())
+                n = std::min(n + expanded_size(src, c, depth + 1), kMaxObjects + 1);
+    }
     expanded_sizes_.emplace(key, n);
     return n;
 }
