@@ -20,6 +20,9 @@ void BM_Render(benchmark::State& state) {
     scene->options.width = g_width;
     scene->options.height = g_height;
     scene->options.threads = static_cast<int>(state.range(0));
+    // One ray per pixel, as every row of docs/performance.md's Whitted table (the demo
+    // scene itself antialiases adaptively).
+    scene->options.antialias_depth = 0;
     scene->prepare();
     snell::RenderStats stats;
     uint64_t rays = 0;

@@ -4,7 +4,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 2.2, 6.5], look_at: [0, 0.8, 0], fov: 45}
-render: {max_depth: 8, ambient: 1, background: [0.5, 0.6, 0.75]}
+render: {max_depth: 8, ambient: 1, background: [0.5, 0.6, 0.75], antialias: {threshold: 0.1, depth: 3}}
 materials:
   floor: {color: {type: checker, a: 0.85, b: 0.4, scale: 0.5}, ambient: 0.15}
   teal: {color: [0.1, 0.6, 0.6], specular: 0.7, shininess: 120, reflect: 0.15}

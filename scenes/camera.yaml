@@ -4,7 +4,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 1, 0], look_at: [0, 1, -5], fov: 70, near: 3.5, near_shape: sphere}
-render: {ambient: 1, background: [0.1, 0.12, 0.2]}
+render: {ambient: 1, background: [0.1, 0.12, 0.2], antialias: {threshold: 0.1, depth: 3}}
 lights:
   - {type: point, position: [0, 4, -2], intensity: 1}
 materials:

@@ -4,7 +4,7 @@
 version: 1
 image: {width: 640, height: 480}
 camera: {position: [3.2, 3.0, 5.2], look_at: [0, 0.9, 0], fov: 45}
-render: {ambient: 1, background: [0.55, 0.65, 0.8]}
+render: {ambient: 1, background: [0.55, 0.65, 0.8], antialias: {threshold: 0.1, depth: 3}}
 materials:
   floor: {color: {type: checker, a: 0.85, b: 0.45, scale: 1}, ambient: 0.15}
   red:   {color: [0.85, 0.2, 0.15], specular: 0.5, shininess: 80}

@@ -3,7 +3,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [2.6, 2.4, 3.4], look_at: [0, 0.5, 0], fov: 40}
-render: {ambient: 1, background: [0.2, 0.22, 0.28]}
+render: {ambient: 1, background: [0.2, 0.22, 0.28], antialias: {threshold: 0.1, depth: 3}}
 materials:
   ivory: {color: [0.95, 0.93, 0.88], specular: 0.4, shininess: 60, reflect: 0.05}
   pip: {color: [0.05, 0.05, 0.08], specular: 0.2}

@@ -3,7 +3,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 1.6, 5.2], look_at: [0, 0.9, 0], fov: 45}
-render: {ambient: 1, background: [0.12, 0.13, 0.18]}
+render: {ambient: 1, background: [0.12, 0.13, 0.18], antialias: {threshold: 0.1, depth: 3}}
 materials:
   floor: {color: {type: checker, a: 0.6, b: 0.3, scale: 0.5}, ambient: 0.15}
   bone: {color: [0.9, 0.85, 0.75], specular: 0.5, shininess: 60, ambient: 0.2}

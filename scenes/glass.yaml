@@ -4,7 +4,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 2.2, 7], look_at: [0, 0.7, 0], fov: 50}
-render: {max_depth: 10, ambient: 1, background: [0.55, 0.7, 0.9]}
+render: {max_depth: 10, ambient: 1, background: [0.55, 0.7, 0.9], antialias: {threshold: 0.1, depth: 3}}
 materials:
   tiles: {color: {type: checker, a: [0.9, 0.9, 0.9], b: [0.15, 0.2, 0.3], scale: 0.5}, ambient: 0.15}
   water: {color: 1, ambient: 0, diffuse: 0, specular: 0.6, shininess: 200, reflect: 1, transmit: 1, ior: 1.33, fresnel: true, absorption: [0.25, 0.08, 0.04]}

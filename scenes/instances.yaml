@@ -3,7 +3,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 4, 9], look_at: [0, 0.6, 0], fov: 45}
-render: {ambient: 1, background: [0.75, 0.8, 0.9]}
+render: {ambient: 1, background: [0.75, 0.8, 0.9], antialias: {threshold: 0.1, depth: 3}}
 materials:
   trunk: {color: [0.45, 0.3, 0.15]}
   leaves: {color: [0.2, 0.6, 0.25], specular: 0.2}

@@ -4,7 +4,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 3.2, 5.5], look_at: [0, 0.6, 0], fov: 45}
-render: {max_depth: 10, ambient: 1, background: [0.6, 0.7, 0.85]}
+render: {max_depth: 10, ambient: 1, background: [0.6, 0.7, 0.85], antialias: {threshold: 0.1, depth: 3}}
 materials:
   floor: {color: {type: checker, a: [0.9, 0.9, 0.85], b: [0.2, 0.25, 0.4], scale: 0.25}, ambient: 0.2}
   glass: {color: 1, ambient: 0, diffuse: 0, specular: 0.9, shininess: 500, reflect: 1, transmit: 1, ior: 1.5, fresnel: true, opacity: 0.15}

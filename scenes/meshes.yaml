@@ -3,7 +3,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 2.2, 6], look_at: [0, 0.7, 0], fov: 50}
-render: {ambient: 1, background: [0.1, 0.1, 0.12]}
+render: {ambient: 1, background: [0.1, 0.1, 0.12], antialias: {threshold: 0.1, depth: 3}}
 materials:
   floor: {color: [0.5, 0.5, 0.5], ambient: 0.1}
   shiny: {color: [0.3, 0.5, 0.9], specular: 0.6, shininess: 80}

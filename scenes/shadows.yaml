@@ -5,7 +5,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 5, 7], look_at: [0, 0.4, 0], fov: 55}
-render: {ambient: 1, background: [0.05, 0.05, 0.08]}
+render: {ambient: 1, background: [0.05, 0.05, 0.08], antialias: {threshold: 0.1, depth: 3}}
 materials:
   ground: {color: [0.8, 0.8, 0.8], ambient: 0.05}
   opaque: {color: [0.2, 0.4, 0.9], specular: 0.3, shininess: 40}

@@ -3,7 +3,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 3, 8], look_at: [0, 0.8, 0], fov: 50}
-render: {ambient: 1, background: [0.6, 0.7, 0.85]}
+render: {ambient: 1, background: [0.6, 0.7, 0.85], antialias: {threshold: 0.1, depth: 3}}
 materials:
   floor: {color: {type: checker, a: 0.8, b: 0.5, scale: 1}, ambient: 0.15}
   red:   {color: [0.85, 0.2, 0.15], specular: 0.5, shininess: 60}

@@ -4,7 +4,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 4.5, 9], look_at: [0, 1.3, 0], fov: 45}
-render: {ambient: 1, background: [0.15, 0.17, 0.22], max_depth: 4}
+render: {ambient: 1, background: [0.15, 0.17, 0.22], max_depth: 4, antialias: {threshold: 0.1, depth: 3}}
 materials:
   floor: {color: {type: checker, a: 0.8, b: 0.35, scale: 1}, ambient: 0.15}
   porcelain: {color: [0.92, 0.9, 0.85], specular: 0.6, shininess: 120, reflect: 0.12}

@@ -3,7 +3,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 2.5, 6.5], look_at: [0, 0.8, 0], fov: 50}
-render: {ambient: 1, background: [0.2, 0.22, 0.25]}
+render: {ambient: 1, background: [0.2, 0.22, 0.25], antialias: {threshold: 0.1, depth: 3}}
 materials:
   floor: {color: {type: checker, a: [0.85, 0.85, 0.8], b: [0.25, 0.3, 0.35], scale: 0.75}, ambient: 0.15}
   stripes: {color: {type: stripes, a: [0.9, 0.2, 0.2], b: [0.95, 0.95, 0.95], scale: 0.2}, specular: 0.2}

@@ -3,7 +3,7 @@
 version: 1
 image: {width: 640, height: 400}
 camera: {position: [0, 2.4, 6], look_at: [0, 0.6, 0], fov: 45}
-render: {max_depth: 8, ambient: 1, background: [0.55, 0.65, 0.8]}
+render: {max_depth: 8, ambient: 1, background: [0.55, 0.65, 0.8], antialias: {threshold: 0.1, depth: 3}}
 materials:
   floor: {color: {type: checker, a: 0.85, b: 0.35, scale: 0.5}, ambient: 0.15}
   gold: {color: [0.9, 0.65, 0.2], specular: 0.8, shininess: 150, reflect: 0.35}

@@ -8,6 +8,7 @@ camera:
   look_at: [0, 1, 0]
   fov: 50
 render:
+  antialias: {threshold: 0.1, depth: 3}
   max_depth: 6
   background: [0.35, 0.55, 0.95]
   ambient: [1, 1, 1]

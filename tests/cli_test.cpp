@@ -112,6 +112,35 @@ TEST(Cli, AWarningForASceneWithoutLights) {
     EXPECT_EQ(out.find("warning"), std::string::npos) << out;
 }
 
+// Adaptive antialiasing gives way to what the command line asks for (--samples > 1,
+// --time-limit, --aov), with a note; a scene file that asks for both is an error at its
+// key.
+TEST(Cli, TheCommandLineOverridesAdaptiveAntialiasing) {
+    std::string aa = write_file(
+        "aa.yaml",
+        "version: 1\nimage: {width: 8, height: 8}\ncamera: {position: [0, 0, 5], "
+        "look_at: [0, 0, 0]}\nrender: {antialias: {threshold: 0.1, depth: 2}}\n"
+        "lights: [{type: point, position: [2, 2, 5]}]\nobjects: [{type: sphere}]\n");
+    std::string out;
+    EXPECT_EQ(test::run(snell_cmd("render " + aa + " -o " + test::temp_dir() +
+                                  "/aa.png --samples 4"),
+                        &out),
+              0);
+    EXPECT_NE(out.find("note: --samples replaces the scene's render.antialias"),
+              std::string::npos)
+        << out;
+    std::string both = write_file(
+        "aa_both.yaml",
+        "version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0]}\n"
+        "render: {samples: 4, antialias: {depth: 2}}\nobjects: [{type: sphere}]\n");
+    EXPECT_EQ(test::run(snell_cmd("render " + both + " -o " + test::temp_dir() +
+                                  "/aa_both.png"),
+                        &out),
+              2);
+    EXPECT_NE(out.find("aa_both.yaml:3:"), std::string::npos) << out;
+    EXPECT_NE(out.find("needs samples: 1"), std::string::npos) << out;
+}
+
 // Group bounds under --stats: with no accelerator the AABBs cull (slide 46); under the
 // BVH they reject nothing, since the BVH's boxes are the same boxes, and say so.
 TEST(Cli, BoundingVolumeStatisticsExplainAabbsUnderAnAccelerator) {

@@ -138,6 +138,8 @@ TEST(Render, EveryExampleSceneIsIdenticalUnderEveryAccelerator) {
             scene->options.height = 40;
             // Path-traced scenes at a few samples: the same numbers under each structure.
             scene->options.samples = std::min(scene->options.samples, 4);
+            // One ray per pixel: the accelerators, not the antialiasing, are under test.
+            scene->options.antialias_depth = 0;
             Image f = test::render_scene(*scene, accel);
             if (ref.pixels.empty())
                 ref = f;

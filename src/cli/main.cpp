@@ -157,6 +157,19 @@ int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string o
         return bad(
             "--aov needs an .exr output (layers) or .pfm (files beside it), not '" + out +
             "'");
+    // What the command line asks for wins over the scene's adaptive antialiasing, which
+    // samples each pixel in one pass with one value per pixel (the scene file itself may
+    // not ask for both: the loader reports that).
+    if (o.antialias_depth > 0 && o.integrator == "whitted" &&
+        ((a.samples && *a.samples > 1) || a.time_limit || aovs)) {
+        o.antialias_depth = 0;
+        if (!a.quiet)
+            std::fprintf(stderr,
+                         "snell: note: %s replaces the scene's render.antialias\n",
+                         a.time_limit ? "--time-limit"
+                         : aovs       ? "--aov"
+                                      : "--samples");
+    }
     if (!scene->prepare()) return bad("unknown accelerator '" + o.accelerator + "'");
     if (!a.quiet && scene->lights.empty() && scene->transport_lights().empty())
         std::fprintf(stderr,

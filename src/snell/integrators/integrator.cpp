@@ -6,11 +6,6 @@
 #include <cmath>
 
 namespace snell {
-namespace {
-
-constexpr int kTile = 16;
-
-}  // namespace
 
 TileIntegrator::TileIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
                                std::unique_ptr<Filter> filter)

@@ -51,12 +51,20 @@ class Integrator {
     // thread that took part.
     virtual void render(uint64_t first, uint64_t end, Film* film,
                         std::atomic<uint64_t>* done, std::vector<ThreadStats>* stats) = 0;
-    // Whether render() may be given a range that does not start at 0.
+    // Whether render() may be given a range that does not start at 0; if not, why.
     virtual bool splittable() const { return true; }
+    virtual std::string unsplittable_reason() const {
+        return "the 'jittered' sampler draws each pixel's samples as one stream, so it "
+               "cannot render them in passes or ranges (--time-limit); choose "
+               "render.sampler: independent, stratified or sobol";
+    }
 
   protected:
     const Scene& scene_;
 };
+
+// Pixels per side of the square tiles the image is rendered in, one task each.
+constexpr int kTile = 16;
 
 class TileIntegrator : public Integrator {
   public:

@@ -1,7 +1,12 @@
 #include "snell/integrators/whitted.h"
 
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 
+#include "snell/sampling/sampler.h"
+#include "snell/scene/input_error.h"
 #include "snell/shading/fresnel.h"
 
 namespace snell {
@@ -34,6 +39,117 @@ WhittedIntegrator::WhittedIntegrator(const Scene& scene, std::unique_ptr<Sampler
     : TileIntegrator(scene, std::move(sampler), std::move(filter)), opt_(scene.options) {
     for (const auto& m : scene.materials)
         if (m->chapter.opacity < 1) all_opaque_ = false;
+}
+
+void WhittedIntegrator::render(uint64_t first, uint64_t end, Film* film,
+                               std::atomic<uint64_t>* done,
+                               std::vector<ThreadStats>* stats) {
+    if (opt_.antialias_depth == 0) {
+        TileIntegrator::render(first, end, film, done, stats);
+        return;
+    }
+    if (first != 0 || end != 1)
+        throw InputError(
+            "snell: error: render.antialias samples each pixel adaptively, "
+            "so render.samples must be 1 (it is " +
+            std::to_string(end) + ")");
+    if (film->aovs())
+        throw InputError(
+            "snell: error: AOVs (--aov) are not written with render.antialias");
+    render_adaptive(film, done, stats);
+}
+
+std::string WhittedIntegrator::unsplittable_reason() const {
+    if (opt_.antialias_depth > 0)
+        return "render.antialias samples each pixel adaptively in one pass, so the image "
+               "cannot be rendered in passes (--time-limit)";
+    return TileIntegrator::unsplittable_reason();
+}
+
+// Whitted's adaptive supersampling: rays through the corners of each pixel; where the
+// four corners of a square differ by more than the threshold, its four quarters are
+// traced the same way, down to 1/2^depth of a pixel; a square's colour is the mean of its
+// quarters', a leaf's the mean of its corners. Corners lie on a lattice of 2^depth steps
+// per pixel, traced once each (and once per tile that shares them): each lattice point's
+// random numbers (area lights, lens, shutter) come from its own stream, so the image is
+// the same on any number of threads.
+void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
+                                        std::vector<ThreadStats>* stats) {
+    const Camera& camera = scene_.camera();
+    const int n = 1 << opt_.antialias_depth;
+    const double threshold = opt_.antialias_threshold;
+    const int width = film->width(), height = film->height();
+    const int tiles_x = (width + kTile - 1) / kTile,
+              tiles_y = (height + kTile - 1) / kTile;
+    const bool lens = camera.has_lens(), moving = camera.has_shutter();
+    const double clamp =
+        opt_.clamp > 0 ? std::min(opt_.clamp, kMaxSampleValue) : kMaxSampleValue;
+    tbb::enumerable_thread_specific<ThreadStats> thread_stats;
+    tbb::enumerable_thread_specific<IndependentSampler> samplers(
+        [this] { return IndependentSampler(1, opt_.seed); });
+
+    tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+        IndependentSampler& sampler = samplers.local();
+        ThreadStats& ts = thread_stats.local();
+        const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+        const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+        const int lw = (x1 - x0) * n + 1, lh = (y1 - y0) * n + 1;
+        std::vector<Color> value(size_t(lw) * lh);
+        std::vector<char> known(size_t(lw) * lh, 0);
+        // The radiance through lattice point (X, Y) of this tile.
+        auto corner = [&](int X, int Y) -> const Color& {
+            size_t k = size_t(Y) * lw + X;
+            if (!known[k]) {
+                int gx = x0 * n + X, gy = y0 * n + Y;
+                int px = std::min(gx / n, width - 1), py = std::min(gy / n, height - 1);
+                sampler.start_pixel_sample(
+                    {px, py}, uint64_t(gy - py * n) * (n + 1) + uint64_t(gx - px * n));
+                Point2 lu{0.5, 0.5};
+                if (lens) lu = sampler.get_2d();
+                double t = moving ? sampler.get_1d() : 0;
+                Ray ray = camera.generate(double(gx) / n, double(gy) / n, lu.x, lu.y);
+                ray.time = camera.time(t);
+                Color L = li(ray, sampler, ts, nullptr);
+                if (!std::isfinite(L.r) || !std::isfinite(L.g) || !std::isfinite(L.b)) {
+                    ++ts.nonfinite;
+                    L = Color(0);
+                }
+                double m = std::max({std::abs(L.r), std::abs(L.g), std::abs(L.b)});
+                if (m > clamp) {
+                    L *= clamp / m;
+                    ++ts.clamped;
+                }
+                value[k] = L;
+                known[k] = 1;
+            }
+            return value[k];
+        };
+        auto differ = [threshold](const Color* c) {
+            for (int ch = 0; ch < 3; ++ch) {
+                double lo = 1, hi = 0;
+                for (int i = 0; i < 4; ++i) {
+                    double v = std::clamp(c[i][ch], 0.0, 1.0);
+                    lo = std::min(lo, v), hi = std::max(hi, v);
+                }
+                if (hi - lo > threshold) return true;
+            }
+            return false;
+        };
+        auto square = [&](auto& self, int X, int Y, int s) -> Color {
+            Color c[4] = {corner(X, Y), corner(X + s, Y), corner(X, Y + s),
+                          corner(X + s, Y + s)};
+            if (s == 1 || !differ(c)) return (c[0] + c[1] + c[2] + c[3]) * 0.25;
+            int h = s / 2;
+            return (self(self, X, Y, h) + self(self, X + h, Y, h) +
+                    self(self, X, Y + h, h) + self(self, X + h, Y + h, h)) *
+                   0.25;
+        };
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x)
+                film->add_sample(x, y, square(square, (x - x0) * n, (y - y0) * n, n), 1);
+        done->fetch_add(uint64_t(x1 - x0) * (y1 - y0), std::memory_order_relaxed);
+    });
+    for (const ThreadStats& s : thread_stats) stats->push_back(s);
 }
 
 Color WhittedIntegrator::li(const Ray& ray, Sampler& sampler, ThreadStats& stats,

@@ -49,6 +49,14 @@ class WhittedIntegrator final : public TileIntegrator {
   public:
     WhittedIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
                       std::unique_ptr<Filter> filter);
+    // With render.antialias, the adaptive corner subdivision (one pass); otherwise the
+    // tile loop of render.samples samples per pixel.
+    void render(uint64_t first, uint64_t end, Film* film, std::atomic<uint64_t>* done,
+                std::vector<ThreadStats>* stats) override;
+    bool splittable() const override {
+        return opt_.antialias_depth == 0 && TileIntegrator::splittable();
+    }
+    std::string unsplittable_reason() const override;
     // Radiance along a primary ray (depth 0).
     Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
              AovSample* aov) const override;
@@ -61,6 +69,8 @@ class WhittedIntegrator final : public TileIntegrator {
     Color penetration(const Ray& shadow_ray, double dist, RayCounts& counts) const;
 
   private:
+    void render_adaptive(Film* film, std::atomic<uint64_t>* done,
+                         std::vector<ThreadStats>* stats);
     Color local_color(const WhittedRay& ray, const IsectPoint& isect, const Normal3& n,
                       const Color& surface, Sampler& sampler, RayCounts& counts) const;
     Color miss(const Ray& ray) const;

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "snell/render/renderer.h"
+#include "snell/scene/input_error.h"
 #include "snell/shading/fresnel.h"
 #include "test_util.h"
 
@@ -401,6 +404,89 @@ TEST(Whitted, TheShadowTerminatorOfASmoothMeshIsSmooth) {
         EXPECT_GT(off, 20) << integrator;
         EXPECT_LT(on, 0.25 * off) << integrator << ": offset " << on << ", none " << off;
     }
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+// A white disc's edge against black, seen head on: what each pixel should be is the
+// fraction of it the disc covers.
+const char* kEdge = R"(version: 1
+image: {width: 48, height: 48}
+camera: {position: [0, 0, 5], look_at: [0, 0, 0], fov: 20}
+render: {max_depth: 1, ambient: 1, background: 0%s}
+objects: [{type: disk, radius: 0.6, transform: [{rotate_x: 90}], material: {color: 1, ambient: 1, diffuse: 0, specular: 0}}]
+)";
+
+std::unique_ptr<Scene> edge_scene(const std::string& render_extra) {
+    char buf[1024];
+    std::snprintf(buf, sizeof buf, kEdge, render_extra.c_str());
+    auto s = test::scene_from(buf);
+    s->prepare();
+    return s;
+}
+
+double rms_difference(const Image& a, const Image& b) {
+    double sum = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        double d = a.pixels[i].g - b.pixels[i].g;
+        sum += d * d;
+    }
+    return std::sqrt(sum / a.pixels.size());
+}
+
+TEST(WhittedAntialias, ApproachesTheCoverageOfEachPixel) {
+    // The reference: 32x32 stratified samples per pixel.
+    auto ref_scene = edge_scene(", samples: 1024, sampler: stratified");
+    Image ref = render(*ref_scene);
+    Image plain = render(*edge_scene(""));
+    RenderStats st;
+    Image adaptive = render(*edge_scene(", antialias: {threshold: 0.05, depth: 4}"), &st);
+    double e_plain = rms_difference(plain, ref),
+           e_adaptive = rms_difference(adaptive, ref);
+    EXPECT_LT(e_adaptive, 0.25 * e_plain) << e_adaptive << " vs " << e_plain;
+    // Only the edge's pixels are subdivided: far fewer rays than 16x16 per pixel.
+    EXPECT_LT(st.rays.primary, uint64_t(48 * 48) * 20);
+    EXPECT_GT(st.rays.primary, uint64_t(49 * 49));
+}
+
+TEST(WhittedAntialias, UniformSquaresAreNotSubdivided) {
+    // Threshold 3 exceeds any difference of display values: corners only, one ray per
+    // lattice corner of each 16-pixel tile.
+    RenderStats st;
+    Image im = render(*edge_scene(", antialias: {threshold: 3, depth: 4}"), &st);
+    EXPECT_EQ(st.rays.primary, uint64_t(3 * 3) * 17 * 17);
+    // Threshold 0 splits every square with any difference: more rays.
+    RenderStats st0;
+    render(*edge_scene(", antialias: {threshold: 0, depth: 4}"), &st0);
+    EXPECT_GT(st0.rays.primary, st.rays.primary + 1000);
+}
+
+TEST(WhittedAntialias, IsTheSameOnEveryThreadCount) {
+    auto s = edge_scene(", antialias: {threshold: 0.05, depth: 3}");
+    Image one = test::render_scene(*s, "", 1), two = test::render_scene(*s, "", 2),
+          many = test::render_scene(*s, "", 7);
+    EXPECT_EQ(one.pixels, two.pixels);
+    EXPECT_EQ(one.pixels, many.pixels);
+}
+
+TEST(WhittedAntialias, RefusesWhatItCannotDo) {
+    // Both in the scene file: the loader reports it at the key.
+    EXPECT_THROW(edge_scene(", antialias: {depth: 2}, samples: 4"), InputError);
+    // Set after loading (as a library user may): the integrator refuses.
+    auto s = edge_scene(", antialias: {depth: 2}");
+    s->options.samples = 4;
+    EXPECT_THROW(render(*s), InputError);
+    auto t = edge_scene(", antialias: {depth: 2}");
+    RenderRequest req;
+    req.time_limit = 1;
+    EXPECT_THROW(render_film(*t, req), InputError);
+    req = {};
+    req.aovs = kAovAlbedo;
+    EXPECT_THROW(render_film(*t, req), InputError);
 }
 
 }  // namespace

@@ -208,8 +208,8 @@ double Params::positive(const std::string& key, double def) {
     return v;
 }
 
-double Params::number_in(const std::string& key, double lo, double hi) {
-    double v = number(key);
+double Params::number_in(const std::string& key, double def, double lo, double hi) {
+    double v = number(key, def);
     if (!(v >= lo && v <= hi)) {
         std::ostringstream range;
         range << "expected a number in [" << lo << ", " << hi << "], found ";

@@ -66,7 +66,7 @@ class Params {
     double positive(const std::string& key);
     double non_negative(const std::string& key, double def);
     // A number in [lo, hi].
-    double number_in(const std::string& key, double lo, double hi);
+    double number_in(const std::string& key, double def, double lo, double hi);
     long long integer(const std::string& key, long long def, long long lo, long long hi);
     bool boolean(const std::string& key, bool def);
     std::string string(const std::string& key, const std::string& def);

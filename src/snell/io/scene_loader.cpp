@@ -10,8 +10,8 @@
 
 #include "snell/image/film.h"
 #include "snell/image/filter.h"
-#include "snell/image/tonemap.h"
 #include "snell/image/image_io.h"
+#include "snell/image/tonemap.h"
 #include "snell/integrators/integrator.h"
 #include "snell/io/object_builder.h"
 #include "snell/io/params.h"
@@ -202,11 +202,24 @@ class Loader {
                 p.choice("light_sampler", o.light_sampler, names(light_sampler_names()));
             o.rr_depth = static_cast<int>(p.integer("rr_depth", o.rr_depth, 1, 1000000));
             o.strategy = p.choice("strategy", o.strategy, {"mis", "light", "bsdf"});
-            if (p.has("exposure")) o.exposure = p.number_in("exposure", -64, 64);
+            if (YAML::Node aa = p.get("antialias"); aa.IsDefined()) {
+                Params q(src, aa, "render.antialias");
+                o.antialias_depth = static_cast<int>(q.integer("depth", 3, 0, 6));
+                o.antialias_threshold =
+                    q.number_in("threshold", o.antialias_threshold, 0, 3);
+                q.finish();
+                if (o.antialias_depth > 0 && o.samples > 1 && o.integrator == "whitted")
+                    p.fail(
+                        "antialias",
+                        "render.antialias chooses each pixel's rays itself, so it needs "
+                        "samples: 1 (it is " +
+                            std::to_string(o.samples) + ")");
+            }
+            o.exposure = p.number_in("exposure", o.exposure, -64, 64);
             o.tonemap = p.choice("tonemap", o.tonemap, names(tonemap_names()));
-            o.terminator_offset = p.choice("shadow_terminator",
-                                           o.terminator_offset ? "offset" : "none",
-                                           {"offset", "none"}) == "offset";
+            o.terminator_offset =
+                p.choice("shadow_terminator", o.terminator_offset ? "offset" : "none",
+                         {"offset", "none"}) == "offset";
             p.finish();
         }
     }

@@ -24,10 +24,7 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
     uint64_t end = req.end_sample ? req.end_sample : uint64_t(opt.samples);
     bool timed = req.time_limit > 0;
     if ((timed || first != 0) && !integrator->splittable())
-        throw InputError(
-            "snell: error: the 'jittered' sampler draws each pixel's samples as one "
-            "stream, so it cannot render them in passes or ranges (--time-limit); choose "
-            "render.sampler: independent, stratified or sobol");
+        throw InputError("snell: error: " + integrator->unsplittable_reason());
     Film film(opt.width, opt.height, req.aovs);
     int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
     std::vector<ThreadStats> per_thread;

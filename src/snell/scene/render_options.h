@@ -37,6 +37,13 @@ struct RenderOptions {
     // "Hacking the shadow terminator"): the shadow line of a coarse smooth mesh is then
     // smooth instead of stair-stepped. "none": the flat triangle, as before.
     bool terminator_offset = true;
+    // Adaptive antialiasing for the Whitted integrator (Whitted 1980; POV-Ray's +A with
+    // its recursive method): each pixel's four corners are traced, and a square whose
+    // corners differ by more than `antialias_threshold` (in any channel, display values
+    // clamped to [0, 1]) is split into four, down to `antialias_depth` levels. Depth 0:
+    // off, render.samples sample each pixel as usual.
+    int antialias_depth = 0;
+    double antialias_threshold = 0.1;
     // What 8-bit outputs show (image/tonemap.h): exposure in stops, then a tone curve.
     double exposure = 0;
     std::string tonemap = "clamp";
