@@ -1,5 +1,6 @@
 #include "snell/geometry/bezier_patch.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace snell {
@@ -48,16 +49,20 @@ BezierPatches::BezierPatches(const Transform& world_from_object,
                     rows[i] = restrict_curve(
                         {w[4 * i], w[4 * i + 1], w[4 * i + 2], w[4 * i + 3]}, u0, u1);
                 Bounds3 box;
+                BezierNet sub;
                 for (int j = 0; j < 4; ++j) {
                     auto col = restrict_curve(
                         {rows[0][j], rows[1][j], rows[2][j], rows[3][j]}, v0, v1);
-                    for (const Point3& p : col) box.extend(p);
+                    for (int i = 0; i < 4; ++i) {
+                        sub[4 * i + j] = col[i];
+                        box.extend(col[i]);
+                    }
                 }
                 // Pad flat boxes a little: Newton's roots may sit on a face.
                 Real pad = 1e-9 * (box.max_abs() + length(box.diagonal()));
                 box.lo = box.lo - Vector3(pad, pad, pad);
                 box.hi = box.hi + Vector3(pad, pad, pad);
-                leaves_.push_back({box, k, u0, u1, v0, v1});
+                leaves_.push_back({box, k, u0, u1, v0, v1, sub});
                 all.extend(box);
             }
     }
@@ -82,6 +87,54 @@ Point3 BezierPatches::eval(size_t k, Real u, Real v, Vector3* su, Vector3* sv) c
     return Point3(p);
 }
 
+bool BezierPatches::newton(uint32_t k, Vector3 n1, Real d1, Vector3 n2, Real d2, Real tol,
+                           Real u0, Real u1, Real v0, Real v1, Real* uo, Real* vo) const {
+    Real du = u1 - u0, dv = v1 - v0;
+    Real u = *uo, v = *vo;
+    for (int it = 0; it < 16; ++it) {
+        Vector3 su, sv;
+        Point3 p = eval(k, u, v, &su, &sv);
+        Vector3 pv(p.x, p.y, p.z);
+        Real f1 = dot(n1, pv) + d1, f2 = dot(n2, pv) + d2;
+        if (std::abs(f1) < tol && std::abs(f2) < tol) {
+            // Inside the domain, give or take the parameters' error at convergence (a
+            // distance `tol` from the planes can be 1e-10 in u or v where the patch
+            // moves slowly): a root on a shared border may then be found by both
+            // neighbours (at the same t), but never by neither.
+            const Real e = 1e-7;
+            if (u < u0 - e || u > u1 + e || v < v0 - e || v > v1 + e) return false;
+            *uo = std::clamp(u, Real(0), Real(1));
+            *vo = std::clamp(v, Real(0), Real(1));
+            return true;
+        }
+        Real a = dot(n1, su), b = dot(n1, sv), c = dot(n2, su), d = dot(n2, sv);
+        Real det = a * d - b * c;
+        if (det == 0) return false;
+        u -= (d * f1 - b * f2) / det;
+        v -= (a * f2 - c * f1) / det;
+        // Far outside this part: another one (or none) holds the root.
+        if (!(u > u0 - du && u < u1 + du && v > v0 - dv && v < v1 + dv)) return false;
+    }
+    return false;
+}
+
+namespace {
+
+// A control net in the ray's frame: x and y are the distances to two planes through the
+// ray, z the ray parameter. Affine, so de Casteljau's halving works on it directly.
+using RayNet = std::array<Vector3, 16>;
+
+// Splits the cubic with control points c[0], c[s], c[2s], c[3s] at 1/2 into lo and hi.
+void halve(const Vector3* c, int s, Vector3* lo, Vector3* hi) {
+    Vector3 p0 = c[0], p1 = c[s], p2 = c[2 * s], p3 = c[3 * s];
+    Vector3 a = (p0 + p1) * 0.5, b = (p1 + p2) * 0.5, d = (p2 + p3) * 0.5;
+    Vector3 e = (a + b) * 0.5, f = (b + d) * 0.5, m = (e + f) * 0.5;
+    lo[0] = p0, lo[s] = a, lo[2 * s] = e, lo[3 * s] = m;
+    hi[0] = m, hi[s] = f, hi[2 * s] = d, hi[3 * s] = p3;
+}
+
+}  // namespace
+
 bool BezierPatches::intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax,
                               ShapeHit* hit) const {
     const Leaf& leaf = leaves_[prim];
@@ -90,52 +143,65 @@ bool BezierPatches::intersect(const Ray& ray, uint32_t prim, Real tmin, Real tma
     coordinate_system(normalize(ray.direction), &n1, &n2);
     Vector3 o(ray.origin.x, ray.origin.y, ray.origin.z);
     Real d1 = -dot(n1, o), d2 = -dot(n2, o);
-    Real du = leaf.u1 - leaf.u0, dv = leaf.v1 - leaf.v0;
-    Real tol = 1e-12 * (extent_ + max_abs_component(o));
-    // Starts: the centre, then a 3 x 3 grid over the sub-patch.
-    const Real starts[10][2] = {
-        {0.5, 0.5},    {1. / 6, 1. / 6}, {0.5, 1. / 6}, {5. / 6, 1. / 6}, {1. / 6, 0.5},
-        {5. / 6, 0.5}, {1. / 6, 5. / 6}, {0.5, 5. / 6}, {5. / 6, 5. / 6}, {0.5, 0.5}};
-    for (const auto& s : starts) {
-        Real u = leaf.u0 + s[0] * du, v = leaf.v0 + s[1] * dv;
-        bool converged = false;
-        for (int it = 0; it < 12; ++it) {
-            Vector3 su, sv;
-            Point3 p = eval(leaf.patch, u, v, &su, &sv);
-            Vector3 pv(p.x, p.y, p.z);
-            Real f1 = dot(n1, pv) + d1, f2 = dot(n2, pv) + d2;
-            if (std::abs(f1) < tol && std::abs(f2) < tol) {
-                converged = true;
-                break;
-            }
-            Real a = dot(n1, su), b = dot(n1, sv), c = dot(n2, su), d = dot(n2, sv);
-            Real det = a * d - b * c;
-            if (det == 0) break;
-            u -= (d * f1 - b * f2) / det;
-            v -= (a * f2 - c * f1) / det;
-            // Far outside this sub-patch: another one (or none) holds the root.
-            if (u < leaf.u0 - du || u > leaf.u1 + du || v < leaf.v0 - dv ||
-                v > leaf.v1 + dv)
-                break;
-        }
-        if (!converged) continue;
-        // The root belongs to this sub-patch if its domain holds it, give or take
-        // rounding: a root on a shared border may then be found by both neighbours (at
-        // the same t), but never by neither.
-        Real eu = 1e-9 * du, ev = 1e-9 * dv;
-        if (u < leaf.u0 - eu || u > leaf.u1 + eu || v < leaf.v0 - ev || v > leaf.v1 + ev)
-            continue;
-        u = std::clamp(u, Real(0), Real(1));
-        v = std::clamp(v, Real(0), Real(1));
-        Point3 p = eval(leaf.patch, u, v);
-        Real t = dot(p - ray.origin, ray.direction) / dot(ray.direction, ray.direction);
-        if (!(t > tmin && t < tmax)) return false;
-        hit->t = t;
-        hit->u = u;
-        hit->v = v;
-        return true;
+    Real inv_dd = 1 / dot(ray.direction, ray.direction);
+    Real scale = extent_ + max_abs_component(o);
+    Real tol = 1e-12 * scale;  // Newton's: how near both planes a root must be
+    Real pad = 1e-9 * scale;   // the hull test's allowance for rounding
+    RayNet net;
+    for (int i = 0; i < 16; ++i) {
+        Vector3 p(leaf.net[i].x, leaf.net[i].y, leaf.net[i].z);
+        net[i] =
+            Vector3(dot(n1, p) + d1, dot(n2, p) + d2, dot(p - o, ray.direction) * inv_dd);
     }
-    return false;
+    Real best = tmax;
+    bool found = false;
+    // Depth-first over the quarters, nearest hull first; `best` prunes the rest.
+    auto visit = [&](auto& self, const RayNet& c, Real u0, Real u1, Real v0, Real v1,
+                     int depth) -> void {
+        Real lo[3] = {kInfinity, kInfinity, kInfinity},
+             hi[3] = {-kInfinity, -kInfinity, -kInfinity};
+        for (const Vector3& p : c)
+            for (int a = 0; a < 3; ++a)
+                lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+        if (lo[0] > pad || hi[0] < -pad || lo[1] > pad || hi[1] < -pad) return;
+        Real tpad = pad * std::sqrt(inv_dd);
+        if (hi[2] < tmin - tpad || lo[2] > best + tpad) return;
+        if (depth == 3) {
+            Real u = (u0 + u1) / 2, v = (v0 + v1) / 2;
+            if (!newton(leaf.patch, n1, d1, n2, d2, tol, u0, u1, v0, v1, &u, &v)) return;
+            Point3 p = eval(leaf.patch, u, v);
+            Real t = dot(p - ray.origin, ray.direction) * inv_dd;
+            if (t > tmin && t < best) {
+                best = t;
+                hit->t = t;
+                hit->u = u;
+                hit->v = v;
+                found = true;
+            }
+            return;
+        }
+        // Halve the rows (u), then the columns (v) of both halves.
+        RayNet left, right, q[4];
+        for (int i = 0; i < 4; ++i) halve(&c[4 * i], 1, &left[4 * i], &right[4 * i]);
+        for (int j = 0; j < 4; ++j) {
+            halve(&left[j], 4, &q[0][j], &q[2][j]);
+            halve(&right[j], 4, &q[1][j], &q[3][j]);
+        }
+        Real um = (u0 + u1) / 2, vm = (v0 + v1) / 2;
+        const Real box[4][4] = {
+            {u0, um, v0, vm}, {um, u1, v0, vm}, {u0, um, vm, v1}, {um, u1, vm, v1}};
+        Real near[4];
+        int order[4] = {0, 1, 2, 3};
+        for (int k = 0; k < 4; ++k) {
+            near[k] = kInfinity;
+            for (const Vector3& p : q[k]) near[k] = std::min(near[k], p.z);
+        }
+        std::sort(order, order + 4, [&](int a, int b) { return near[a] < near[b]; });
+        for (int k : order)
+            self(self, q[k], box[k][0], box[k][1], box[k][2], box[k][3], depth + 1);
+    };
+    visit(visit, net, leaf.u0, leaf.u1, leaf.v0, leaf.v1, 0);
+    return found;
 }
 
 void BezierPatches::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) const {
