@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -322,6 +323,36 @@ std::string sniff_image_format(const std::string& path) {
     return "";
 }
 
+namespace {
+
+// A PNG's chunks must fit in its file: stb_image grows its buffer by the length a chunk
+// claims before reading it, so 96 bytes claiming a 1 GiB IDAT would allocate 2 GiB.
+void check_png_chunks(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    f.seekg(0, std::ios::end);
+    const uint64_t size = static_cast<uint64_t>(f.tellg());
+    uint64_t at = 8;  // after the signature
+    while (at + 8 <= size) {
+        unsigned char h[8];
+        f.seekg(static_cast<std::streamoff>(at));
+        if (!f.read(reinterpret_cast<char*>(h), 8)) return;
+        uint64_t length = (uint64_t(h[0]) << 24) | (uint64_t(h[1]) << 16) |
+                          (uint64_t(h[2]) << 8) | uint64_t(h[3]);
+        std::string type(reinterpret_cast<const char*>(h + 4), 4);
+        for (char& c : type)
+            if (!std::isalpha(static_cast<unsigned char>(c))) c = '?';
+        if (at + 12 + length > size)
+            throw ImageError("cannot read image '" + path + "': its PNG chunk '" + type +
+                             "' at byte " + std::to_string(at) + " claims " +
+                             std::to_string(length) + " bytes, but the file ends at " +
+                             std::to_string(size));
+        if (type == "IEND") return;
+        at += 12 + length;
+    }
+}
+
+}  // namespace
+
 Image read_image(const std::string& path, bool srgb) {
     // Only the formats snell documents reach a decoder (stb_image would also try GIF,
     // PSD, PIC, TGA...: code no scene needs, and more to go wrong on hostile input).
@@ -333,6 +364,7 @@ Image read_image(const std::string& path, bool srgb) {
                                 : std::string(std::strerror(errno))));
     }
     if (format == "exr") return read_exr(path);
+    if (format == "png") check_png_chunks(path);
     Image im;
     int n = 0;
     if (!stbi_info(path.c_str(), &im.width, &im.height, &n))

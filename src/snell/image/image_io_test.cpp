@@ -126,6 +126,24 @@ TEST(ImageIo, AnImageWithoutPixelsIsAnError) {
 
 // A PNG of 16000x16000 pixels that is only its header: the size is checked against the
 // memory limit before anything is decoded.
+// A PNG chunk that claims more bytes than the file has is refused before stb_image
+// sizes a buffer by it (the image fuzzer's 96-byte file allocated 2 GiB).
+TEST(ImageIo, PngChunksMustFitInTheFile) {
+    std::string path =
+        test::source_dir() + "/fuzz/regressions/image/png_chunk_claims_a_gigabyte.png";
+    try {
+        read_image(path);
+        FAIL() << "read a PNG whose chunk overruns the file";
+    } catch (const ImageError& e) {
+        EXPECT_NE(std::string(e.what()).find("claims"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("the file ends at 96"), std::string::npos)
+            << e.what();
+    }
+    // A well-formed PNG still reads.
+    Image ok = read_image(test::source_dir() + "/tests/data/blue_white.png");
+    EXPECT_GT(ok.width, 0);
+}
+
 TEST(ImageIo, DeclaredSizesAreCheckedAgainstTheMemoryLimit) {
     auto be32 = [](uint32_t v) {
         return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};

@@ -153,7 +153,7 @@ uint64_t ObjectBuilder::expanded_size(const Source& src, const YAML::Node& node,
     // before any check, so a misspelt key or type must not hide what is below it.
     uint64_t n = 1;
     for (auto it = node.begin(); it != node.end(); ++it) {
-        const YAML::Node& v = it->second;
+        YAML::Node v = it->second;  // a copy: `it->second` lives in a temporary
         if (!v.IsSequence()) continue;
         for (const YAML::Node& c : v)
             if (c.IsMap())

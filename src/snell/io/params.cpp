@@ -157,7 +157,7 @@ Params::Params(const Source& src, const YAML::Node& node, std::string what)
     std::vector<std::pair<std::string, YAML::Mark>> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
         if (!it->first.IsScalar()) continue;
-        const std::string& k = it->first.Scalar();
+        const std::string k = it->first.Scalar();
         for (const auto& [name, mark] : seen)
             if (name == k)
                 fail_at(src, it->first,

@@ -267,6 +267,9 @@ MeshData read_ply(const std::string& path, const std::string& name) {
                     " items, but the " + std::to_string(left) +
                     " bytes left in the file hold at most " +
                     std::to_string(left / min_bytes));
+        // An element without properties has no data, however many items it declares
+        // (counting them up to 2^63 would never end).
+        if (e.props.empty()) continue;
         bool normals = vertex && inx >= 0 && iny >= 0 && inz >= 0,
              uvs = vertex && iu >= 0 && iv >= 0;
         if (vertex) {

@@ -169,3 +169,20 @@ TEST(Ply, MalformedFilesAreErrorsWithTheirPlace) {
 
 }  // namespace
 }  // namespace snell
+
+namespace snell {
+namespace {
+
+// An element with no properties holds no data whatever its count (the fuzzer's
+// 2^63-item element once made the reader count to 2^63).
+TEST(Ply, ElementsWithoutPropertiesAreSkipped) {
+    MeshData m =
+        read_ply(test::source_dir() + "/fuzz/regressions/ply/propertyless_element.ply",
+                 "propertyless_element.ply");
+    EXPECT_EQ(m.positions.size(), 3u);
+    ASSERT_EQ(m.indices.size(), 1u);
+    EXPECT_EQ(m.indices[0][2], 2u);
+}
+
+}  // namespace
+}  // namespace snell
