@@ -1,7 +1,6 @@
 #include "snell/accel/bvh.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 
 #include "snell/accel/batch.h"
 #include "snell/accel/cpu.h"
+#include "snell/util/fork_join.h"
 
 namespace snell {
 namespace {
@@ -38,8 +38,8 @@ float round_up(double v) {
 }
 
 // Folds add(i, acc) over [begin, end), in parallel for long ranges (merging partial
-// results with join); for the builder's unions and counts the result does not depend on
-// how the range was split.
+// results with join; `init` is the identity); for the builder's unions and counts the
+// result does not depend on how the range was split.
 template <class T, class Add, class Join>
 T reduce_range(uint32_t begin, uint32_t end, T init, Add add, Join join) {
     constexpr uint32_t kParallelRange = 1u << 16;
@@ -47,13 +47,20 @@ T reduce_range(uint32_t begin, uint32_t end, T init, Add add, Join join) {
         for (uint32_t i = begin; i < end; ++i) add(i, init);
         return init;
     }
-    return tbb::parallel_reduce(
-        tbb::blocked_range<uint32_t>(begin, end, kParallelRange / 4), init,
-        [&](const tbb::blocked_range<uint32_t>& r, T acc) {
-            for (uint32_t i = r.begin(); i < r.end(); ++i) add(i, acc);
-            return acc;
-        },
-        join);
+    // Fixed chunks, joined in order: the result cannot depend on the schedule.
+    constexpr uint32_t kChunk = kParallelRange / 4;
+    const uint32_t chunks = (end - begin + kChunk - 1) / kChunk;
+    std::vector<T> part(chunks, init);
+    ForkJoin fj;
+    tbb::parallel_for(uint32_t(0), chunks, [&](uint32_t k) {
+        ForkJoin::Task task(fj);
+        uint32_t b = begin + k * kChunk, e = std::min(end, b + kChunk);
+        for (uint32_t i = b; i < e; ++i) add(i, part[k]);
+    });
+    fj.joined();
+    T acc = part[0];
+    for (uint32_t k = 1; k < chunks; ++k) acc = join(acc, part[k]);
+    return acc;
 }
 
 // The builder: works on ranges of an index array, so that subtrees are independent.
@@ -113,9 +120,14 @@ struct Builder {
         uint32_t nl = mid - begin;
         if (n >= kParallelGrain) {
             tbb::task_group g;
-            g.run([&] { l = build(begin, mid, base + 1, depth + 1, &lb); });
+            ForkJoin fj;
+            g.run([&] {
+                ForkJoin::Task task(fj);
+                l = build(begin, mid, base + 1, depth + 1, &lb);
+            });
             r = build(mid, end, base + nl, depth + 1, &rb);
             g.wait();
+            fj.joined();
         } else {
             l = build(begin, mid, base + 1, depth + 1, &lb);
             r = build(mid, end, base + nl, depth + 1, &rb);

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "snell/util/fork_join.h"
+
 namespace snell {
 
 TileIntegrator::TileIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
@@ -57,7 +59,12 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
         done->fetch_add(uint64_t(x1 - x0) * (y1 - y0) * (end - first),
                         std::memory_order_relaxed);
     };
-    tbb::parallel_for(0, tiles_x * tiles_y, [&](int t) { render_tile(t); });
+    ForkJoin fj;
+    tbb::parallel_for(0, tiles_x * tiles_y, [&](int t) {
+        ForkJoin::Task task(fj);
+        render_tile(t);
+    });
+    fj.joined();
     for (const ThreadStats& s : thread_stats) stats->push_back(s);
 }
 

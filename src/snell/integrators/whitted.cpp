@@ -8,6 +8,7 @@
 #include "snell/sampling/sampler.h"
 #include "snell/scene/input_error.h"
 #include "snell/shading/fresnel.h"
+#include "snell/util/fork_join.h"
 
 namespace snell {
 
@@ -62,7 +63,7 @@ void WhittedIntegrator::render(uint64_t first, uint64_t end, Film* film,
 std::string WhittedIntegrator::unsplittable_reason() const {
     if (opt_.antialias_depth > 0)
         return "render.antialias samples each pixel adaptively in one pass, so the image "
-               "cannot be rendered in passes (--time-limit)";
+               "cannot be rendered in passes (--time-limit, --checkpoint, --resume)";
     return TileIntegrator::unsplittable_reason();
 }
 
@@ -88,7 +89,9 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
     tbb::enumerable_thread_specific<IndependentSampler> samplers(
         [this] { return IndependentSampler(1, opt_.seed); });
 
+    ForkJoin fj;
     tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+        ForkJoin::Task task(fj);
         IndependentSampler& sampler = samplers.local();
         ThreadStats& ts = thread_stats.local();
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
@@ -149,6 +152,7 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
                 film->add_sample(x, y, square(square, (x - x0) * n, (y - y0) * n, n), 1);
         done->fetch_add(uint64_t(x1 - x0) * (y1 - y0), std::memory_order_relaxed);
     });
+    fj.joined();
     for (const ThreadStats& s : thread_stats) stats->push_back(s);
 }
 
