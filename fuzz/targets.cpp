@@ -9,6 +9,7 @@
 #include "snell/io/mesh_io.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
+#include "snell/render/checkpoint.h"
 #include "snell/render/renderer.h"
 #include "snell/scene/input_error.h"
 #include "snell/util/memory_limit.h"
@@ -106,11 +107,22 @@ void image(const uint8_t* data, size_t size) {
     }
 }
 
+void checkpoint(const uint8_t* data, size_t size) {
+    SmallMemoryLimit limit;
+    try {
+        Checkpoint c = read_checkpoint(scratch_file(".ckpt", data, size));
+        // What was read must be a film that can be continued and shown.
+        (void)c.film.image();
+    } catch (const InputError&) {
+    }
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
-    static const std::vector<Target> t = {
-        {"scene", scene}, {"ply", ply}, {"obj", obj}, {"bpt", bpt}, {"image", image}};
+    static const std::vector<Target> t = {{"scene", scene}, {"ply", ply},
+                                          {"obj", obj},     {"bpt", bpt},
+                                          {"image", image}, {"checkpoint", checkpoint}};
     return t;
 }
 

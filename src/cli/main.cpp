@@ -4,11 +4,15 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <iterator>
+#include <memory>
 #include <new>
 #include <optional>
 
@@ -17,6 +21,7 @@
 #include "snell/io/params.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
+#include "snell/render/checkpoint.h"
 #include "snell/render/renderer.h"
 #include "snell/sampling/sampler.h"
 #include "snell/scene/input_error.h"
@@ -34,9 +39,23 @@ extern "C" void on_terminating_signal(int sig) {
     std::raise(sig);
 }
 
+// With a checkpoint: the first SIGINT or SIGTERM asks the render to stop after the pass
+// in flight (then the checkpoint and the image are written); a second one ends it as
+// above.
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int sig) {
+    g_stop.store(true);
+    std::signal(sig, on_terminating_signal);
+}
+
+// The exit status of a render stopped by a signal after writing its checkpoint.
+constexpr int kExitInterrupted = 3;
+
 struct RenderArgs {
     std::vector<std::string> scenes;
     std::string out, accel, integrator, sampler, aov, memory_limit, seed;
+    std::string checkpoint, resume;
+    double checkpoint_every = 60;
     std::optional<int> width, height, samples, threads, max_depth;
     std::optional<double> time_limit, exposure;
     std::string tonemap;
@@ -81,15 +100,22 @@ std::string format_time(double s) {
 
 // "" is the built-in demo, "-" the standard input (relative paths from the current
 // folder), anything else a file.
-std::unique_ptr<snell::Scene> load(const std::string& path) {
-    if (path.empty())
-        return snell::load_scene_string(snell::demo_scene_text(), "whitted.yaml", ".");
-    if (path == "-") {
-        std::string text((std::istreambuf_iterator<char>(std::cin)),
-                         std::istreambuf_iterator<char>());
-        return snell::load_scene_string(text, "stdin.yaml", ".");
+// `text` receives the scene's text (for checkpoints' hash).
+std::unique_ptr<snell::Scene> load(const std::string& path, std::string* text) {
+    if (path.empty()) {
+        *text = snell::demo_scene_text();
+        return snell::load_scene_string(*text, "whitted.yaml", ".");
     }
-    return snell::load_scene_file(path);
+    if (path == "-") {
+        *text = std::string((std::istreambuf_iterator<char>(std::cin)),
+                            std::istreambuf_iterator<char>());
+        return snell::load_scene_string(*text, "stdin.yaml", ".");
+    }
+    auto scene = snell::load_scene_file(path);
+    std::ifstream f(path, std::ios::binary);
+    *text = std::string((std::istreambuf_iterator<char>(f)),
+                        std::istreambuf_iterator<char>());
+    return scene;
 }
 
 int bad(const std::string& msg) {
@@ -99,7 +125,8 @@ int bad(const std::string& msg) {
 
 // Renders one scene to `out` ("" for the scene's name with .png).
 int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string out) {
-    auto scene = load(scene_path);
+    std::string scene_text;
+    auto scene = load(scene_path, &scene_text);
     snell::RenderOptions& o = scene->options;
     if (a.width) o.width = *a.width;
     if (a.height) o.height = *a.height;
@@ -160,15 +187,18 @@ int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string o
     // What the command line asks for wins over the scene's adaptive antialiasing, which
     // samples each pixel in one pass with one value per pixel (the scene file itself may
     // not ask for both: the loader reports that).
+    const bool passes = a.time_limit || !a.checkpoint.empty() || !a.resume.empty();
     if (o.antialias_depth > 0 && o.integrator == "whitted" &&
-        ((a.samples && *a.samples > 1) || a.time_limit || aovs)) {
+        ((a.samples && *a.samples > 1) || passes || aovs)) {
         o.antialias_depth = 0;
         if (!a.quiet)
             std::fprintf(stderr,
                          "snell: note: %s replaces the scene's render.antialias\n",
-                         a.time_limit ? "--time-limit"
-                         : aovs       ? "--aov"
-                                      : "--samples");
+                         a.time_limit            ? "--time-limit"
+                         : !a.checkpoint.empty() ? "--checkpoint"
+                         : !a.resume.empty()     ? "--resume"
+                         : aovs                  ? "--aov"
+                                                 : "--samples");
     }
     if (!scene->prepare()) return bad("unknown accelerator '" + o.accelerator + "'");
     if (!a.quiet && scene->lights.empty() && scene->transport_lights().empty())
@@ -182,6 +212,48 @@ int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string o
     req.aovs = aovs;
     if (a.time_limit) req.time_limit = *a.time_limit;
     if (a.time_limit && a.samples) req.end_sample = static_cast<uint64_t>(*a.samples);
+
+    // Checkpoints: --resume continues one (and keeps writing it, unless --checkpoint
+    // names another file); --checkpoint writes one every --checkpoint-every seconds,
+    // at the end, and when a signal stops the render.
+    const std::string checkpoint = a.checkpoint.empty() ? a.resume : a.checkpoint;
+    const uint64_t hash = snell::checkpoint_hash(scene_text, o, aovs);
+    snell::Checkpoint resumed;
+    if (!a.resume.empty()) {
+        resumed = snell::read_checkpoint(a.resume);
+        if (resumed.scene_hash != hash)
+            return bad("cannot resume from '" + a.resume +
+                       "': it belongs to another scene or other render options (the "
+                       "scene file's text, the image size, seed, integrator, sampler "
+                       "and every other setting that changes pixels must be the same)");
+        uint64_t end = a.samples ? uint64_t(*a.samples) : resumed.end_sample;
+        if (end < resumed.next_sample)
+            return bad("cannot resume from '" + a.resume + "': it holds " +
+                       std::to_string(resumed.next_sample) +
+                       " samples per pixel already, more than --samples " +
+                       std::to_string(end));
+        req.first_sample = resumed.next_sample;
+        req.end_sample = end;
+        req.resume = &resumed.film;
+    }
+    const uint64_t end_sample =
+        req.end_sample ? req.end_sample
+                       : (a.time_limit ? uint64_t(1) << 22 : uint64_t(o.samples));
+    if (!checkpoint.empty()) {
+        g_stop.store(false);
+        std::signal(SIGINT, on_stop_signal);
+        std::signal(SIGTERM, on_stop_signal);
+        req.stop = &g_stop;
+        auto last = std::make_shared<std::chrono::steady_clock::time_point>(
+            std::chrono::steady_clock::now());
+        double every = a.checkpoint_every;
+        req.on_pass = [=](const snell::Film& film, uint64_t next) {
+            auto now = std::chrono::steady_clock::now();
+            if (std::chrono::duration<double>(now - *last).count() < every) return;
+            snell::write_checkpoint(checkpoint, hash, next, end_sample, film);
+            *last = now;
+        };
+    }
     if (tty) {
         req.progress = [](const snell::Progress& p) {
             int width = 40, filled = static_cast<int>(p.fraction * width);
@@ -203,6 +275,11 @@ int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string o
     display.exposure = o.exposure;
     display.tonemap =
         snell::tonemap_from_name(o.tonemap).value_or(snell::ToneMap::kClamp);
+    if (!checkpoint.empty()) {
+        snell::write_checkpoint(checkpoint, hash, stats.next_sample, end_sample, film);
+        std::signal(SIGINT, on_terminating_signal);
+        std::signal(SIGTERM, on_terminating_signal);
+    }
     snell::write_image(film.image(), out, film.aov_layers(), display);
     double total = static_cast<double>(stats.rays.total());
     if (!a.quiet)
@@ -257,11 +334,22 @@ int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string o
                         ? " (the accelerator's boxes, which are these, cull first)"
                         : "");
     }
+    if (stats.interrupted) {
+        if (!a.quiet)
+            std::fprintf(stderr,
+                         "snell: stopped after %llu of %llu samples per pixel; the "
+                         "checkpoint is %s (continue with --resume %s)\n",
+                         (unsigned long long)stats.next_sample,
+                         (unsigned long long)end_sample, checkpoint.c_str(),
+                         checkpoint.c_str());
+        return kExitInterrupted;
+    }
     return 0;
 }
 
 int cmd_info(const std::string& path) {
-    auto scene = load(path);
+    std::string text;
+    auto scene = load(path, &text);
     snell::Bounds3 b = scene->bounds();
     std::printf("scene: %s\n", path.empty() ? "(built-in demo)" : path.c_str());
     std::printf("image: %dx%d, %d spp, integrator %s, accelerator %s\n",
@@ -332,6 +420,15 @@ int main(int argc, char** argv) {
     render->add_option("--memory-limit", r.memory_limit,
                        "largest film, texture or mesh to allocate, e.g. 4G (default: "
                        "half the physical memory)");
+    render->add_option("--checkpoint", r.checkpoint,
+                       "write the render's state to this file now and then, at the end, "
+                       "and on SIGINT/SIGTERM (then exit with status 3)");
+    render
+        ->add_option("--checkpoint-every", r.checkpoint_every,
+                     "seconds between checkpoints (default 60)")
+        ->check(CLI::NonNegativeNumber);
+    render->add_option("--resume", r.resume,
+                       "continue the render a checkpoint holds (and keep writing it)");
     render->add_flag("--quiet", r.quiet, "no progress or summary");
     render->add_flag("--stats", r.stats,
                      "print ray counts, rays per second and build time");
@@ -381,6 +478,8 @@ int main(int argc, char** argv) {
                            "' (expected a size such as 512M, 4G or 1.5GiB)");
             snell::set_memory_limit(*bytes);
         }
+        if (r.scenes.size() > 1 && (!r.checkpoint.empty() || !r.resume.empty()))
+            return bad("--checkpoint and --resume take one scene");
         if (r.scenes.size() <= 1)
             return cmd_render(r, r.scenes.empty() ? "" : r.scenes[0], r.out);
         // Several scenes: each to OUT/<its name>.png (OUT: a folder, made if missing),

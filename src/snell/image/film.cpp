@@ -2,6 +2,8 @@
 
 #include <cassert>
 #include <cmath>
+#include <istream>
+#include <ostream>
 
 namespace snell {
 namespace {
@@ -152,6 +154,24 @@ bool Film::operator==(const Film& o) const {
         if (a.depth != b.depth || a.lum != b.lum || a.lum2 != b.lum2) return false;
     }
     return true;
+}
+
+void Film::write_sums(std::ostream& out) const {
+    auto put = [&](const auto& v) {
+        out.write(reinterpret_cast<const char*>(v.data()),
+                  static_cast<std::streamsize>(v.size() * sizeof(v[0])));
+    };
+    put(sums_);
+    put(count_);
+    put(aov_sums_);
+}
+
+bool Film::read_sums(std::istream& in) {
+    auto get = [&](auto& v) {
+        auto bytes = static_cast<std::streamsize>(v.size() * sizeof(v[0]));
+        return bool(in.read(reinterpret_cast<char*>(v.data()), bytes));
+    };
+    return get(sums_) && get(count_) && get(aov_sums_);
 }
 
 }  // namespace snell

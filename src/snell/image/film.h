@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <vector>
 
 #include "snell/image/image.h"
@@ -60,6 +61,10 @@ class Film {
     std::vector<ImageLayer> aov_layers() const;
     // Bit-exact comparison of every sum.
     bool operator==(const Film& other) const;
+    // Every sum and count as raw bytes, and back into a film of the same size and AOVs
+    // (checkpoints, render/checkpoint.h); read_sums is false if the stream ends early.
+    void write_sums(std::ostream& out) const;
+    bool read_sums(std::istream& in);
 
   private:
     using Fixed = __int128;

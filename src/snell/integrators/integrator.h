@@ -55,7 +55,8 @@ class Integrator {
     virtual bool splittable() const { return true; }
     virtual std::string unsplittable_reason() const {
         return "the 'jittered' sampler draws each pixel's samples as one stream, so it "
-               "cannot render them in passes or ranges (--time-limit); choose "
+               "cannot render them in passes or ranges (--time-limit, --checkpoint, "
+               "--resume); choose "
                "render.sampler: independent, stratified or sobol";
     }
 

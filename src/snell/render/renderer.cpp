@@ -23,9 +23,17 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
     uint64_t first = req.first_sample;
     uint64_t end = req.end_sample ? req.end_sample : uint64_t(opt.samples);
     bool timed = req.time_limit > 0;
-    if ((timed || first != 0) && !integrator->splittable())
+    bool in_passes = timed || req.on_pass || req.stop;
+    if ((in_passes || first != 0) && !integrator->splittable())
         throw InputError("snell: error: " + integrator->unsplittable_reason());
+    if (first > end) throw InputError("snell: error: the first sample is past the last");
     Film film(opt.width, opt.height, req.aovs);
+    if (req.resume) {
+        if (req.resume->width() != opt.width || req.resume->height() != opt.height ||
+            req.resume->aovs() != req.aovs)
+            throw InputError("snell: error: the film to resume has another size or AOVs");
+        film = *req.resume;
+    }
     int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
     std::vector<ThreadStats> per_thread;
     std::atomic<uint64_t> done{0};
@@ -37,24 +45,28 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
     };
+    const uint64_t last =
+        req.end_sample ? req.end_sample : (timed ? uint64_t(1) << 22 : end);
     tbb::task_arena arena(threads);
     auto work = [&] {
         arena.execute([&] {
-            if (!timed) {
+            if (!in_passes) {
                 integrator->render(first, end, &film, &done, &per_thread);
                 passes_done = end;
                 return;
             }
             // Passes of growing size (1, 2, 4 ... 16 samples), stopping at the first
-            // that ends past the limit, or at end_sample when one is given.
+            // that ends past the time limit or after `stop` was set, or at end_sample
+            // (without one, a time limit renders up to 2^22).
             uint64_t s = first, size = 1;
-            uint64_t stop = req.end_sample ? req.end_sample : uint64_t(1) << 22;
-            while (s < stop) {
-                uint64_t e = std::min(stop, s + size);
+            while (s < last) {
+                uint64_t e = std::min(last, s + size);
                 integrator->render(s, e, &film, &done, &per_thread);
                 s = e;
                 passes_done = s;
-                if (elapsed() >= req.time_limit) break;
+                if (req.on_pass) req.on_pass(film, s);
+                if (timed && elapsed() >= req.time_limit) break;
+                if (req.stop && req.stop->load()) break;
                 size = std::min<uint64_t>(size * 2, 16);
             }
         });
@@ -102,6 +114,8 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
         stats->build_seconds = scene.build_seconds();
         stats->threads = threads;
         stats->samples_per_pixel = passes_done.load() - first;
+        stats->next_sample = passes_done.load();
+        stats->interrupted = req.stop && req.stop->load() && passes_done.load() < last;
         for (const ThreadStats& t : per_thread) {
             stats->rays += t.rays;
             stats->nonfinite += t.nonfinite;

@@ -4,6 +4,7 @@
 // so the image is the same for any thread count and any split of the samples.
 #pragma once
 
+#include <atomic>
 #include <functional>
 
 #include "snell/image/film.h"
@@ -20,6 +21,8 @@ struct RenderStats {
     uint64_t samples_per_pixel = 0;  // rendered (a time limit decides it)
     uint64_t nonfinite = 0;          // NaN or infinite samples dropped
     uint64_t clamped = 0;            // samples scaled down
+    uint64_t next_sample = 0;        // the film holds samples [0, next_sample)
+    bool interrupted = false;        // `stop` ended the render before its last sample
 };
 
 struct Progress {
@@ -37,6 +40,15 @@ struct RenderRequest {
     double time_limit = 0;      // seconds; > 0: passes from first_sample until past it
     uint32_t aovs = 0;          // AovBits to keep
     ProgressFn progress;
+    // A film holding samples [0, first_sample) to continue (a checkpoint's): the
+    // result is bit for bit the film of one render of [0, end_sample).
+    const Film* resume = nullptr;
+    // With either of these the samples go in passes (of 1, 2, 4 ... 16 per pixel):
+    // on_pass is called after each with the film and its next sample (from the
+    // rendering thread, while no sample is in flight), and once `stop` is set the
+    // render ends after the pass in flight.
+    std::function<void(const Film&, uint64_t next_sample)> on_pass;
+    const std::atomic<bool>* stop = nullptr;
 };
 
 // The scene must be prepared. Throws InputError for what the integrator cannot do
