@@ -6,7 +6,9 @@ packages=(
   build-essential cmake pkg-config clang-format
   libyaml-cpp-dev        # scene files, with line/column marks
   libtinyobjloader-dev   # OBJ meshes and their MTL materials
-  libstb-dev             # PNG/JPEG/HDR reading, PNG writing
+  libstb-dev             # Radiance HDR reading, PNG writing
+  libpng-dev             # PNG reading
+  libjpeg-dev            # JPEG reading (libjpeg-turbo)
   libopenexr-dev         # EXR output and input
   libtbb-dev             # oneTBB: tiles on every core
   libcli11-dev           # command-line parsing

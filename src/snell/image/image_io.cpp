@@ -5,6 +5,8 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <jpeglib.h>
+#include <png.h>
 #include <stb/stb_image.h>  // implemented in stb_impl.cpp
 #include <stb/stb_image_write.h>
 #include <unistd.h>
@@ -14,6 +16,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -325,30 +328,118 @@ std::string sniff_image_format(const std::string& path) {
 
 namespace {
 
-// A PNG's chunks must fit in its file: stb_image grows its buffer by the length a chunk
-// claims before reading it, so 96 bytes claiming a 1 GiB IDAT would allocate 2 GiB.
-void check_png_chunks(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    f.seekg(0, std::ios::end);
-    const uint64_t size = static_cast<uint64_t>(f.tellg());
-    uint64_t at = 8;  // after the signature
-    while (at + 8 <= size) {
-        unsigned char h[8];
-        f.seekg(static_cast<std::streamoff>(at));
-        if (!f.read(reinterpret_cast<char*>(h), 8)) return;
-        uint64_t length = (uint64_t(h[0]) << 24) | (uint64_t(h[1]) << 16) |
-                          (uint64_t(h[2]) << 8) | uint64_t(h[3]);
-        std::string type(reinterpret_cast<const char*>(h + 4), 4);
-        for (char& c : type)
-            if (!std::isalpha(static_cast<unsigned char>(c))) c = '?';
-        if (at + 12 + length > size)
-            throw ImageError("cannot read image '" + path + "': its PNG chunk '" + type +
-                             "' at byte " + std::to_string(at) + " claims " +
-                             std::to_string(length) + " bytes, but the file ends at " +
-                             std::to_string(size));
-        if (type == "IEND") return;
-        at += 12 + length;
+// PNG through libpng's simplified API: any bit depth, palette, grey or alpha, as 8-bit
+// RGBA (alpha dropped, as before); gAMA/sRGB/iCCP chunks are honoured by libpng.
+std::vector<unsigned char> read_png(const std::string& path, int* width, int* height) {
+    // The size first, from the IHDR chunk that must open the file, so that the memory
+    // limit is checked before libpng reads on.
+    {
+        unsigned char h[24];
+        std::ifstream f(path, std::ios::binary);
+        if (f.read(reinterpret_cast<char*>(h), sizeof h) &&
+            std::memcmp(h + 12, "IHDR", 4) == 0) {
+            auto be32 = [&](int at) {
+                return (int64_t(h[at]) << 24) | (int64_t(h[at + 1]) << 16) |
+                       (int64_t(h[at + 2]) << 8) | int64_t(h[at + 3]);
+            };
+            check_image_size(path, be32(16), be32(20));
+        }
     }
+    png_image png;
+    std::memset(&png, 0, sizeof png);
+    png.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&png, path.c_str()))
+        throw ImageError("cannot read image '" + path + "': " + png.message);
+    struct Free {
+        png_image* p;
+        ~Free() { png_image_free(p); }
+    } release{&png};
+    check_image_size(path, png.width, png.height);
+    png.format = PNG_FORMAT_RGBA;
+    std::vector<unsigned char> rgba(PNG_IMAGE_SIZE(png));
+    if (!png_image_finish_read(&png, nullptr, rgba.data(), 0, nullptr))
+        throw ImageError("cannot read image '" + path + "': " + png.message);
+    *width = static_cast<int>(png.width);
+    *height = static_cast<int>(png.height);
+    std::vector<unsigned char> rgb(size_t(*width) * size_t(*height) * 3);
+    for (size_t i = 0, n = rgb.size() / 3; i < n; ++i)
+        for (int c = 0; c < 3; ++c) rgb[i * 3 + c] = rgba[i * 4 + c];
+    return rgb;
+}
+
+// JPEG through libjpeg-turbo: its errors long-jump back here (nothing with a destructor
+// is created between the setjmp and the decoder's calls).
+struct JpegError {
+    jpeg_error_mgr mgr;
+    std::jmp_buf jump;
+    char message[JMSG_LENGTH_MAX];
+};
+extern "C" void jpeg_fail(j_common_ptr info) {
+    JpegError* e = reinterpret_cast<JpegError*>(info->err);
+    (*info->err->format_message)(info, e->message);
+    std::longjmp(e->jump, 1);
+}
+extern "C" void jpeg_quiet(j_common_ptr, int) {}
+
+// Returns an empty string on success, or why not (`*whole` set when the message is a
+// whole one, such as the memory limit's, rather than the decoder's reason).
+std::string decode_jpeg(std::FILE* file, const std::string& path, int* width, int* height,
+                        std::vector<unsigned char>* rgb, bool* whole) {
+    jpeg_decompress_struct info;
+    JpegError err;
+    info.err = jpeg_std_error(&err.mgr);
+    err.mgr.error_exit = jpeg_fail;
+    err.mgr.emit_message = jpeg_quiet;
+    if (setjmp(err.jump)) {
+        jpeg_destroy_decompress(&info);
+        return err.message;
+    }
+    jpeg_create_decompress(&info);
+    jpeg_stdio_src(&info, file);
+    jpeg_read_header(&info, TRUE);
+    // Checked before anything the size decides is allocated (nothing is thrown here:
+    // the message is returned once the decoder is destroyed).
+    if (info.image_width == 0 || info.image_height == 0) {
+        jpeg_destroy_decompress(&info);
+        return "it has no pixels";
+    }
+    *width = static_cast<int>(info.image_width);
+    *height = static_cast<int>(info.image_height);
+    {
+        // Destroyed before the decoder is called again (a long jump would skip it).
+        std::string limit = over_memory_limit(
+            uint64_t(*width) * uint64_t(*height) * (sizeof(Color) + 3 * sizeof(float)),
+            "the image '" + path + "' (" + std::to_string(*width) + "x" +
+                std::to_string(*height) + ")");
+        if (!limit.empty()) {
+            jpeg_destroy_decompress(&info);
+            *whole = true;
+            return limit;
+        }
+    }
+    info.out_color_space = JCS_RGB;
+    jpeg_start_decompress(&info);
+    rgb->resize(size_t(*width) * size_t(*height) * 3);
+    while (info.output_scanline < info.output_height) {
+        JSAMPROW row = rgb->data() + size_t(info.output_scanline) * size_t(*width) * 3;
+        jpeg_read_scanlines(&info, &row, 1);
+    }
+    jpeg_finish_decompress(&info);
+    jpeg_destroy_decompress(&info);
+    return "";
+}
+
+std::vector<unsigned char> read_jpeg(const std::string& path, int* width, int* height) {
+    errno = 0;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"),
+                                                      std::fclose);
+    if (!f) throw ImageError("cannot read image '" + path + "': " + std::strerror(errno));
+    std::vector<unsigned char> rgb;
+    bool whole = false;
+    std::string why = decode_jpeg(f.get(), path, width, height, &rgb, &whole);
+    if (whole) throw ImageError(why);
+    if (!why.empty()) throw ImageError("cannot read image '" + path + "': " + why);
+    return rgb;
 }
 
 }  // namespace
@@ -364,13 +455,13 @@ Image read_image(const std::string& path, bool srgb) {
                                 : std::string(std::strerror(errno))));
     }
     if (format == "exr") return read_exr(path);
-    if (format == "png") check_png_chunks(path);
     Image im;
-    int n = 0;
-    if (!stbi_info(path.c_str(), &im.width, &im.height, &n))
-        throw ImageError("cannot read image '" + path + "': " + stbi_failure_reason());
-    check_image_size(path, im.width, im.height);
-    if (stbi_is_hdr(path.c_str())) {
+    if (format == "hdr") {
+        int n = 0;
+        if (!stbi_info(path.c_str(), &im.width, &im.height, &n))
+            throw ImageError("cannot read image '" + path +
+                             "': " + stbi_failure_reason());
+        check_image_size(path, im.width, im.height);
         std::unique_ptr<float, void (*)(void*)> data(
             stbi_loadf(path.c_str(), &im.width, &im.height, &n, 3), stbi_image_free);
         if (!data)
@@ -382,16 +473,14 @@ Image read_image(const std::string& path, bool srgb) {
                             data.get()[i * 3 + 2]};
         return im;
     }
-    std::unique_ptr<unsigned char, void (*)(void*)> data(
-        stbi_load(path.c_str(), &im.width, &im.height, &n, 3), stbi_image_free);
-    if (!data)
-        throw ImageError("cannot read image '" + path + "': " + stbi_failure_reason());
+    std::vector<unsigned char> data = format == "png"
+                                          ? read_png(path, &im.width, &im.height)
+                                          : read_jpeg(path, &im.width, &im.height);
     double lut[256];
     for (int i = 0; i < 256; ++i) lut[i] = srgb ? srgb_decode(i / 255.0) : i / 255.0;
     im.pixels.resize(size_t(im.width) * im.height);
     for (size_t i = 0; i < im.pixels.size(); ++i)
-        im.pixels[i] = {lut[data.get()[i * 3]], lut[data.get()[i * 3 + 1]],
-                        lut[data.get()[i * 3 + 2]]};
+        im.pixels[i] = {lut[data[i * 3]], lut[data[i * 3 + 1]], lut[data[i * 3 + 2]]};
     return im;
 }
 

@@ -1,8 +1,10 @@
 #include "snell/image/image_io.h"
 
 #include <gtest/gtest.h>
+#include <jpeglib.h>
 #include <sys/resource.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -126,22 +128,89 @@ TEST(ImageIo, AnImageWithoutPixelsIsAnError) {
 
 // A PNG of 16000x16000 pixels that is only its header: the size is checked against the
 // memory limit before anything is decoded.
-// A PNG chunk that claims more bytes than the file has is refused before stb_image
-// sizes a buffer by it (the image fuzzer's 96-byte file allocated 2 GiB).
-TEST(ImageIo, PngChunksMustFitInTheFile) {
+// A damaged PNG whose chunk claims more bytes than the file has is an error (the image
+// fuzzer's 96-byte file made stb_image allocate 2 GiB; libpng reads it chunk by chunk).
+TEST(ImageIo, DamagedPngsAreErrors) {
     std::string path =
         test::source_dir() + "/fuzz/regressions/image/png_chunk_claims_a_gigabyte.png";
     try {
         read_image(path);
-        FAIL() << "read a PNG whose chunk overruns the file";
+        FAIL() << "read a damaged PNG";
     } catch (const ImageError& e) {
-        EXPECT_NE(std::string(e.what()).find("claims"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("the file ends at 96"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("cannot read image '" + path + "': "),
+                  std::string::npos)
             << e.what();
     }
     // A well-formed PNG still reads.
     Image ok = read_image(test::source_dir() + "/tests/data/blue_white.png");
     EXPECT_GT(ok.width, 0);
+}
+
+// A JPEG (written here with libjpeg, baseline, quality 95): left half orange, right half
+// blue, decoded from sRGB within JPEG's error, top row first.
+TEST(ImageIo, JpegIsDecodedFromSrgb) {
+    const int w = 32, h = 16;
+    std::vector<unsigned char> rgb(w * h * 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            unsigned char* p = &rgb[(y * w + x) * 3];
+            bool left = x < w / 2, top = y < h / 2;
+            p[0] = left ? 240 : 20;
+            p[1] = left ? 140 : 60;
+            p[2] = left ? (top ? 30 : 90) : 200;
+        }
+    std::string path = test::temp_dir() + "/two.jpg";
+    {
+        FILE* f = std::fopen(path.c_str(), "wb");
+        ASSERT_NE(f, nullptr);
+        jpeg_compress_struct c;
+        jpeg_error_mgr err;
+        c.err = jpeg_std_error(&err);
+        jpeg_create_compress(&c);
+        jpeg_stdio_dest(&c, f);
+        c.image_width = w, c.image_height = h, c.input_components = 3;
+        c.in_color_space = JCS_RGB;
+        jpeg_set_defaults(&c);
+        jpeg_set_quality(&c, 95, TRUE);
+        jpeg_start_compress(&c, TRUE);
+        while (c.next_scanline < c.image_height) {
+            JSAMPROW row = &rgb[c.next_scanline * w * 3];
+            jpeg_write_scanlines(&c, &row, 1);
+        }
+        jpeg_finish_compress(&c);
+        jpeg_destroy_compress(&c);
+        std::fclose(f);
+    }
+    Image im = read_image(path);
+    ASSERT_EQ(im.width, w);
+    ASSERT_EQ(im.height, h);
+    auto decode = [](double v) {
+        v /= 255;
+        return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+    };
+    // Away from the edges (JPEG's 8x8 blocks ring there).
+    for (auto [x, y] : {std::pair{3, 3}, {28, 3}, {3, 12}, {28, 12}}) {
+        const unsigned char* p = &rgb[(y * w + x) * 3];
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(im.at(x, y)[c], decode(p[c]), 0.02) << x << " " << y << " " << c;
+    }
+    Image raw = read_image(path, false);  // a data texture: no sRGB decoding
+    EXPECT_NEAR(raw.at(3, 3).r, 240 / 255.0, 0.02);
+}
+
+// A JPEG whose Huffman table counts more than 256 codes: stb_image wrote past its table
+// (UBSan, found by the image fuzzer); libjpeg-turbo refuses it.
+TEST(ImageIo, DamagedJpegsAreErrors) {
+    std::string path =
+        test::source_dir() + "/fuzz/regressions/image/jpeg_dht_overflow.jpg";
+    try {
+        read_image(path);
+        FAIL() << "read a damaged JPEG";
+    } catch (const ImageError& e) {
+        EXPECT_NE(std::string(e.what()).find("cannot read image '" + path + "': "),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(ImageIo, DeclaredSizesAreCheckedAgainstTheMemoryLimit) {
