@@ -156,10 +156,10 @@ Image read_exr_channels(const std::string& path, const std::vector<std::string>&
         Imf::FrameBuffer fb;
         for (size_t c = 0; c < names.size() && c < 3; ++c) {
             ch[c].assign(size_t(im.width) * im.height, 0.f);
-            char* base = reinterpret_cast<char*>(ch[c].data()) -
-                         (dw.min.x + size_t(dw.min.y) * im.width) * sizeof(float);
-            fb.insert(names[c], Imf::Slice(Imf::FLOAT, base, sizeof(float),
-                                           sizeof(float) * im.width, 1, 1, 0.0));
+            // Slice::Make places the data window's origin without forming a pointer
+            // outside the buffer (the usual `data - origin` is undefined for a window
+            // far from 0, which the image fuzzer found).
+            fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, ch[c].data(), dw));
         }
         file.setFrameBuffer(fb);
         file.readPixels(dw.min.y, dw.max.y);
@@ -187,10 +187,7 @@ Image read_exr(const std::string& path) {
         const char* names[3] = {"R", "G", "B"};
         for (int c = 0; c < 3; ++c) {
             rgb[c].assign(size_t(im.width) * im.height, 0.f);
-            char* base = reinterpret_cast<char*>(rgb[c].data()) -
-                         (dw.min.x + size_t(dw.min.y) * im.width) * sizeof(float);
-            fb.insert(names[c], Imf::Slice(Imf::FLOAT, base, sizeof(float),
-                                           sizeof(float) * im.width, 1, 1, 0.0));
+            fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, rgb[c].data(), dw));
         }
         file.setFrameBuffer(fb);
         file.readPixels(dw.min.y, dw.max.y);
