@@ -17,6 +17,8 @@ packages=(
   libembree-dev          # bench/: Embree 3 as the ray-casting yardstick
   python3                # bench/: scene generators
   clang                  # fuzz/: libFuzzer harnesses (-fsanitize=fuzzer)
+  libopenmpi-dev         # distributed rendering over MPI (optional: built when found)
+  openmpi-bin            # mpirun, for the distributed tests
 )
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi

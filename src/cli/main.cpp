@@ -22,6 +22,9 @@
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
 #include "snell/render/checkpoint.h"
+#ifdef SNELL_HAVE_MPI
+#include "snell/render/distributed.h"
+#endif
 #include "snell/render/renderer.h"
 #include "snell/sampling/sampler.h"
 #include "snell/scene/input_error.h"
@@ -56,6 +59,7 @@ struct RenderArgs {
     std::string out, accel, integrator, sampler, aov, memory_limit, seed;
     std::string checkpoint, resume;
     double checkpoint_every = 60;
+    bool broadcast_scene = false;
     std::optional<int> width, height, samples, threads, max_depth;
     std::optional<double> time_limit, exposure;
     std::string tonemap;
@@ -98,6 +102,22 @@ std::string format_time(double s) {
     return buf;
 }
 
+// This process's part in an MPI job: whether it is one of several, and its rank.
+bool distributed() {
+#ifdef SNELL_HAVE_MPI
+    return snell::distributed::active();
+#else
+    return false;
+#endif
+}
+int rank() {
+#ifdef SNELL_HAVE_MPI
+    return snell::distributed::rank();
+#else
+    return 0;
+#endif
+}
+
 // "" is the built-in demo, "-" the standard input (relative paths from the current
 // folder), anything else a file.
 // `text` receives the scene's text (for checkpoints' hash).
@@ -124,9 +144,33 @@ int bad(const std::string& msg) {
 }
 
 // Renders one scene to `out` ("" for the scene's name with .png).
-int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string out) {
+int cmd_render(const RenderArgs& args, const std::string& scene_path, std::string out) {
+    // In an MPI job only rank 0 speaks and writes.
+    RenderArgs a = args;
+    if (rank() != 0) a.quiet = true, a.stats = false;
     std::string scene_text;
-    auto scene = load(scene_path, &scene_text);
+    std::unique_ptr<snell::Scene> scene;
+#ifdef SNELL_HAVE_MPI
+    if (distributed() && a.broadcast_scene) {
+        // Rank 0 reads the scene and sends its text; the meshes and images it names
+        // must still be where every rank can read them.
+        std::string text;
+        if (rank() == 0) {
+            if (scene_path.empty() || scene_path == "-")
+                load(scene_path, &text);
+            else
+                text = std::string(std::istreambuf_iterator<char>(
+                                       *std::make_unique<std::ifstream>(scene_path)),
+                                   std::istreambuf_iterator<char>());
+        }
+        scene_text = snell::distributed::broadcast(text);
+        std::filesystem::path p(scene_path.empty() || scene_path == "-" ? "scene.yaml"
+                                                                        : scene_path);
+        std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
+        scene = snell::load_scene_string(scene_text, p.filename().string(), dir);
+    } else
+#endif
+        scene = load(scene_path, &scene_text);
     snell::RenderOptions& o = scene->options;
     if (a.width) o.width = *a.width;
     if (a.height) o.height = *a.height;
@@ -269,7 +313,19 @@ int cmd_render(const RenderArgs& a, const std::string& scene_path, std::string o
     }
     snell::RenderStats stats;
     snell::bounds_stats_reset();
-    snell::Film film = snell::render_film(*scene, req, &stats);
+    snell::Film film;
+    if (distributed()) {
+#ifdef SNELL_HAVE_MPI
+        if (a.time_limit || !checkpoint.empty())
+            return bad(
+                "--time-limit, --checkpoint and --resume do not work across MPI "
+                "processes yet");
+        film = snell::distributed::render(*scene, req, &stats);
+#endif
+        if (rank() != 0) return 0;  // its tiles are in rank 0's film
+    } else {
+        film = snell::render_film(*scene, req, &stats);
+    }
     if (tty) std::fprintf(stderr, "\n");
     snell::DisplayTransform display;
     display.exposure = o.exposure;
@@ -372,6 +428,9 @@ int cmd_info(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef SNELL_HAVE_MPI
+    snell::distributed::Session mpi(&argc, &argv);  // when started by mpirun or srun
+#endif
     std::signal(SIGINT, on_terminating_signal);
     std::signal(SIGTERM, on_terminating_signal);
     CLI::App app{"snell: a ray tracer after Graphics & Visualization, ch. 15", "snell"};
@@ -429,6 +488,8 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     render->add_option("--resume", r.resume,
                        "continue the render a checkpoint holds (and keep writing it)");
+    render->add_flag("--broadcast-scene", r.broadcast_scene,
+                     "under MPI: rank 0 reads the scene file and sends it to the others");
     render->add_flag("--quiet", r.quiet, "no progress or summary");
     render->add_flag("--stats", r.stats,
                      "print ray counts, rays per second and build time");

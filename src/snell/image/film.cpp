@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <istream>
 #include <ostream>
 
@@ -172,6 +173,52 @@ bool Film::read_sums(std::istream& in) {
         return bool(in.read(reinterpret_cast<char*>(v.data()), bytes));
     };
     return get(sums_) && get(count_) && get(aov_sums_);
+}
+
+std::vector<unsigned char> Film::pack(int x0, int y0, int x1, int y1) const {
+    size_t per = sizeof(Sums) + sizeof(uint32_t) + (aovs_ ? sizeof(AovSums) : 0);
+    std::vector<unsigned char> out(size_t(x1 - x0) * size_t(y1 - y0) * per);
+    unsigned char* p = out.data();
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+            size_t i = index(x, y);
+            std::memcpy(p, &sums_[i], sizeof(Sums));
+            std::memcpy(p + sizeof(Sums), &count_[i], sizeof(uint32_t));
+            if (aovs_)
+                std::memcpy(p + sizeof(Sums) + sizeof(uint32_t), &aov_sums_[i],
+                            sizeof(AovSums));
+            p += per;
+        }
+    return out;
+}
+
+bool Film::add_packed(int x0, int y0, int x1, int y1, const unsigned char* data,
+                      size_t size) {
+    size_t per = sizeof(Sums) + sizeof(uint32_t) + (aovs_ ? sizeof(AovSums) : 0);
+    if (x0 < 0 || y0 < 0 || x1 > width_ || y1 > height_ || x0 >= x1 || y0 >= y1 ||
+        size != size_t(x1 - x0) * size_t(y1 - y0) * per)
+        return false;
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+            size_t i = index(x, y);
+            Sums s;
+            uint32_t n;
+            std::memcpy(&s, data, sizeof s);
+            std::memcpy(&n, data + sizeof s, sizeof n);
+            for (int c = 0; c < 3; ++c) sums_[i].rgb[c] += s.rgb[c];
+            sums_[i].weight += s.weight;
+            count_[i] += n;
+            if (aovs_) {
+                AovSums a;
+                std::memcpy(&a, data + sizeof s + sizeof n, sizeof a);
+                AovSums& b = aov_sums_[i];
+                for (int c = 0; c < 3; ++c)
+                    b.albedo[c] += a.albedo[c], b.normal[c] += a.normal[c];
+                b.depth += a.depth, b.lum += a.lum, b.lum2 += a.lum2;
+            }
+            data += per;
+        }
+    return true;
 }
 
 }  // namespace snell

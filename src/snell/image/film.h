@@ -65,6 +65,12 @@ class Film {
     // (checkpoints, render/checkpoint.h); read_sums is false if the stream ends early.
     void write_sums(std::ostream& out) const;
     bool read_sums(std::istream& in);
+    // The sums of the pixels [x0, x1) x [y0, y1) as bytes, and those bytes added to the
+    // same pixels of a film of the same AOVs (exact; false if the size is wrong): how
+    // processes send each other tiles (render/distributed.h).
+    std::vector<unsigned char> pack(int x0, int y0, int x1, int y1) const;
+    bool add_packed(int x0, int y0, int x1, int y1, const unsigned char* data,
+                    size_t size);
 
   private:
     using Fixed = __int128;

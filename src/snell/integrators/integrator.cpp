@@ -2,6 +2,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 
@@ -19,7 +20,7 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
     const Camera& camera = scene_.camera();
     const RenderOptions& opt = scene_.options;
     int width = film->width(), height = film->height();
-    int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+    int tiles_x = (width + kTile - 1) / kTile;
     bool lens = camera.has_lens(), moving = camera.has_shutter();
     bool aovs = film->aovs() != 0;
     double clamp = opt.clamp > 0 ? std::min(opt.clamp, kMaxSampleValue) : kMaxSampleValue;
@@ -59,13 +60,30 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
         done->fetch_add(uint64_t(x1 - x0) * (y1 - y0) * (end - first),
                         std::memory_order_relaxed);
     };
-    ForkJoin fj;
-    tbb::parallel_for(0, tiles_x * tiles_y, [&](int t) {
-        ForkJoin::Task task(fj);
-        render_tile(t);
-    });
-    fj.joined();
+    for_each_tile(width, height, render_tile, *film);
     for (const ThreadStats& s : thread_stats) stats->push_back(s);
+}
+
+void Integrator::for_each_tile(int width, int height,
+                               const std::function<void(int)>& render_tile,
+                               const Film& film) const {
+    ForkJoin fj;
+    if (!queue_) {
+        tbb::parallel_for(0, tile_count(width, height), [&](int t) {
+            ForkJoin::Task task(fj);
+            render_tile(t);
+        });
+    } else {
+        // One task per thread, each taking tiles from the queue until it is empty.
+        tbb::parallel_for(0, tbb::this_task_arena::max_concurrency(), [&](int) {
+            ForkJoin::Task task(fj);
+            for (int t; (t = queue_->next()) >= 0;) {
+                render_tile(t);
+                queue_->finished(t, film);
+            }
+        });
+    }
+    fj.joined();
 }
 
 std::unique_ptr<Sampler> make_scene_sampler(const Scene& scene) {

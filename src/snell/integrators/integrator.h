@@ -7,8 +7,10 @@
 // split of the sample range (threads, passes, processes) sums to the same film.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -42,6 +44,30 @@ struct alignas(64) ThreadStats {
     uint64_t clamped = 0;    // samples scaled down to render.clamp or the film's limit
 };
 
+// Tiles handed out one at a time, for renders shared between processes: next() is the
+// index of a tile to render or -1 when there are no more; finished(t, film) is called
+// once tile t's samples are all in the film. Both are called from render threads, at
+// once.
+struct TileQueue {
+    std::function<int()> next;
+    std::function<void(int tile, const Film& film)> finished;
+};
+
+// Pixels per side of the square tiles the image is rendered in, one task each.
+constexpr int kTile = 16;
+inline int tile_count(int width, int height) {
+    return ((width + kTile - 1) / kTile) * ((height + kTile - 1) / kTile);
+}
+// The pixels [x0, x1) x [y0, y1) of tile t.
+struct TileRect {
+    int x0, y0, x1, y1;
+};
+inline TileRect tile_rect(int t, int width, int height) {
+    int tiles_x = (width + kTile - 1) / kTile;
+    int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
+    return {x0, y0, std::min(x0 + kTile, width), std::min(y0 + kTile, height)};
+}
+
 class Integrator {
   public:
     explicit Integrator(const Scene& scene) : scene_(scene) {}
@@ -60,12 +86,18 @@ class Integrator {
                "render.sampler: independent, stratified or sobol";
     }
 
-  protected:
-    const Scene& scene_;
-};
+    // From now on render() renders the tiles `queue` hands out instead of all of them.
+    void set_tile_queue(const TileQueue* queue) { queue_ = queue; }
 
-// Pixels per side of the square tiles the image is rendered in, one task each.
-constexpr int kTile = 16;
+  protected:
+    // Runs render_tile(t) for every tile of a width x height image, or for those the
+    // tile queue hands out, on every thread of the current arena.
+    void for_each_tile(int width, int height, const std::function<void(int)>& render_tile,
+                       const Film& film) const;
+
+    const Scene& scene_;
+    const TileQueue* queue_ = nullptr;
+};
 
 class TileIntegrator : public Integrator {
   public:

@@ -80,8 +80,7 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
     const int n = 1 << opt_.antialias_depth;
     const double threshold = opt_.antialias_threshold;
     const int width = film->width(), height = film->height();
-    const int tiles_x = (width + kTile - 1) / kTile,
-              tiles_y = (height + kTile - 1) / kTile;
+    const int tiles_x = (width + kTile - 1) / kTile;
     const bool lens = camera.has_lens(), moving = camera.has_shutter();
     const double clamp =
         opt_.clamp > 0 ? std::min(opt_.clamp, kMaxSampleValue) : kMaxSampleValue;
@@ -89,70 +88,73 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
     tbb::enumerable_thread_specific<IndependentSampler> samplers(
         [this] { return IndependentSampler(1, opt_.seed); });
 
-    ForkJoin fj;
-    tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
-        ForkJoin::Task task(fj);
-        IndependentSampler& sampler = samplers.local();
-        ThreadStats& ts = thread_stats.local();
-        const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-        const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
-        const int lw = (x1 - x0) * n + 1, lh = (y1 - y0) * n + 1;
-        std::vector<Color> value(size_t(lw) * lh);
-        std::vector<char> known(size_t(lw) * lh, 0);
-        // The radiance through lattice point (X, Y) of this tile.
-        auto corner = [&](int X, int Y) -> const Color& {
-            size_t k = size_t(Y) * lw + X;
-            if (!known[k]) {
-                int gx = x0 * n + X, gy = y0 * n + Y;
-                int px = std::min(gx / n, width - 1), py = std::min(gy / n, height - 1);
-                sampler.start_pixel_sample(
-                    {px, py}, uint64_t(gy - py * n) * (n + 1) + uint64_t(gx - px * n));
-                Point2 lu{0.5, 0.5};
-                if (lens) lu = sampler.get_2d();
-                double t = moving ? sampler.get_1d() : 0;
-                Ray ray = camera.generate(double(gx) / n, double(gy) / n, lu.x, lu.y);
-                ray.time = camera.time(t);
-                Color L = li(ray, sampler, ts, nullptr);
-                if (!std::isfinite(L.r) || !std::isfinite(L.g) || !std::isfinite(L.b)) {
-                    ++ts.nonfinite;
-                    L = Color(0);
+    for_each_tile(
+        width, height,
+        [&](int tile) {
+            IndependentSampler& sampler = samplers.local();
+            ThreadStats& ts = thread_stats.local();
+            const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+            const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+            const int lw = (x1 - x0) * n + 1, lh = (y1 - y0) * n + 1;
+            std::vector<Color> value(size_t(lw) * lh);
+            std::vector<char> known(size_t(lw) * lh, 0);
+            // The radiance through lattice point (X, Y) of this tile.
+            auto corner = [&](int X, int Y) -> const Color& {
+                size_t k = size_t(Y) * lw + X;
+                if (!known[k]) {
+                    int gx = x0 * n + X, gy = y0 * n + Y;
+                    int px = std::min(gx / n, width - 1),
+                        py = std::min(gy / n, height - 1);
+                    sampler.start_pixel_sample({px, py}, uint64_t(gy - py * n) * (n + 1) +
+                                                             uint64_t(gx - px * n));
+                    Point2 lu{0.5, 0.5};
+                    if (lens) lu = sampler.get_2d();
+                    double t = moving ? sampler.get_1d() : 0;
+                    Ray ray = camera.generate(double(gx) / n, double(gy) / n, lu.x, lu.y);
+                    ray.time = camera.time(t);
+                    Color L = li(ray, sampler, ts, nullptr);
+                    if (!std::isfinite(L.r) || !std::isfinite(L.g) ||
+                        !std::isfinite(L.b)) {
+                        ++ts.nonfinite;
+                        L = Color(0);
+                    }
+                    double m = std::max({std::abs(L.r), std::abs(L.g), std::abs(L.b)});
+                    if (m > clamp) {
+                        L *= clamp / m;
+                        ++ts.clamped;
+                    }
+                    value[k] = L;
+                    known[k] = 1;
                 }
-                double m = std::max({std::abs(L.r), std::abs(L.g), std::abs(L.b)});
-                if (m > clamp) {
-                    L *= clamp / m;
-                    ++ts.clamped;
+                return value[k];
+            };
+            auto differ = [threshold](const Color* c) {
+                for (int ch = 0; ch < 3; ++ch) {
+                    double lo = 1, hi = 0;
+                    for (int i = 0; i < 4; ++i) {
+                        double v = std::clamp(c[i][ch], 0.0, 1.0);
+                        lo = std::min(lo, v), hi = std::max(hi, v);
+                    }
+                    if (hi - lo > threshold) return true;
                 }
-                value[k] = L;
-                known[k] = 1;
-            }
-            return value[k];
-        };
-        auto differ = [threshold](const Color* c) {
-            for (int ch = 0; ch < 3; ++ch) {
-                double lo = 1, hi = 0;
-                for (int i = 0; i < 4; ++i) {
-                    double v = std::clamp(c[i][ch], 0.0, 1.0);
-                    lo = std::min(lo, v), hi = std::max(hi, v);
-                }
-                if (hi - lo > threshold) return true;
-            }
-            return false;
-        };
-        auto square = [&](auto& self, int X, int Y, int s) -> Color {
-            Color c[4] = {corner(X, Y), corner(X + s, Y), corner(X, Y + s),
-                          corner(X + s, Y + s)};
-            if (s == 1 || !differ(c)) return (c[0] + c[1] + c[2] + c[3]) * 0.25;
-            int h = s / 2;
-            return (self(self, X, Y, h) + self(self, X + h, Y, h) +
-                    self(self, X, Y + h, h) + self(self, X + h, Y + h, h)) *
-                   0.25;
-        };
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x)
-                film->add_sample(x, y, square(square, (x - x0) * n, (y - y0) * n, n), 1);
-        done->fetch_add(uint64_t(x1 - x0) * (y1 - y0), std::memory_order_relaxed);
-    });
-    fj.joined();
+                return false;
+            };
+            auto square = [&](auto& self, int X, int Y, int s) -> Color {
+                Color c[4] = {corner(X, Y), corner(X + s, Y), corner(X, Y + s),
+                              corner(X + s, Y + s)};
+                if (s == 1 || !differ(c)) return (c[0] + c[1] + c[2] + c[3]) * 0.25;
+                int h = s / 2;
+                return (self(self, X, Y, h) + self(self, X + h, Y, h) +
+                        self(self, X, Y + h, h) + self(self, X + h, Y + h, h)) *
+                       0.25;
+            };
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x)
+                    film->add_sample(x, y, square(square, (x - x0) * n, (y - y0) * n, n),
+                                     1);
+            done->fetch_add(uint64_t(x1 - x0) * (y1 - y0), std::memory_order_relaxed);
+        },
+        *film);
     for (const ThreadStats& s : thread_stats) stats->push_back(s);
 }
 

@@ -27,6 +27,11 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
     if ((in_passes || first != 0) && !integrator->splittable())
         throw InputError("snell: error: " + integrator->unsplittable_reason());
     if (first > end) throw InputError("snell: error: the first sample is past the last");
+    if (req.tiles && in_passes)
+        throw InputError(
+            "snell: error: a distributed render takes neither --time-limit nor "
+            "--checkpoint yet");
+    if (req.tiles) integrator->set_tile_queue(req.tiles);
     Film film(opt.width, opt.height, req.aovs);
     if (req.resume) {
         if (req.resume->width() != opt.width || req.resume->height() != opt.height ||
@@ -78,8 +83,10 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
         uint64_t d = done.load();
         p.samples_per_second = t > 0 ? d / t : 0;
         p.samples_per_pixel = passes_done.load();
-        p.fraction = timed ? std::min(1.0, t / req.time_limit)
-                           : double(d) / std::max<uint64_t>(1, pixels * (end - first));
+        // A resumed render counts the samples its film already held.
+        p.fraction =
+            timed ? std::min(1.0, t / req.time_limit)
+                  : double(d + pixels * first) / std::max<uint64_t>(1, pixels * end);
         req.progress(p);
     };
     if (req.progress) {

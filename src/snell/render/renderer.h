@@ -49,6 +49,9 @@ struct RenderRequest {
     // render ends after the pass in flight.
     std::function<void(const Film&, uint64_t next_sample)> on_pass;
     const std::atomic<bool>* stop = nullptr;
+    // Render only the tiles this queue hands out, all samples of each (the processes of
+    // a distributed render, render/distributed.h); not with passes.
+    const TileQueue* tiles = nullptr;
 };
 
 // The scene must be prepared. Throws InputError for what the integrator cannot do
