@@ -19,3 +19,7 @@ endif()
 # Means and RMSE of images, for the comparison scripts (bench/cornell.sh).
 add_executable(snell-imgstat imgstat.cpp)
 target_link_libraries(snell-imgstat PRIVATE snell_lib)
+
+# Per-tile render times, for the distributed scheduler's model (bench/mpi_model.py).
+add_executable(snell-tile-costs tile_costs.cpp)
+target_link_libraries(snell-tile-costs PRIVATE snell_lib)

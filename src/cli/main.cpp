@@ -59,7 +59,7 @@ struct RenderArgs {
     std::string out, accel, integrator, sampler, aov, memory_limit, seed;
     std::string checkpoint, resume;
     double checkpoint_every = 60;
-    bool broadcast_scene = false;
+    bool broadcast_scene = false, progress = false;
     std::optional<int> width, height, samples, threads, max_depth;
     std::optional<double> time_limit, exposure;
     std::string tonemap;
@@ -251,7 +251,7 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
                      "and the background will show\n",
                      scene_path.empty() ? "the scene" : scene_path.c_str());
 
-    bool tty = isatty(STDERR_FILENO) && !a.quiet;
+    bool tty = (isatty(STDERR_FILENO) || a.progress) && !a.quiet;
     snell::RenderRequest req;
     req.aovs = aovs;
     if (a.time_limit) req.time_limit = *a.time_limit;
@@ -490,6 +490,9 @@ int main(int argc, char** argv) {
                        "continue the render a checkpoint holds (and keep writing it)");
     render->add_flag("--broadcast-scene", r.broadcast_scene,
                      "under MPI: rank 0 reads the scene file and sends it to the others");
+    render->add_flag("--progress", r.progress,
+                     "show the progress bar even when standard error is not a terminal "
+                     "(under mpirun)");
     render->add_flag("--quiet", r.quiet, "no progress or summary");
     render->add_flag("--stats", r.stats,
                      "print ray counts, rays per second and build time");

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -30,10 +31,18 @@ bool launched_by_mpi() {
 // Rank 0's side: hands tiles to the other ranks and adds what they send back to
 // `remote`, until every rank has been told there are no more and every tile handed out
 // has come back.
-void serve(std::atomic<int>& next, int total, Film& remote) {
+// `report` is called about five times a second with the tiles finished so far.
+void serve(std::atomic<int>& next, int total, Film& remote, std::atomic<int>& finished,
+           const std::function<void(int)>& report) {
     int finished_ranks = 0, outstanding = 0;
     std::vector<unsigned char> buf;
+    auto last = std::chrono::steady_clock::now();
     while (finished_ranks < g_size - 1 || outstanding > 0) {
+        if (report &&
+            std::chrono::steady_clock::now() - last > std::chrono::milliseconds(200)) {
+            report(finished.load());
+            last = std::chrono::steady_clock::now();
+        }
         MPI_Status st;
         int flag = 0;
         MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
@@ -69,6 +78,7 @@ void serve(std::atomic<int>& next, int total, Film& remote) {
                 MPI_Abort(MPI_COMM_WORLD, 1);
             }
             --outstanding;
+            ++finished;
         } else {
             std::cerr << "snell: error: an unexpected message (tag " << st.MPI_TAG
                       << ") from rank " << st.MPI_SOURCE << "\n";
@@ -127,7 +137,7 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
     const int total = tile_count(o.width, o.height);
     auto start = std::chrono::steady_clock::now();
     RenderRequest req = request;
-    req.progress = {};  // each rank's own share would mislead
+    req.progress = {};  // each rank's own share would mislead: rank 0 reports the job's
     RenderStats mine;
     Film film;
     try {
@@ -138,9 +148,28 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                 int t = next.fetch_add(1);
                 return t < total ? t : -1;
             };
-            local.finished = [](int, const Film&) {};
+            std::atomic<int> finished{0};
+            local.finished = [&](int, const Film&) { ++finished; };
             req.tiles = &local;
             Film remote(o.width, o.height, req.aovs);
+            std::function<void(int)> report;
+            if (request.progress) {
+                const uint64_t first = req.first_sample, end = req.end_sample
+                                                                   ? req.end_sample
+                                                                   : uint64_t(o.samples);
+                report = [&, first, end](int tiles) {
+                    Progress p;
+                    p.elapsed = std::chrono::duration<double>(
+                                    std::chrono::steady_clock::now() - start)
+                                    .count();
+                    p.fraction = double(tiles) / total;
+                    double pixels = double(o.width) * o.height * p.fraction;
+                    p.samples_per_second =
+                        p.elapsed > 0 ? pixels * double(end - first) / p.elapsed : 0;
+                    p.samples_per_pixel = end;
+                    request.progress(p);
+                };
+            }
             std::exception_ptr error;
             std::thread renderer([&] {
                 try {
@@ -149,7 +178,7 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                     error = std::current_exception();
                 }
             });
-            serve(next, total, remote);
+            serve(next, total, remote, finished, report);
             renderer.join();
             if (error) std::rethrow_exception(error);
             film.merge(remote);
