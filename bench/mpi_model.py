@@ -5,9 +5,10 @@ sizes this 2-core machine cannot run.
 Discrete-event simulation of the protocol as written: every render thread of every rank
 asks rank 0 for a tile (ranks other than 0 by a message, one thread of a rank in MPI at a
 time), rank 0 answers requests and merges results one message at a time (a single
-server), each tile is rendered whole by one thread and its sums (84 bytes a pixel) go
-back to rank 0. Rank 0 renders with all but one of its cores (its main thread serves;
-with one rank that is the whole job, against which the others are compared).
+server), each tile is rendered whole by one thread and its sums go
+back to rank 0 (68 bytes a pixel without AOVs). Rank 0 is modelled rendering with all
+but one of its cores (the code renders on all of them beside a main thread that polls
+and serves; the model charges that thread a core, to be safe).
 
 Tile costs come from a real render (bench/tile_costs.cpp's CSV): each measured tile's
 cost per pixel-sample, at its place in the image, is the cost of the modelled frame's
@@ -25,7 +26,7 @@ import heapq
 import math
 
 TILE = 16
-BYTES_PER_PIXEL = 5 * 16 + 4  # three colour sums, the weight sum (128-bit), the count
+BYTES_PER_PIXEL = 4 * 16 + 4  # three colour sums and the weight sum (128-bit), the count
 
 
 def read_costs(path, measured_spp):

@@ -14,7 +14,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 elif [ "${1:-}" = "--tsan" ]; then
   dir=build-tsan
-  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSNELL_TSAN=ON -DSNELL_BENCH=OFF -DSNELL_WERROR=ON)
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSNELL_TSAN=ON -DSNELL_MPI=OFF -DSNELL_BENCH=OFF -DSNELL_WERROR=ON)
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 report_atomic_races=0 suppressions=$PWD/scripts/tsan.supp"
 fi
 cmake -S . -B "$dir" "${flags[@]}" >/dev/null

@@ -54,7 +54,10 @@ TEST(Checkpoint, ResumingAfterAnyPassGivesTheUninterruptedFilm) {
         first.stop = &stop;
         first.on_pass = [&](const Film& film, uint64_t next) {
             if (++seen == passes) {
-                write_checkpoint(path, hash, next, 12, film);
+                CheckpointState st;
+                st.scene_hash = hash, st.next_sample = next, st.end_sample = 12;
+                st.sampler_samples = 12;
+                write_checkpoint(path, st, film);
                 stop = true;
             }
         };
@@ -64,12 +67,14 @@ TEST(Checkpoint, ResumingAfterAnyPassGivesTheUninterruptedFilm) {
         EXPECT_EQ(st.next_sample, (uint64_t(1) << passes) - 1);
 
         Checkpoint c = read_checkpoint(path);
-        EXPECT_EQ(c.scene_hash, hash);
-        EXPECT_EQ(c.next_sample, st.next_sample);
-        EXPECT_EQ(c.end_sample, 12u);
+        EXPECT_EQ(c.state.scene_hash, hash);
+        EXPECT_EQ(c.state.next_sample, st.next_sample);
+        EXPECT_EQ(c.state.end_sample, 12u);
+        EXPECT_EQ(c.state.sampler_samples, 12u);
+        EXPECT_FALSE(c.state.open_ended);
         EXPECT_TRUE(c.film == partial);
         RenderRequest rest = whole;
-        rest.first_sample = c.next_sample;
+        rest.first_sample = c.state.next_sample;
         rest.end_sample = 12;
         rest.resume = &c.film;
         RenderStats st2;
@@ -109,10 +114,15 @@ TEST(Checkpoint, DamagedAndTruncatedFilesAreRefused) {
     Film film(5, 3, kAovDepth);
     for (int i = 0; i < 15; ++i) film.add_sample(i % 5, i / 5, Color(0.1 * i), 1);
     std::string good = test::temp_dir() + "/good.ckpt";
-    write_checkpoint(good, 42, 3, 9, film);
+    CheckpointState state;
+    state.scene_hash = 42, state.next_sample = 3, state.end_sample = 9;
+    state.sampler_samples = 9, state.open_ended = true;
+    write_checkpoint(good, state, film);
     std::string bytes = bytes_of(good);
     Checkpoint c = read_checkpoint(good);
     EXPECT_TRUE(c.film == film);
+    EXPECT_TRUE(c.state.open_ended);
+    EXPECT_EQ(c.state.sampler_samples, 9u);
     std::string bad = test::temp_dir() + "/bad.ckpt";
     auto refused = [&](const std::string& data, const char* why) {
         std::ofstream(bad, std::ios::binary) << data;
@@ -136,6 +146,7 @@ TEST(Checkpoint, DamagedAndTruncatedFilesAreRefused) {
     }
     refused("", "empty");
     refused("P6\n1 1\n255\nabc", "an image");
+    refused(std::string(bytes.size(), '\0'), "zeros");
     refused(bytes + "x", "longer than written");
 }
 
@@ -186,6 +197,50 @@ TEST(Checkpoint, RendersInterruptedBySignalsResumeBitForBit) {
     EXPECT_NE(output.find("belongs to another scene or other render options"),
               std::string::npos)
         << output;
+}
+
+// A stratified sampler lays out its strata by the sample count: a resume without
+// --samples builds it from the count the render began with (the scene says 12, the first
+// run asked 40). A checkpoint of a render a time limit stopped without --samples does
+// not say how far to go: resuming it needs --samples or --time-limit.
+TEST(Checkpoint, ResumesKeepTheSamplerAndAskHowFarToGo) {
+    std::string dir = test::temp_dir(), snell = SNELL_BINARY;
+    std::string scene = dir + "/strata.yaml";
+    std::ofstream(scene) << kScene;
+    std::string whole = dir + "/strata_whole.exr", part = dir + "/strata_part.exr",
+                ck = dir + "/strata.ckpt", log;
+    std::string common = " --sampler stratified --quiet";
+    ASSERT_EQ(
+        test::run(snell + " render " + scene + " -o " + whole + " --samples 40" + common),
+        0);
+    // The shortest time limit stops after the first pass (1 sample per pixel).
+    ASSERT_EQ(
+        test::run(snell + " render " + scene + " -o " + part +
+                      " --samples 40 --time-limit 0.000001 --checkpoint " + ck + common,
+                  &log),
+        0)
+        << log;
+    EXPECT_LT(read_checkpoint(ck).state.next_sample, 40u);
+    ASSERT_EQ(
+        test::run(snell + " render " + scene + " -o " + part + " --resume " + ck + common,
+                  &log),
+        0)
+        << log;
+    EXPECT_EQ(bytes_of(part), bytes_of(whole));
+
+    std::string open = dir + "/open.ckpt";
+    ASSERT_EQ(test::run(snell + " render " + scene + " -o " + part +
+                        " --time-limit 0.000001 --checkpoint " + open + common),
+              0);
+    EXPECT_TRUE(read_checkpoint(open).state.open_ended);
+    EXPECT_EQ(test::run(snell + " render " + scene + " -o " + part + " --resume " + open +
+                            common,
+                        &log),
+              2);
+    EXPECT_NE(log.find("without --samples or --time-limit"), std::string::npos) << log;
+    EXPECT_EQ(test::run(snell + " render " + scene + " -o " + part + " --resume " + open +
+                        " --samples 20" + common),
+              0);
 }
 
 }  // namespace

@@ -1,13 +1,16 @@
 // snell: the command line. Parses options, loads the scene, renders, writes the image.
-// Exit status: 0 success, 2 bad command line or scene, 1 any other failure.
+// Exit status: 0 success, 2 bad command line or scene, 1 any other failure, 3 a render
+// with a checkpoint stopped by a signal (docs/cli.md).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -138,9 +141,18 @@ std::unique_ptr<snell::Scene> load(const std::string& path, std::string* text) {
     return scene;
 }
 
+// A failure's status. In an MPI job a rank that fails ends the job: the others would
+// wait for it for ever (or, with several scenes, go on to the next scene out of step).
+int failed(int status) {
+#ifdef SNELL_HAVE_MPI
+    if (distributed()) snell::distributed::abort_job(status);
+#endif
+    return status;
+}
+
 int bad(const std::string& msg) {
     std::cerr << "snell: error: " << msg << "\n";
-    return 2;
+    return failed(2);
 }
 
 // Renders one scene to `out` ("" for the scene's name with .png).
@@ -155,13 +167,21 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
         // Rank 0 reads the scene and sends its text; the meshes and images it names
         // must still be where every rank can read them.
         std::string text;
-        if (rank() == 0) {
-            if (scene_path.empty() || scene_path == "-")
-                load(scene_path, &text);
-            else
-                text = std::string(std::istreambuf_iterator<char>(
-                                       *std::make_unique<std::ifstream>(scene_path)),
+        if (rank() == 0) {  // the text only: parsing is every rank's, after the broadcast
+            if (scene_path.empty()) {
+                text = snell::demo_scene_text();
+            } else if (scene_path == "-") {
+                text = std::string((std::istreambuf_iterator<char>(std::cin)),
                                    std::istreambuf_iterator<char>());
+            } else {
+                errno = 0;
+                std::ifstream f(scene_path, std::ios::binary);
+                if (!f)
+                    return bad("cannot read '" + scene_path +
+                               "': " + (errno ? std::strerror(errno) : "cannot open it"));
+                text = std::string((std::istreambuf_iterator<char>(f)),
+                                   std::istreambuf_iterator<char>());
+            }
         }
         scene_text = snell::distributed::broadcast(text);
         std::filesystem::path p(scene_path.empty() || scene_path == "-" ? "scene.yaml"
@@ -263,26 +283,41 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     const std::string checkpoint = a.checkpoint.empty() ? a.resume : a.checkpoint;
     const uint64_t hash = snell::checkpoint_hash(scene_text, o, aovs);
     snell::Checkpoint resumed;
+    bool open_ended = a.time_limit && !a.samples;  // a time limit decides the count
     if (!a.resume.empty()) {
         resumed = snell::read_checkpoint(a.resume);
-        if (resumed.scene_hash != hash)
+        const snell::CheckpointState& st = resumed.state;
+        if (st.scene_hash != hash)
             return bad("cannot resume from '" + a.resume +
                        "': it belongs to another scene or other render options (the "
                        "scene file's text, the image size, seed, integrator, sampler "
                        "and every other setting that changes pixels must be the same)");
-        uint64_t end = a.samples ? uint64_t(*a.samples) : resumed.end_sample;
-        if (end < resumed.next_sample)
+        if (st.open_ended && !a.samples && !a.time_limit)
+            return bad("cannot resume from '" + a.resume +
+                       "' without --samples or --time-limit: it comes from a render "
+                       "that --time-limit stopped, so it does not say how far to go");
+        uint64_t end = a.samples ? uint64_t(*a.samples) : st.end_sample;
+        if (end < st.next_sample)
             return bad("cannot resume from '" + a.resume + "': it holds " +
-                       std::to_string(resumed.next_sample) +
+                       std::to_string(st.next_sample) +
                        " samples per pixel already, more than --samples " +
                        std::to_string(end));
-        req.first_sample = resumed.next_sample;
+        // The sampler as it began (stratified samplers lay out strata by the count);
+        // more samples extend the same sequence.
+        o.samples = static_cast<int>(st.sampler_samples);
+        req.first_sample = st.next_sample;
         req.end_sample = end;
         req.resume = &resumed.film;
+        open_ended = st.open_ended && !a.samples;
     }
     const uint64_t end_sample =
         req.end_sample ? req.end_sample
                        : (a.time_limit ? uint64_t(1) << 22 : uint64_t(o.samples));
+    snell::CheckpointState state;
+    state.scene_hash = hash;
+    state.end_sample = end_sample;
+    state.sampler_samples = uint64_t(o.samples);
+    state.open_ended = open_ended;
     if (!checkpoint.empty()) {
         g_stop.store(false);
         std::signal(SIGINT, on_stop_signal);
@@ -294,7 +329,9 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
         req.on_pass = [=](const snell::Film& film, uint64_t next) {
             auto now = std::chrono::steady_clock::now();
             if (std::chrono::duration<double>(now - *last).count() < every) return;
-            snell::write_checkpoint(checkpoint, hash, next, end_sample, film);
+            snell::CheckpointState at = state;
+            at.next_sample = next;
+            snell::write_checkpoint(checkpoint, at, film);
             *last = now;
         };
     }
@@ -332,7 +369,8 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     display.tonemap =
         snell::tonemap_from_name(o.tonemap).value_or(snell::ToneMap::kClamp);
     if (!checkpoint.empty()) {
-        snell::write_checkpoint(checkpoint, hash, stats.next_sample, end_sample, film);
+        state.next_sample = stats.next_sample;
+        snell::write_checkpoint(checkpoint, state, film);
         std::signal(SIGINT, on_terminating_signal);
         std::signal(SIGTERM, on_terminating_signal);
     }
@@ -571,25 +609,25 @@ int main(int argc, char** argv) {
                 st = cmd_render(r, path, out);
             } catch (const snell::InputError& e) {
                 std::cerr << e.what() << "\n";
-                st = 2;
+                st = failed(2);
             } catch (const std::bad_alloc&) {
                 st = bad("out of memory rendering " + path);
             } catch (const std::exception& e) {
                 std::cerr << "snell: error: " << e.what() << "\n";
-                st = 1;
+                st = failed(1);
             }
             status = std::max(status, st);
         }
         return status;
     } catch (const snell::InputError& e) {
         std::cerr << e.what() << "\n";
-        return 2;
+        return failed(2);
     } catch (const std::bad_alloc&) {
         std::cerr << "snell: error: out of memory (--memory-limit SIZE rejects images, "
                      "textures and meshes larger than SIZE before allocating them)\n";
-        return 2;
+        return failed(2);
     } catch (const std::exception& e) {
         std::cerr << "snell: error: " << e.what() << "\n";
-        return 1;
+        return failed(1);
     }
 }

@@ -3,7 +3,6 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
-#include <istream>
 #include <ostream>
 
 namespace snell {
@@ -167,12 +166,22 @@ void Film::write_sums(std::ostream& out) const {
     put(aov_sums_);
 }
 
-bool Film::read_sums(std::istream& in) {
+uint64_t Film::sums_bytes(int width, int height, uint32_t aovs) {
+    return uint64_t(width) * uint64_t(height) *
+           (sizeof(Sums) + sizeof(uint32_t) + (aovs ? sizeof(AovSums) : 0));
+}
+
+bool Film::read_sums(const unsigned char* data, size_t size) {
+    if (size != sums_bytes(width_, height_, aovs_)) return false;
     auto get = [&](auto& v) {
-        auto bytes = static_cast<std::streamsize>(v.size() * sizeof(v[0]));
-        return bool(in.read(reinterpret_cast<char*>(v.data()), bytes));
+        size_t n = v.size() * sizeof(v[0]);
+        std::memcpy(v.data(), data, n);
+        data += n;
     };
-    return get(sums_) && get(count_) && get(aov_sums_);
+    get(sums_);
+    get(count_);
+    get(aov_sums_);
+    return true;
 }
 
 std::vector<unsigned char> Film::pack(int x0, int y0, int x1, int y1) const {

@@ -25,6 +25,7 @@
 #include <memory>
 #include <vector>
 
+#include "snell/scene/render_options.h"
 #include "snell/util/memory_limit.h"
 
 extern "C" unsigned char* snell_stbi_write_png_to_mem(const unsigned char* pixels,
@@ -69,6 +70,10 @@ void check_image_size(const std::string& path, int64_t width, int64_t height) {
     if (width <= 0 || height <= 0)
         throw ImageError("cannot read image '" + path + "': it has no pixels (" +
                          std::to_string(width) + "x" + std::to_string(height) + ")");
+    if (width > kMaxImageSide || height > kMaxImageSide || width * height > kMaxPixels)
+        throw ImageError("cannot read image '" + path + "': " + std::to_string(width) +
+                         "x" + std::to_string(height) +
+                         " is larger than snell's limit (65536 on a side, 2^28 pixels)");
     std::string m = over_memory_limit(
         uint64_t(width) * uint64_t(height) * (sizeof(Color) + 3 * sizeof(float)),
         "the image '" + path + "' (" + std::to_string(width) + "x" +
@@ -353,7 +358,8 @@ std::vector<unsigned char> read_png(const std::string& path, int* width, int* he
     } release{&png};
     check_image_size(path, png.width, png.height);
     png.format = PNG_FORMAT_RGBA;
-    std::vector<unsigned char> rgba(PNG_IMAGE_SIZE(png));
+    // PNG_IMAGE_SIZE computes in 32 bits; the size check above keeps it from wrapping.
+    std::vector<unsigned char> rgba(size_t(png.width) * size_t(png.height) * 4);
     if (!png_image_finish_read(&png, nullptr, rgba.data(), 0, nullptr))
         throw ImageError("cannot read image '" + path + "': " + png.message);
     *width = static_cast<int>(png.width);
@@ -400,6 +406,12 @@ std::string decode_jpeg(std::FILE* file, const std::string& path, int* width, in
         jpeg_destroy_decompress(&info);
         return "it has no pixels";
     }
+    if (info.image_width > unsigned(kMaxImageSide) ||
+        info.image_height > unsigned(kMaxImageSide) ||
+        uint64_t(info.image_width) * info.image_height > uint64_t(kMaxPixels)) {
+        jpeg_destroy_decompress(&info);
+        return "it is larger than snell's limit (65536 on a side, 2^28 pixels)";
+    }
     *width = static_cast<int>(info.image_width);
     *height = static_cast<int>(info.image_height);
     {
@@ -414,9 +426,14 @@ std::string decode_jpeg(std::FILE* file, const std::string& path, int* width, in
             return limit;
         }
     }
+    try {  // before the decoder allocates: a failure here must still destroy it
+        rgb->resize(size_t(*width) * size_t(*height) * 3);
+    } catch (...) {
+        jpeg_destroy_decompress(&info);
+        throw;
+    }
     info.out_color_space = JCS_RGB;
     jpeg_start_decompress(&info);
-    rgb->resize(size_t(*width) * size_t(*height) * 3);
     while (info.output_scanline < info.output_height) {
         JSAMPROW row = rgb->data() + size_t(info.output_scanline) * size_t(*width) * 3;
         jpeg_read_scanlines(&info, &row, 1);

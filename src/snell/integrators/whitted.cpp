@@ -85,6 +85,11 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
     const double clamp =
         opt_.clamp > 0 ? std::min(opt_.clamp, kMaxSampleValue) : kMaxSampleValue;
     tbb::enumerable_thread_specific<ThreadStats> thread_stats;
+    struct Lattice {
+        std::vector<Color> value;
+        std::vector<char> known;
+    };
+    tbb::enumerable_thread_specific<Lattice> lattices;
     tbb::enumerable_thread_specific<IndependentSampler> samplers(
         [this] { return IndependentSampler(1, opt_.seed); });
 
@@ -96,8 +101,12 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
             const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
             const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
             const int lw = (x1 - x0) * n + 1, lh = (y1 - y0) * n + 1;
-            std::vector<Color> value(size_t(lw) * lh);
-            std::vector<char> known(size_t(lw) * lh, 0);
+            // The lattice, kept per thread (at depth 6 a tile's is 1025^2 points).
+            Lattice& lattice = lattices.local();
+            lattice.value.resize(size_t(lw) * lh);
+            lattice.known.assign(size_t(lw) * lh, 0);
+            std::vector<Color>& value = lattice.value;
+            std::vector<char>& known = lattice.known;
             // The radiance through lattice point (X, Y) of this tile.
             auto corner = [&](int X, int Y) -> const Color& {
                 size_t k = size_t(Y) * lw + X;

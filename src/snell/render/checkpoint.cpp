@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -19,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'S', 'N', 'E', 'L', 'L', 'C', 'K', 'P'};
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;
 constexpr uint32_t kByteOrder = 0x01020304;
 
 // FNV-1a, 64 bits, continued from `h`.
@@ -88,15 +89,17 @@ uint64_t checkpoint_hash(const std::string& scene_text, const RenderOptions& o,
     return fnv1a(opts.data(), opts.size(), fnv1a(scene_text.data(), scene_text.size()));
 }
 
-void write_checkpoint(const std::string& path, uint64_t scene_hash, uint64_t next_sample,
-                      uint64_t end_sample, const Film& film) {
+void write_checkpoint(const std::string& path, const CheckpointState& state,
+                      const Film& film) {
     std::string out(kMagic, sizeof kMagic);
     put(out, kFormatVersion);
     put(out, kByteOrder);
     put_string(out, SNELL_VERSION);
-    put(out, scene_hash);
-    put(out, next_sample);
-    put(out, end_sample);
+    put(out, state.scene_hash);
+    put(out, state.next_sample);
+    put(out, state.end_sample);
+    put(out, state.sampler_samples);
+    put(out, static_cast<uint32_t>(state.open_ended ? 1 : 0));
     put(out, static_cast<int32_t>(film.width()));
     put(out, static_cast<int32_t>(film.height()));
     put(out, film.aovs());
@@ -131,12 +134,17 @@ void write_checkpoint(const std::string& path, uint64_t scene_hash, uint64_t nex
 
 Checkpoint read_checkpoint(const std::string& path) {
     errno = 0;
-    std::ifstream f(path, std::ios::binary);
+    std::ifstream f(path, std::ios::binary | std::ios::ate);
     if (!f)
         throw InputError("snell: error: cannot resume from '" + path +
                          "': " + (errno ? std::strerror(errno) : "cannot open it"));
-    std::string data((std::istreambuf_iterator<char>(f)),
-                     std::istreambuf_iterator<char>());
+    const std::streamoff file_size = f.tellg();
+    f.seekg(0);
+    // The header first (at most a few hundred bytes), then, once the size it implies
+    // matches the file's, the rest.
+    std::string data(size_t(std::clamp<std::streamoff>(file_size, 0, 512)), '\0');
+    f.read(data.data(), static_cast<std::streamsize>(data.size()));
+    data.resize(size_t(f.gcount()));
     Cursor in{data, path};
     if (data.size() < sizeof kMagic || std::memcmp(data.data(), kMagic, sizeof kMagic))
         in.fail("not a snell checkpoint");
@@ -151,29 +159,41 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (version != SNELL_VERSION)
         in.fail("it was written by snell " + version + "; this is snell " +
                 SNELL_VERSION);
-    if (data.size() < in.at + 8) in.fail("the file is truncated");
-    uint64_t stored;
-    std::memcpy(&stored, data.data() + data.size() - 8, 8);
-    if (fnv1a(data.data(), data.size() - 8) != stored)
-        in.fail("the file is truncated or damaged (its checksum does not match)");
     Checkpoint c;
-    c.scene_hash = in.get<uint64_t>();
-    c.next_sample = in.get<uint64_t>();
-    c.end_sample = in.get<uint64_t>();
+    CheckpointState& s = c.state;
+    s.scene_hash = in.get<uint64_t>();
+    s.next_sample = in.get<uint64_t>();
+    s.end_sample = in.get<uint64_t>();
+    s.sampler_samples = in.get<uint64_t>();
+    uint32_t flags = in.get<uint32_t>();
+    s.open_ended = flags & 1;
     int32_t width = in.get<int32_t>(), height = in.get<int32_t>();
     uint32_t aovs = in.get<uint32_t>();
     uint64_t bytes = in.get<uint64_t>();
     if (width < 1 || height < 1 || int64_t(width) * height > kMaxPixels || aovs > 15 ||
-        c.next_sample > c.end_sample)
+        flags > 1 || s.next_sample > s.end_sample || s.end_sample > (uint64_t(1) << 22) ||
+        s.sampler_samples < 1 || s.sampler_samples > (uint64_t(1) << 22) ||
+        bytes != Film::sums_bytes(width, height, aovs))
         in.fail("the file is damaged");
-    if (std::string m = over_memory_limit(Film::bytes_needed(width, height, aovs),
+    const size_t header = in.at;
+    if (uint64_t(file_size) != header + bytes + 8)
+        in.fail("the file is truncated or damaged (it has " + std::to_string(file_size) +
+                " bytes, its header says " + std::to_string(header + bytes + 8) + ")");
+    // The file's bytes and the film they fill, both held at once.
+    if (std::string m = over_memory_limit(bytes + Film::bytes_needed(width, height, aovs),
                                           "the checkpoint's film");
         !m.empty())
         in.fail(m);
+    data.resize(size_t(file_size));
+    f.seekg(0);
+    if (!f.read(data.data(), file_size)) in.fail("the file is truncated");
+    uint64_t stored;
+    std::memcpy(&stored, data.data() + data.size() - 8, 8);
+    if (fnv1a(data.data(), data.size() - 8) != stored)
+        in.fail("the file is truncated or damaged (its checksum does not match)");
     c.film = Film(width, height, aovs);
-    std::istringstream body(data.substr(in.at, data.size() - 8 - in.at));
-    if (bytes != data.size() - 8 - in.at || !c.film.read_sums(body) ||
-        body.peek() != std::char_traits<char>::eof())
+    if (!c.film.read_sums(reinterpret_cast<const unsigned char*>(data.data()) + header,
+                          size_t(bytes)))
         in.fail("the file is damaged (its film does not match its size)");
     return c;
 }

@@ -4,11 +4,11 @@
 // scene file's text and of every option that changes the image, and by snell's version;
 // resuming anything else is refused.
 //
-// The file: "SNELLCKP", the format's version, snell's version, the hash, the sample
-// range done and asked for, the film's size and AOVs, the film's sums (native byte
-// order, checked by a marker), and an FNV-1a hash of every byte before it, so that a
-// truncated or damaged file is refused, never half read. Written to a temporary name
-// and renamed when complete.
+// The file: "SNELLCKP", the format's version, a byte-order marker, snell's version,
+// the state below, the film's size and AOVs, the film's sums (native byte order), and an
+// FNV-1a hash of every byte before it, so that a truncated or damaged file is refused,
+// never half read; its size is checked against the film it declares before the rest is
+// read. Written to a temporary name and renamed when complete.
 #pragma once
 
 #include <cstdint>
@@ -19,10 +19,19 @@
 
 namespace snell {
 
-struct Checkpoint {
+// Where a render stands.
+struct CheckpointState {
     uint64_t scene_hash = 0;
     uint64_t next_sample = 0;  // the film holds samples [0, next_sample) of every pixel
     uint64_t end_sample = 0;   // the render asked for [0, end_sample)
+    uint64_t sampler_samples = 0;  // render.samples when it began (stratified samplers
+                                   // lay out their strata by it)
+    bool open_ended = false;       // a --time-limit render without --samples: end_sample
+                                   // is only the cap
+};
+
+struct Checkpoint {
+    CheckpointState state;
     Film film;
 };
 
@@ -33,8 +42,8 @@ uint64_t checkpoint_hash(const std::string& scene_text, const RenderOptions& opt
                          uint32_t aovs);
 
 // Throws ImageError (cannot write) on failure; the old file, if any, is untouched.
-void write_checkpoint(const std::string& path, uint64_t scene_hash, uint64_t next_sample,
-                      uint64_t end_sample, const Film& film);
+void write_checkpoint(const std::string& path, const CheckpointState& state,
+                      const Film& film);
 // Throws InputError naming the file and what is wrong: unreadable, not a checkpoint,
 // another version of snell, another byte order, truncated or damaged.
 Checkpoint read_checkpoint(const std::string& path);

@@ -32,12 +32,14 @@ bool launched_by_mpi() {
 // `remote`, until every rank has been told there are no more and every tile handed out
 // has come back.
 // `report` is called about five times a second with the tiles finished so far.
+// `failed`: rank 0's own render thread failed, so the job ends now.
 void serve(std::atomic<int>& next, int total, Film& remote, std::atomic<int>& finished,
-           const std::function<void(int)>& report) {
+           const std::function<void(int)>& report, const std::atomic<bool>& failed) {
     int finished_ranks = 0, outstanding = 0;
     std::vector<unsigned char> buf;
     auto last = std::chrono::steady_clock::now();
     while (finished_ranks < g_size - 1 || outstanding > 0) {
+        if (failed.load()) return;
         if (report &&
             std::chrono::steady_clock::now() - last > std::chrono::milliseconds(200)) {
             report(finished.load());
@@ -69,10 +71,13 @@ void serve(std::atomic<int>& next, int total, Film& remote, std::atomic<int>& fi
                      MPI_STATUS_IGNORE);
             int t = -1;
             if (n >= int(sizeof t)) std::memcpy(&t, buf.data(), sizeof t);
-            TileRect r = tile_rect(t, remote.width(), remote.height());
-            if (t < 0 || t >= total ||
-                !remote.add_packed(r.x0, r.y0, r.x1, r.y1, buf.data() + sizeof t,
-                                   buf.size() - sizeof t)) {
+            bool fits = t >= 0 && t < total;
+            if (fits) {
+                TileRect r = tile_rect(t, remote.width(), remote.height());
+                fits = remote.add_packed(r.x0, r.y0, r.x1, r.y1, buf.data() + sizeof t,
+                                         buf.size() - sizeof t);
+            }
+            if (!fits) {
                 std::cerr << "snell: error: rank " << st.MPI_SOURCE
                           << " sent a tile that does not fit the image\n";
                 MPI_Abort(MPI_COMM_WORLD, 1);
@@ -125,11 +130,10 @@ std::string broadcast(const std::string& text) {
     return out;
 }
 
-int agree_on_status(int status) {
-    if (!active()) return status;
-    int worst = status;
-    MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    return worst;
+void abort_job(int status) {
+    std::cerr.flush();
+    MPI_Abort(MPI_COMM_WORLD, status);
+    std::_Exit(status);  // MPI_Abort does not return; in case it does
 }
 
 Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats) {
@@ -171,17 +175,26 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                 };
             }
             std::exception_ptr error;
+            std::atomic<bool> failed{false};
             std::thread renderer([&] {
                 try {
                     film = render_film(scene, req, &mine);
                 } catch (...) {
                     error = std::current_exception();
+                    failed = true;
                 }
             });
-            serve(next, total, remote, finished, report);
+            try {
+                serve(next, total, remote, finished, report, failed);
+            } catch (...) {
+                // The render thread cannot be joined in time: end the job from here.
+                std::cerr << "snell: error: rank 0 failed while serving tiles\n";
+                abort_job(1);
+            }
             renderer.join();
             if (error) std::rethrow_exception(error);
             film.merge(remote);
+            if (report) report(total);
         } else {
             std::mutex mpi;        // SERIALIZED: one thread in MPI at a time
             bool no_more = false;  // rank 0 said so: the other threads must not ask again

@@ -39,7 +39,8 @@ std::string broadcast(const std::string& text);
 // film (and the job's statistics summed), the others an empty film.
 Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats);
 
-// Every rank's status, the largest of them (a rank that failed fails the job).
-int agree_on_status(int status);
+// Ends every process of the job with `status` (MPI_Abort): for a rank that failed
+// while the others wait for it.
+[[noreturn]] void abort_job(int status);
 
 }  // namespace snell::distributed
