@@ -53,7 +53,7 @@ T reduce_range(uint32_t begin, uint32_t end, T init, Add add, Join join) {
     std::vector<T> part(chunks, init);
     ForkJoin fj;
     tbb::parallel_for(uint32_t(0), chunks, [&](uint32_t k) {
-        ForkJoin::Task task(fj);
+        ForkJoin::Task task;
         uint32_t b = begin + k * kChunk, e = std::min(end, b + kChunk);
         for (uint32_t i = b; i < e; ++i) add(i, part[k]);
     });
@@ -122,7 +122,7 @@ struct Builder {
             tbb::task_group g;
             ForkJoin fj;
             g.run([&] {
-                ForkJoin::Task task(fj);
+                ForkJoin::Task task;
                 l = build(begin, mid, base + 1, depth + 1, &lb);
             });
             r = build(mid, end, base + nl, depth + 1, &rb);

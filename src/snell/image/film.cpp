@@ -175,6 +175,7 @@ bool Film::read_sums(const unsigned char* data, size_t size) {
     if (size != sums_bytes(width_, height_, aovs_)) return false;
     auto get = [&](auto& v) {
         size_t n = v.size() * sizeof(v[0]);
+        if (n == 0) return;  // no AOVs: an empty vector's data() may be null
         std::memcpy(v.data(), data, n);
         data += n;
     };

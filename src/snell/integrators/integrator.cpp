@@ -70,13 +70,13 @@ void Integrator::for_each_tile(int width, int height,
     ForkJoin fj;
     if (!queue_) {
         tbb::parallel_for(0, tile_count(width, height), [&](int t) {
-            ForkJoin::Task task(fj);
+            ForkJoin::Task task;
             render_tile(t);
         });
     } else {
         // One task per thread, each taking tiles from the queue until it is empty.
         tbb::parallel_for(0, tbb::this_task_arena::max_concurrency(), [&](int) {
-            ForkJoin::Task task(fj);
+            ForkJoin::Task task;
             for (int t; (t = queue_->next()) >= 0;) {
                 render_tile(t);
                 queue_->finished(t, film);

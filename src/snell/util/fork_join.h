@@ -8,10 +8,15 @@
 //
 //   ForkJoin fj;                        // before the region: the caller's writes so far
 //   tbb::parallel_for(..., [&](...) {
-//       ForkJoin::Task task(fj);        // first thing in every task
+//       ForkJoin::Task task;            // first thing in every task
 //       ...
 //   });                                 // the Task's end releases what the task wrote
 //   fj.joined();                        // after the region: the caller sees all of it
+//
+// The edges go through two process-wide addresses, not through the ForkJoin: a task
+// cannot reach its ForkJoin without reading its closure, which is itself written by the
+// spawning thread. The price: tasks of unrelated regions look ordered too, so a race
+// between sibling tasks of nested regions (the BVH build's) may go unseen.
 
 #if defined(__SANITIZE_THREAD__)
 #define SNELL_TSAN_ANNOTATE 1
@@ -30,21 +35,18 @@ namespace snell {
 
 class ForkJoin {
   public:
-    ForkJoin() { release(&fork_); }
+    ForkJoin() { release(&fork_point); }
     ForkJoin(const ForkJoin&) = delete;
     ForkJoin& operator=(const ForkJoin&) = delete;
     // After the parallel region has returned.
-    void joined() { acquire(&join_); }
+    void joined() { acquire(&join_point); }
 
     class Task {
       public:
-        explicit Task(ForkJoin& fj) : fj_(fj) { acquire(&fj_.fork_); }
-        ~Task() { release(&fj_.join_); }
+        Task() { acquire(&fork_point); }
+        ~Task() { release(&join_point); }
         Task(const Task&) = delete;
         Task& operator=(const Task&) = delete;
-
-      private:
-        ForkJoin& fj_;
     };
 
   private:
@@ -55,7 +57,7 @@ class ForkJoin {
     static void acquire(void*) {}
     static void release(void*) {}
 #endif
-    char fork_ = 0, join_ = 0;
+    static inline char fork_point = 0, join_point = 0;
 };
 
 }  // namespace snell
