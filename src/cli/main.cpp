@@ -233,10 +233,12 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
                        "' (expected albedo, normal, depth, variance)");
         aovs = *mask;
     }
-    if (std::string m =
-            snell::over_memory_limit(snell::Film::bytes_needed(o.width, o.height, aovs),
-                                     "an image of " + std::to_string(o.width) + "x" +
-                                         std::to_string(o.height) + " pixels");
+    if (std::string m = snell::over_memory_limit(
+            // Rank 0 of an MPI job holds two films: its own tiles' and the others'.
+            snell::Film::bytes_needed(o.width, o.height, aovs) *
+                (distributed() && rank() == 0 ? 2 : 1),
+            "an image of " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                " pixels");
         !m.empty())
         return bad(m);
     if (out.empty()) out = scene->name + ".png";
