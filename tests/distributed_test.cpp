@@ -17,11 +17,14 @@ std::string bytes_of(const std::string& path) {
     return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-// mpirun as CI runs it: as root, on more ranks than cores, leak checks off (Open MPI's
+// mpirun as CI runs it: as root, on more ranks than cores, in a container (no
+// cross-memory attach), leak checks off (Open MPI's
 // own allocations at exit are not snell's).
 std::string mpirun(int ranks) {
     return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-           "OMPI_MCA_rmaps_base_oversubscribe=1 ASAN_OPTIONS=detect_leaks=0 "
+           "OMPI_MCA_rmaps_base_oversubscribe=1 "
+           "OMPI_MCA_btl_vader_single_copy_mechanism=none "
+           "ASAN_OPTIONS=detect_leaks=0 "
            "mpirun --bind-to none -np " +
            std::to_string(ranks) + " ";
 }
