@@ -3,7 +3,6 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
-#include <ostream>
 
 namespace snell {
 namespace {
@@ -156,10 +155,9 @@ bool Film::operator==(const Film& o) const {
     return true;
 }
 
-void Film::write_sums(std::ostream& out) const {
+void Film::append_sums(std::string* out) const {
     auto put = [&](const auto& v) {
-        out.write(reinterpret_cast<const char*>(v.data()),
-                  static_cast<std::streamsize>(v.size() * sizeof(v[0])));
+        out->append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
     };
     put(sums_);
     put(count_);

@@ -9,7 +9,7 @@
 #pragma once
 
 #include <cstdint>
-#include <iosfwd>
+#include <string>
 #include <vector>
 
 #include "snell/image/image.h"
@@ -63,9 +63,9 @@ class Film {
     bool operator==(const Film& other) const;
     // Every sum and count as raw bytes, and back into a film of the same size and AOVs
     // (checkpoints, render/checkpoint.h); read_sums is false if the size is not that.
-    void write_sums(std::ostream& out) const;
+    void append_sums(std::string* out) const;
     bool read_sums(const unsigned char* data, size_t size);
-    // The bytes write_sums writes for a film of this size and AOVs.
+    // The bytes append_sums appends for a film of this size and AOVs.
     static uint64_t sums_bytes(int width, int height, uint32_t aovs);
     // The sums of the pixels [x0, x1) x [y0, y1) as bytes, and those bytes added to the
     // same pixels of a film of the same AOVs (exact; false if the size is wrong): how

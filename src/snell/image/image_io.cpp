@@ -384,10 +384,10 @@ extern "C" void jpeg_fail(j_common_ptr info) {
 }
 extern "C" void jpeg_quiet(j_common_ptr, int) {}
 
-// Returns an empty string on success, or why not (`*whole` set when the message is a
-// whole one, such as the memory limit's, rather than the decoder's reason).
+// Returns an empty string on success, or the decoder's reason; throws ImageError for a
+// size past snell's limits.
 std::string decode_jpeg(std::FILE* file, const std::string& path, int* width, int* height,
-                        std::vector<unsigned char>* rgb, bool* whole) {
+                        std::vector<unsigned char>* rgb) {
     jpeg_decompress_struct info;
     JpegError err;
     info.err = jpeg_std_error(&err.mgr);
@@ -400,38 +400,18 @@ std::string decode_jpeg(std::FILE* file, const std::string& path, int* width, in
     jpeg_create_decompress(&info);
     jpeg_stdio_src(&info, file);
     jpeg_read_header(&info, TRUE);
-    // Checked before anything the size decides is allocated (nothing is thrown here:
-    // the message is returned once the decoder is destroyed).
-    if (info.image_width == 0 || info.image_height == 0) {
-        jpeg_destroy_decompress(&info);
-        return "it has no pixels";
-    }
-    if (info.image_width > unsigned(kMaxImageSide) ||
-        info.image_height > unsigned(kMaxImageSide) ||
-        uint64_t(info.image_width) * info.image_height > uint64_t(kMaxPixels)) {
-        jpeg_destroy_decompress(&info);
-        return "it is larger than snell's limit (65536 on a side, 2^28 pixels)";
-    }
-    *width = static_cast<int>(info.image_width);
-    *height = static_cast<int>(info.image_height);
-    {
-        // Destroyed before the decoder is called again (a long jump would skip it).
-        std::string limit = over_memory_limit(
-            uint64_t(*width) * uint64_t(*height) * (sizeof(Color) + 3 * sizeof(float)),
-            "the image '" + path + "' (" + std::to_string(*width) + "x" +
-                std::to_string(*height) + ")");
-        if (!limit.empty()) {
-            jpeg_destroy_decompress(&info);
-            *whole = true;
-            return limit;
-        }
-    }
-    try {  // before the decoder allocates: a failure here must still destroy it
-        rgb->resize(size_t(*width) * size_t(*height) * 3);
+    // The size checked and the pixels allocated before the decoder allocates anything
+    // the size decides; what throws here (a located ImageError, bad_alloc) destroys the
+    // decoder first, and leaves no C++ object alive for a later long jump to skip.
+    try {
+        check_image_size(path, info.image_width, info.image_height);
+        rgb->resize(size_t(info.image_width) * info.image_height * 3);
     } catch (...) {
         jpeg_destroy_decompress(&info);
         throw;
     }
+    *width = static_cast<int>(info.image_width);
+    *height = static_cast<int>(info.image_height);
     info.out_color_space = JCS_RGB;
     jpeg_start_decompress(&info);
     while (info.output_scanline < info.output_height) {
@@ -449,9 +429,7 @@ std::vector<unsigned char> read_jpeg(const std::string& path, int* width, int* h
                                                       std::fclose);
     if (!f) throw ImageError("cannot read image '" + path + "': " + std::strerror(errno));
     std::vector<unsigned char> rgb;
-    bool whole = false;
-    std::string why = decode_jpeg(f.get(), path, width, height, &rgb, &whole);
-    if (whole) throw ImageError(why);
+    std::string why = decode_jpeg(f.get(), path, width, height, &rgb);
     if (!why.empty()) throw ImageError("cannot read image '" + path + "': " + why);
     return rgb;
 }

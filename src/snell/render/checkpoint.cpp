@@ -103,11 +103,8 @@ void write_checkpoint(const std::string& path, const CheckpointState& state,
     put(out, static_cast<int32_t>(film.width()));
     put(out, static_cast<int32_t>(film.height()));
     put(out, film.aovs());
-    std::ostringstream sums;
-    film.write_sums(sums);
-    std::string body = sums.str();
-    put(out, static_cast<uint64_t>(body.size()));
-    out += body;
+    put(out, Film::sums_bytes(film.width(), film.height(), film.aovs()));
+    film.append_sums(&out);
     put(out, fnv1a(out.data(), out.size()));
 
     fs::path target(path);
