@@ -258,6 +258,54 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearchInSparseScenes) {
     EXPECT_GT(hits, 3000);
 }
 
+// Where floats are coarse: small triangles 10^5 from the origin (a float's spacing there
+// is 0.008, a sixth of the triangles' size; vertices are stored in float), rays starting
+// close by at coordinates no float holds, aimed at vertices (which bound the boxes) and
+// edge midpoints; and rays whose direction has a component so small that its reciprocal,
+// times the distances, overflows a float (the BVH tests its boxes in float).
+TEST_P(Accelerators, AgreeWithExhaustiveSearchFarFromTheOrigin) {
+    Rng rng(86);
+    auto u = [&] { return rng.uniform() * 2 - 1; };
+    MeshData m;
+    std::vector<Point3> targets;
+    const Point3 centre(1e5 + 0.1234567, -1e5 + 0.7654321, 3e4 + 0.5);
+    for (int t = 0; t < 500; ++t) {
+        Point3 c = centre + Vector3(u(), u(), u()) * 2;
+        uint32_t k = static_cast<uint32_t>(m.positions.size());
+        m.positions.push_back(c);
+        m.positions.push_back(c + Vector3(0.05 * u(), 0.05 * u(), 0.05 * u()));
+        m.positions.push_back(c + Vector3(0.05 * u(), 0.05 * u(), 0.05 * u()));
+        m.indices.push_back({k, k + 1, k + 2});
+        targets.push_back(c);
+        targets.push_back(c + (m.positions[k + 1] - c) * 0.5);
+        targets.push_back(c + ((m.positions[k + 1] - c) + (m.positions[k + 2] - c)) / 3);
+    }
+    Scene scene;
+    scene.add_shape(std::make_unique<TriangleMesh>(Transform(), m));
+    auto ref = make_aggregate("none", scene.shapes());
+    auto acc = make_tested(GetParam(), scene.shapes());
+    int hits = 0;
+    for (int i = 0; i < 6000; ++i) {
+        const Point3& target =
+            targets[static_cast<size_t>(rng.uniform() * targets.size())];
+        Point3 o = centre + Vector3(u(), u(), u()) * 3;
+        Vector3 d = normalize(target - o);
+        if (i % 3 == 1) {  // a direction component of 1e-30 to 1e-300
+            int axis = i % 3;
+            double tiny = std::pow(10.0, -30 - 270 * rng.uniform());
+            o = target;
+            o[axis] -= tiny;
+            for (int a = 0; a < 3; ++a)
+                if (a != axis) o[a] += 0.1 * u();
+            d = target - o;
+            d[axis] = tiny;
+        }
+        hits += compare_ray(*ref, *acc, Ray(o, d), i, {kInfinity});
+        if (HasFailure()) break;
+    }
+    EXPECT_GT(hits, 3000);
+}
+
 INSTANTIATE_TEST_SUITE_P(All, Accelerators,
                          ::testing::Values("bvh", "grid", "octree", "bvh-baseline",
                                            "grid-baseline", "octree-baseline"));

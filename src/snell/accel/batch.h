@@ -127,10 +127,13 @@ struct BaselineTriangles {
         Mask4 neg = (u < zero) | (w0 < zero) | (w1 < zero);
         Mask4 pos = (u > zero) | (w0 > zero) | (w1 > zero);
         Double4 det = (u + w0) + w1;
-        Double4 tt = ((u * r.sz * Z[0] + w0 * r.sz * Z[1]) + w1 * r.sz * Z[2]) / det;
         // det != 0 is true for a NaN det, as in the scalar test; its NaN t fails below.
-        Mask4 ok =
-            ~(neg & pos) & (det != zero) & (tt > zero + tmin) & (tt < zero + limit);
+        Mask4 ok = ~(neg & pos) & (det != zero);
+        unsigned edges = 0;
+        for (int l = 0; l < 4; ++l) edges |= unsigned(ok[l] != 0) << l;
+        if ((edges & lanes) == 0) return 0;  // missed on the edge functions alone
+        Double4 tt = ((u * r.sz * Z[0] + w0 * r.sz * Z[1]) + w1 * r.sz * Z[2]) / det;
+        ok &= (tt > zero + tmin) & (tt < zero + limit);
         std::memcpy(h->t, &tt, sizeof tt);
         std::memcpy(h->v, &w0, sizeof w0);
         std::memcpy(h->w, &w1, sizeof w1);
@@ -173,14 +176,17 @@ struct Avx2Triangles {
                                                 _mm256_cmp_pd(w0, zero, _CMP_GT_OQ)),
                                    _mm256_cmp_pd(w1, zero, _CMP_GT_OQ));
         __m256d det = _mm256_add_pd(_mm256_add_pd(u, w0), w1);
+        // A NaN det passes here as in the scalar test, and its NaN t fails below.
+        __m256d ok = _mm256_andnot_pd(_mm256_and_pd(neg, pos),
+                                      _mm256_cmp_pd(det, zero, _CMP_NEQ_UQ));
+        // Most batches miss on the edge functions alone: skip the distance and its
+        // division then.
+        if ((unsigned(_mm256_movemask_pd(ok)) & lanes) == 0) return 0;
         __m256d num =
             _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(u, sz), Z[0]),
                                         _mm256_mul_pd(_mm256_mul_pd(w0, sz), Z[1])),
                           _mm256_mul_pd(_mm256_mul_pd(w1, sz), Z[2]));
         __m256d tt = _mm256_div_pd(num, det);
-        // A NaN det passes here as in the scalar test, and its NaN t fails below.
-        __m256d ok = _mm256_andnot_pd(_mm256_and_pd(neg, pos),
-                                      _mm256_cmp_pd(det, zero, _CMP_NEQ_UQ));
         ok = _mm256_and_pd(ok, _mm256_cmp_pd(tt, _mm256_set1_pd(tmin), _CMP_GT_OQ));
         ok = _mm256_and_pd(ok, _mm256_cmp_pd(tt, _mm256_set1_pd(limit), _CMP_LT_OQ));
         _mm256_store_pd(h->t, tt);
