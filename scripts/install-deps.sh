@@ -15,6 +15,7 @@ packages=(
   libgtest-dev           # tests
   libbenchmark-dev       # bench/
   libembree-dev          # bench/: Embree 3 as the ray-casting yardstick
+  povray                 # bench/povray.sh: POV-Ray 3.7 as the Whitted-scene yardstick
   python3                # bench/: scene generators
   clang                  # fuzz/: libFuzzer harnesses (-fsanitize=fuzzer)
   libopenmpi-dev         # distributed rendering over MPI (optional: built when found)
