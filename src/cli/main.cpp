@@ -60,7 +60,8 @@ constexpr int kExitInterrupted = 3;
 struct RenderArgs {
     std::vector<std::string> scenes;
     std::string out, accel, integrator, sampler, aov, memory_limit, seed;
-    std::string checkpoint, resume;
+    std::string checkpoint, resume, frames;
+    std::optional<double> frame_time;
     double checkpoint_every = 60;
     bool broadcast_scene = false, progress = false;
     std::optional<int> width, height, samples, threads, max_depth;
@@ -153,6 +154,49 @@ int failed(int status) {
 int bad(const std::string& msg) {
     std::cerr << "snell: error: " << msg << "\n";
     return failed(2);
+}
+
+// "A..B" or "A" (whole numbers, A <= B) as the first and last frame.
+std::optional<std::pair<long, long>> parse_frames(const std::string& s) {
+    auto number = [](const std::string& t, long* v) {
+        if (t.empty() || t.size() > 9 ||
+            t.find_first_not_of("0123456789") != std::string::npos)
+            return false;
+        *v = std::stol(t);
+        return true;
+    };
+    long a = 0, b = 0;
+    size_t dots = s.find("..");
+    if (dots == std::string::npos) {
+        if (!number(s, &a)) return std::nullopt;
+        return std::pair{a, a};
+    }
+    if (!number(s.substr(0, dots), &a) || !number(s.substr(dots + 2), &b) || b < a)
+        return std::nullopt;
+    return std::pair{a, b};
+}
+
+// The file of frame f: the last run of '#' in the file name becomes the frame number,
+// zero-padded to the run's length ("shot.###.exr": shot.007.exr); without one the
+// number goes before the extension, four digits wide ("shot.exr": shot.0007.exr).
+std::string frame_path(const std::string& out, long f) {
+    std::filesystem::path p(out);
+    std::string name = p.filename().string();
+    size_t end = name.rfind('#');
+    std::string num;
+    if (end != std::string::npos) {
+        size_t begin = end;
+        while (begin > 0 && name[begin - 1] == '#') --begin;
+        num = std::to_string(f);
+        if (num.size() < end - begin + 1)
+            num.insert(0, end - begin + 1 - num.size(), '0');
+        name = name.substr(0, begin) + num + name.substr(end + 1);
+    } else {
+        num = std::to_string(f);
+        if (num.size() < 4) num.insert(0, 4 - num.size(), '0');
+        name = p.stem().string() + "." + num + p.extension().string();
+    }
+    return (p.parent_path() / name).string();
 }
 
 // Renders one scene to `out` ("" for the scene's name with .png).
@@ -266,6 +310,20 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
                          : aovs                  ? "--aov"
                                                  : "--samples");
     }
+    std::optional<std::pair<long, long>> frames;
+    if (!a.frames.empty()) {
+        frames = parse_frames(a.frames);
+        if (!frames)
+            return bad(
+                "--frames: expected FIRST..LAST (whole numbers, FIRST <= LAST) or "
+                "one frame, found '" +
+                a.frames + "'");
+        if (passes)
+            return bad(
+                "--frames renders whole frames: it takes neither --time-limit, "
+                "--checkpoint nor --resume");
+    }
+    if (a.frame_time) o.frame_time = *a.frame_time;
     if (!scene->prepare()) return bad("unknown accelerator '" + o.accelerator + "'");
     if (!a.quiet && scene->lights.empty() && scene->transport_lights().empty())
         std::fprintf(stderr,
@@ -350,95 +408,122 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
             std::fflush(stderr);
         };
     }
-    snell::RenderStats stats;
-    snell::bounds_stats_reset();
-    snell::Film film;
-    if (distributed()) {
+    // One image: the whole render, or one frame of an animation.
+    auto render_to = [&](const std::string& out) -> int {
+        snell::RenderStats stats;
+        snell::bounds_stats_reset();
+        snell::Film film;
+        if (distributed()) {
 #ifdef SNELL_HAVE_MPI
-        if (a.time_limit || !checkpoint.empty())
-            return bad(
-                "--time-limit, --checkpoint and --resume do not work across MPI "
-                "processes yet");
-        film = snell::distributed::render(*scene, req, &stats);
+            if (a.time_limit || !checkpoint.empty())
+                return bad(
+                    "--time-limit, --checkpoint and --resume do not work across MPI "
+                    "processes yet");
+            film = snell::distributed::render(*scene, req, &stats);
 #endif
-        if (rank() != 0) return 0;  // its tiles are in rank 0's film
-    } else {
-        film = snell::render_film(*scene, req, &stats);
-    }
-    if (tty) std::fprintf(stderr, "\n");
-    snell::DisplayTransform display;
-    display.exposure = o.exposure;
-    display.tonemap =
-        snell::tonemap_from_name(o.tonemap).value_or(snell::ToneMap::kClamp);
-    if (!checkpoint.empty()) {
-        state.next_sample = stats.next_sample;
-        snell::write_checkpoint(checkpoint, state, film);
-        std::signal(SIGINT, on_terminating_signal);
-        std::signal(SIGTERM, on_terminating_signal);
-    }
-    snell::write_image(film.image(), out, film.aov_layers(), display);
-    double total = static_cast<double>(stats.rays.total());
-    if (!a.quiet)
-        std::fprintf(
-            stderr, "snell: wrote %s (%dx%d, %llu spp, %s) in %.3f s on %d threads\n",
-            out.c_str(), o.width, o.height, (unsigned long long)stats.samples_per_pixel,
-            o.integrator.c_str(), stats.render_seconds, stats.threads);
-    if (a.stats) {
-        auto rate = [&](uint64_t n) {
-            return stats.render_seconds > 0 ? double(n) / stats.render_seconds : 0.0;
-        };
-        std::fprintf(stderr,
-                     "rays: primary %llu, reflection %llu, refraction %llu, shadow %llu, "
-                     "total %llu\n",
-                     (unsigned long long)stats.rays.primary,
-                     (unsigned long long)stats.rays.reflection,
-                     (unsigned long long)stats.rays.refraction,
-                     (unsigned long long)stats.rays.shadow, (unsigned long long)total);
-        std::fprintf(stderr,
-                     "rays per second: %.3g (primary %.3g, reflection %.3g, refraction "
-                     "%.3g, shadow %.3g)\n",
-                     rate(stats.rays.total()), rate(stats.rays.primary),
-                     rate(stats.rays.reflection), rate(stats.rays.refraction),
-                     rate(stats.rays.shadow));
-        std::fprintf(stderr, "samples: %llu per pixel, %.3g per second\n",
-                     (unsigned long long)stats.samples_per_pixel,
-                     rate(stats.samples_per_pixel * uint64_t(o.width) * o.height));
-        if (stats.nonfinite || stats.clamped)
-            std::fprintf(
-                stderr, "samples dropped as NaN or infinite: %llu; clamped: %llu\n",
-                (unsigned long long)stats.nonfinite, (unsigned long long)stats.clamped);
-        std::fprintf(stderr, "accelerator: %s, build %.3f ms, %zu bytes\n",
-                     o.accelerator.c_str(), stats.build_seconds * 1e3,
-                     scene->aggregate().memory_bytes());
-        if (const auto* ls = scene->light_sampler(); ls)
-            std::fprintf(stderr, "lights: %zu sampled by '%s'\n",
-                         scene->transport_lights().size(), o.light_sampler.c_str());
-        snell::BoundsStats bv = snell::bounds_stats_total();
-        for (int k = 1; k < snell::kBoundsKinds; ++k)
-            if (bv.tests[k] > 0)
-                std::fprintf(
-                    stderr,
-                    "bounding volume %s: %llu tests, %llu rejections (%.1f%%)%s\n",
-                    snell::bounds_kind_name(static_cast<snell::BoundsKind>(k)),
-                    (unsigned long long)bv.tests[k], (unsigned long long)bv.rejections[k],
-                    100.0 * bv.rejections[k] / bv.tests[k],
-                    // The accelerators' own boxes are these AABBs: what they let
-                    // through, the AABB cannot reject (slide 46's culling then happens
-                    // in the accelerator; --accel none shows the volume's own).
-                    k == static_cast<int>(snell::BoundsKind::kAabb) &&
-                            o.accelerator != "none"
-                        ? " (the accelerator's boxes, which are these, cull first)"
-                        : "");
-    }
-    if (stats.interrupted) {
+            if (rank() != 0) return 0;  // its tiles are in rank 0's film (for this frame)
+        } else {
+            film = snell::render_film(*scene, req, &stats);
+        }
+        if (tty) std::fprintf(stderr, "\n");
+        snell::DisplayTransform display;
+        display.exposure = o.exposure;
+        display.tonemap =
+            snell::tonemap_from_name(o.tonemap).value_or(snell::ToneMap::kClamp);
+        if (!checkpoint.empty()) {
+            state.next_sample = stats.next_sample;
+            snell::write_checkpoint(checkpoint, state, film);
+            std::signal(SIGINT, on_terminating_signal);
+            std::signal(SIGTERM, on_terminating_signal);
+        }
+        snell::write_image(film.image(), out, film.aov_layers(), display);
+        double total = static_cast<double>(stats.rays.total());
         if (!a.quiet)
-            std::fprintf(stderr,
-                         "snell: stopped after %llu of %llu samples per pixel; the "
-                         "checkpoint is %s (continue with --resume %s)\n",
-                         (unsigned long long)stats.next_sample,
-                         (unsigned long long)end_sample, checkpoint.c_str(),
-                         checkpoint.c_str());
-        return kExitInterrupted;
+            std::fprintf(
+                stderr, "snell: wrote %s (%dx%d, %llu spp, %s) in %.3f s on %d threads\n",
+                out.c_str(), o.width, o.height,
+                (unsigned long long)stats.samples_per_pixel, o.integrator.c_str(),
+                stats.render_seconds, stats.threads);
+        if (a.stats) {
+            auto rate = [&](uint64_t n) {
+                return stats.render_seconds > 0 ? double(n) / stats.render_seconds : 0.0;
+            };
+            std::fprintf(
+                stderr,
+                "rays: primary %llu, reflection %llu, refraction %llu, shadow %llu, "
+                "total %llu\n",
+                (unsigned long long)stats.rays.primary,
+                (unsigned long long)stats.rays.reflection,
+                (unsigned long long)stats.rays.refraction,
+                (unsigned long long)stats.rays.shadow, (unsigned long long)total);
+            std::fprintf(
+                stderr,
+                "rays per second: %.3g (primary %.3g, reflection %.3g, refraction "
+                "%.3g, shadow %.3g)\n",
+                rate(stats.rays.total()), rate(stats.rays.primary),
+                rate(stats.rays.reflection), rate(stats.rays.refraction),
+                rate(stats.rays.shadow));
+            std::fprintf(stderr, "samples: %llu per pixel, %.3g per second\n",
+                         (unsigned long long)stats.samples_per_pixel,
+                         rate(stats.samples_per_pixel * uint64_t(o.width) * o.height));
+            if (stats.nonfinite || stats.clamped)
+                std::fprintf(stderr,
+                             "samples dropped as NaN or infinite: %llu; clamped: %llu\n",
+                             (unsigned long long)stats.nonfinite,
+                             (unsigned long long)stats.clamped);
+            std::fprintf(stderr, "accelerator: %s, build %.3f ms, %zu bytes\n",
+                         o.accelerator.c_str(), stats.build_seconds * 1e3,
+                         scene->aggregate().memory_bytes());
+            if (const auto* ls = scene->light_sampler(); ls)
+                std::fprintf(stderr, "lights: %zu sampled by '%s'\n",
+                             scene->transport_lights().size(), o.light_sampler.c_str());
+            snell::BoundsStats bv = snell::bounds_stats_total();
+            for (int k = 1; k < snell::kBoundsKinds; ++k)
+                if (bv.tests[k] > 0)
+                    std::fprintf(
+                        stderr,
+                        "bounding volume %s: %llu tests, %llu rejections (%.1f%%)%s\n",
+                        snell::bounds_kind_name(static_cast<snell::BoundsKind>(k)),
+                        (unsigned long long)bv.tests[k],
+                        (unsigned long long)bv.rejections[k],
+                        100.0 * bv.rejections[k] / bv.tests[k],
+                        // The accelerators' own boxes are these AABBs: what they let
+                        // through, the AABB cannot reject (slide 46's culling then
+                        // happens in the accelerator; --accel none shows the volume's
+                        // own).
+                        k == static_cast<int>(snell::BoundsKind::kAabb) &&
+                                o.accelerator != "none"
+                            ? " (the accelerator's boxes, which are these, cull first)"
+                            : "");
+        }
+        if (stats.interrupted) {
+            if (!a.quiet)
+                std::fprintf(stderr,
+                             "snell: stopped after %llu of %llu samples per pixel; the "
+                             "checkpoint is %s (continue with --resume %s)\n",
+                             (unsigned long long)stats.next_sample,
+                             (unsigned long long)end_sample, checkpoint.c_str(),
+                             checkpoint.c_str());
+            return kExitInterrupted;
+        }
+        return 0;
+    };
+    if (!frames) return render_to(out);
+    // Frame f is the scene at time f * frame_time: the shutter, and the moments of every
+    // keyframed motion and of the camera path it spans, move on by that much.
+    const snell::CameraDesc base = scene->camera_desc;
+    for (long f = frames->first; f <= frames->second; ++f) {
+        double t = double(f) * o.frame_time;
+        snell::CameraDesc d = base;
+        d.shutter_open += t;
+        d.shutter_close += t;
+        if (std::string why = snell::camera_problem(snell::camera_at(d, d.shutter_open));
+            !why.empty())
+            return bad(
+                "frame " + std::to_string(f) + " (time " + std::to_string(t) +
+                "): the camera path gives a camera that cannot make an image: " + why);
+        scene->set_camera(d);
+        if (int status = render_to(frame_path(out, f)); status != 0) return status;
     }
     return 0;
 }
@@ -526,6 +611,15 @@ int main(int argc, char** argv) {
         ->add_option("--checkpoint-every", r.checkpoint_every,
                      "seconds between checkpoints (default 60)")
         ->check(CLI::NonNegativeNumber);
+    render->add_option("--frames", r.frames,
+                       "render the frames FIRST..LAST of an animation (frame f at scene "
+                       "time f * frame_time), each to its own file: the last run of '#' "
+                       "in -o becomes the frame number, or it goes before the extension");
+    render
+        ->add_option("--frame-time", r.frame_time,
+                     "scene time from one frame to the next (default: render.frame_time, "
+                     "1)")
+        ->check(CLI::PositiveNumber);
     render->add_option("--resume", r.resume,
                        "continue the render a checkpoint holds (and keep writing it)");
     render->add_flag("--broadcast-scene", r.broadcast_scene,

@@ -4,6 +4,45 @@
 
 namespace snell {
 
+CameraDesc camera_at(const CameraDesc& desc, double t) {
+    CameraDesc d = desc;
+    const auto& path = desc.path;
+    if (path.empty()) return d;
+    auto place = [&](const CameraDesc::Key& k) {
+        d.position = k.position;
+        d.look_at = k.look_at;
+        d.up = k.up;
+        d.fov = k.fov;
+    };
+    if (!(t > path.front().time)) {
+        place(path.front());
+    } else if (!(t < path.back().time)) {
+        place(path.back());
+    } else {
+        size_t i = 1;
+        while (path[i].time <= t) ++i;  // path[i - 1].time <= t < path[i].time
+        const CameraDesc::Key &a = path[i - 1], &b = path[i];
+        double f = (t - a.time) / (b.time - a.time);
+        d.position = a.position + (b.position - a.position) * f;
+        d.look_at = a.look_at + (b.look_at - a.look_at) * f;
+        d.up = a.up + (b.up - a.up) * f;
+        d.fov = a.fov + (b.fov - a.fov) * f;
+    }
+    return d;
+}
+
+std::string camera_problem(const CameraDesc& c) {
+    Vector3 n = c.look_at - c.position;
+    if (!(length(n) > 0)) return "look_at equals position, so there is no view direction";
+    if (!(length(c.up) > 0)) return "up is the zero vector";
+    if (length(cross(normalize(n), normalize(c.up))) < 1e-9)
+        return "up is parallel to the view direction (look_at - position), so the image "
+               "has no orientation";
+    if (!(c.fov > 0 && c.fov < 180))
+        return "the field of view is not in (0, 180) degrees";
+    return "";
+}
+
 Camera::Camera(const CameraDesc& desc, int width, int height) : desc_(desc) {
     n_ = normalize(desc.look_at - desc.position);
     u_ = normalize(cross(n_, desc.up));

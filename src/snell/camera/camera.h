@@ -1,6 +1,9 @@
 // The chapter's pinhole camera (15.15-15.23), with an optional thin lens.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "snell/math/ray.h"
 #include "snell/math/vector.h"
 
@@ -18,7 +21,22 @@ struct CameraDesc {
     double aperture = 0;
     double focus_distance = 0;                   // 0: distance to look_at
     double shutter_open = 0, shutter_close = 0;  // the instants rays sample
+    // A camera path: placements at increasing scene times, interpolated linearly
+    // (position, look_at, up, fov) and held before the first and after the last.
+    struct Key {
+        double time = 0;
+        Point3 position, look_at;
+        Vector3 up;
+        double fov = 60;
+    };
+    std::vector<Key> path;
 };
+
+// The camera's placement at scene time t (desc itself when it has no path).
+CameraDesc camera_at(const CameraDesc& desc, double t);
+// Why desc cannot make an image ("" when it can): look_at at the position, up parallel
+// to the view direction, a field of view outside (0, 180).
+std::string camera_problem(const CameraDesc& desc);
 
 class Camera {
   public:

@@ -176,6 +176,7 @@ class Loader {
             }
             o.max_depth = static_cast<int>(p.integer("max_depth", o.max_depth, 0, 1000));
             o.min_strength = p.non_negative("min_strength", o.min_strength);
+            o.frame_time = p.positive("frame_time", o.frame_time);
             std::vector<std::string> accels;
             for (const char* a : aggregate_names()) accels.emplace_back(a);
             o.accelerator = p.choice("accelerator", o.accelerator, accels);
@@ -232,8 +233,9 @@ class Loader {
             throw SceneError(top_file_, 0, 0,
                              "the scene has no camera: expected 'camera:' with "
                              "position and look_at");
-        Source last_src;
-        YAML::Node last;
+        Source last_src, keys_src;
+        YAML::Node last, keys_node;
+        bool have_keys = false;
         for (const auto& [src, node] : blocks) {
             Params p(src, node, "camera");
             if (p.has("position")) c.position = p.point("position"), have_pos = true;
@@ -264,9 +266,15 @@ class Loader {
                     fail_at(src, sh,
                             "camera.shutter: the shutter closes before it opens");
             }
+            YAML::Node keys = p.get("keyframes");
             p.finish();
             last_src = src;
             last = node;
+            if (keys.IsDefined()) {
+                keys_src = src;
+                keys_node = keys;
+                have_keys = true;
+            }
         }
         if (!have_pos) fail_at(last_src, last, "camera: missing required key 'position'");
         if (!have_look) fail_at(last_src, last, "camera: missing required key 'look_at'");
@@ -280,6 +288,41 @@ class Loader {
                     "camera: up is parallel to the view direction (look_at - "
                     "position), so the image has no orientation");
         (void)have_focus;
+        if (have_keys) read_camera_path(keys_src, keys_node);
+    }
+
+    // camera.keyframes: [{time, position, look_at, up, fov}, ...], times increasing;
+    // a key's missing placements are the previous key's (the first key's, the camera's).
+    void read_camera_path(const Source& src, const YAML::Node& keys) {
+        CameraDesc& c = scene_->camera_desc;
+        if (!keys.IsSequence() || keys.size() == 0)
+            fail_at(src, keys,
+                    "camera.keyframes: expected a list of {time, position, look_at, up, "
+                    "fov}, found " +
+                        describe(keys));
+        CameraDesc::Key prev{0, c.position, c.look_at, c.up, c.fov};
+        for (const YAML::Node& k : keys) {
+            Params kp(src, k, "camera keyframe");
+            CameraDesc::Key key = prev;
+            key.time = kp.number("time");
+            key.position = kp.point("position", prev.position);
+            key.look_at = kp.point("look_at", prev.look_at);
+            key.up = kp.vector("up", prev.up);
+            key.fov = kp.number("fov", prev.fov);
+            kp.finish();
+            if (!c.path.empty() && !(key.time > c.path.back().time))
+                fail_at(src, k, "camera.keyframes: the times must increase");
+            CameraDesc placed = c;
+            placed.path.clear();
+            placed.position = key.position;
+            placed.look_at = key.look_at;
+            placed.up = key.up;
+            placed.fov = key.fov;
+            if (std::string why = camera_problem(placed); !why.empty())
+                fail_at(src, k, "camera keyframe: " + why);
+            c.path.push_back(key);
+            prev = key;
+        }
     }
 
     std::unique_ptr<Light> read_light(const Source& src, const YAML::Node& node) {

@@ -20,7 +20,8 @@ struct RenderOptions {
     int samples = 1;
     uint64_t seed = 0;
     double shadow_cutoff = 0.02;
-    int threads = 0;  // 0: every core
+    int threads = 0;        // 0: every core
+    double frame_time = 1;  // scene time from one frame of an animation to the next
     // Light transport and sampling (docs/scene-format.md, "render").
     std::string sampler;  // "": the integrator's default
     std::string filter = "box";

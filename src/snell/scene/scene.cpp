@@ -66,7 +66,9 @@ const Material* Scene::default_material() {
 }
 
 bool Scene::prepare() {
-    camera_ = Camera(camera_desc, options.width, options.height);
+    // A camera path places the camera where it is when the shutter opens.
+    camera_ = Camera(camera_at(camera_desc, camera_desc.shutter_open), options.width,
+                     options.height);
     environment_ = nullptr;
     for (const auto& l : lights)
         if (dynamic_cast<const EnvironmentLight*>(l.get())) {
@@ -214,6 +216,15 @@ bool Scene::has_unbounded() const {
         for (uint32_t i = 0; i < s->primitive_count(); ++i)
             if (!s->bounds(i).is_finite()) return true;
     return false;
+}
+
+}  // namespace snell
+
+namespace snell {
+
+void Scene::set_camera(const CameraDesc& desc) {
+    camera_desc = desc;
+    camera_ = Camera(camera_at(desc, desc.shutter_open), options.width, options.height);
 }
 
 }  // namespace snell

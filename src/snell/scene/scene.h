@@ -41,6 +41,9 @@ class Scene {
     // gathers every emitter into the lights that light transport samples; it throws
     // InputError when a light sets what only the chapter's model reads (attenuation).
     bool prepare();
+    // Replaces the camera of a prepared scene (the frames of an animation); desc must be
+    // valid where its shutter opens (camera_problem).
+    void set_camera(const CameraDesc& desc);
     bool prepared() const { return aggregate_ != nullptr; }
     const Camera& camera() const { return camera_; }
     const Aggregate& aggregate() const { return *aggregate_; }
