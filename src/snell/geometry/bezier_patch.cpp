@@ -225,6 +225,7 @@ void BezierPatches::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) con
     isect->object_key = id;
     isect->prim = hit.prim;
     isect->material = material;
+    isect->interior = interior;
     isect->error = kOffsetScale * (max_abs_component(isect->point) + extent_);
 }
 

@@ -236,6 +236,7 @@ void Csg::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const {
         isect->geometric_normal = -isect->geometric_normal;
     }
     if (!isect->material) isect->material = material;
+    isect->interior = interior;  // the solid's medium, not its children's
     isect->t = hit.t;
     isect->shape = id;
     isect->prim = 0;

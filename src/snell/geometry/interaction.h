@@ -66,6 +66,7 @@ struct IsectPoint {
     uint32_t shape = kNoShape;  // the primitive: shape and index inside it
     uint32_t prim = 0;
     const Material* material = nullptr;
+    const Medium* interior = nullptr;  // the medium filling the object hit, if any
     Real error = 0;  // scale of the rounding error in `point`: offsets exceed it
     // Where shadow rays leaving on the shading normal's side start, relative to `point`:
     // on a smooth triangle, the lift onto the surface its vertex normals describe

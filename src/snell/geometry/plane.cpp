@@ -59,6 +59,7 @@ void Plane::fill(const Ray& ray, const ShapeHit& hit, IsectPoint* isect) const {
     isect->object_key = id;
     isect->prim = 0;
     isect->material = material;
+    isect->interior = interior;
     isect->error = kOffsetScale * max_abs_component(p);
 }
 

@@ -54,6 +54,7 @@ void Rectangle::fill_at(Real s, Real t, IsectPoint* isect) const {
     isect->object_key = id;
     isect->prim = 0;
     isect->material = material;
+    isect->interior = interior;
     isect->error = kOffsetScale * (max_abs_component(isect->point) + extent_);
 }
 

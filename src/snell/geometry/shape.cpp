@@ -15,6 +15,7 @@ void TransformedShape::finish(const Ray&, const ShapeHit& hit, const Point3& p_o
     isect->object_key = id;
     isect->prim = hit.prim;
     isect->material = material;
+    isect->interior = interior;
     isect->error = kOffsetScale * (max_abs_component(isect->point) + extent_);
 }
 

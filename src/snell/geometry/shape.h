@@ -75,7 +75,8 @@ class Shape {
                             const IsectPoint& on_shape) const;
 
     const Material* material = nullptr;
-    uint32_t id = kNoShape;  // set by the scene: index in its shape table
+    const Medium* interior = nullptr;  // the medium inside (a closed shape), or none
+    uint32_t id = kNoShape;            // set by the scene: index in its shape table
     std::string name;
 };
 

@@ -147,6 +147,7 @@ void TriangleMesh::fill_at(uint32_t prim, Real b1, Real b2, IsectPoint* isect) c
     isect->object_key = id;
     isect->prim = prim;
     isect->material = material_of(prim);
+    isect->interior = interior;
     isect->error = kOffsetScale * (max_abs_component(isect->point) + extent_);
 }
 

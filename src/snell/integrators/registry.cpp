@@ -3,6 +3,7 @@
 #include "snell/integrators/distributed.h"
 #include "snell/integrators/integrator.h"
 #include "snell/integrators/path.h"
+#include "snell/integrators/volpath.h"
 #include "snell/integrators/whitted.h"
 
 namespace snell {
@@ -21,6 +22,8 @@ const IntegratorInfo kIntegrators[] = {
      "stratified", true, create<DistributedIntegrator>},
     {"path", "unidirectional path tracing with next-event estimation and MIS", true,
      "sobol", true, create<PathIntegrator>},
+    {"volpath", "path tracing through participating media (homogeneous, spectral MIS)",
+     true, "sobol", true, create<VolPathIntegrator>},
     {"bdpt", "bidirectional path tracing (not built yet)", true, "sobol", false, nullptr},
     {"sppm", "stochastic progressive photon mapping (not built yet)", true, "sobol",
      false, nullptr},

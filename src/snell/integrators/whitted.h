@@ -21,12 +21,17 @@ class MediumStack {
         uint64_t object;  // IsectPoint::object_key
         double ior;
         Color absorption;
+        const snell::Medium* volume = nullptr;  // participating medium inside (volpath)
     };
     double ior() const { return size_ ? m_[size_ - 1].ior : 1.0; }
     const Color& absorption() const {
         static const Color kNone{0};
         return size_ ? m_[size_ - 1].absorption : kNone;
     }
+    // The participating medium where the ray is: the innermost object's, or the base
+    // (the camera's medium) outside every object.
+    const snell::Medium* volume() const { return size_ ? m_[size_ - 1].volume : base_; }
+    void set_base(const snell::Medium* m) { base_ = m; }
     bool contains(uint64_t object) const;
     void push(const Medium& m);  // a full stack drops its outermost entry
     void remove(uint64_t object);
@@ -35,6 +40,7 @@ class MediumStack {
   private:
     Medium m_[kCapacity];
     int size_ = 0;
+    const snell::Medium* base_ = nullptr;
 };
 
 // The chapter's ray: where it goes, plus its strength (the product of the weights along

@@ -14,8 +14,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kMaterialTypes = {
-    "phong", "diffuse", "conductor", "dielectric", "plastic", "mix", "principled"};
+const std::vector<std::string> kMaterialTypes = {"phong",      "diffuse",  "conductor",
+                                                 "dielectric", "plastic",  "mix",
+                                                 "principled", "interface"};
 
 // The Phong exponent whose lobe is about as wide as a Trowbridge-Reitz lobe of alpha
 // (Walter et al. 2007's correspondence 2 / alpha^2 - 2), for the Whitted reading.
@@ -150,6 +151,9 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         c.ior = thin ? 1 : ior;
         c.fresnel = true;
         c.opacity = 0;
+    } else if (type == "interface") {
+        m = std::make_shared<InterfaceMaterial>();
+        c = m->chapter;
     } else if (type == "plastic") {
         TexturePtr r = color_texture(p, "reflectance", Color(0.8));
         double ior = index_of_refraction(p, 1.5);
@@ -303,6 +307,16 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
     }
     p.finish();
     return t;
+}
+
+const Material* ObjectBuilder::interface_material() {
+    if (!interface_) {
+        auto m = std::make_shared<InterfaceMaterial>();
+        m->name = "interface";
+        scene_->materials.push_back(m);
+        interface_ = m.get();
+    }
+    return interface_;
 }
 
 }  // namespace snell

@@ -185,8 +185,20 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         build_moving(q, parent, inherited, depth);
         return;
     }
-    const Material* mat =
-        q.has("material") ? material(src, q.get("material")) : inherited;
+    // A medium inside: its boundary is a surface of the object's material, or, without
+    // one, an interface that rays cross unchanged.
+    const Medium* interior = nullptr;
+    YAML::Node interior_node = q.get("interior");
+    if (interior_node.IsDefined()) {
+        std::string mname = q.string("interior");
+        interior = scene_->find_medium(mname);
+        if (!interior)
+            fail_at(src, interior_node,
+                    "interior: no medium named '" + mname + "' (media: defines them)");
+    }
+    const Material* mat = q.has("material") ? material(src, q.get("material"))
+                          : interior        ? interface_material()
+                                            : inherited;
     Transform xf = parent;
     if (rebuilding) {
         moving_node_ = nullptr;  // the object in its own frame; the motion is above it
@@ -416,6 +428,16 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         }
     }
     q.finish();
+    if (shape && interior) {
+        if (!shape->closed())
+            fail_at(
+                src, interior_node,
+                "interior: a " + type +
+                    " is not a closed solid, so it cannot hold a medium (use a sphere, "
+                    "box, capped cylinder or cone, closed mesh or CSG solid)");
+        shape->interior = interior;
+        scene_->media_used = true;
+    }
     if (shape) {
         if (!shape->material) shape->material = mat;
         shape->name = name;

@@ -48,6 +48,8 @@ class ObjectBuilder {
     uint64_t expanded_size(const Source& src, const YAML::Node& node, int depth);
     // --- materials (material_builder.cpp) ---
     const Material* material(const Source& src, const YAML::Node& node);
+    // The shared `interface` material of media boundaries without a surface.
+    const Material* interface_material();
     // The named material, built on first use (a mix may name one defined after it).
     const Material* named_material(const Source& src, const YAML::Node& where,
                                    const std::string& name);
@@ -78,6 +80,7 @@ class ObjectBuilder {
     std::map<std::pair<std::string, int>, uint64_t> expanded_sizes_;
     std::map<std::string, Named> material_nodes_, definition_nodes_;
     std::map<std::string, std::shared_ptr<Material>> materials_;
+    const Material* interface_ = nullptr;
     std::map<std::string, std::shared_ptr<const Image>> images_;
     std::vector<std::string> materials_open_;                // mix loop detection
     std::vector<std::string> definitions_open_;              // instance loop detection

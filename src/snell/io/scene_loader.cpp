@@ -26,9 +26,9 @@ namespace {
 
 constexpr int kMaxIncludeDepth = 32;
 
-const std::vector<std::string> kTopKeys = {"version", "image",     "camera",
-                                           "render",  "materials", "definitions",
-                                           "lights",  "objects",   "include"};
+const std::vector<std::string> kTopKeys = {"version",   "image",  "camera",      "render",
+                                           "materials", "media",  "definitions", "lights",
+                                           "objects",   "include"};
 
 YAML::Node parse_yaml(const std::string& text, const std::string& display_name) {
     auto error = [&](const YAML::Exception& e, const std::string& msg) {
@@ -77,7 +77,7 @@ class Loader {
                 for (const auto& i : inc) items.push_back(i);
             for (const YAML::Node& item : items) include(src, item, depth);
         }
-        for (const char* block : {"image", "camera", "render"})
+        for (const char* block : {"image", "camera", "render", "media"})
             if (YAML::Node n = p.get(block); n.IsDefined())
                 blocks_[block].push_back({src, n});
         if (YAML::Node n = p.get("materials"); n.IsDefined())
@@ -98,6 +98,7 @@ class Loader {
     void build() {
         read_image();
         read_render();
+        read_media();
         read_camera();
         objects_.build_materials();
         for (const auto& [src, list] : lists_["lights"])
@@ -267,6 +268,14 @@ class Loader {
                             "camera.shutter: the shutter closes before it opens");
             }
             YAML::Node keys = p.get("keyframes");
+            if (YAML::Node mn = p.get("medium"); mn.IsDefined()) {
+                std::string name = p.string("medium");
+                scene_->camera_medium = scene_->find_medium(name);
+                if (!scene_->camera_medium)
+                    fail_at(src, mn,
+                            "camera.medium: no medium named '" + name +
+                                "' (media: defines them)");
+            }
             p.finish();
             last_src = src;
             last = node;
@@ -289,6 +298,37 @@ class Loader {
                     "position), so the image has no orientation");
         (void)have_focus;
         if (have_keys) read_camera_path(keys_src, keys_node);
+    }
+
+    // media: {NAME: {type: homogeneous, sigma_a, sigma_s, scale, g, Le}, ...}; a later
+    // file's medium of the same name replaces an earlier one.
+    void read_media() {
+        for (const auto& [src, node] : blocks_["media"]) {
+            if (!node.IsMap())
+                fail_at(src, node,
+                        "media: expected a mapping of names to media, found " +
+                            describe(node));
+            for (auto it = node.begin(); it != node.end(); ++it) {
+                std::string name = it->first.as<std::string>();
+                YAML::Node v = it->second;
+                Params p(src, v, "medium '" + name + "'");
+                p.choice("type", "homogeneous", {"homogeneous"});
+                Color sa = p.color("sigma_a", Color(0)),
+                      ss = p.color("sigma_s", Color(0));
+                double scale = p.non_negative("scale", 1);
+                double g = p.number_in("g", 0, -0.999, 0.999);
+                Color le = p.color("Le", Color(0));  // colours are never negative
+                p.finish();
+                auto m = std::make_unique<Medium>(name, sa * scale, ss * scale, g, le);
+                auto& media = scene_->media;
+                auto old = std::find_if(media.begin(), media.end(),
+                                        [&](const auto& x) { return x->name() == name; });
+                if (old != media.end())
+                    *old = std::move(m);
+                else
+                    media.push_back(std::move(m));
+            }
+        }
     }
 
     // camera.keyframes: [{time, position, look_at, up, fov}, ...], times increasing;

@@ -12,6 +12,7 @@ struct Color {
     constexpr explicit Color(double s) : r(s), g(s), b(s) {}
     constexpr Color(double r_, double g_, double b_) : r(r_), g(g_), b(b_) {}
     constexpr double operator[](int i) const { return i == 0 ? r : (i == 1 ? g : b); }
+    constexpr double& operator[](int i) { return i == 0 ? r : (i == 1 ? g : b); }
     constexpr Color operator+(const Color& c) const {
         return {r + c.r, g + c.g, b + c.b};
     }

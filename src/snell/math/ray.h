@@ -14,7 +14,7 @@ namespace snell {
 constexpr uint32_t kNoShape = std::numeric_limits<uint32_t>::max();
 constexpr Real kInfinity = std::numeric_limits<Real>::infinity();
 
-class Medium;  // participating media (a later issue); null is the vacuum / air
+class Medium;  // participating media (media/medium.h); null is the vacuum / air
 
 struct Ray {
     Point3 origin;

@@ -75,6 +75,12 @@ bool Scene::prepare() {
             environment_ = l.get();
             break;
         }
+    if (has_media() && options.integrator != "volpath")
+        throw InputError(
+            "snell: error: the scene has participating media (an object's interior or "
+            "the camera's medium); they need the volpath integrator (render: "
+            "{integrator: volpath}, or --integrator volpath), not '" +
+            options.integrator + "'");
     bool transport = integrator_uses_light_transport(options.integrator);
     if (transport) {
         for (const auto& l : lights)
@@ -221,6 +227,12 @@ bool Scene::has_unbounded() const {
 }  // namespace snell
 
 namespace snell {
+
+const Medium* Scene::find_medium(const std::string& name) const {
+    for (const auto& m : media)
+        if (m->name() == name) return m.get();
+    return nullptr;
+}
 
 void Scene::set_camera(const CameraDesc& desc) {
     camera_desc = desc;

@@ -12,6 +12,7 @@
 #include "snell/geometry/shape.h"
 #include "snell/lights/light.h"
 #include "snell/lights/light_sampler.h"
+#include "snell/media/medium.h"
 #include "snell/scene/instance.h"
 #include "snell/scene/render_options.h"
 #include "snell/shading/material.h"
@@ -25,6 +26,12 @@ class Scene {
     CameraDesc camera_desc;
     std::vector<std::unique_ptr<Light>> lights;
     std::vector<std::shared_ptr<Material>> materials;  // keeps every material alive
+    // Named participating media (`media:`), and the one around the camera (or none).
+    std::vector<std::unique_ptr<Medium>> media;
+    const Medium* camera_medium = nullptr;
+    const Medium* find_medium(const std::string& name) const;
+    bool has_media() const { return !media.empty() && (camera_medium || media_used); }
+    bool media_used = false;  // some object has an interior medium
     // Contents of groups and definitions; prepare() builds their accelerators too.
     std::vector<std::shared_ptr<Prototype>> prototypes;
 

@@ -159,4 +159,10 @@ void PrincipledMaterial::add_lobes(const IsectPoint& isect, const MaterialContex
     }
 }
 
+InterfaceMaterial::InterfaceMaterial() {
+    chapter.ambient = chapter.diffuse = chapter.specular = 0;
+    chapter.transmit = Color(1);
+    chapter.opacity = 0;
+}
+
 }  // namespace snell

@@ -57,6 +57,8 @@ class Material {
     virtual double interior_ior() const { return 0; }
     // Beer-Lambert absorption inside a refracting medium, per unit length.
     virtual Color interior_absorption() const { return chapter.absorption; }
+    // A medium's boundary without a surface (InterfaceMaterial).
+    virtual bool is_interface() const { return false; }
 
     // The reflectance the chapter's ambient term multiplies (the distributed
     // integrator's stand-in for diffuse interreflection): k_a times the diffuse albedo.
@@ -100,6 +102,18 @@ class PhongMaterial final : public Material {
     Color ambient_reflectance(const IsectPoint& isect, const Bsdf&) const override {
         return chapter.color->evaluate(isect) * chapter.ambient;  // k_a C, as 15.x
     }
+};
+
+// The boundary of a participating medium that is not a surface (pbrt's `interface`):
+// no BSDF, rays go straight through; the volpath integrator enters or leaves the medium
+// of the object there. Under the chapter's model it is invisible (transmit 1, opacity 0).
+class InterfaceMaterial final : public Material {
+  public:
+    InterfaceMaterial();
+    const char* type_name() const override { return "interface"; }
+    void add_lobes(const IsectPoint&, const MaterialContext&, const Color&,
+                   Bsdf*) const override {}
+    bool is_interface() const override { return true; }
 };
 
 class DiffuseMaterial final : public Material {

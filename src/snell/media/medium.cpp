@@ -1,0 +1,99 @@
+#include "snell/media/medium.h"
+
+#include <cmath>
+
+#include "snell/math/frame.h"
+
+namespace snell {
+
+namespace {
+double hg(double cos, double g) {
+    double d = 1 + g * g + 2 * g * cos;
+    return (1 - g * g) / (4 * kPi * d * std::sqrt(std::max(d, 1e-300)));
+}
+}  // namespace
+
+double HenyeyGreenstein::p(const Vector3& wo, const Vector3& wi) const {
+    return hg(dot(wo, wi), g);
+}
+
+Vector3 HenyeyGreenstein::sample(const Vector3& wo, const Point2& u, double* pdf) const {
+    // Inverting the cumulative distribution of cos = dot(wo, wi).
+    double cos;
+    if (std::abs(g) < 1e-3) {
+        cos = 1 - 2 * u.x;
+    } else {
+        double s = (1 - g * g) / (1 + g - 2 * g * u.x);
+        cos = -(1 + g * g - s * s) / (2 * g);
+    }
+    cos = std::clamp(cos, -1.0, 1.0);
+    double sin = std::sqrt(std::max(0.0, 1 - cos * cos)), phi = 2 * kPi * u.y;
+    Frame f = Frame::from_z(wo);
+    Vector3 wi = f.from_local({sin * std::cos(phi), sin * std::sin(phi), cos});
+    if (pdf) *pdf = hg(cos, g);
+    return wi;
+}
+
+Medium::Medium(std::string name, const Color& sigma_a, const Color& sigma_s, double g,
+               const Color& Le)
+    : name_(std::move(name)),
+      sigma_a_(sigma_a),
+      sigma_s_(sigma_s),
+      sigma_t_(sigma_a + sigma_s),
+      Le_(Le),
+      phase_{g} {}
+
+Color Medium::transmittance(double d) const {
+    Color tr;
+    for (int c = 0; c < 3; ++c)
+        tr[c] =
+            sigma_t_[c] > 0 ? (std::isinf(d) ? 0.0 : std::exp(-sigma_t_[c] * d)) : 1.0;
+    return tr;
+}
+
+Color Medium::emission(double d) const {
+    Color e;
+    if (Le_.is_black()) return e;
+    for (int c = 0; c < 3; ++c) {
+        double st = sigma_t_[c];
+        if (st > 0)
+            e[c] = sigma_a_[c] * Le_[c] *
+                   (std::isinf(d) ? 1 / st : -std::expm1(-st * d) / st);
+        else
+            e[c] = sigma_a_[c] * Le_[c] * d;  // sigma_a = 0 here: no emission
+    }
+    return e;
+}
+
+Medium::Sample Medium::sample(double tmax, double u_channel, double u_distance) const {
+    Sample s;
+    if (sigma_s_.is_black()) {
+        // Absorption alone: nothing scatters, so the exact transmittance is the weight
+        // (no distance to sample, no noise).
+        s.t = tmax;
+        s.weight = transmittance(tmax);
+        return s;
+    }
+    int c = std::min(2, static_cast<int>(u_channel * 3));
+    double st = sigma_t_[c];
+    double t = st > 0 ? -std::log1p(-u_distance) / st : kInfinity;
+    if (t < tmax) {
+        // Scattered at t: the density is the mean of sigma_t[k] exp(-sigma_t[k] t).
+        Color tr = transmittance(t);
+        double pdf = 0;
+        for (int k = 0; k < 3; ++k) pdf += sigma_t_[k] * tr[k];
+        pdf /= 3;
+        s.scattered = true;
+        s.t = t;
+        s.weight = pdf > 0 ? tr * sigma_s_ / pdf : Color(0);
+        return s;
+    }
+    // Through to tmax: the probability is the mean of exp(-sigma_t[k] tmax).
+    Color tr = transmittance(tmax);
+    double p = (tr[0] + tr[1] + tr[2]) / 3;
+    s.t = tmax;
+    s.weight = p > 0 ? tr / p : Color(0);
+    return s;
+}
+
+}  // namespace snell
