@@ -25,7 +25,7 @@ void VolPathIntegrator::cross_media(const Vertex& v, MediumStack* media) const {
 }
 
 Color VolPathIntegrator::transmittance(Ray r, const Point3& target, bool infinite,
-                                       double tmax, MediumStack media,
+                                       double tmax, MediumStack media, Sampler& sampler,
                                        RayCounts& counts) const {
     Color tr(1);
     for (int crossings = 0; crossings < 256; ++crossings) {
@@ -33,7 +33,8 @@ Color VolPathIntegrator::transmittance(Ray r, const Point3& target, bool infinit
         ShapeHit hit;
         bool found = scene_.intersect(r, 0, tmax, &hit);
         double seg = found ? hit.t : tmax;
-        if (const Medium* m = media.volume()) tr *= m->transmittance(seg);
+        if (const Medium* m = media.volume())
+            tr *= m->transmittance_ray(r, seg, [&] { return sampler.get_1d(); });
         const Color& sigma = media.absorption();
         if (!sigma.is_black()) tr *= beer_lambert(sigma, seg);
         if (!found) return tr;
@@ -88,7 +89,7 @@ Color VolPathIntegrator::direct(const LightSampleContext& ctx, double time,
     Color tr(1);
     if (scene_.has_media()) {
         tr = transmittance(shadow, li->p_light, infinite, tmax, media_toward(li->wi),
-                           counts);
+                           sampler, counts);
         if (tr.is_black()) return {};
     } else {
         // No medium and no interface anywhere: path's shadow ray (any hit).
@@ -122,8 +123,10 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
         const Color& sigma = media.absorption();
         if (!sigma.is_black()) beta *= beer_lambert(sigma, tmax);
         if (const Medium* m = media.volume()) {
-            if (m->emissive()) L += beta * m->emission(tmax);
-            auto ms = m->sample(tmax, sampler.get_1d(), sampler.get_1d());
+            Color emitted;
+            auto ms = m->sample_ray(
+                ray, tmax, [&] { return sampler.get_1d(); }, &emitted);
+            L += beta * emitted;
             beta *= ms.weight;
             if (beta.is_black()) break;
             if (ms.scattered) {

@@ -26,9 +26,10 @@ class VolPathIntegrator final : public TransportIntegrator {
     void cross_media(const Vertex& v, MediumStack* media) const;
     // Transmittance from shadow's origin toward `target` (a point, or infinitely far
     // along the ray when `infinite`) through the media on the way: 0 where an opaque
-    // surface blocks it, interfaces crossed.
+    // surface blocks it, interfaces crossed (ratio tracking in grids takes its random
+    // numbers from sampler).
     Color transmittance(Ray shadow, const Point3& target, bool infinite, double tmax,
-                        MediumStack media, RayCounts& counts) const;
+                        MediumStack media, Sampler& sampler, RayCounts& counts) const;
     // Light from one sampled light at `ctx`: f(wi, &pdf) is the BSDF times the cosine
     // (or the phase function) and its sampling density; `origin(wi)` the shadow ray's
     // start; `media_toward(wi)` the media it starts in.

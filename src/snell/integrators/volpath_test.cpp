@@ -1,7 +1,8 @@
 // The volumetric path tracer against closed forms: Beer-Lambert transmittance through an
 // absorbing slab, a white furnace of a conservatively scattering sphere, single
-// scattering in a homogeneous sphere against a numerical integration along the ray, and
-// the same mean as `path` on a scene without media.
+// scattering in a homogeneous sphere (and in a constant density grid) against a
+// numerical integration along the ray, and the same mean as `path` on a scene without
+// media.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,17 +82,26 @@ TEST(VolPath, SingleScatteringMatchesTheIntegralAlongTheRay) {
         sum += std::exp(-st * (1 - z)) * ss * hg(dot(wo, wi)) * I / (r * r) *
                std::exp(-st * s_exit) * (2.0 / n);
     }
-    Image img = test::render_text(R"(version: 1
+    // The homogeneous medium, and the same as a grid of constant density 1 (its box
+    // holds the ball), tracked by delta and ratio tracking.
+    for (const char* medium :
+         {"{sigma_s: 0.8, sigma_a: 0.4, g: 0.3}",
+          "{type: grid, sigma_s: 0.8, sigma_a: 0.4, g: 0.3, min: [-1, -1, -1], max: [1, "
+          "1, "
+          "1], resolution: [2, 2, 2], density: [1, 1, 1, 1, 1, 1, 1, 1]}"}) {
+        SCOPED_TRACE(medium);
+        Image img = test::render_text(std::string(R"(version: 1
 image: {width: 1, height: 1}
 camera: {position: [0, 0, 5], look_at: [0, 0, 0], fov: 0.01}
 render: {integrator: volpath, samples: 20000, max_depth: 0}
 media:
-  fog: {sigma_s: 0.8, sigma_a: 0.4, g: 0.3}
+  fog: )") + medium + R"(
 lights: [{type: point, position: [0, 2, 0], intensity: 10}]
 objects:
   - {type: sphere, radius: 1, interior: fog}
 )");
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(img.pixels[0][k], sum, 0.02 * sum);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(img.pixels[0][k], sum, 0.02 * sum);
+    }
 }
 
 TEST(VolPath, WithoutMediaItConvergesToThePathTracersMean) {
@@ -136,6 +146,24 @@ media: {fog: {sigma_s: 1}}
 objects: [{type: sphere, interior: smoke}]
 )")
                   .find("interior: no medium named 'smoke'"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {s: {type: grid, min: [0, 0, 0], max: [1, 1, 1], resolution: [2, 2, 2], density: [1, 2]}}
+)")
+                  .find("density: expected 8 numbers (nx * ny * nz)"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {s: {type: grid, min: [0, 0, 0], max: [1, 1, 1], resolution: [1, 1, 1], file: nope.raw}}
+)")
+                  .find("cannot read density file"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {s: {type: grid, min: [0, 0, 0], max: [1, 1, 1], resolution: [1, 1, 1], density: [-1]}}
+)")
+                  .find("expected densities >= 0"),
               std::string::npos);
     EXPECT_NE(test::load_error(R"(version: 1
 camera: {position: [0, 0, 5], look_at: [0, 0, 0], medium: smoke}

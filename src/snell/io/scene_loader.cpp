@@ -2,6 +2,9 @@
 
 #include <yaml-cpp/depthguard.h>
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -312,14 +315,18 @@ class Loader {
                 std::string name = it->first.as<std::string>();
                 YAML::Node v = it->second;
                 Params p(src, v, "medium '" + name + "'");
-                p.choice("type", "homogeneous", {"homogeneous"});
+                std::string type =
+                    p.choice("type", "homogeneous", {"homogeneous", "grid"});
                 Color sa = p.color("sigma_a", Color(0)),
                       ss = p.color("sigma_s", Color(0));
                 double scale = p.non_negative("scale", 1);
                 double g = p.number_in("g", 0, -0.999, 0.999);
                 Color le = p.color("Le", Color(0));  // colours are never negative
+                std::shared_ptr<DensityGrid> grid;
+                if (type == "grid") grid = read_density_grid(src, p);
                 p.finish();
-                auto m = std::make_unique<Medium>(name, sa * scale, ss * scale, g, le);
+                auto m =
+                    std::make_unique<Medium>(name, sa * scale, ss * scale, g, le, grid);
                 auto& media = scene_->media;
                 auto old = std::find_if(media.begin(), media.end(),
                                         [&](const auto& x) { return x->name() == name; });
@@ -329,6 +336,66 @@ class Loader {
                     media.push_back(std::move(m));
             }
         }
+    }
+
+    // A grid medium's density: `resolution: [nx, ny, nz]` points spanning the box `min`
+    // to `max`, from `density: [...]` (x fastest) or `file:` (raw little-endian float32).
+    std::shared_ptr<DensityGrid> read_density_grid(const Source& src, Params& p) {
+        auto grid = std::make_shared<DensityGrid>();
+        Point3 lo = p.point("min"), hi = p.point("max");
+        if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
+            p.fail("max", "expected a box: every coordinate of max above min's");
+        grid->box = Bounds3(lo);
+        grid->box.extend(hi);
+        YAML::Node res = p.require("resolution");
+        if (!res.IsSequence() || res.size() != 3)
+            fail_at(src, res,
+                    "resolution: expected [nx, ny, nz], found " + describe(res));
+        int n[3];
+        for (int a = 0; a < 3; ++a) {
+            n[a] = static_cast<int>(read_integer(src, res[a], "resolution"));
+            if (n[a] < 1 || n[a] > 4096)
+                fail_at(src, res[a], "resolution: expected 1 to 4096 points per axis");
+        }
+        grid->nx = n[0], grid->ny = n[1], grid->nz = n[2];
+        const size_t count = size_t(n[0]) * n[1] * n[2];
+        if (std::string m = over_memory_limit(count * sizeof(float), "a density grid");
+            !m.empty())
+            fail_at(src, res, m);
+        YAML::Node list = p.get("density");
+        if (p.has("file") == list.IsDefined())
+            p.fail("give the density as either 'density: [...]' or 'file:', one of them");
+        if (list.IsDefined()) {
+            if (!list.IsSequence() || list.size() != count)
+                fail_at(src, list,
+                        "density: expected " + std::to_string(count) +
+                            " numbers (nx * ny * nz), found " + describe(list));
+            grid->values.reserve(count);
+            for (const YAML::Node& v : list)
+                grid->values.push_back(
+                    static_cast<float>(read_number(src, v, "density")));
+        } else {
+            std::string file = p.string("file");
+            fs::path path = fs::path(src.dir) / file;
+            std::ifstream in(path, std::ios::binary);
+            if (!in) p.fail("file", "cannot read density file '" + path.string() + "'");
+            grid->values.resize(count);
+            in.read(reinterpret_cast<char*>(grid->values.data()),
+                    static_cast<std::streamsize>(count * sizeof(float)));
+            if (static_cast<size_t>(in.gcount()) != count * sizeof(float))
+                p.fail("file", "density file '" + path.string() + "' holds fewer than " +
+                                   std::to_string(count) + " float32 values");
+            if constexpr (std::endian::native == std::endian::big)
+                for (float& f : grid->values)
+                    f = std::bit_cast<float>(
+                        __builtin_bswap32(std::bit_cast<uint32_t>(f)));
+        }
+        for (float v : grid->values)
+            if (!(v >= 0) || !std::isfinite(v))
+                p.fail(list.IsDefined() ? "density" : "file",
+                       "expected densities >= 0 and finite");
+        grid->max_value = *std::max_element(grid->values.begin(), grid->values.end());
+        return grid;
     }
 
     // camera.keyframes: [{time, position, look_at, up, fov}, ...], times increasing;

@@ -35,13 +35,57 @@ Vector3 HenyeyGreenstein::sample(const Vector3& wo, const Point2& u, double* pdf
 }
 
 Medium::Medium(std::string name, const Color& sigma_a, const Color& sigma_s, double g,
-               const Color& Le)
+               const Color& Le, std::shared_ptr<const DensityGrid> grid)
     : name_(std::move(name)),
       sigma_a_(sigma_a),
       sigma_s_(sigma_s),
       sigma_t_(sigma_a + sigma_s),
       Le_(Le),
-      phase_{g} {}
+      phase_{g},
+      grid_(std::move(grid)) {
+    if (grid_) majorant_ = sigma_t_.max_component() * grid_->max_value;
+}
+
+double DensityGrid::at(const Point3& p) const {
+    double f[3];
+    int i[3];
+    const int n[3] = {nx, ny, nz};
+    for (int a = 0; a < 3; ++a) {
+        double ext = box.hi[a] - box.lo[a];
+        double x = ext > 0 ? (p[a] - box.lo[a]) / ext * (n[a] - 1) : 0;
+        if (!(x >= 0 && x <= n[a] - 1)) return 0;  // outside the box (or NaN)
+        i[a] = std::min(static_cast<int>(x), std::max(0, n[a] - 2));
+        f[a] = n[a] > 1 ? x - i[a] : 0;
+    }
+    auto v = [&](int x, int y, int z) {
+        x = std::min(x, nx - 1), y = std::min(y, ny - 1), z = std::min(z, nz - 1);
+        return double(values[(size_t(z) * ny + y) * nx + x]);
+    };
+    double c00 = v(i[0], i[1], i[2]) * (1 - f[0]) + v(i[0] + 1, i[1], i[2]) * f[0];
+    double c10 =
+        v(i[0], i[1] + 1, i[2]) * (1 - f[0]) + v(i[0] + 1, i[1] + 1, i[2]) * f[0];
+    double c01 =
+        v(i[0], i[1], i[2] + 1) * (1 - f[0]) + v(i[0] + 1, i[1], i[2] + 1) * f[0];
+    double c11 =
+        v(i[0], i[1] + 1, i[2] + 1) * (1 - f[0]) + v(i[0] + 1, i[1] + 1, i[2] + 1) * f[0];
+    double c0 = c00 * (1 - f[1]) + c10 * f[1], c1 = c01 * (1 - f[1]) + c11 * f[1];
+    return c0 * (1 - f[2]) + c1 * f[2];
+}
+
+bool Medium::grid_span(const Ray& ray, double tmax, double* t0, double* t1) const {
+    double a = 0, b = tmax;
+    for (int k = 0; k < 3; ++k) {
+        double inv = 1 / ray.direction[k];
+        double n = (grid_->box.lo[k] - ray.origin[k]) * inv,
+               f = (grid_->box.hi[k] - ray.origin[k]) * inv;
+        if (n > f) std::swap(n, f);
+        if (n > a) a = n;  // NaN (a ray in a slab's plane) keeps the bound
+        if (f < b) b = f;
+    }
+    *t0 = a;
+    *t1 = b;
+    return a < b;
+}
 
 Color Medium::transmittance(double d) const {
     Color tr;

@@ -4,8 +4,11 @@
 // around the camera (`camera.medium`); the `volpath` integrator samples them.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "snell/math/bounds.h"
 #include "snell/math/color.h"
 #include "snell/math/ray.h"
 #include "snell/math/vector.h"
@@ -22,12 +25,28 @@ struct HenyeyGreenstein {
     Vector3 sample(const Vector3& wo, const Point2& u, double* pdf) const;
 };
 
-// Homogeneous: the coefficients are the same everywhere inside (heterogeneous grids are
-// a later step).
+// A density on a regular grid of points spanning a world-space box (x fastest, then y,
+// then z), trilinearly interpolated; zero outside the box.
+struct DensityGrid {
+    int nx = 0, ny = 0, nz = 0;
+    std::vector<float> values;
+    Bounds3 box;
+    float max_value = 0;
+    double at(const Point3& p) const;
+};
+
+// A participating medium: homogeneous (the same coefficients everywhere inside), or a
+// density grid scaling sigma_a, sigma_s and the emission point by point. Rays sample it
+// through sample_ray and transmittance_ray, which take their random numbers from u():
+// closed forms for a homogeneous medium; delta tracking and ratio tracking against the
+// grid's majorant (Woodcock et al. 1965; Novak et al. 2014; null collisions weighted
+// per channel as in Kutz et al. 2017) for a grid.
 class Medium {
   public:
     Medium(std::string name, const Color& sigma_a, const Color& sigma_s, double g,
-           const Color& Le);
+           const Color& Le, std::shared_ptr<const DensityGrid> grid = nullptr);
+    bool homogeneous() const { return grid_ == nullptr; }
+    const DensityGrid* grid() const { return grid_.get(); }
     const std::string& name() const { return name_; }
     const Color& sigma_a() const { return sigma_a_; }
     const Color& sigma_s() const { return sigma_s_; }
@@ -55,10 +74,107 @@ class Medium {
     };
     Sample sample(double tmax, double u_channel, double u_distance) const;
 
+    // Along ray (unit direction) up to tmax, for either kind: the event, and in
+    // *emitted the emission gathered on the way (already weighted, to be added times
+    // the path's throughput before `weight`).
+    template <class U>
+    Sample sample_ray(const Ray& ray, double tmax, U&& u, Color* emitted) const;
+    // Transmittance along ray over [0, tmax]: exact for a homogeneous medium, ratio
+    // tracking (unbiased) for a grid.
+    template <class U>
+    Color transmittance_ray(const Ray& ray, double tmax, U&& u) const;
+    // The same by delta tracking (a 0 or weighted-1 estimate per call; for tests).
+    template <class U>
+    Color transmittance_delta(const Ray& ray, double tmax, U&& u) const;
+
   private:
+    // The part [t0, t1] of [0, tmax] inside the grid's box; false if none.
+    bool grid_span(const Ray& ray, double tmax, double* t0, double* t1) const;
     std::string name_;
     Color sigma_a_, sigma_s_, sigma_t_, Le_;
     HenyeyGreenstein phase_;
+    std::shared_ptr<const DensityGrid> grid_;
+    double majorant_ = 0;  // max over channels of sigma_t, times the grid's max density
 };
+
+template <class U>
+Medium::Sample Medium::sample_ray(const Ray& ray, double tmax, U&& u,
+                                  Color* emitted) const {
+    if (!grid_) {
+        *emitted = emission(tmax);
+        double u1 = u(), u2 = u();
+        return sample(tmax, u1, u2);
+    }
+    Sample s;
+    *emitted = Color(0);
+    double t0, t1;
+    if (!grid_span(ray, tmax, &t0, &t1) || !(majorant_ > 0)) return s;
+    // Delta tracking with a scalar majorant: tentative collisions at rate majorant_;
+    // each is absorption, scattering or null with probabilities from the channels'
+    // mean coefficients, and the throughput carries each channel's ratio to them.
+    double t = t0;
+    for (int steps = 0; steps < 1 << 20; ++steps) {
+        t -= std::log1p(-u()) / majorant_;
+        if (!(t < t1)) return s;
+        double d = grid_->at(ray.origin + ray.direction * t);
+        Color sa = sigma_a_ * d, ss = sigma_s_ * d;
+        if (!Le_.is_black()) *emitted += s.weight * sa * Le_ / majorant_;
+        double pa = sa.average() / majorant_, ps = ss.average() / majorant_;
+        double pn = std::max(0.0, 1 - pa - ps);
+        double x = u();
+        if (x < pa) {
+            s.weight = Color(0);  // absorbed: the path ends (its emission is counted)
+            s.scattered = true;
+            s.t = t;
+            return s;
+        }
+        if (x < pa + ps) {
+            s.weight *= ss / (majorant_ * ps);
+            s.scattered = true;
+            s.t = t;
+            return s;
+        }
+        Color sn = Color(majorant_) - sa - ss;
+        s.weight *= sn / (majorant_ * pn);
+    }
+    s.weight = Color(0);
+    return s;
+}
+
+template <class U>
+Color Medium::transmittance_ray(const Ray& ray, double tmax, U&& u) const {
+    if (!grid_) return transmittance(tmax);
+    Color tr(1);
+    double t0, t1;
+    if (!grid_span(ray, tmax, &t0, &t1) || !(majorant_ > 0)) return tr;
+    double t = t0;
+    for (int steps = 0; steps < 1 << 20; ++steps) {
+        t -= std::log1p(-u()) / majorant_;
+        if (!(t < t1)) return tr;
+        double d = grid_->at(ray.origin + ray.direction * t);
+        tr *= Color(1) - sigma_t_ * (d / majorant_);
+        if (tr.max_component() < 1e-6) return Color(0);  // biased by at most 1e-6
+    }
+    return Color(0);
+}
+
+template <class U>
+Color Medium::transmittance_delta(const Ray& ray, double tmax, U&& u) const {
+    if (!grid_) return transmittance(tmax);
+    Color w(1);
+    double t0, t1;
+    if (!grid_span(ray, tmax, &t0, &t1) || !(majorant_ > 0)) return w;
+    double t = t0;
+    for (int steps = 0; steps < 1 << 20; ++steps) {
+        t -= std::log1p(-u()) / majorant_;
+        if (!(t < t1)) return w;
+        double d = grid_->at(ray.origin + ray.direction * t);
+        Color st = sigma_t_ * d;
+        double pt = st.average() / majorant_;
+        if (u() < pt) return Color(0);  // a real collision: not transmitted
+        w *= (Color(majorant_) - st) / (majorant_ * (1 - pt));
+    }
+    return Color(0);
+}
 
 }  // namespace snell

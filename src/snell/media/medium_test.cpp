@@ -127,5 +127,86 @@ TEST(HomogeneousMedium, EmissionIsTheIntegralAlongTheRay) {
     EXPECT_NEAR(m.emission(kInfinity)[0], 0.5 * 2 / 1.0, 1e-12);
 }
 
+// A grid whose density rises linearly from 0 to 1 along x across the box [0, 1]^3.
+std::shared_ptr<DensityGrid> ramp(int n) {
+    auto g = std::make_shared<DensityGrid>();
+    g->nx = g->ny = g->nz = n;
+    g->box = Bounds3(Point3(0, 0, 0));
+    g->box.extend(Point3(1, 1, 1));
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) g->values.push_back(float(x) / (n - 1));
+    g->max_value = 1;
+    return g;
+}
+
+TEST(DensityGrid, InterpolatesTrilinearlyAndIsZeroOutside) {
+    DensityGrid g;
+    g.nx = 2, g.ny = 2, g.nz = 2;
+    g.box = Bounds3(Point3(0, 0, 0));
+    g.box.extend(Point3(2, 4, 8));
+    g.values = {0, 1, 2, 3, 4, 5, 6, 7};  // x fastest: v = x + 2y + 4z at the corners
+    g.max_value = 7;
+    EXPECT_DOUBLE_EQ(g.at(Point3(0, 0, 0)), 0);
+    EXPECT_DOUBLE_EQ(g.at(Point3(2, 4, 8)), 7);
+    EXPECT_DOUBLE_EQ(g.at(Point3(1, 2, 4)), 3.5);  // the centre: the mean
+    EXPECT_DOUBLE_EQ(g.at(Point3(0.5, 1, 6)), 0.25 + 0.5 + 3);
+    EXPECT_EQ(g.at(Point3(-0.01, 1, 1)), 0);
+    EXPECT_EQ(g.at(Point3(1, 4.01, 1)), 0);
+}
+
+TEST(DensityGrid, RatioAndDeltaTrackingAgreeWithTheOpticalDepth) {
+    // Along x through the ramp the optical depth is sigma_t / 2: T = exp(-sigma_t / 2).
+    Medium m("smoke", Color(0.5, 1, 0.2), Color(0.5, 1, 2.8), 0, Color(0), ramp(9));
+    Ray r(Point3(-1, 0.3, 0.6), Vector3(1, 0, 0));
+    Rng rng(21);
+    auto u = [&] { return rng.uniform(); };
+    Color ratio, delta;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+        ratio += m.transmittance_ray(r, 3, u);
+        delta += m.transmittance_delta(r, 3, u);
+    }
+    for (int c = 0; c < 3; ++c) {
+        double expect = std::exp(-m.sigma_t()[c] / 2);
+        EXPECT_NEAR(ratio[c] / n, expect, 0.01 * expect)
+            << "ratio tracking, channel " << c;
+        EXPECT_NEAR(delta[c] / n, expect, 0.02 * expect)
+            << "delta tracking, channel " << c;
+    }
+    // Stopping short of the box, or missing it, transmits everything.
+    EXPECT_EQ(m.transmittance_ray(r, 0.9, u), Color(1));
+    EXPECT_EQ(m.transmittance_ray(Ray(Point3(-1, 2, 0.5), Vector3(1, 0, 0)), 9, u),
+              Color(1));
+}
+
+TEST(DensityGrid, DeltaTrackingScattersAsTheDensityDoes) {
+    // The weighted probability of scattering before leaving the ramp, per channel:
+    // the integral of sigma_s d(x) exp(-sigma_t X(x)) dx with X(x) = x^2 / 2.
+    Medium m("smoke", Color(0.3, 0.1, 0.6), Color(0.9, 1.7, 0.4), 0, Color(0), ramp(5));
+    Ray r(Point3(-1, 0.5, 0.5), Vector3(1, 0, 0));
+    Rng rng(22);
+    auto u = [&] { return rng.uniform(); };
+    Color scattered, emitted;
+    const int n = 300000;
+    for (int i = 0; i < n; ++i) {
+        auto s = m.sample_ray(r, 3, u, &emitted);
+        if (s.scattered && s.weight.max_component() > 0) {
+            ASSERT_GE(s.t, 1.0);
+            ASSERT_LE(s.t, 2.0);
+            scattered += s.weight;
+        }
+    }
+    for (int c = 0; c < 3; ++c) {
+        const int k = 100000;
+        double expect = 0;
+        for (int i = 0; i < k; ++i) {
+            double x = (i + 0.5) / k;
+            expect += m.sigma_s()[c] * x * std::exp(-m.sigma_t()[c] * x * x / 2) / k;
+        }
+        EXPECT_NEAR(scattered[c] / n, expect, 0.02 * expect) << "channel " << c;
+    }
+}
+
 }  // namespace
 }  // namespace snell
