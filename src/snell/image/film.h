@@ -14,6 +14,7 @@
 
 #include "snell/image/image.h"
 #include "snell/math/vector.h"
+#include "snell/util/huge_pages.h"
 
 namespace snell {
 
@@ -90,9 +91,11 @@ class Film {
 
     int width_ = 0, height_ = 0;
     uint32_t aovs_ = 0;
-    std::vector<Sums> sums_;
-    std::vector<uint32_t> count_;
-    std::vector<AovSums> aov_sums_;
+    template <class T>
+    using Array = std::vector<T, HugePageAllocator<T>>;
+    Array<Sums> sums_;
+    Array<uint32_t> count_;
+    Array<AovSums> aov_sums_;
 };
 
 }  // namespace snell

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -44,9 +45,44 @@ double srgb_decode(double e) {
     return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
 }
 
-unsigned char to_srgb8(double linear) {
+namespace {
+unsigned char to_srgb8_exact(double linear) {
     if (!(linear > 0)) return 0;  // also NaN
     return static_cast<unsigned char>(std::lround(srgb_encode(linear) * 255));
+}
+
+// For each code k in 1..255, the least positive double that to_srgb8_exact maps to k or
+// above (found by bisection on the bits, which order positive doubles): the code of x is
+// then the number of thresholds at or below x, exactly the direct computation's, without
+// its pow (a 1920x1440 image asks for 8.3 million of them).
+struct SrgbThresholds {
+    double t[256];
+    SrgbThresholds() {
+        t[0] = 0;
+        for (int k = 1; k < 256; ++k) {
+            uint64_t lo = 0, hi = std::bit_cast<uint64_t>(1.0);  // code(1.0) = 255
+            while (hi - lo > 1) {
+                uint64_t mid = lo + (hi - lo) / 2;
+                if (to_srgb8_exact(std::bit_cast<double>(mid)) >= k)
+                    hi = mid;
+                else
+                    lo = mid;
+            }
+            t[k] = std::bit_cast<double>(hi);
+        }
+    }
+};
+}  // namespace
+
+unsigned char to_srgb8(double linear) {
+    static const SrgbThresholds th;
+    if (!(linear > 0)) return 0;  // also NaN
+    if (linear >= 1) return 255;
+    // The last threshold <= linear, by binary search over the 256.
+    int k = 0;
+    for (int step = 128; step > 0; step /= 2)
+        if (th.t[k + step] <= linear) k += step;
+    return static_cast<unsigned char>(k);
 }
 
 std::string image_format_for(const std::string& path) {

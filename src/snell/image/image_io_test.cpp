@@ -57,6 +57,32 @@ TEST(ImageIo, PfmIsBottomUpLittleEndianFloat) {
     EXPECT_EQ(data[3 * 5 * 2 + 3 * 4 + 1], float(f.at(4, 0).g));
 }
 
+// to_srgb8 looks its code up in a table of thresholds: the same code as rounding the
+// encoded value, at random values and at a few ulps around every code's boundary.
+TEST(ImageIo, TheSrgbTableGivesTheRoundedCode) {
+    auto exact = [](double x) {
+        if (!(x > 0)) return 0;
+        return static_cast<int>(std::lround(srgb_encode(x) * 255));
+    };
+    Rng rng(31);
+    for (int i = 0; i < 200000; ++i) {
+        double x = std::pow(10.0, -7 * rng.uniform());
+        ASSERT_EQ(int(to_srgb8(x)), exact(x)) << x;
+    }
+    for (int k = 0; k < 256; ++k) {
+        double b = srgb_decode((k + 0.5) / 255);
+        for (int d = -4; d <= 4; ++d) {
+            double x = b;
+            for (int s = 0; s < std::abs(d); ++s)
+                x = std::nextafter(x, d < 0 ? 0.0 : 2.0);
+            ASSERT_EQ(int(to_srgb8(x)), exact(x)) << "near code " << k << ": " << x;
+        }
+    }
+    EXPECT_EQ(to_srgb8(-1), 0);
+    EXPECT_EQ(to_srgb8(std::nan("")), 0);
+    EXPECT_EQ(to_srgb8(7), 255);
+}
+
 TEST(ImageIo, PngIsSrgbEncoded) {
     EXPECT_EQ(to_srgb8(0), 0);
     EXPECT_EQ(to_srgb8(1), 255);

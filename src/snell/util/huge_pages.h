@@ -1,0 +1,48 @@
+// An allocator for large, long-lived arrays (the film's sums): blocks of 4 MiB and more
+// are aligned to 2 MiB and advised to the kernel as transparent huge pages, so that
+// filling a 1920x1440 film takes a few hundred page faults instead of 46,000 (on this
+// machine the faults cost more than the render of a simple scene). Smaller blocks, and
+// systems without madvise, use the ordinary heap.
+#pragma once
+
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace snell {
+
+template <class T>
+struct HugePageAllocator {
+    using value_type = T;
+    static constexpr size_t kHuge = size_t(2) << 20;
+    HugePageAllocator() = default;
+    template <class U>
+    HugePageAllocator(const HugePageAllocator<U>&) {}
+
+    T* allocate(size_t n) {
+        size_t bytes = n * sizeof(T);
+        if (bytes >= 2 * kHuge) {
+            size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+            if (void* p = std::aligned_alloc(kHuge, rounded)) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+                madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure is harmless
+#endif
+                return static_cast<T*>(p);
+            }
+            throw std::bad_alloc();
+        }
+        if (void* p = std::malloc(bytes > 0 ? bytes : 1)) return static_cast<T*>(p);
+        throw std::bad_alloc();
+    }
+    void deallocate(T* p, size_t) { std::free(p); }
+    template <class U>
+    bool operator==(const HugePageAllocator<U>&) const {
+        return true;
+    }
+};
+
+}  // namespace snell
