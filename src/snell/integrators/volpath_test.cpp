@@ -143,6 +143,13 @@ objects: [{type: disk, interior: fog}]
     EXPECT_NE(test::load_error(R"(version: 1
 camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
 media: {fog: {sigma_s: 1}}
+objects: [{type: julia, interior: fog}]
+)")
+                  .find("interior: a julia cannot hold a medium yet"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {fog: {sigma_s: 1}}
 objects: [{type: sphere, interior: smoke}]
 )")
                   .find("interior: no medium named 'smoke'"),

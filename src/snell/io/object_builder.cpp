@@ -429,6 +429,11 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
     }
     q.finish();
     if (shape && interior) {
+        if (type == "julia" || type == "mandelbulb")
+            fail_at(src, interior_node,
+                    "interior: a " + type +
+                        " cannot hold a medium yet: its distance-estimated surface is "
+                        "found only from outside, so a ray inside would never leave");
         if (!shape->closed())
             fail_at(
                 src, interior_node,
