@@ -204,6 +204,13 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     // In an MPI job only rank 0 speaks and writes.
     RenderArgs a = args;
     if (rank() != 0) a.quiet = true, a.stats = false;
+    if (!a.checkpoint.empty() || !a.resume.empty()) {
+        // From the start, so that a signal during loading stops the render after its
+        // first pass with a checkpoint too, instead of killing the process.
+        g_stop.store(false);
+        std::signal(SIGINT, on_stop_signal);
+        std::signal(SIGTERM, on_stop_signal);
+    }
     std::string scene_text;
     std::unique_ptr<snell::Scene> scene;
 #ifdef SNELL_HAVE_MPI
@@ -379,10 +386,7 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     state.sampler_samples = uint64_t(o.samples);
     state.open_ended = open_ended;
     if (!checkpoint.empty()) {
-        g_stop.store(false);
-        std::signal(SIGINT, on_stop_signal);
-        std::signal(SIGTERM, on_stop_signal);
-        req.stop = &g_stop;
+        req.stop = &g_stop;  // the handlers are in place since the start
         auto last = std::make_shared<std::chrono::steady_clock::time_point>(
             std::chrono::steady_clock::now());
         double every = a.checkpoint_every;
