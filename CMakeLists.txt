@@ -14,6 +14,7 @@ option(SNELL_MPI "Distributed rendering over MPI, when CMake finds it (Open MPI)
 option(SNELL_BENCH "Build the benchmarks in bench/" ON)
 option(SNELL_WERROR "Treat warnings as errors" OFF)
 option(SNELL_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang), with ASan and UBSan" OFF)
+option(SNELL_PYTHON "The Python module (pybind11, NumPy), when CMake finds them" ON)
 
 add_compile_options(-Wall -Wextra)
 if(SNELL_WERROR)
@@ -100,4 +101,10 @@ endif()
 
 if(SNELL_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+if(SNELL_PYTHON AND NOT SNELL_SANITIZE AND NOT SNELL_TSAN AND NOT SNELL_FUZZ)
+  # The module links the library into a shared object.
+  set_target_properties(snell_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
 endif()

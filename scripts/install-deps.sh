@@ -18,6 +18,10 @@ packages=(
   povray                 # bench/povray.sh: POV-Ray 3.7 as the Whitted-scene yardstick
   python3                # bench/: scene generators
   clang                  # fuzz/: libFuzzer harnesses (-fsanitize=fuzzer)
+  pybind11-dev           # the Python module (optional: built when found)
+  python3-dev            #   with the system Python's headers,
+  python3-numpy          #   NumPy arrays for images,
+  python3-pytest         #   and its tests
   libopenmpi-dev         # distributed rendering over MPI (optional: built when found)
   openmpi-bin            # mpirun, for the distributed tests
 )

@@ -1,0 +1,109 @@
+"""The Python module: loading from files, text and dicts; rendering to NumPy arrays
+(deterministic on any thread count, with AOVs and progress); errors with their
+file:line:column; reading and writing images; the GIL released while rendering.
+Run by CTest (python/CMakeLists.txt) with the built module on PYTHONPATH."""
+import os
+import threading
+
+import numpy as np
+import pytest
+
+import snell
+
+SOURCE = os.environ.get("SNELL_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
+
+BALL = """version: 1
+image: {width: 40, height: 30}
+camera: {position: [0, 0, 5], look_at: [0, 0, 0], fov: 40}
+render: {integrator: path, samples: 8}
+lights: [{type: point, position: [2, 3, 5], intensity: 30}]
+objects:
+  - {type: sphere, radius: 1, material: {type: diffuse, reflectance: [0.8, 0.4, 0.2]}}
+"""
+
+
+def test_a_file_renders_to_an_array():
+    scene = snell.load(os.path.join(SOURCE, "scenes", "whitted.yaml"))
+    assert (scene.width, scene.height) == (640, 480)
+    img = scene.render(width=64, height=48)
+    assert img.shape == (48, 64, 3)
+    assert img.dtype == np.float32
+    assert np.isfinite(img).all()
+    assert img.mean() > 0.05  # the Whitted scene is lit and has a sky
+
+
+def test_the_same_seed_gives_the_same_array_on_any_thread_count():
+    one = snell.load_string(BALL).render(threads=1)
+    two = snell.load_string(BALL).render(threads=2)
+    assert np.array_equal(one, two)
+    other = snell.load_string(BALL).render(seed=5)
+    assert not np.array_equal(one, other)
+
+
+def test_a_dict_is_the_yaml_it_spells():
+    d = {
+        "version": 1,
+        "image": {"width": 40, "height": 30},
+        "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40},
+        "render": {"integrator": "path", "samples": 8},
+        "lights": [{"type": "point", "position": [2, 3, 5], "intensity": 30}],
+        "objects": [{"type": "sphere", "radius": 1,
+                     "material": {"type": "diffuse", "reflectance": [0.8, 0.4, 0.2]}}],
+    }
+    assert np.array_equal(snell.load_dict(d).render(), snell.load_string(BALL).render())
+
+
+def test_aovs_come_as_arrays_by_name():
+    img, aovs = snell.load_string(BALL).render(aovs=["depth", "albedo"])
+    assert img.shape == (30, 40, 3)
+    assert aovs["depth"].shape == (30, 40)
+    # The camera ray through the centre meets the unit ball 4 units away.
+    assert aovs["depth"][15, 20] == pytest.approx(4.0, abs=0.01)
+    assert aovs["albedo"][15, 20] == pytest.approx([0.8, 0.4, 0.2], abs=1e-6)
+    assert aovs["depth"][0, 0] == 0  # the background
+    with pytest.raises(ValueError, match="unknown AOV 'shine'"):
+        snell.load_string(BALL).render(aovs=["shine"])
+
+
+def test_progress_reaches_the_end():
+    seen = []
+    snell.load_string(BALL).render(spp=64, progress=seen.append)
+    assert seen and seen[-1] == pytest.approx(1.0)
+    assert all(0 <= f <= 1 for f in seen)
+
+
+def test_scene_errors_carry_their_location():
+    with pytest.raises(snell.SceneError, match=r"bad\.yaml:2:9: error: "):
+        snell.load_string("version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 5]}\n",
+                          name="bad.yaml")
+    with pytest.raises(snell.SceneError, match="unknown object type 'sphear'"):
+        snell.load_dict({"version": 1,
+                         "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+                         "objects": [{"type": "sphear"}]})
+    with pytest.raises(snell.SceneError):
+        snell.load("/no/such/scene.yaml")
+
+
+def test_write_and_read_keep_the_radiance(tmp_path):
+    img = snell.load_string(BALL).render()
+    path = str(tmp_path / "ball.exr")
+    snell.write(path, img)
+    assert np.array_equal(snell.read(path), img)
+    png = str(tmp_path / "ball.png")
+    snell.write(png, img)
+    assert np.abs(snell.read(png) - np.clip(img, 0, 1)).max() < 0.01
+    with pytest.raises(ValueError):
+        snell.write(path, np.zeros((4, 4)))
+
+
+def test_rendering_releases_the_gil():
+    scene = snell.load_string(BALL)
+    done = []
+    t = threading.Thread(target=lambda: done.append(scene.render(spp=512, threads=1)))
+    t.start()
+    ticks = 0
+    while t.is_alive():
+        ticks += 1
+    t.join()
+    assert done and done[0].shape == (30, 40, 3)
+    assert ticks > 10000, "the main thread did not run while the scene rendered"
