@@ -53,6 +53,7 @@ void emit(YAML::Emitter& out, const py::handle& v) {
 
 struct PyScene {
     std::shared_ptr<snell::Scene> scene;
+    bool built = false;  // the accelerators are built (prepare() ran once)
 };
 
 PyScene wrap(std::unique_ptr<snell::Scene> s) { return PyScene{std::move(s)}; }
@@ -102,6 +103,12 @@ py::object render(PyScene& ps, std::optional<int> spp, int threads,
                   std::vector<std::string> aovs) {
     snell::Scene& scene = *ps.scene;
     snell::RenderOptions& o = scene.options;
+    // The arguments hold for this render only: the scene's settings come back after it.
+    struct Restore {
+        snell::RenderOptions& o;
+        snell::RenderOptions saved;
+        ~Restore() { o = saved; }
+    } restore{o, o};
     if (spp) {
         if (*spp < 1) throw py::value_error("spp must be at least 1");
         o.samples = *spp;
@@ -117,18 +124,36 @@ py::object render(PyScene& ps, std::optional<int> spp, int threads,
     if (bits) o.antialias_depth = 0;
     snell::RenderRequest req;
     req.aovs = bits;
+    // An exception from the callback must not leave the renderer's loop (its worker
+    // thread is still running): it is kept as Python's error state, the render finishes,
+    // and it is raised after.
+    bool callback_failed = false;
     if (progress)
         req.progress = [&](const snell::Progress& p) {
+            if (callback_failed) return;
             py::gil_scoped_acquire gil;
-            progress(p.fraction);
+            try {
+                progress(p.fraction);
+            } catch (py::error_already_set& e) {
+                callback_failed = true;
+                e.restore();
+            }
         };
     snell::Film film;
     {
         py::gil_scoped_release release;
-        if (!scene.prepare())
-            throw snell::InputError("unknown accelerator '" + o.accelerator + "'");
+        // The first render builds the accelerators; later ones only remake the camera
+        // for their image size.
+        if (!ps.built) {
+            if (!scene.prepare())
+                throw snell::InputError("unknown accelerator '" + o.accelerator + "'");
+            ps.built = true;
+        } else {
+            scene.set_camera(scene.camera_desc);
+        }
         film = snell::render_film(scene, req);
     }
+    if (callback_failed) throw py::error_already_set();
     py::array_t<float> image = to_array(film.image());
     if (!bits) return image;
     py::dict layers;

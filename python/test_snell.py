@@ -65,11 +65,27 @@ def test_aovs_come_as_arrays_by_name():
         snell.load_string(BALL).render(aovs=["shine"])
 
 
+def test_arguments_hold_for_one_render():
+    scene = snell.load_string(BALL)
+    small = scene.render(width=20, height=15, spp=2)
+    assert small.shape == (15, 20, 3)
+    assert (scene.width, scene.height, scene.samples) == (40, 30, 8)
+    # A second render of the same scene reuses its accelerators and is the first's image.
+    assert np.array_equal(scene.render(), snell.load_string(BALL).render())
+
+
 def test_progress_reaches_the_end():
     seen = []
     snell.load_string(BALL).render(spp=64, progress=seen.append)
     assert seen and seen[-1] == pytest.approx(1.0)
     assert all(0 <= f <= 1 for f in seen)
+
+
+def test_an_exception_in_the_progress_callback_is_raised_after_the_render():
+    def stop(fraction):
+        raise KeyError("from the callback")
+    with pytest.raises(KeyError, match="from the callback"):
+        snell.load_string(BALL).render(spp=256, progress=stop)
 
 
 def test_scene_errors_carry_their_location():
