@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "snell/image/film.h"
@@ -18,6 +19,7 @@
 #include "snell/io/scene_loader.h"
 #include "snell/render/renderer.h"
 #include "snell/scene/input_error.h"
+#include "snell/util/memory_limit.h"
 #include "snell/version.h"
 
 namespace py = pybind11;
@@ -26,17 +28,21 @@ namespace {
 
 // A Python value as YAML: dicts as mappings, lists and tuples as sequences, the rest as
 // scalars (booleans and None spelt as YAML spells them).
-void emit(YAML::Emitter& out, const py::handle& v) {
+void emit(YAML::Emitter& out, const py::handle& v, int depth = 0) {
+    // The loader takes 64 levels at most; a dict that holds itself has no end.
+    if (depth > 64)
+        throw py::value_error(
+            "the scene dict nests deeper than 64 levels (or holds itself)");
     if (py::isinstance<py::dict>(v)) {
         out << YAML::BeginMap;
         for (auto item : py::reinterpret_borrow<py::dict>(v)) {
             out << YAML::Key << py::str(item.first).cast<std::string>() << YAML::Value;
-            emit(out, item.second);
+            emit(out, item.second, depth + 1);
         }
         out << YAML::EndMap;
     } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
         out << YAML::Flow << YAML::BeginSeq;
-        for (auto x : v) emit(out, x);
+        for (auto x : v) emit(out, x, depth + 1);
         out << YAML::EndSeq;
     } else if (py::isinstance<py::bool_>(v)) {
         out << (v.cast<bool>() ? "true" : "false");
@@ -54,6 +60,9 @@ void emit(YAML::Emitter& out, const py::handle& v) {
 struct PyScene {
     std::shared_ptr<snell::Scene> scene;
     bool built = false;  // the accelerators are built (prepare() ran once)
+    // One render at a time per scene (renders change its options and camera while the
+    // GIL is released).
+    std::shared_ptr<std::mutex> busy = std::make_shared<std::mutex>();
 };
 
 PyScene wrap(std::unique_ptr<snell::Scene> s) { return PyScene{std::move(s)}; }
@@ -97,7 +106,7 @@ uint32_t aov_bits(const std::vector<std::string>& names) {
     return bits;
 }
 
-py::object render(PyScene& ps, std::optional<int> spp, int threads,
+py::object render(PyScene& ps, std::optional<int> spp, std::optional<int> threads,
                   std::optional<int> width, std::optional<int> height,
                   std::optional<uint64_t> seed, std::function<void(double)> progress,
                   std::vector<std::string> aovs) {
@@ -116,12 +125,21 @@ py::object render(PyScene& ps, std::optional<int> spp, int threads,
     }
     if (width) o.width = *width;
     if (height) o.height = *height;
-    if (o.width < 1 || o.height < 1)
-        throw py::value_error("the image size must be positive");
+    if (o.width < 1 || o.height < 1 || o.width > 65536 || o.height > 65536 ||
+        int64_t(o.width) * o.height > snell::kMaxPixels)
+        throw py::value_error(
+            "the image size must be 1 to 65536 on a side and at most 2^28 pixels");
     if (seed) o.seed = *seed;
-    o.threads = threads;
+    if (threads) {
+        if (*threads < 0) throw py::value_error("threads must be 0 (every core) or more");
+        o.threads = *threads;
+    }
     uint32_t bits = aov_bits(aovs);
     if (bits) o.antialias_depth = 0;
+    if (std::string m = snell::over_memory_limit(
+            snell::Film::bytes_needed(o.width, o.height, bits), "the film");
+        !m.empty())
+        throw snell::InputError(m);
     snell::RenderRequest req;
     req.aovs = bits;
     // An exception from the callback must not leave the renderer's loop (its worker
@@ -142,6 +160,7 @@ py::object render(PyScene& ps, std::optional<int> spp, int threads,
     snell::Film film;
     {
         py::gil_scoped_release release;
+        std::lock_guard lock(*ps.busy);
         // The first render builds the accelerators; later ones only remake the camera
         // for their image size.
         if (!ps.built) {
@@ -191,10 +210,10 @@ PYBIND11_MODULE(snell, m) {
         .def_property_readonly("samples",
                                [](const PyScene& s) { return s.scene->options.samples; })
         .def(
-            "render", &render, py::arg("spp") = py::none(), py::arg("threads") = 0,
-            py::arg("width") = py::none(), py::arg("height") = py::none(),
-            py::arg("seed") = py::none(), py::arg("progress") = nullptr,
-            py::arg("aovs") = std::vector<std::string>{},
+            "render", &render, py::arg("spp") = py::none(),
+            py::arg("threads") = py::none(), py::arg("width") = py::none(),
+            py::arg("height") = py::none(), py::arg("seed") = py::none(),
+            py::arg("progress") = nullptr, py::arg("aovs") = std::vector<std::string>{},
             "Renders the scene: an array (height, width, 3) of float32 linear radiance; "
             "with aovs (albedo, normal, depth, variance) a tuple (image, {name: array}). "
             "progress(fraction) is called about five times a second. The same scene and "

@@ -88,6 +88,18 @@ def test_an_exception_in_the_progress_callback_is_raised_after_the_render():
         snell.load_string(BALL).render(spp=256, progress=stop)
 
 
+def test_bad_arguments_and_dicts_are_value_errors():
+    scene = snell.load_string(BALL)
+    with pytest.raises(ValueError, match="image size"):
+        scene.render(width=100000, height=100000)
+    with pytest.raises(ValueError, match="threads"):
+        scene.render(threads=-1)
+    d = {"version": 1}
+    d["camera"] = d  # a dict that holds itself
+    with pytest.raises(ValueError, match="nests deeper"):
+        snell.load_dict(d)
+
+
 def test_scene_errors_carry_their_location():
     with pytest.raises(snell.SceneError, match=r"bad\.yaml:2:9: error: "):
         snell.load_string("version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 5]}\n",

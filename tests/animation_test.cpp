@@ -174,6 +174,13 @@ TEST(Animation, BadAnimationsAreClearErrors) {
     EXPECT_NE(out.find("frame 2 (time 1"), std::string::npos) << out;
     EXPECT_TRUE(fs::exists(dir + "/t.0001.pfm"));  // the frames before it are kept
     EXPECT_FALSE(fs::exists(dir + "/t.0002.pfm"));
+    // The same path opening its shutter at time 1 in a plain render.
+    std::string at1 =
+        write_file("anim_through1.yaml", scene_text("[1, 1]", R"(  keyframes:
+    - {time: 0, position: [0, 0.5, -2]}
+    - {time: 2, position: [0, 0.5, 2]})"));
+    EXPECT_EQ(test::run(kSnell + " render " + at1 + " -o " + dir + "/u.pfm", &out), 2);
+    EXPECT_NE(out.find("the camera path at time 1"), std::string::npos) << out;
 }
 
 TEST(Animation, FramesUnderMpiAreTheSingleProcessFrames) {

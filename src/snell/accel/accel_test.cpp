@@ -304,6 +304,19 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearchFarFromTheOrigin) {
         if (HasFailure()) break;
     }
     EXPECT_GT(hits, 3000);
+    // Far and nearly parallel at once: (reciprocal direction) x (distance) overflows a
+    // double, so the float boxes' scale is taken from the exponents.
+    MeshData far_mesh;
+    far_mesh.positions = {Point3(1e10, -1, -1), Point3(1e10, 1, -1), Point3(1e10, 0, 1)};
+    far_mesh.indices = {{0, 1, 2}};
+    Scene far_scene;
+    far_scene.add_shape(std::make_unique<TriangleMesh>(Transform(), far_mesh));
+    auto far_ref = make_aggregate("none", far_scene.shapes());
+    auto far_acc = make_tested(GetParam(), far_scene.shapes());
+    for (double tiny : {1e-300, 1e-305, 1e-307}) {
+        Ray r(Point3(-1e10, 0, 0), Vector3(1, tiny, 0));
+        EXPECT_EQ(compare_ray(*far_ref, *far_acc, r, 0, {kInfinity}), true) << tiny;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(All, Accelerators,

@@ -238,7 +238,8 @@ struct Builder {
 struct BoxRay {
     float o_near[3], o_far[3], inv[3];
     uint32_t near_off[3], far_off[3];
-    Real scale = 1;  // box distances are t * scale
+    Real scale = 1;              // box distances are t * scale
+    float slack_abs = 0x1p-80f;  // the absolute widening of entries and exits
     // `extent`: the largest coordinate magnitude of the tree's boxes.
     BoxRay(const Point3& origin, const Vector3& inv_dir, const int* neg, Real extent) {
         // (Largest finite |inv|) * (the largest |box - origin|) must stay below 2^120.
@@ -248,12 +249,18 @@ struct BoxRay {
                 inv_max = std::max(inv_max, std::fabs(inv_dir[a]));
             o_max = std::max(o_max, std::fabs(origin[a]));
         }
-        const Real product = inv_max * (o_max + extent);
-        if (product > 0x1p120) {
-            int e;
-            std::frexp(product, &e);  // product < 2^e
-            scale = std::ldexp(1.0, 120 - e);
+        const Real reach = o_max + extent;  // bounds every |box - origin|
+        const Real product = inv_max * reach;
+        if (!(product <= 0x1p120) && reach > 0 && reach < kInfinity) {
+            // The exponents add up (the product itself may overflow): 2^e > product.
+            int e = std::ilogb(inv_max) + std::ilogb(reach) + 2;
+            scale = std::ldexp(1.0, 120 - std::min(e, 2000));
         }
+        // A reciprocal scaled into the subnormal floats is off by up to 2^-150 (not
+        // by a relative bound), so a distance by up to reach * 2^-150: that much (with a
+        // margin) is added to the absolute widening.
+        slack_abs =
+            std::max(0x1p-80f, static_cast<float>(std::min(reach * 0x1p-148, 1e30)));
         for (int a = 0; a < 3; ++a) {
             inv[a] = static_cast<float>(inv_dir[a] * scale);
             // inv >= 0: a larger origin gives an earlier entry (lo - o) * inv.
@@ -285,8 +292,10 @@ struct BoxRay {
 // 2^-150 times the difference where the reciprocal is subnormal. Entries and exits are
 // clipped to [tmin, tmax] by max and min, and then the running entry a becomes
 // a - (|a| g + e) and the exit b becomes b + (|b| g + e), with g = 2^-21 (covering
-// gamma(3) and the correction's own roundings) and e = 2^-80 (covering the subnormal
-// case: box distances are below 2^120 by BoxRay's scale). Both corrections are
+// gamma(3) and the correction's own roundings) and e = BoxRay::slack_abs, at least
+// 2^-80 and at least reach * 2^-148, where reach bounds every |box - origin| (covering a
+// reciprocal rounded in the subnormal range; box distances are below 2^120 by BoxRay's
+// scale). Both corrections are
 // increasing in a and b, so applying them after the max and min is the same as applying
 // them per axis: a child the exact ray reaches within [tmin, tmax] is never rejected. A
 // NaN (an axis-parallel ray on a slab plane, 0 * inf) keeps the running bound (maxps and
@@ -294,7 +303,7 @@ struct BoxRay {
 // fails the test, as the exact slab test would. Returns the entered children as a bit
 // mask and their (lowered) entry distances in t0; every version computes the same
 // figures (no FMA).
-constexpr float kBoxSlack = 0x1p-21f, kBoxSlackAbs = 0x1p-80f;
+constexpr float kBoxSlack = 0x1p-21f;
 
 struct IsaScalar : BaselineTriangles {
     static unsigned boxes(const Bvh::WideNode& nd, const BoxRay& r, float tmin,
@@ -308,8 +317,8 @@ struct IsaScalar : BaselineTriangles {
                 a = tn > a ? tn : a;
                 b = tf < b ? tf : b;
             }
-            a = a - (std::fabs(a) * kBoxSlack + kBoxSlackAbs);
-            b = b + (std::fabs(b) * kBoxSlack + kBoxSlackAbs);
+            a = a - (std::fabs(a) * kBoxSlack + r.slack_abs);
+            b = b + (std::fabs(b) * kBoxSlack + r.slack_abs);
             t0[c] = a;
             mask |= unsigned(a <= b) << c;
         }
@@ -323,7 +332,7 @@ struct IsaSse2 : BaselineTriangles {
                                                  float tmin, float tmax,
                                                  float t0[Bvh::kWidth]) {
         unsigned mask = 0;
-        const __m128 slack = _mm_set1_ps(kBoxSlack), abs = _mm_set1_ps(kBoxSlackAbs);
+        const __m128 slack = _mm_set1_ps(kBoxSlack), abs = _mm_set1_ps(r.slack_abs);
         const __m128 sign = _mm_set1_ps(-0.0f);
         for (int g = 0; g < Bvh::kWidth; g += 4) {
             __m128 a = _mm_set1_ps(tmin), b = _mm_set1_ps(tmax);
@@ -355,8 +364,7 @@ struct IsaAvx2 : Avx2Triangles {
                                                   const BoxRay& r, float tmin, float tmax,
                                                   float t0[Bvh::kWidth]) {
         static_assert(Bvh::kWidth == 8);
-        const __m256 slack = _mm256_set1_ps(kBoxSlack),
-                     abs = _mm256_set1_ps(kBoxSlackAbs);
+        const __m256 slack = _mm256_set1_ps(kBoxSlack), abs = _mm256_set1_ps(r.slack_abs);
         const __m256 sign = _mm256_set1_ps(-0.0f);
         __m256 a = _mm256_set1_ps(tmin), b = _mm256_set1_ps(tmax);
         for (int ax = 0; ax < 3; ++ax) {

@@ -120,14 +120,17 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
         ShapeHit hit;
         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
         double tmax = found ? hit.t : kInfinity;
-        const Color& sigma = media.absorption();
-        if (!sigma.is_black()) beta *= beer_lambert(sigma, tmax);
+        // A dielectric's own absorption over the length travelled in it: to the
+        // scattering event when the medium inside scatters, else to the hit.
+        const Color sigma = media.absorption();
         if (const Medium* m = media.volume()) {
             Color emitted;
             auto ms = m->sample_ray(
                 ray, tmax, [&] { return sampler.get_1d(); }, &emitted);
             L += beta * emitted;
             beta *= ms.weight;
+            if (!sigma.is_black())
+                beta *= beer_lambert(sigma, ms.scattered ? ms.t : tmax);
             if (beta.is_black()) break;
             if (ms.scattered) {
                 // A scattering event: a vertex of the path, as a surface bounce is.
@@ -161,6 +164,7 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
                 continue;
             }
         }
+        if (!media.volume() && !sigma.is_black()) beta *= beer_lambert(sigma, tmax);
         if (!found) {
             L += beta * emitted_escape(ray, specular, prev, scatter_pdf);
             break;

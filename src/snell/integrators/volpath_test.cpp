@@ -104,6 +104,30 @@ objects:
     }
 }
 
+TEST(VolPath, ADielectricsAbsorptionStopsWhereItsMediumScatters) {
+    // An index-matched dielectric (ior 1: no refraction, no reflection) absorbing 0.6
+    // per unit around a scattering medium is the same as an interface around a medium
+    // with sigma_a 0.6 added: the absorption counts to each scattering event, not to the
+    // surface beyond it.
+    auto mean_with = [&](const std::string& object, const std::string& medium) {
+        return mean_of(test::render_text(R"(version: 1
+image: {width: 12, height: 12}
+camera: {position: [0, 0, 4], look_at: [0, 0, 0], fov: 30}
+render: {integrator: volpath, samples: 256, max_depth: 100}
+media:
+  m: )" + medium + R"(
+lights: [{type: environment, color: 1}]
+objects:
+  - {type: sphere, radius: 1, interior: m)" +
+                                         object + R"(}
+)"));
+    };
+    Color a = mean_with(", material: {type: dielectric, ior: 1, absorption: 0.6}",
+                        "{sigma_s: 2, g: 0.3}");
+    Color b = mean_with("", "{sigma_s: 2, sigma_a: 0.6, g: 0.3}");
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], b[k], 0.03 * b[k]);
+}
+
 TEST(VolPath, WithoutMediaItConvergesToThePathTracersMean) {
     const char* scene = R"(version: 1
 image: {width: 24, height: 24}
@@ -177,6 +201,41 @@ camera: {position: [0, 0, 5], look_at: [0, 0, 0], medium: smoke}
 )")
                   .find("camera.medium: no medium named 'smoke'"),
               std::string::npos);
+    EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {[a]: {sigma_s: 1}}
+)")
+                  .find("test.yaml:3:9: error: media: expected a medium's name"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {fog: {sigma_s: 1}}
+objects: [{type: mesh, positions: [[0, 0, 0], [1, 0, 0], [0, 1, 0]], indices: [[0, 1, 2]], interior: fog}]
+)")
+                  .find("interior: this mesh is not closed"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {fog: {sigma_s: 1}}
+objects: [{type: sphere, material: {type: diffuse}, interior: fog}]
+)")
+                  .find("interior: the object's material has no inside"),
+              std::string::npos);
+    // A closed mesh takes the medium; so does an explicit interface count as media.
+    for (const char* objects :
+         {"[{type: mesh, positions: [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], "
+          "indices: "
+          "[[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]], interior: fog}]",
+          "[{type: sphere, material: {type: interface}}]"}) {
+        SCOPED_TRACE(objects);
+        auto s = test::scene_from(std::string(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+render: {integrator: path}
+media: {fog: {sigma_s: 1}}
+objects: )") + objects + "\n");
+        EXPECT_TRUE(s->has_media());
+        EXPECT_THROW(s->prepare(), InputError);
+    }
     auto scene = test::scene_from(R"(version: 1
 camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
 render: {integrator: path}

@@ -153,6 +153,7 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         c.opacity = 0;
     } else if (type == "interface") {
         m = std::make_shared<InterfaceMaterial>();
+        scene_->media_used = true;  // a boundary only volpath crosses
         c = m->chapter;
     } else if (type == "plastic") {
         TexturePtr r = color_texture(p, "reflectance", Color(0.8));

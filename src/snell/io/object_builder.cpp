@@ -309,7 +309,20 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         shape = std::make_unique<Torus>(xf, q.positive("major", 1),
                                         q.positive("minor", 0.25));
     } else if (type == "triangle" || type == "mesh") {
+        mesh_interior_ = interior;  // build_mesh adds the mesh itself
         build_mesh(q, xf, mat, q.has("material"));
+        mesh_interior_ = nullptr;
+        if (interior) {
+            if (!last_mesh_ || !last_mesh_->closed())
+                fail_at(
+                    src, interior_node,
+                    "interior: this " + type +
+                        " is not closed (every edge shared by exactly two triangles), "
+                        "so it cannot hold a medium");
+            last_mesh_->interior = interior;
+            scene_->media_used = true;
+            interior = nullptr;  // placed
+        }
     } else if (type == "group") {
         // Inside CSG a group is the union of its members: no separate hierarchy node.
         BoundsKind kind = read_bounds(q, "aabb");
@@ -428,6 +441,18 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         }
     }
     q.finish();
+    if (interior && !shape)
+        fail_at(
+            src, interior_node,
+            "interior: a " + type +
+                " cannot hold a medium here (give it to one closed object, or to a CSG "
+                "solid)");
+    if (interior && mat && !mat->is_interface() && mat->interior_ior() <= 0)
+        fail_at(
+            src, interior_node,
+            "interior: the object's material has no inside for a medium (it is opaque "
+            "or a thin sheet): give it a dielectric, or no material for a boundary "
+            "without a surface");
     if (shape && interior) {
         if (type == "julia" || type == "mandelbulb")
             fail_at(src, interior_node,
@@ -668,6 +693,7 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
     auto shape = std::make_unique<TriangleMesh>(xf, std::move(mesh));
     shape->material = mat;
     shape->name = q.string("name", "");
+    last_mesh_ = shape.get();
     add(std::move(shape));
 }
 

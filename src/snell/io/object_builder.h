@@ -81,6 +81,8 @@ class ObjectBuilder {
     std::map<std::string, Named> material_nodes_, definition_nodes_;
     std::map<std::string, std::shared_ptr<Material>> materials_;
     const Material* interface_ = nullptr;
+    const Medium* mesh_interior_ = nullptr;  // the medium of the mesh being built
+    Shape* last_mesh_ = nullptr;             // the mesh build_mesh added last
     std::map<std::string, std::shared_ptr<const Image>> images_;
     std::vector<std::string> materials_open_;                // mix loop detection
     std::vector<std::string> definitions_open_;              // instance loop detection

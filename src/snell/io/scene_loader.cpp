@@ -312,7 +312,11 @@ class Loader {
                         "media: expected a mapping of names to media, found " +
                             describe(node));
             for (auto it = node.begin(); it != node.end(); ++it) {
-                std::string name = it->first.as<std::string>();
+                if (!it->first.IsScalar())
+                    fail_at(
+                        src, it->first,
+                        "media: expected a medium's name, found " + describe(it->first));
+                std::string name = it->first.Scalar();
                 YAML::Node v = it->second;
                 Params p(src, v, "medium '" + name + "'");
                 std::string type =
@@ -353,9 +357,10 @@ class Loader {
                     "resolution: expected [nx, ny, nz], found " + describe(res));
         int n[3];
         for (int a = 0; a < 3; ++a) {
-            n[a] = static_cast<int>(read_integer(src, res[a], "resolution"));
-            if (n[a] < 1 || n[a] > 4096)
+            long long v = read_integer(src, res[a], "resolution");
+            if (v < 1 || v > 4096)
                 fail_at(src, res[a], "resolution: expected 1 to 4096 points per axis");
+            n[a] = static_cast<int>(v);
         }
         grid->nx = n[0], grid->ny = n[1], grid->nz = n[2];
         const size_t count = size_t(n[0]) * n[1] * n[2];

@@ -104,7 +104,7 @@ Color Medium::emission(double d) const {
             e[c] = sigma_a_[c] * Le_[c] *
                    (std::isinf(d) ? 1 / st : -std::expm1(-st * d) / st);
         else
-            e[c] = sigma_a_[c] * Le_[c] * d;  // sigma_a = 0 here: no emission
+            e[c] = 0;  // sigma_t = 0: no absorption, so no emission (and no 0 * inf)
     }
     return e;
 }

@@ -125,6 +125,12 @@ TEST(HomogeneousMedium, EmissionIsTheIntegralAlongTheRay) {
     Color e = m.emission(d);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(e[c], sum[c], 1e-6);
     EXPECT_NEAR(m.emission(kInfinity)[0], 0.5 * 2 / 1.0, 1e-12);
+    // A channel that neither absorbs nor scatters emits nothing, even over an infinite
+    // distance (not 0 * inf).
+    Medium clear("c", Color(1, 1, 0), Color(0), 0, Color(1));
+    Color far = clear.emission(kInfinity);
+    EXPECT_EQ(far[2], 0);
+    EXPECT_DOUBLE_EQ(far[0], 1);
 }
 
 // A grid whose density rises linearly from 0 to 1 along x across the box [0, 1]^3.

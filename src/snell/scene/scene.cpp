@@ -66,9 +66,7 @@ const Material* Scene::default_material() {
 }
 
 bool Scene::prepare() {
-    // A camera path places the camera where it is when the shutter opens.
-    camera_ = Camera(camera_at(camera_desc, camera_desc.shutter_open), options.width,
-                     options.height);
+    set_camera(camera_desc);
     environment_ = nullptr;
     for (const auto& l : lights)
         if (dynamic_cast<const EnvironmentLight*>(l.get())) {
@@ -235,8 +233,15 @@ const Medium* Scene::find_medium(const std::string& name) const {
 }
 
 void Scene::set_camera(const CameraDesc& desc) {
+    // A camera path places the camera where it is when the shutter opens; between valid
+    // keys it can still pass through a camera that makes no image.
+    CameraDesc placed = camera_at(desc, desc.shutter_open);
+    if (std::string why = camera_problem(placed); !why.empty())
+        throw InputError("snell: error: the camera path at time " +
+                         std::to_string(desc.shutter_open) + " gives a camera that " +
+                         "cannot make an image: " + why);
     camera_desc = desc;
-    camera_ = Camera(camera_at(desc, desc.shutter_open), options.width, options.height);
+    camera_ = Camera(placed, options.width, options.height);
 }
 
 }  // namespace snell

@@ -30,8 +30,8 @@ class Scene {
     std::vector<std::unique_ptr<Medium>> media;
     const Medium* camera_medium = nullptr;
     const Medium* find_medium(const std::string& name) const;
-    bool has_media() const { return !media.empty() && (camera_medium || media_used); }
-    bool media_used = false;  // some object has an interior medium
+    bool has_media() const { return camera_medium || media_used; }
+    bool media_used = false;  // some object has an interior medium or an interface
     // Contents of groups and definitions; prepare() builds their accelerators too.
     std::vector<std::shared_ptr<Prototype>> prototypes;
 
@@ -48,8 +48,8 @@ class Scene {
     // gathers every emitter into the lights that light transport samples; it throws
     // InputError when a light sets what only the chapter's model reads (attenuation).
     bool prepare();
-    // Replaces the camera of a prepared scene (the frames of an animation); desc must be
-    // valid where its shutter opens (camera_problem).
+    // Replaces the camera of a prepared scene (the frames of an animation); throws
+    // InputError when desc gives no valid camera where its shutter opens.
     void set_camera(const CameraDesc& desc);
     bool prepared() const { return aggregate_ != nullptr; }
     const Camera& camera() const { return camera_; }
