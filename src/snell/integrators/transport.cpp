@@ -53,21 +53,29 @@ Ray TransportIntegrator::spawn(const IsectPoint& isect, const Vector3& dir, doub
     return r;
 }
 
+std::optional<TransportIntegrator::LightChoice> TransportIntegrator::choose_light(
+    const LightSampleContext& ctx, Sampler& sampler) const {
+    double ul = sampler.get_1d();
+    Point2 u = sampler.get_2d();
+    const LightSampler* ls = scene_.light_sampler();
+    if (!ls) return std::nullopt;
+    auto chosen = ls->sample(ctx, ul);
+    if (!chosen || !(chosen->pmf > 0)) return std::nullopt;
+    // BSDF sampling alone cannot find delta lights: they keep their light samples.
+    if (strategy_ == Strategy::kBsdf && !chosen->light->is_delta()) return std::nullopt;
+    auto li = chosen->light->sample_li(ctx, u);
+    if (!li || !(li->pdf > 0) || li->L.is_black()) return std::nullopt;
+    return LightChoice{chosen->light, chosen->pmf * li->pdf, *li};
+}
+
 Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, double time,
                                          Sampler& sampler, RayCounts& counts,
                                          SampleLobes mis_lobes) const {
     const IsectPoint& isect = v.isect;
     LightSampleContext ctx{isect.point, isect.geometric_normal};
-    double ul = sampler.get_1d();
-    Point2 u = sampler.get_2d();
-    const LightSampler* ls = scene_.light_sampler();
-    if (!ls) return {};
-    auto chosen = ls->sample(ctx, ul);
-    if (!chosen || !(chosen->pmf > 0)) return {};
-    // BSDF sampling alone cannot find delta lights: they keep their light samples.
-    if (strategy_ == Strategy::kBsdf && !chosen->light->is_delta()) return {};
-    auto li = chosen->light->sample_li(ctx, u);
-    if (!li || !(li->pdf > 0) || li->L.is_black()) return {};
+    auto choice = choose_light(ctx, sampler);
+    if (!choice) return {};
+    const LightLiSample* li = &choice->li;
     Vector3 ns(v.bsdf.frame().z);
     double p_bsdf;
     Color f = v.bsdf.eval(wo, li->wi, &p_bsdf, TransportMode::kRadiance, mis_lobes);
@@ -93,8 +101,8 @@ Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, dou
     }
     ++counts.shadow;
     if (scene_.occluded(shadow, 0, tmax)) return {};
-    double p_light = chosen->pmf * li->pdf;
-    if (chosen->light->is_delta() || strategy_ == Strategy::kLight)
+    double p_light = choice->p_light;
+    if (choice->light->is_delta() || strategy_ == Strategy::kLight)
         return f_all * li->L / p_light;
     // MIS (power heuristic) for the lobes BSDF sampling also covers (f); the rest of the
     // BSDF (f_all - f) only light samples reach.

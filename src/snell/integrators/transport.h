@@ -31,6 +31,16 @@ class TransportIntegrator : public TileIntegrator {
     // A ray leaving the vertex along dir, offset off the surface to the side it goes.
     static Ray spawn(const IsectPoint& isect, const Vector3& dir, double time);
 
+    // One light chosen by the light sampler at ctx and a point sampled on it (two sample
+    // dimensions, then two more); nothing when there is none to sample, or when BSDF
+    // sampling alone is asked for and the light is not a delta light.
+    struct LightChoice {
+        const Light* light;
+        double p_light;  // the choice's probability times the point's density
+        LightLiSample li;
+    };
+    std::optional<LightChoice> choose_light(const LightSampleContext& ctx,
+                                            Sampler& sampler) const;
     // Direct light at the vertex from one light chosen by the light sampler, weighted
     // by MIS against BSDF sampling with the density `bsdf_pdf_lobes` selects; lobes
     // outside `mis_lobes` take the light sample alone (weight 1).

@@ -63,15 +63,9 @@ template <class F, class O, class M>
 Color VolPathIntegrator::direct(const LightSampleContext& ctx, double time,
                                 Sampler& sampler, RayCounts& counts, F&& f, O&& origin,
                                 M&& media_toward) const {
-    double ul = sampler.get_1d();
-    Point2 u = sampler.get_2d();
-    const LightSampler* ls = scene_.light_sampler();
-    if (!ls) return {};
-    auto chosen = ls->sample(ctx, ul);
-    if (!chosen || !(chosen->pmf > 0)) return {};
-    if (strategy_ == Strategy::kBsdf && !chosen->light->is_delta()) return {};
-    auto li = chosen->light->sample_li(ctx, u);
-    if (!li || !(li->pdf > 0) || li->L.is_black()) return {};
+    auto choice = choose_light(ctx, sampler);
+    if (!choice) return {};
+    const LightLiSample* li = &choice->li;
     double p_f = 0;
     Color fv = f(li->wi, &p_f);
     if (fv.is_black()) return {};
@@ -96,8 +90,8 @@ Color VolPathIntegrator::direct(const LightSampleContext& ctx, double time,
         ++counts.shadow;
         if (scene_.occluded(shadow, 0, tmax)) return {};
     }
-    double p_light = chosen->pmf * li->pdf;
-    if (chosen->light->is_delta() || strategy_ == Strategy::kLight)
+    double p_light = choice->p_light;
+    if (choice->light->is_delta() || strategy_ == Strategy::kLight)
         return fv * tr * li->L / p_light;
     return fv * tr * li->L * (power_heuristic(1, p_light, 1, p_f) / p_light);
 }
