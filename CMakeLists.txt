@@ -37,6 +37,7 @@ endif()
 
 find_package(yaml-cpp REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
@@ -68,7 +69,8 @@ if(SNELL_SANITIZE OR SNELL_FUZZ)
                               COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
 endif()
 target_link_libraries(snell_lib PUBLIC yaml-cpp TBB::tbb
-                      PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR PNG::PNG JPEG::JPEG)
+                      PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenEXR::OpenEXR PNG::PNG
+                              JPEG::JPEG)
 if(MPI_CXX_FOUND)
   target_link_libraries(snell_lib PUBLIC MPI::MPI_CXX)
   target_compile_definitions(snell_lib PUBLIC SNELL_HAVE_MPI=1)

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -107,6 +108,27 @@ void image(const uint8_t* data, size_t size) {
     }
 }
 
+// A glTF file (binary when it starts with the glb magic) as a whole scene: read, its
+// materials and images built, and a few pixels rendered.
+void gltf(const uint8_t* data, size_t size) {
+    SmallMemoryLimit limit;
+    bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
+    try {
+        auto s = load_scene_file(scratch_file(glb ? ".glb" : ".gltf", data, size));
+        RenderOptions& o = s->options;
+        o.width = 4;
+        o.height = 3;
+        o.samples = 1;
+        o.max_depth = 2;
+        o.threads = 1;
+        if (!s->prepare()) return;
+        RenderRequest req;
+        (void)render_film(*s, req, nullptr);
+    } catch (const InputError&) {
+    } catch (const MeshError&) {
+    }
+}
+
 void checkpoint(const uint8_t* data, size_t size) {
     SmallMemoryLimit limit;
     try {
@@ -122,7 +144,8 @@ void checkpoint(const uint8_t* data, size_t size) {
 const std::vector<Target>& targets() {
     static const std::vector<Target> t = {{"scene", scene}, {"ply", ply},
                                           {"obj", obj},     {"bpt", bpt},
-                                          {"image", image}, {"checkpoint", checkpoint}};
+                                          {"image", image}, {"checkpoint", checkpoint},
+                                          {"gltf", gltf}};
     return t;
 }
 

@@ -6,6 +6,8 @@ packages=(
   build-essential cmake pkg-config clang-format
   libyaml-cpp-dev        # scene files, with line/column marks
   libtinyobjloader-dev   # OBJ meshes and their MTL materials
+  libtinygltf-dev        # glTF 2.0 meshes, materials, cameras and lights
+  nlohmann-json3-dev     #   tinygltf's JSON parser
   libstb-dev             # Radiance HDR reading, PNG writing
   libpng-dev             # PNG reading
   libjpeg-dev            # JPEG reading (libjpeg-turbo)

@@ -21,6 +21,7 @@
 
 #include "snell/accel/aggregate.h"
 #include "snell/image/image_io.h"
+#include "snell/io/gltf_scene.h"
 #include "snell/io/params.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
@@ -60,7 +61,7 @@ constexpr int kExitInterrupted = 3;
 struct RenderArgs {
     std::vector<std::string> scenes;
     std::string out, accel, integrator, sampler, aov, memory_limit, seed;
-    std::string checkpoint, resume, frames;
+    std::string checkpoint, resume, frames, camera;
     std::optional<double> frame_time;
     double checkpoint_every = 60;
     bool broadcast_scene = false, progress = false;
@@ -125,7 +126,8 @@ int rank() {
 // "" is the built-in demo, "-" the standard input (relative paths from the current
 // folder), anything else a file.
 // `text` receives the scene's text (for checkpoints' hash).
-std::unique_ptr<snell::Scene> load(const std::string& path, std::string* text) {
+std::unique_ptr<snell::Scene> load(const std::string& path, std::string* text,
+                                   const snell::LoadOptions& options = {}) {
     if (path.empty()) {
         *text = snell::demo_scene_text();
         return snell::load_scene_string(*text, "whitted.yaml", ".");
@@ -135,7 +137,13 @@ std::unique_ptr<snell::Scene> load(const std::string& path, std::string* text) {
                             std::istreambuf_iterator<char>());
         return snell::load_scene_string(*text, "stdin.yaml", ".");
     }
-    auto scene = snell::load_scene_file(path);
+    if (!options.camera.empty() && !snell::is_gltf_path(path))
+        throw snell::InputError(
+            "snell: error: --camera chooses among a glTF file's "
+            "cameras; " +
+            (path.empty() ? std::string("the demo") : path) +
+            " is a snell scene, whose camera is its 'camera:'");
+    auto scene = snell::load_scene_file(path, options);
     std::ifstream f(path, std::ios::binary);
     *text = std::string((std::istreambuf_iterator<char>(f)),
                         std::istreambuf_iterator<char>());
@@ -214,6 +222,9 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     std::string scene_text;
     std::unique_ptr<snell::Scene> scene;
 #ifdef SNELL_HAVE_MPI
+    if (distributed() && a.broadcast_scene && snell::is_gltf_path(scene_path))
+        return bad("--broadcast-scene sends snell YAML; convert " + scene_path +
+                   " first (snell convert) or let every rank read it");
     if (distributed() && a.broadcast_scene) {
         // Rank 0 reads the scene and sends its text; the meshes and images it names
         // must still be where every rank can read them.
@@ -241,7 +252,9 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
         scene = snell::load_scene_string(scene_text, p.filename().string(), dir);
     } else
 #endif
-        scene = load(scene_path, &scene_text);
+        scene = load(scene_path, &scene_text, snell::LoadOptions{a.camera});
+    if (!a.quiet)
+        for (const std::string& w : scene->warnings) std::cerr << w << "\n";
     snell::RenderOptions& o = scene->options;
     if (a.width) o.width = *a.width;
     if (a.height) o.height = *a.height;
@@ -532,6 +545,43 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     return 0;
 }
 
+// snell convert IN.gltf OUT.yaml: the YAML the glTF front end builds, naming the glTF
+// file relative to OUT's folder; written to a temporary name, then renamed.
+int cmd_convert(const std::string& in, const std::string& out,
+                const std::string& camera) {
+    namespace fs = std::filesystem;
+    if (!snell::is_gltf_path(in))
+        return bad("convert reads glTF files (.gltf, .glb); '" + in +
+                   "' is not one (snell YAML needs no conversion)");
+    std::string ext = fs::path(out).extension().string();
+    if (ext != ".yaml" && ext != ".yml")
+        return bad("convert writes snell YAML: OUT must end in .yaml, not '" + out + "'");
+    fs::path out_dir = fs::absolute(fs::path(out)).parent_path();
+    std::error_code ec;
+    fs::path rel = fs::relative(fs::absolute(in), out_dir, ec);
+    if (ec || rel.empty()) rel = fs::absolute(in);
+    snell::GltfSceneText g = snell::gltf_scene(in, camera, rel.generic_string());
+    for (const std::string& w : g.warnings) std::cerr << w << "\n";
+    // The result must load: check it as the renderer would read it from OUT's folder.
+    snell::load_scene_string(g.yaml, out, out_dir.string());
+    std::string tmp = out + ".tmp";
+    {
+        std::ofstream f(tmp, std::ios::binary);
+        f << "# snell scene converted from " << fs::path(in).filename().string() << "\n"
+          << g.yaml;
+        if (!f.flush()) {
+            std::remove(tmp.c_str());
+            return bad("cannot write '" + out + "'");
+        }
+    }
+    fs::rename(tmp, out, ec);
+    if (ec) {
+        std::remove(tmp.c_str());
+        return bad("cannot write '" + out + "': " + ec.message());
+    }
+    return 0;
+}
+
 int cmd_info(const std::string& path) {
     std::string text;
     auto scene = load(path, &text);
@@ -605,6 +655,8 @@ int main(int argc, char** argv) {
     render->add_option("--max-depth", r.max_depth, "maximum recursion depth")
         ->check(CLI::Range(0, 1000));
     render->add_option("--seed", r.seed, "random seed, 0 to 2^64 - 1");
+    render->add_option("--camera", r.camera,
+                       "a glTF file's camera, by name (default: its first)");
     render->add_option("--memory-limit", r.memory_limit,
                        "largest film, texture or mesh to allocate, e.g. 4G (default: "
                        "half the physical memory)");
@@ -634,24 +686,33 @@ int main(int argc, char** argv) {
     render->add_flag("--quiet", r.quiet, "no progress or summary");
     render->add_flag("--stats", r.stats,
                      "print ray counts, rays per second and build time");
+    std::string convert_in, convert_out, convert_camera;
+    auto* convert = app.add_subcommand(
+        "convert",
+        "write a glTF file (.gltf, .glb) as a snell YAML scene that renders the "
+        "same image");
+    convert->add_option("IN", convert_in, "the glTF file")->required();
+    convert->add_option("OUT", convert_out, "the YAML file to write")->required();
+    convert->add_option("--camera", convert_camera,
+                        "the glTF camera to keep, by name (default: its first)");
     std::string info_scene;
     auto* info =
         app.add_subcommand("info", "validate a scene and print its counts and bounds");
     info->add_option("SCENE", info_scene, "scene file")->required();
     // An unknown command, or a misspelt option, with the nearest known one.
-    std::vector<std::string> commands = {"render", "info"};
+    std::vector<std::string> commands = {"render", "info", "convert"};
     if (argc > 1 && argv[1][0] != '-' &&
         std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
         auto near = snell::nearest_name(argv[1], commands);
         return bad(std::string("unknown command '") + argv[1] + "'" +
                    (near ? " (did you mean '" + *near + "'?)" : "") +
-                   "; the commands are render and info (snell --help)");
+                   "; the commands are render, info and convert (snell --help)");
     }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ExtrasError& e) {
         std::vector<std::string> known;
-        for (const CLI::App* sub : {render, info})
+        for (const CLI::App* sub : {render, info, convert})
             for (const CLI::Option* opt : sub->get_options())
                 for (const std::string& n : opt->get_lnames()) known.push_back("--" + n);
         for (int i = 1; i < argc; ++i) {
@@ -673,6 +734,7 @@ int main(int argc, char** argv) {
     }
     try {
         if (*info) return cmd_info(info_scene);
+        if (*convert) return cmd_convert(convert_in, convert_out, convert_camera);
         if (!r.memory_limit.empty()) {
             auto bytes = snell::parse_memory_size(r.memory_limit);
             if (!bytes)

@@ -51,15 +51,23 @@ Camera::Camera(const CameraDesc& desc, int width, int height) : desc_(desc) {
     // theta half the full horizontal field of view.
     double a = double(width) / height;
     double wv = std::tan(radians(desc.fov / 2)), hv = wv / a;
+    if (desc.orthographic) wv = desc.view_width / 2, hv = wv / a;
     p_ul_ = desc.position + n_ - u_ * wv + v_ * hv;  // (15.16), (15.17)
-    du_ = u_ * (2 * wv / width);                     // (15.18), (15.19)
+    if (desc.orthographic) p_ul_ = desc.position - u_ * wv + v_ * hv;
+    du_ = u_ * (2 * wv / width);  // (15.18), (15.19)
     dv_ = v_ * (2 * hv / height);
     focus_ = desc.focus_distance > 0 ? desc.focus_distance
                                      : distance(desc.look_at, desc.position);
 }
 
 Ray Camera::generate(double x, double y, double lu, double lv) const {
-    Point3 p = p_ul_ + du_ * x - dv_ * y;       // (15.20) at x = i + 1/2, y = j + 1/2
+    Point3 p = p_ul_ + du_ * x - dv_ * y;  // (15.20) at x = i + 1/2, y = j + 1/2
+    if (desc_.orthographic) {
+        Ray ray;
+        ray.direction = n_;
+        ray.origin = p + n_ * desc_.near;
+        return ray;
+    }
     Vector3 r = normalize(p - desc_.position);  // (15.21)
     Point3 c = desc_.position;
     if (desc_.aperture > 0) {

@@ -1,4 +1,5 @@
-// The chapter's pinhole camera (15.15-15.23), with an optional thin lens.
+// The chapter's pinhole camera (15.15-15.23), with an optional thin lens, or an
+// orthographic projection.
 #pragma once
 
 #include <string>
@@ -19,7 +20,11 @@ struct CameraDesc {
     double near = 0;
     NearShape near_shape = NearShape::kSphere;
     double aperture = 0;
-    double focus_distance = 0;                   // 0: distance to look_at
+    double focus_distance = 0;  // 0: distance to look_at
+    // Orthographic: parallel rays along the view direction from a window `view_width`
+    // wide (scene units) centred on the position, in the plane through it.
+    bool orthographic = false;
+    double view_width = 2;
     double shutter_open = 0, shutter_close = 0;  // the instants rays sample
     // A camera path: placements at increasing scene times, interpolated linearly
     // (position, look_at, up, fov) and held before the first and after the last.

@@ -63,6 +63,26 @@ TEST(Camera, NearClippingStartsRaysOnASphereOrAPlane) {
     }
 }
 
+TEST(Camera, OrthographicRaysAreParallelFromAWindowViewWidthWide) {
+    CameraDesc d = looking({1, 2, 3}, {1, 2, -7}, 60);
+    d.orthographic = true;
+    d.view_width = 4;
+    d.near = 0.5;
+    Camera cam(d, 40, 20);
+    // The window is 4 wide and 2 high (square pixels), centred on the position, in the
+    // plane through it; every ray runs along the view direction.
+    Ray left = cam.generate(0, 10), right = cam.generate(40, 10),
+        top = cam.generate(20, 0);
+    for (const Ray& r : {left, right, top}) {
+        EXPECT_NEAR(r.direction.x, 0, 1e-15);
+        EXPECT_NEAR(r.direction.z, -1, 1e-15);
+        EXPECT_NEAR(r.origin.z, 3 - 0.5, 1e-12);  // started at `near` along n
+    }
+    EXPECT_NEAR(left.origin.x, 1 - 2, 1e-12);
+    EXPECT_NEAR(right.origin.x, 1 + 2, 1e-12);
+    EXPECT_NEAR(top.origin.y, 2 + 1, 1e-12);
+}
+
 TEST(Camera, ThinLensRaysMeetAtTheFocusDistance) {
     CameraDesc d = looking({0, 0, 0}, {0, 0, -5}, 40);
     d.aperture = 0.5;

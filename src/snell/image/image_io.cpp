@@ -23,6 +23,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -367,26 +368,25 @@ std::string sniff_image_format(const std::string& path) {
 namespace {
 
 // PNG through libpng's simplified API: any bit depth, palette, grey or alpha, as 8-bit
-// RGBA (alpha dropped, as before); gAMA/sRGB/iCCP chunks are honoured by libpng.
-std::vector<unsigned char> read_png(const std::string& path, int* width, int* height) {
-    // The size first, from the IHDR chunk that must open the file, so that the memory
-    // limit is checked before libpng reads on.
-    {
-        unsigned char h[24];
-        std::ifstream f(path, std::ios::binary);
-        if (f.read(reinterpret_cast<char*>(h), sizeof h) &&
-            std::memcmp(h + 12, "IHDR", 4) == 0) {
-            auto be32 = [&](int at) {
-                return (int64_t(h[at]) << 24) | (int64_t(h[at + 1]) << 16) |
-                       (int64_t(h[at + 2]) << 8) | int64_t(h[at + 3]);
-            };
-            check_image_size(path, be32(16), be32(20));
-        }
+// RGBA (alpha dropped, as before); gAMA/sRGB/iCCP chunks are honoured by libpng. `head`
+// holds the file's first bytes (at least 24 when it has them): the size is read from
+// the IHDR chunk that must open the file, so that the memory limit is checked before
+// libpng reads on. `begin` starts libpng on the file or the bytes.
+std::vector<unsigned char> read_png_with(const std::string& path,
+                                         const unsigned char* head, size_t head_size,
+                                         const std::function<int(png_image*)>& begin,
+                                         int* width, int* height) {
+    if (head_size >= 24 && std::memcmp(head + 12, "IHDR", 4) == 0) {
+        auto be32 = [&](int at) {
+            return (int64_t(head[at]) << 24) | (int64_t(head[at + 1]) << 16) |
+                   (int64_t(head[at + 2]) << 8) | int64_t(head[at + 3]);
+        };
+        check_image_size(path, be32(16), be32(20));
     }
     png_image png;
     std::memset(&png, 0, sizeof png);
     png.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&png, path.c_str()))
+    if (!begin(&png))
         throw ImageError("cannot read image '" + path + "': " + png.message);
     struct Free {
         png_image* p;
@@ -406,6 +406,16 @@ std::vector<unsigned char> read_png(const std::string& path, int* width, int* he
     return rgb;
 }
 
+std::vector<unsigned char> read_png(const std::string& path, int* width, int* height) {
+    unsigned char h[24];
+    std::ifstream f(path, std::ios::binary);
+    f.read(reinterpret_cast<char*>(h), sizeof h);
+    return read_png_with(
+        path, h, static_cast<size_t>(f.gcount()),
+        [&](png_image* png) { return png_image_begin_read_from_file(png, path.c_str()); },
+        width, height);
+}
+
 // JPEG through libjpeg-turbo: its errors long-jump back here (nothing with a destructor
 // is created between the setjmp and the decoder's calls).
 struct JpegError {
@@ -422,7 +432,9 @@ extern "C" void jpeg_quiet(j_common_ptr, int) {}
 
 // Returns an empty string on success, or the decoder's reason; throws ImageError for a
 // size past snell's limits.
-std::string decode_jpeg(std::FILE* file, const std::string& path, int* width, int* height,
+// `file` null: the decoder reads the `size` bytes at `bytes`.
+std::string decode_jpeg(std::FILE* file, const unsigned char* bytes, size_t size,
+                        const std::string& path, int* width, int* height,
                         std::vector<unsigned char>* rgb) {
     jpeg_decompress_struct info;
     JpegError err;
@@ -434,7 +446,10 @@ std::string decode_jpeg(std::FILE* file, const std::string& path, int* width, in
         return err.message;
     }
     jpeg_create_decompress(&info);
-    jpeg_stdio_src(&info, file);
+    if (file)
+        jpeg_stdio_src(&info, file);
+    else
+        jpeg_mem_src(&info, bytes, static_cast<unsigned long>(size));
     jpeg_read_header(&info, TRUE);
     // The size checked and the pixels allocated before the decoder allocates anything
     // the size decides; what throws here (a located ImageError, bad_alloc) destroys the
@@ -465,9 +480,18 @@ std::vector<unsigned char> read_jpeg(const std::string& path, int* width, int* h
                                                       std::fclose);
     if (!f) throw ImageError("cannot read image '" + path + "': " + std::strerror(errno));
     std::vector<unsigned char> rgb;
-    std::string why = decode_jpeg(f.get(), path, width, height, &rgb);
+    std::string why = decode_jpeg(f.get(), nullptr, 0, path, width, height, &rgb);
     if (!why.empty()) throw ImageError("cannot read image '" + path + "': " + why);
     return rgb;
+}
+
+Image from_rgb8(Image im, const std::vector<unsigned char>& data, bool srgb) {
+    double lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = srgb ? srgb_decode(i / 255.0) : i / 255.0;
+    im.pixels.resize(size_t(im.width) * im.height);
+    for (size_t i = 0; i < im.pixels.size(); ++i)
+        im.pixels[i] = {lut[data[i * 3]], lut[data[i * 3 + 1]], lut[data[i * 3 + 2]]};
+    return im;
 }
 
 }  // namespace
@@ -504,12 +528,32 @@ Image read_image(const std::string& path, bool srgb) {
     std::vector<unsigned char> data = format == "png"
                                           ? read_png(path, &im.width, &im.height)
                                           : read_jpeg(path, &im.width, &im.height);
-    double lut[256];
-    for (int i = 0; i < 256; ++i) lut[i] = srgb ? srgb_decode(i / 255.0) : i / 255.0;
-    im.pixels.resize(size_t(im.width) * im.height);
-    for (size_t i = 0; i < im.pixels.size(); ++i)
-        im.pixels[i] = {lut[data[i * 3]], lut[data[i * 3 + 1]], lut[data[i * 3 + 2]]};
-    return im;
+    return from_rgb8(std::move(im), data, srgb);
+}
+
+Image decode_image(const std::vector<unsigned char>& bytes, const std::string& name,
+                   bool srgb) {
+    static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    Image im;
+    std::vector<unsigned char> data;
+    if (bytes.empty())
+        throw ImageError("cannot read image '" + name + "': it is missing or empty");
+    if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPng, 8) == 0) {
+        data = read_png_with(
+            name, bytes.data(), bytes.size(),
+            [&](png_image* png) {
+                return png_image_begin_read_from_memory(png, bytes.data(), bytes.size());
+            },
+            &im.width, &im.height);
+    } else if (bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 &&
+               bytes[2] == 0xff) {
+        std::string why = decode_jpeg(nullptr, bytes.data(), bytes.size(), name,
+                                      &im.width, &im.height, &data);
+        if (!why.empty()) throw ImageError("cannot read image '" + name + "': " + why);
+    } else {
+        throw ImageError("cannot read image '" + name + "': not a PNG or JPEG image");
+    }
+    return from_rgb8(std::move(im), data, srgb);
 }
 
 }  // namespace snell

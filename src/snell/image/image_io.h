@@ -46,6 +46,11 @@ class PartialOutput {
 // false: normal maps hold plain numbers). Throws ImageError.
 Image read_image(const std::string& path, bool srgb = true);
 
+// An encoded PNG or JPEG image held in memory (a glTF buffer's); `name` appears in
+// messages. Throws ImageError.
+Image decode_image(const std::vector<unsigned char>& bytes, const std::string& name,
+                   bool srgb = true);
+
 // The channel names of an EXR file ("R", "G", "B", "albedo.R", ...). Throws ImageError.
 std::vector<std::string> exr_channels(const std::string& path);
 // One layer of an EXR (its channels "layer.X" in the order given, up to three; missing

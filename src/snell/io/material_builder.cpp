@@ -30,6 +30,23 @@ double f0_of(double ior) { return (ior - 1) * (ior - 1) / ((ior + 1) * (ior + 1)
 
 const std::vector<std::string>& material_type_names() { return kMaterialTypes; }
 
+ChapterModel principled_chapter_model(ChapterModel c, const TexturePtr& base, double mt,
+                                      double tr, double a, double ior) {
+    Color b = base->average();
+    c.color = base;
+    c.diffuse = (1 - mt) * (1 - tr);
+    c.ambient = 1;
+    c.specular = a > 0.03 ? 1 : 0;
+    c.specular_color = b * mt + Color(f0_of(ior)) * (1 - mt);
+    c.shininess = phong_exponent(a * a);
+    if (a <= 0.03) c.reflect = b * mt + Color(f0_of(ior)) * (1 - mt);
+    c.transmit = b * ((1 - mt) * tr);
+    c.ior = ior;
+    c.fresnel = tr > 0;
+    c.opacity = 1 - (1 - mt) * tr;
+    return c;
+}
+
 void ObjectBuilder::build_materials() {
     for (const auto& [name, n] : material_nodes_) named_material(n.src, n.key, name);
 }
@@ -196,19 +213,8 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
             if (v < 0 || v > 1) p.fail(k, "expected a number in [0, 1]");
         }
         m = std::make_shared<PrincipledMaterial>(base, metallic, rough, trans, ior);
-        double mt = metallic.average(), tr = trans.average(), a = rough.average();
-        Color b = base->average();
-        c.color = base;
-        c.diffuse = (1 - mt) * (1 - tr);
-        c.ambient = 1;
-        c.specular = a > 0.03 ? 1 : 0;
-        c.specular_color = b * mt + Color(f0_of(ior)) * (1 - mt);
-        c.shininess = phong_exponent(a * a);
-        if (a <= 0.03) c.reflect = b * mt + Color(f0_of(ior)) * (1 - mt);
-        c.transmit = b * ((1 - mt) * tr);
-        c.ior = ior;
-        c.fresnel = tr > 0;
-        c.opacity = 1 - (1 - mt) * tr;
+        c = principled_chapter_model(c, base, metallic.average(), trans.average(),
+                                     rough.average(), ior);
     }
     if (type != "phong") {
         // Every type may emit; the chapter's model adds the mean as a local term.

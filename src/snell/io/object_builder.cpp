@@ -16,6 +16,7 @@
 #include "snell/geometry/torus.h"
 #include "snell/geometry/triangle_mesh.h"
 #include "snell/image/image_io.h"
+#include "snell/io/gltf_reader.h"
 #include "snell/io/mesh_io.h"
 #include "snell/scene/instance.h"
 #include "snell/util/memory_limit.h"
@@ -614,10 +615,25 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
                         mtl_materials(src, f, path.parent_path().string(), mtls, mat,
                                       &mesh);
                     }
+                } else if (ext == ".gltf" || ext == ".glb") {
+                    GltfAsset asset = read_gltf(path.string(), path.string());
+                    std::vector<uint32_t> faces = std::move(asset.mesh.face_material);
+                    mesh = std::move(asset.mesh);
+                    mesh.face_material.clear();
+                    for (const std::string& w : asset.warnings)
+                        scene_->warnings.push_back(
+                            src.file + ":" + std::to_string(f.Mark().line + 1) + ":" +
+                            std::to_string(f.Mark().column + 1) +
+                            ": warning: " + path.string() + ": " + w);
+                    if (!explicit_material) {
+                        // Faces keep their primitives' materials (one per slot).
+                        mesh.face_material = std::move(faces);
+                        gltf_materials(src, f, asset, &mesh);
+                    }
                 } else {
                     fail_at(src, f,
                             "mesh.file: unsupported mesh format '" + ext +
-                                "' (expected .obj or .ply)");
+                                "' (expected .obj, .ply, .gltf or .glb)");
                 }
             } catch (const MeshError& e) {
                 fail_at(

@@ -17,6 +17,13 @@ namespace snell {
 // Names of the material types, for messages and the command line.
 const std::vector<std::string>& material_type_names();
 
+// The chapter's reading of a principled material (for `whitted`), from `c` (the
+// defaults): base colour, mean metallic, transmission and roughness, and ior.
+ChapterModel principled_chapter_model(ChapterModel c, const TexturePtr& base, double mt,
+                                      double tr, double a, double ior);
+
+struct GltfAsset;
+
 class ObjectBuilder {
   public:
     explicit ObjectBuilder(Scene* scene) : scene_(scene) {}
@@ -68,6 +75,10 @@ class ObjectBuilder {
                       int depth);
     void build_mesh(Params& p, const Transform& xf, const Material* mat,
                     bool explicit_material);
+    // The materials of a glTF file's slots into mesh->materials (null where a primitive
+    // names none: the object's own material); its warnings into the scene's.
+    void gltf_materials(const Source& src, const YAML::Node& where,
+                        const GltfAsset& asset, MeshData* mesh);
     void mtl_materials(const Source& src, const YAML::Node& where, const std::string& dir,
                        const std::vector<MtlMaterial>& mtls, const Material* inherited,
                        MeshData* mesh);

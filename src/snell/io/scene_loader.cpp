@@ -16,6 +16,7 @@
 #include "snell/image/image_io.h"
 #include "snell/image/tonemap.h"
 #include "snell/integrators/integrator.h"
+#include "snell/io/gltf_scene.h"
 #include "snell/io/object_builder.h"
 #include "snell/io/params.h"
 #include "snell/lights/light_sampler.h"
@@ -257,6 +258,12 @@ class Loader {
                 {"sphere", "plane"});
             c.near_shape = shape == "plane" ? NearShape::kPlane : NearShape::kSphere;
             c.aperture = p.non_negative("aperture", c.aperture);
+            c.orthographic =
+                p.choice("projection", c.orthographic ? "orthographic" : "perspective",
+                         {"perspective", "orthographic"}) == "orthographic";
+            if (p.has("view_width")) c.view_width = p.positive("view_width");
+            if (c.orthographic && c.aperture > 0)
+                p.fail("aperture", "an orthographic camera has no lens (aperture 0)");
             if (p.has("focus_distance"))
                 c.focus_distance = p.positive("focus_distance"), have_focus = true;
             if (YAML::Node sh = p.get("shutter"); sh.IsDefined()) {
@@ -482,8 +489,19 @@ class Loader {
             double angle = q.positive("angle", 30);
             if (angle >= 180)
                 q.fail("angle", "expected a cone half-angle in (0, 180) degrees");
-            light = std::make_unique<SpotLight>(pos, d, angle,
-                                                q.non_negative("falloff", 5), e, att);
+            double inner = -1;
+            if (q.has("inner_angle")) {
+                if (q.has("falloff"))
+                    q.fail("falloff", "give either 'falloff' or 'inner_angle', not both");
+                inner = q.non_negative("inner_angle", 0);
+                if (inner > angle)
+                    q.fail("inner_angle",
+                           "expected an inner half-angle no larger than "
+                           "'angle'");
+            }
+            light = std::make_unique<SpotLight>(
+                pos, d, angle, inner >= 0 ? 0 : q.non_negative("falloff", 5), e, att,
+                inner);
         } else if (type == "area") {
             Point3 corner = q.point("corner");
             Vector3 u = q.vector("u"), v = q.vector("v");
@@ -539,7 +557,26 @@ std::unique_ptr<Scene> load(const std::string& text, const std::string& display_
 
 }  // namespace
 
-std::unique_ptr<Scene> load_scene_file(const std::string& path) {
+bool is_gltf_path(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    return ext == ".gltf" || ext == ".glb";
+}
+
+std::unique_ptr<Scene> load_scene_file(const std::string& path,
+                                       const LoadOptions& options) {
+    if (is_gltf_path(path)) {
+        GltfSceneText g =
+            gltf_scene(path, options.camera, fs::path(path).filename().string());
+        auto scene = load(g.yaml, path, fs::path(path).parent_path().string(), "");
+        scene->warnings.insert(scene->warnings.begin(), g.warnings.begin(),
+                               g.warnings.end());
+        return scene;
+    }
+    if (!options.camera.empty())
+        throw SceneError(path, 0, 0,
+                         "--camera chooses among a glTF file's cameras; this is a snell "
+                         "scene, whose camera is its 'camera:'");
     std::ifstream in(path);
     if (!in)
         throw SceneError(

@@ -10,8 +10,17 @@
 
 namespace snell {
 
-// The scene in `path`. Its name (for the default output) is the file's stem.
-std::unique_ptr<Scene> load_scene_file(const std::string& path);
+struct LoadOptions {
+    std::string camera;  // a glTF file's camera by name ("" : its first)
+};
+
+// Whether `path` names a glTF file (.gltf or .glb), which loads as a whole scene.
+bool is_gltf_path(const std::string& path);
+
+// The scene in `path`: snell YAML, or a glTF 2.0 file (io/gltf_scene.h). Its name (for
+// the default output) is the file's stem.
+std::unique_ptr<Scene> load_scene_file(const std::string& path,
+                                       const LoadOptions& options = {});
 
 // A scene given as text; `display_name` appears in messages, relative paths start at
 // `base_dir`.

@@ -296,6 +296,25 @@ TEST(SceneLoader, DeeplyNestedInputIsRejectedWithAMessage) {
     EXPECT_NE(e.find("nest deeper than 128 levels"), std::string::npos) << e;
 }
 
+TEST(SceneLoader, OrthographicCamerasAndSpotConesAreChecked) {
+    expect_error(
+        "version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0], "
+        "projection: orthographic, aperture: 0.1}\n",
+        2, 87, {"orthographic camera has no lens"});
+    expect_error(
+        "version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0], "
+        "projection: fisheye}\n",
+        2, 63, {"fisheye"});
+    expect_error(kHead +
+                     "lights: [{type: spot, position: [0, 1, 0], direction: [0, -1, 0], "
+                     "angle: 20, inner_angle: 30}]\n",
+                 3, 91, {"no larger than 'angle'"});
+    expect_error(kHead +
+                     "lights: [{type: spot, position: [0, 1, 0], direction: [0, -1, 0], "
+                     "falloff: 2, inner_angle: 10}]\n",
+                 3, 76, {"either 'falloff' or 'inner_angle'"});
+}
+
 TEST(SceneLoader, NotYetImplementedIntegratorsSaySo) {
     expect_error(kHead + "render: {integrator: bdpt}\n", 3, 22, {"not available yet"});
 }

@@ -190,24 +190,31 @@ void DirectionalLight::preprocess(const Bounds3& b) {
 // --- spot ---
 
 SpotLight::SpotLight(const Point3& p, const Vector3& direction, double angle_deg,
-                     double falloff, const Color& e, Attenuation a)
+                     double falloff, const Color& e, Attenuation a, double inner_deg)
     : Light(LightType::kDeltaPosition),
       p_(p),
       axis_(normalize(direction)),
       cos_angle_(std::cos(radians(angle_deg))),
       falloff_(falloff),
+      cos_inner_(inner_deg >= 0 ? std::cos(radians(inner_deg)) : 2),
       e_(e),
       att_(a) {}
 
 double SpotLight::profile(double c) const {
-    return c < cos_angle_ ? 0 : std::pow(c, falloff_);
+    if (c < cos_angle_) return 0;
+    if (cos_inner_ <= 1) {
+        if (c >= cos_inner_) return 1;
+        double t = (c - cos_angle_) / (cos_inner_ - cos_angle_);
+        return t * t * (3 - 2 * t);
+    }
+    return std::pow(c, falloff_);
 }
 
 bool SpotLight::sample(const Point3& p, int, double, double, LightSample* s) const {
     if (!toward(p, p_, e_, att_, s)) return false;
     double c = -dot(s->wi, axis_);
     if (c < cos_angle_) return false;
-    s->radiance *= std::pow(c, falloff_);
+    s->radiance *= profile(c);
     return true;
 }
 
@@ -222,6 +229,9 @@ std::optional<LightLiSample> SpotLight::sample_li(const LightSampleContext& ctx,
 }
 
 Color SpotLight::power() const {
+    // The smoothstep averages 1/2 over [cos_outer, cos_inner] (pbrt-v4's SpotLight).
+    if (cos_inner_ <= 1)
+        return e_ * (2 * kPi * ((1 - cos_inner_) + (cos_inner_ - cos_angle_) / 2));
     // 2 pi times the integral of cos^f over [cos_angle, 1].
     double c = std::max(0.0, cos_angle_);
     double integral = (1 - std::pow(c, falloff_ + 1)) / (falloff_ + 1);

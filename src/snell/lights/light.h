@@ -172,11 +172,12 @@ class DirectionalLight final : public Light {
 };
 
 // A point light restricted to a cone of half-angle `angle` about `direction`, with
-// Warn's falloff cos(phi)^falloff inside it.
+// Warn's falloff cos(phi)^falloff inside it, or, given an inner half-angle, pbrt-v4's
+// profile: full inside the inner cone, a smoothstep in cos(phi) down to 0 at the outer.
 class SpotLight final : public Light {
   public:
     SpotLight(const Point3& p, const Vector3& direction, double angle_deg, double falloff,
-              const Color& e, Attenuation a);
+              const Color& e, Attenuation a, double inner_deg = -1);
     int sample_count() const override { return 1; }
     bool sample(const Point3& p, int, double, double, LightSample* s) const override;
     std::optional<LightLiSample> sample_li(const LightSampleContext& ctx,
@@ -193,6 +194,7 @@ class SpotLight final : public Light {
     Point3 p_;
     Vector3 axis_;
     double cos_angle_, falloff_;
+    double cos_inner_ = 2;  // above 1: Warn's falloff instead
     Color e_;
     Attenuation att_;
 };

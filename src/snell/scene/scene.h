@@ -26,6 +26,9 @@ class Scene {
     CameraDesc camera_desc;
     std::vector<std::unique_ptr<Light>> lights;
     std::vector<std::shared_ptr<Material>> materials;  // keeps every material alive
+    // What the scene's files hold that snell reads but does not render (a glTF file's
+    // animations, say): `file:line:column: warning: ...`, for the command line to print.
+    std::vector<std::string> warnings;
     // Named participating media (`media:`), and the one around the camera (or none).
     std::vector<std::unique_ptr<Medium>> media;
     const Medium* camera_medium = nullptr;

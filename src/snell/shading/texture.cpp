@@ -1,5 +1,6 @@
 #include "snell/shading/texture.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace snell {
@@ -40,6 +41,63 @@ Color ImageTexture::lookup(double u, double v) const {
     int y0 = wrap(static_cast<long long>(fy), im.height), y1 = wrap(y0 + 1, im.height);
     return (im.at(x0, y0) * (1 - ax) + im.at(x1, y0) * ax) * (1 - ay) +
            (im.at(x0, y1) * (1 - ax) + im.at(x1, y1) * ax) * ay;
+}
+
+MappedImageTexture::MappedImageTexture(std::shared_ptr<const Image> image,
+                                       const std::array<double, 6>& st,
+                                       TextureWrap wrap_s, TextureWrap wrap_t)
+    : image_(std::move(image)), st_(st), wrap_s_(wrap_s), wrap_t_(wrap_t) {
+    Color sum;
+    for (const Color& c : image_->pixels) sum += c;
+    if (!image_->pixels.empty()) average_ = sum / double(image_->pixels.size());
+}
+
+Color MappedImageTexture::evaluate(const IsectPoint& isect) const {
+    double s = isect.uv.x, t = 1 - isect.uv.y;
+    return lookup(st_[0] * s + st_[1] * t + st_[2], st_[3] * s + st_[4] * t + st_[5]);
+}
+
+Color MappedImageTexture::lookup(double s, double t) const {
+    const Image& im = *image_;
+    if (im.pixels.empty() || !std::isfinite(s) || !std::isfinite(t)) return average_;
+    // Past 2^40 texels the coordinate has no fractional part left: the average is as
+    // good an answer and keeps the index arithmetic in range.
+    if (std::abs(s) > 1e12 || std::abs(t) > 1e12) return average_;
+    auto index = [](long long i, int n, TextureWrap w) {
+        switch (w) {
+            case TextureWrap::kClamp:
+                return static_cast<int>(std::clamp<long long>(i, 0, n - 1));
+            case TextureWrap::kMirror: {
+                long long m = ((i % (2LL * n)) + 2LL * n) % (2LL * n);
+                return static_cast<int>(m < n ? m : 2LL * n - 1 - m);
+            }
+            default:
+                return static_cast<int>(((i % n) + n) % n);
+        }
+    };
+    double x = s * im.width - 0.5, y = t * im.height - 0.5;
+    double fx = std::floor(x), fy = std::floor(y);
+    double ax = x - fx, ay = y - fy;
+    long long ix = static_cast<long long>(fx), iy = static_cast<long long>(fy);
+    int x0 = index(ix, im.width, wrap_s_), x1 = index(ix + 1, im.width, wrap_s_);
+    int y0 = index(iy, im.height, wrap_t_), y1 = index(iy + 1, im.height, wrap_t_);
+    return (im.at(x0, y0) * (1 - ax) + im.at(x1, y0) * ax) * (1 - ay) +
+           (im.at(x0, y1) * (1 - ax) + im.at(x1, y1) * ax) * ay;
+}
+
+VertexColorTexture::VertexColorTexture(
+    std::shared_ptr<const std::vector<std::array<Color, 3>>> c)
+    : corners_(std::move(c)) {
+    Color sum;
+    for (const auto& f : *corners_) sum += (f[0] + f[1] + f[2]) / 3.0;
+    if (!corners_->empty()) average_ = sum / double(corners_->size());
+}
+
+Color VertexColorTexture::evaluate(const IsectPoint& isect) const {
+    if (isect.prim >= corners_->size()) return average_;
+    const auto& f = (*corners_)[isect.prim];
+    return f[0] * isect.barycentric[0] + f[1] * isect.barycentric[1] +
+           f[2] * isect.barycentric[2];
 }
 
 }  // namespace snell

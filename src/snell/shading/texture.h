@@ -3,6 +3,7 @@
 // material may be a texture; a scalar parameter reads one channel (or the mean).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,6 +80,71 @@ class ImageTexture final : public Texture {
   private:
     std::shared_ptr<const Image> image_;
     Color average_;
+};
+
+// An image sampled as glTF samples it: (s, t) = (u, 1 - v), so that t = 0 is the image's
+// top row (a glTF mesh's v is stored flipped, which keeps dp/dv pointing up the image for
+// normal maps), then an affine map of (s, t) (KHR_texture_transform: s' = m[0] s + m[1] t
+// + m[2], t' = m[3] s + m[4] t + m[5]), bilinear, each axis repeating, clamped to the
+// edge texels or mirrored.
+enum class TextureWrap { kRepeat, kClamp, kMirror };
+class MappedImageTexture final : public Texture {
+  public:
+    MappedImageTexture(std::shared_ptr<const Image> image,
+                       const std::array<double, 6>& st, TextureWrap wrap_s,
+                       TextureWrap wrap_t);
+    Color evaluate(const IsectPoint& isect) const override;
+    Color average() const override { return average_; }
+    Color lookup(double s, double t) const;  // after the map, before wrapping
+
+  private:
+    std::shared_ptr<const Image> image_;
+    std::array<double, 6> st_;
+    TextureWrap wrap_s_, wrap_t_;
+    Color average_;
+};
+
+// a * b channel by channel (a glTF factor times its texture).
+class ProductTexture final : public Texture {
+  public:
+    ProductTexture(TexturePtr a, TexturePtr b) : a_(std::move(a)), b_(std::move(b)) {}
+    Color evaluate(const IsectPoint& isect) const override {
+        return a_->evaluate(isect) * b_->evaluate(isect);
+    }
+    // Exact when either is constant (the product's mean otherwise needs both at once).
+    Color average() const override { return a_->average() * b_->average(); }
+
+  private:
+    TexturePtr a_, b_;
+};
+
+// inner * scale + offset channel by channel (a glTF normal map's scale on x and y).
+class AffineTexture final : public Texture {
+  public:
+    AffineTexture(TexturePtr inner, const Color& scale, const Color& offset)
+        : inner_(std::move(inner)), scale_(scale), offset_(offset) {}
+    Color evaluate(const IsectPoint& isect) const override {
+        return inner_->evaluate(isect) * scale_ + offset_;
+    }
+    Color average() const override { return inner_->average() * scale_ + offset_; }
+
+  private:
+    TexturePtr inner_;
+    Color scale_, offset_;
+};
+
+// Per-vertex colours of a triangle mesh (glTF's COLOR_0): each face's three corner
+// colours, blended by the hit's barycentrics; faces are the mesh's primitives.
+class VertexColorTexture final : public Texture {
+  public:
+    explicit VertexColorTexture(
+        std::shared_ptr<const std::vector<std::array<Color, 3>>> c);
+    Color evaluate(const IsectPoint& isect) const override;
+    Color average() const override { return average_; }
+
+  private:
+    std::shared_ptr<const std::vector<std::array<Color, 3>>> corners_;
+    Color average_{1};
 };
 
 // A scalar parameter: one channel of a texture, or the mean of the three (channel -1).

@@ -1,0 +1,105 @@
+// glTF 2.0 materials as snell's `principled` material (the metallic-roughness model of
+// glTF's Appendix B), with the factors times their textures, vertex colours, the normal
+// map with its scale, emission and KHR_materials_transmission / _ior /
+// _emissive_strength.
+#include <cmath>
+#include <map>
+
+#include "snell/image/image_io.h"
+#include "snell/io/gltf_reader.h"
+#include "snell/io/object_builder.h"
+#include "snell/shading/texture.h"
+
+namespace snell {
+
+namespace {
+
+TextureWrap wrap_of(int gl) {
+    if (gl == 33071) return TextureWrap::kClamp;
+    if (gl == 33648) return TextureWrap::kMirror;
+    return TextureWrap::kRepeat;
+}
+
+// KHR_texture_transform as the affine map of (s, t): translate * rotate * scale.
+std::array<double, 6> st_map(const GltfTextureRef& t) {
+    double c = std::cos(t.rotation), s = std::sin(t.rotation);
+    return {c * t.scale[0], -s * t.scale[1], t.offset[0],
+            s * t.scale[0], c * t.scale[1],  t.offset[1]};
+}
+
+}  // namespace
+
+void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
+                                   const GltfAsset& asset, MeshData* mesh) {
+    std::map<std::pair<int, bool>, std::shared_ptr<const Image>> images;
+    auto image = [&](int i, bool srgb) {
+        auto& im = images[{i, srgb}];
+        if (!im) {
+            try {
+                im = std::make_shared<const Image>(
+                    decode_image(asset.images[i].bytes, asset.images[i].name, srgb));
+            } catch (const ImageError& e) {
+                fail_at(src, where, std::string("mesh.file: ") + e.what());
+            }
+        }
+        return im;
+    };
+    auto texture = [&](const GltfTextureRef& t, bool srgb) -> TexturePtr {
+        return std::make_shared<MappedImageTexture>(image(t.image, srgb), st_map(t),
+                                                    wrap_of(t.wrap_s), wrap_of(t.wrap_t));
+    };
+    auto colors =
+        std::make_shared<const std::vector<std::array<Color, 3>>>(asset.corner_colors);
+    for (const GltfAsset::Slot& slot : asset.slots) {
+        if (slot.material < 0) {
+            mesh->materials.push_back(nullptr);
+            continue;
+        }
+        const GltfMaterial& g = asset.materials[slot.material];
+        TexturePtr base = constant_texture(g.base_color);
+        if (g.base_color_texture)
+            base = std::make_shared<ProductTexture>(texture(g.base_color_texture, true),
+                                                    base);
+        if (slot.vertex_colors)
+            base = std::make_shared<ProductTexture>(
+                base, std::make_shared<VertexColorTexture>(colors));
+        FloatTexture metallic(g.metallic), rough(g.roughness), trans(g.transmission);
+        if (g.metallic_roughness_texture) {
+            TexturePtr mr = std::make_shared<ProductTexture>(
+                texture(g.metallic_roughness_texture, false),
+                constant_texture(Color(1, g.roughness, g.metallic)));
+            rough = FloatTexture(mr, 1);
+            metallic = FloatTexture(mr, 2);
+        }
+        if (g.transmission_texture && g.transmission > 0)
+            trans = FloatTexture(
+                std::make_shared<ProductTexture>(texture(g.transmission_texture, false),
+                                                 constant_texture(Color(g.transmission))),
+                0);
+        auto m =
+            std::make_shared<PrincipledMaterial>(base, metallic, rough, trans, g.ior);
+        m->chapter = principled_chapter_model(m->chapter, base, metallic.average(),
+                                              trans.average(), rough.average(), g.ior);
+        Color e = g.emissive * g.emissive_strength;
+        if (!e.is_black()) {
+            TexturePtr et = constant_texture(e);
+            if (g.emissive_texture)
+                et = std::make_shared<ProductTexture>(texture(g.emissive_texture, true),
+                                                      et);
+            m->emission = et;
+            m->chapter.emission = et->average();
+        }
+        m->two_sided = g.double_sided;
+        if (g.normal_texture) {
+            double k = g.normal_scale;
+            m->normal_map = std::make_shared<AffineTexture>(
+                texture(g.normal_texture, false), Color(k, k, 1),
+                Color(0.5 - 0.5 * k, 0.5 - 0.5 * k, 0));
+        }
+        m->name = g.name;
+        mesh->materials.push_back(m.get());
+        scene_->materials.push_back(m);
+    }
+}
+
+}  // namespace snell
