@@ -3,6 +3,9 @@
 #include <cmath>
 
 namespace snell {
+namespace {
+double sqr(double x) { return x * x; }
+}  // namespace
 
 CameraDesc camera_at(const CameraDesc& desc, double t) {
     CameraDesc d = desc;
@@ -58,6 +61,74 @@ Camera::Camera(const CameraDesc& desc, int width, int height) : desc_(desc) {
     dv_ = v_ * (2 * hv / height);
     focus_ = desc.focus_distance > 0 ? desc.focus_distance
                                      : distance(desc.look_at, desc.position);
+    width_ = width;
+    height_ = height;
+    window_area_ = (2 * wv) * (2 * hv);
+    if (desc.aperture > 0) lens_area_ = kPi * sqr(desc.aperture / 2);
+}
+
+std::string Camera::importance_problem() const {
+    if (desc_.orthographic) return "an orthographic camera";
+    return "";
+}
+
+double Camera::We(const Point3& origin, const Vector3& w, double* x, double* y) const {
+    double c = dot(w, n_);
+    if (!(c > 0)) return 0;
+    // The pinhole ray through the point of the focal plane this ray reaches.
+    Vector3 r = w;
+    if (desc_.aperture > 0) r = (origin + w * (focus_ / c)) - desc_.position;
+    double rc = dot(r, n_);
+    if (!(rc > 0)) return 0;
+    Point3 q = desc_.position + r / rc;  // on the view window at distance 1
+    double px = dot(q - p_ul_, u_) / length(du_), py = dot(p_ul_ - q, v_) / length(dv_);
+    if (!(px >= 0 && px < width_ && py >= 0 && py < height_)) return 0;
+    *x = px;
+    *y = py;
+    return 1 / (window_area_ * lens_area_ * sqr(sqr(c)));
+}
+
+void Camera::pdf_we(const Point3& origin, const Vector3& w, double* pdf_pos,
+                    double* pdf_dir) const {
+    double x, y;
+    *pdf_pos = *pdf_dir = 0;
+    if (We(origin, w, &x, &y) == 0) return;
+    double c = dot(w, n_);
+    *pdf_pos = 1 / lens_area_;
+    *pdf_dir = 1 / (window_area_ * c * c * c);
+}
+
+Point3 Camera::lens_point(const Ray& ray) const {
+    if (desc_.near <= 0 || desc_.orthographic) return ray.origin;
+    double t = desc_.near_shape == NearShape::kSphere
+                   ? desc_.near
+                   : desc_.near / dot(ray.direction, n_);
+    return ray.origin - ray.direction * t;
+}
+
+std::optional<CameraWiSample> Camera::sample_wi(const Point3& ref, Point2 u) const {
+    CameraWiSample s;
+    s.p_lens = desc_.position;
+    if (desc_.aperture > 0) {
+        double radius = desc_.aperture / 2 * std::sqrt(u.x), phi = 2 * kPi * u.y;
+        s.p_lens =
+            s.p_lens + u_ * (radius * std::cos(phi)) + v_ * (radius * std::sin(phi));
+    }
+    Vector3 d = s.p_lens - ref;
+    double dist = length(d);
+    if (!(dist > 0)) return std::nullopt;
+    s.wi = d / dist;
+    // Near clipping: the camera's rays start `near` from the lens (on a sphere or a
+    // plane), so nothing nearer is seen.
+    if (desc_.near > 0) {
+        double along = desc_.near_shape == NearShape::kSphere ? dist : -dot(d, n_);
+        if (along < desc_.near) return std::nullopt;
+    }
+    s.We = We(s.p_lens, -s.wi, &s.x, &s.y);
+    double c = absdot(n_, s.wi);
+    if (s.We == 0 || !(c > 0)) return std::nullopt;
+    s.pdf = dist * dist / (c * lens_area_);
+    return s;
 }
 
 Ray Camera::generate(double x, double y, double lu, double lv) const {

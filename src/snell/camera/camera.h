@@ -2,6 +2,7 @@
 // orthographic projection.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,16 @@ CameraDesc camera_at(const CameraDesc& desc, double t);
 // to the view direction, a field of view outside (0, 180).
 std::string camera_problem(const CameraDesc& desc);
 
+// A direction toward the camera sampled from a point in the scene (pbrt's
+// Camera::SampleWi), for paths traced from the lights.
+struct CameraWiSample {
+    double We = 0;   // importance of the ray from p_lens toward the point
+    Vector3 wi;      // unit, from the point toward p_lens
+    double pdf = 0;  // solid angle at the point
+    Point3 p_lens;   // the point on the lens (the centre of projection for a pinhole)
+    double x = 0, y = 0;  // image position in pixels from the upper-left corner
+};
+
 class Camera {
   public:
     Camera() = default;
@@ -61,6 +72,27 @@ class Camera {
         return desc_.shutter_open + u * (desc_.shutter_close - desc_.shutter_open);
     }
 
+    // --- importance (pbrt-v3's PerspectiveCamera::We, Pdf_We, Sample_Wi) ---
+    // The camera's rays as a measurement: a ray leaving the lens at origin along unit w
+    // carries importance We = 1 / (A_window * A_lens * cos^4 theta) when it passes
+    // through the image (A_window the view window's area at distance 1), else 0; *x, *y
+    // receive its image position. Only the pinhole and thin-lens perspective camera has
+    // it (not the orthographic camera: see importance_problem); sample_wi honours near
+    // clipping.
+    double We(const Point3& origin, const Vector3& w, double* x, double* y) const;
+    // The densities of generate() for that ray: of its origin over the lens area, of
+    // its direction in solid angle.
+    void pdf_we(const Point3& origin, const Vector3& w, double* pdf_pos,
+                double* pdf_dir) const;
+    // The point on the lens a ray generate() made left from (before near clipping moved
+    // its origin).
+    Point3 lens_point(const Ray& ray) const;
+    // A point on the lens seen from `ref`, with u choosing it on a thin lens.
+    std::optional<CameraWiSample> sample_wi(const Point3& ref, Point2 u) const;
+    // Why rays cannot be traced toward this camera ("" when they can).
+    std::string importance_problem() const;
+    const Point3& position() const { return desc_.position; }
+
     const Vector3& n() const { return n_; }
     const Vector3& u() const { return u_; }
     const Vector3& v() const { return v_; }
@@ -74,6 +106,8 @@ class Camera {
     Point3 p_ul_;        // upper-left corner of the view window (15.16, 15.17)
     Vector3 du_, dv_;    // pixel steps (15.18, 15.19)
     double focus_ = 1;
+    int width_ = 1, height_ = 1;
+    double window_area_ = 1, lens_area_ = 1;  // at distance 1; 1 for a pinhole
 };
 
 }  // namespace snell

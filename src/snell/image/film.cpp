@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 
 namespace snell {
 namespace {
@@ -64,8 +65,33 @@ void Film::add_sample(int x, int y, const Color& L, double w, const AovSample* a
     a.lum2 += to_fixed(std::min(l * l, kMaxSampleValue));
 }
 
+void Film::enable_splats() {
+    if (splats_.empty()) splats_.resize(sums_.size());
+}
+
+namespace {
+// Splats from many threads: one of these locks per stripe of pixels guards the adds
+// (integer sums, so the order they come in does not matter).
+std::mutex& splat_lock(size_t i) {
+    static std::mutex locks[1024];
+    return locks[(i * 0x9E3779B97F4A7C15ull) >> 54];
+}
+}  // namespace
+
+void Film::add_splat(int x, int y, const Color& L) {
+    size_t i = index(x, y);
+    Fixed f[3] = {to_fixed(L[0]), to_fixed(L[1]), to_fixed(L[2])};
+    std::lock_guard<std::mutex> hold(splat_lock(i));
+    for (int c = 0; c < 3; ++c) splats_[i].rgb[c] += f[c];
+}
+
 void Film::merge(const Film& o) {
     assert(o.width_ == width_ && o.height_ == height_ && o.aovs_ == aovs_);
+    if (!o.splats_.empty()) {
+        enable_splats();
+        for (size_t i = 0; i < splats_.size(); ++i)
+            for (int c = 0; c < 3; ++c) splats_[i].rgb[c] += o.splats_[i].rgb[c];
+    }
     for (size_t i = 0; i < sums_.size(); ++i) {
         for (int c = 0; c < 3; ++c) sums_[i].rgb[c] += o.sums_[i].rgb[c];
         sums_[i].weight += o.sums_[i].weight;
@@ -85,10 +111,18 @@ void Film::merge(const Film& o) {
 }
 
 Color Film::pixel(int x, int y) const {
-    const Sums& s = sums_[index(x, y)];
+    size_t i = index(x, y);
+    const Sums& s = sums_[i];
     double w = from_fixed(s.weight);
-    if (w == 0) return Color(0);
-    return {from_fixed(s.rgb[0]) / w, from_fixed(s.rgb[1]) / w, from_fixed(s.rgb[2]) / w};
+    Color c(0);
+    if (w != 0)
+        c = {from_fixed(s.rgb[0]) / w, from_fixed(s.rgb[1]) / w,
+             from_fixed(s.rgb[2]) / w};
+    if (!splats_.empty() && count_[i] > 0) {
+        double k = 1.0 / count_[i];
+        for (int ch = 0; ch < 3; ++ch) c[ch] += from_fixed(splats_[i].rgb[ch]) * k;
+    }
+    return c;
 }
 
 uint64_t Film::total_samples() const {
@@ -146,6 +180,10 @@ bool Film::operator==(const Film& o) const {
         if (sums_[i].weight != o.sums_[i].weight || count_[i] != o.count_[i])
             return false;
     }
+    if (splats_.size() != o.splats_.size()) return false;
+    for (size_t i = 0; i < splats_.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            if (splats_[i].rgb[c] != o.splats_[i].rgb[c]) return false;
     for (size_t i = 0; i < aov_sums_.size(); ++i) {
         const AovSums &a = aov_sums_[i], &b = o.aov_sums_[i];
         for (int c = 0; c < 3; ++c)
@@ -162,6 +200,7 @@ void Film::append_sums(std::string* out) const {
     put(sums_);
     put(count_);
     put(aov_sums_);
+    put(splats_);
 }
 
 uint64_t Film::sums_bytes(int width, int height, uint32_t aovs) {
@@ -169,8 +208,17 @@ uint64_t Film::sums_bytes(int width, int height, uint32_t aovs) {
            (sizeof(Sums) + sizeof(uint32_t) + (aovs ? sizeof(AovSums) : 0));
 }
 
+uint64_t Film::splat_bytes(int width, int height) {
+    return uint64_t(width) * uint64_t(height) * sizeof(SplatSums);
+}
+
 bool Film::read_sums(const unsigned char* data, size_t size) {
-    if (size != sums_bytes(width_, height_, aovs_)) return false;
+    uint64_t plain = sums_bytes(width_, height_, aovs_);
+    uint64_t splats = splat_bytes(width_, height_);
+    if (size == plain + splats && splats > 0)
+        enable_splats();
+    else if (size != plain)
+        return false;
     auto get = [&](auto& v) {
         size_t n = v.size() * sizeof(v[0]);
         if (n == 0) return;  // no AOVs: an empty vector's data() may be null
@@ -180,6 +228,7 @@ bool Film::read_sums(const unsigned char* data, size_t size) {
     get(sums_);
     get(count_);
     get(aov_sums_);
+    get(splats_);
     return true;
 }
 

@@ -52,6 +52,15 @@ class Film {
     // Adds every sum of `other` (same size and AOVs): exact, in any order.
     void merge(const Film& other);
 
+    // Splats: radiance that paths traced from the lights add to whatever pixel they
+    // reach (pbrt's AddSplat), kept as fixed-point sums like the samples', so that they
+    // too add up exactly in any order. enable_splats() before rendering (not
+    // thread-safe); add_splat() may be called from any thread at once. A pixel shows its
+    // samples' estimate plus its splat sum over its sample count.
+    void enable_splats();
+    bool has_splats() const { return !splats_.empty(); }
+    void add_splat(int x, int y, const Color& L);
+
     // The pixel's estimate: weighted sum over weight sum (0 where no weight).
     Color pixel(int x, int y) const;
     uint32_t sample_count(int x, int y) const { return count_[index(x, y)]; }
@@ -64,10 +73,17 @@ class Film {
     bool operator==(const Film& other) const;
     // Every sum and count as raw bytes, and back into a film of the same size and AOVs
     // (checkpoints, render/checkpoint.h); read_sums is false if the size is not that.
+    // The splat sums follow when there are any (read_sums then enables them).
     void append_sums(std::string* out) const;
     bool read_sums(const unsigned char* data, size_t size);
-    // The bytes append_sums appends for a film of this size and AOVs.
+    // The bytes append_sums appends for a film of this size and AOVs, without splats;
+    // splat_bytes() more with them; stored_bytes() for this film.
     static uint64_t sums_bytes(int width, int height, uint32_t aovs);
+    static uint64_t splat_bytes(int width, int height);
+    uint64_t stored_bytes() const {
+        return sums_bytes(width_, height_, aovs_) +
+               (has_splats() ? splat_bytes(width_, height_) : 0);
+    }
     // The sums of the pixels [x0, x1) x [y0, y1) as bytes, and those bytes added to the
     // same pixels of a film of the same AOVs (exact; false if the size is wrong): how
     // processes send each other tiles (render/distributed.h).
@@ -96,6 +112,10 @@ class Film {
     Array<Sums> sums_;
     Array<uint32_t> count_;
     Array<AovSums> aov_sums_;
+    struct SplatSums {
+        Fixed rgb[3] = {0, 0, 0};
+    };
+    Array<SplatSums> splats_;  // empty unless enabled
 };
 
 }  // namespace snell

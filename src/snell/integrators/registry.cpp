@@ -1,5 +1,6 @@
 // The table of integrators (one line each): the loader, the command line and the
 // renderer read names, defaults and constructors from here.
+#include "snell/integrators/bdpt.h"
 #include "snell/integrators/distributed.h"
 #include "snell/integrators/integrator.h"
 #include "snell/integrators/path.h"
@@ -24,7 +25,8 @@ const IntegratorInfo kIntegrators[] = {
      "sobol", true, create<PathIntegrator>},
     {"volpath", "path tracing through participating media (homogeneous, spectral MIS)",
      true, "sobol", true, create<VolPathIntegrator>},
-    {"bdpt", "bidirectional path tracing (not built yet)", true, "sobol", false, nullptr},
+    {"bdpt", "bidirectional path tracing with MIS (caustics from small lights)", true,
+     "sobol", true, create<BdptIntegrator>},
     {"sppm", "stochastic progressive photon mapping (not built yet)", true, "sobol",
      false, nullptr},
 };

@@ -316,7 +316,7 @@ TEST(SceneLoader, OrthographicCamerasAndSpotConesAreChecked) {
 }
 
 TEST(SceneLoader, NotYetImplementedIntegratorsSaySo) {
-    expect_error(kHead + "render: {integrator: bdpt}\n", 3, 22, {"not available yet"});
+    expect_error(kHead + "render: {integrator: sppm}\n", 3, 22, {"not available yet"});
 }
 
 TEST(SceneLoader, PhysicallyBasedKeysAreChecked) {

@@ -4,6 +4,7 @@
 
 #include "snell/geometry/shape.h"
 #include "snell/image/image.h"
+#include "snell/math/frame.h"
 #include "snell/sampling/warp.h"
 #include "snell/shading/material.h"
 
@@ -183,8 +184,10 @@ std::optional<LightLiSample> DirectionalLight::sample_li(const LightSampleContex
 }
 
 void DirectionalLight::preprocess(const Bounds3& b) {
-    if (!b.empty() && b.is_finite())
+    if (!b.empty() && b.is_finite()) {
         scene_radius_ = std::max(1e-9, length(b.diagonal()) / 2);
+        center_ = b.centroid();
+    }
 }
 
 // --- spot ---
@@ -361,7 +364,10 @@ std::optional<LightLiSample> ShapeLight::sample_li(const LightSampleContext& ctx
     Vector3 wi = d / dist;
     Color L = material_->emitted(s->isect, -wi);
     if (L.is_black()) return std::nullopt;
-    return LightLiSample{L, wi, s->pdf, s->isect.point, dist};
+    LightLiSample out{L, wi, s->pdf, s->isect.point, dist};
+    out.n_light = s->isect.normal;
+    out.ng_light = s->isect.geometric_normal;
+    return out;
 }
 
 double ShapeLight::pdf_li(const LightSampleContext& ctx, const Vector3& wi,
@@ -534,6 +540,147 @@ void EnvironmentLight::preprocess(const Bounds3& b) {
         center_ = b.centroid();
         radius_ = std::max(1e-9, length(b.diagonal()) / 2);
     }
+}
+
+// --- rays leaving lights (paths traced from the lights) ---
+
+namespace {
+
+// A point on the disk of radius r through `center` perpendicular to d, and the ray from
+// it along d started r behind the disk (directional and environment light).
+Ray ray_from_disk(const Point3& center, double r, const Vector3& d, Point2 u) {
+    Frame f = Frame::from_z(d);
+    Point2 c = sample_disk_concentric(u);
+    Point3 p = center + (f.x * c.x + f.y * c.y) * r;
+    return Ray(p - d * r, d);
+}
+
+}  // namespace
+
+std::optional<LightLeSample> PointLight::sample_le(Point2 u1, Point2, double time) const {
+    LightLeSample s;
+    s.ray = Ray(p_, sample_uniform_sphere(u1));
+    s.ray.time = time;
+    s.L = e_;
+    s.pdf_pos = 1;
+    s.pdf_dir = kInv4Pi;
+    return s;
+}
+
+void PointLight::pdf_le(const Point3&, const Vector3&, const IsectPoint*, double* pdf_pos,
+                        double* pdf_dir) const {
+    *pdf_pos = 0;
+    *pdf_dir = kInv4Pi;
+}
+
+std::optional<LightLeSample> SpotLight::sample_le(Point2 u1, Point2, double time) const {
+    Frame f = Frame::from_z(axis_);
+    Vector3 w = f.from_local(sample_uniform_cone(u1, cos_angle_));
+    LightLeSample s;
+    s.ray = Ray(p_, w);
+    s.ray.time = time;
+    s.L = e_ * profile(dot(w, axis_));
+    s.pdf_pos = 1;
+    s.pdf_dir = uniform_cone_pdf(cos_angle_);
+    if (s.L.is_black()) return std::nullopt;
+    return s;
+}
+
+void SpotLight::pdf_le(const Point3&, const Vector3& w, const IsectPoint*,
+                       double* pdf_pos, double* pdf_dir) const {
+    *pdf_pos = 0;
+    *pdf_dir = dot(w, axis_) >= cos_angle_ ? uniform_cone_pdf(cos_angle_) : 0;
+}
+
+std::optional<LightLeSample> DirectionalLight::sample_le(Point2 u1, Point2,
+                                                         double time) const {
+    LightLeSample s;
+    s.ray = ray_from_disk(center_, scene_radius_, -to_light_, u1);
+    s.ray.time = time;
+    s.L = e_;
+    s.pdf_pos = 1 / (kPi * scene_radius_ * scene_radius_);
+    s.pdf_dir = 1;
+    return s;
+}
+
+void DirectionalLight::pdf_le(const Point3&, const Vector3&, const IsectPoint*,
+                              double* pdf_pos, double* pdf_dir) const {
+    *pdf_pos = 1 / (kPi * scene_radius_ * scene_radius_);
+    *pdf_dir = 0;
+}
+
+std::optional<LightLeSample> ShapeLight::sample_le(Point2 u1, Point2 u2,
+                                                   double time) const {
+    auto a = shape_->sample_area(prim_, u1);
+    if (!a || !(a->pdf > 0)) return std::nullopt;
+    double scale = xf_ ? area_scale(*xf_, a->isect.geometric_normal) : 1;
+    to_world(&a->isect);
+    const IsectPoint& p = a->isect;
+    // Cosine-weighted about the emitting (shading) normal; both sides when two-sided.
+    Vector3 n(p.normal);
+    double side_pdf = 1;
+    if (material_->two_sided) {
+        side_pdf = 0.5;
+        if (u2.x < 0.5) {
+            u2.x *= 2;
+        } else {
+            u2.x = (u2.x - 0.5) * 2;
+            n = -n;
+        }
+        u2.x = std::min(u2.x, 0x1.fffffffffffffp-1);
+    }
+    Vector3 local = sample_cosine_hemisphere(u2);
+    Vector3 w = Frame::from_z(n).from_local(local);
+    LightLeSample s;
+    s.L = material_->emitted(p, w);
+    if (s.L.is_black() || !(local.z > 0)) return std::nullopt;
+    // Off the surface to the side the ray leaves, as the integrators spawn rays.
+    Normal3 side = face_forward(p.geometric_normal, w);
+    s.ray = Ray(p.point + Vector3(side) * p.error, w);
+    s.ray.origin_shape = p.shape;
+    s.ray.origin_prim = p.prim;
+    s.ray.time = time;
+    s.pdf_pos = a->pdf / scale;
+    s.pdf_dir = cosine_hemisphere_pdf(local.z) * side_pdf;
+    s.n = p.normal;
+    s.ng = p.geometric_normal;
+    return s;
+}
+
+void ShapeLight::pdf_le(const Point3&, const Vector3& w, const IsectPoint* on_light,
+                        double* pdf_pos, double* pdf_dir) const {
+    *pdf_pos = *pdf_dir = 0;
+    if (!on_light) return;
+    IsectPoint local = to_shape_frame(*on_light);
+    double scale = xf_ ? area_scale(*xf_, local.geometric_normal) : 1;
+    *pdf_pos = shape_->pdf_area(prim_, local) / scale;
+    double c = dot(w, on_light->normal);
+    if (material_->two_sided)
+        *pdf_dir = std::abs(c) * kInvPi * 0.5;
+    else
+        *pdf_dir = std::max(0.0, c) * kInvPi;
+}
+
+std::optional<LightLeSample> EnvironmentLight::sample_le(Point2 u1, Point2 u2,
+                                                         double time) const {
+    // The direction toward the light as sample_li draws it, then a ray from the disk
+    // across the scene's bounding sphere travelling the other way.
+    LightSampleContext ctx{center_, Normal3(0, 0, 0)};
+    auto li = sample_li(ctx, u1);
+    if (!li || !(li->pdf > 0)) return std::nullopt;
+    LightLeSample s;
+    s.ray = ray_from_disk(center_, radius_, -li->wi, u2);
+    s.ray.time = time;
+    s.L = li->L;
+    s.pdf_pos = 1 / (kPi * radius_ * radius_);
+    s.pdf_dir = li->pdf;
+    return s;
+}
+
+void EnvironmentLight::pdf_le(const Point3&, const Vector3& w, const IsectPoint*,
+                              double* pdf_pos, double* pdf_dir) const {
+    *pdf_pos = 1 / (kPi * radius_ * radius_);
+    *pdf_dir = pdf_li(LightSampleContext{center_, Normal3(0, 0, 0)}, -w, nullptr);
 }
 
 }  // namespace snell

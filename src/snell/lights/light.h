@@ -54,6 +54,19 @@ struct LightLiSample {
     double pdf = 0;   // solid angle; 1 for delta lights
     Point3 p_light;   // the point on the light (far away for infinite lights)
     double distance;  // to p_light; infinite for directional and environment lights
+    // Area lights: the point's shading (emitting) and geometric normals; zero otherwise.
+    Normal3 n_light{0, 0, 0}, ng_light{0, 0, 0};
+};
+
+// A ray leaving a light (pbrt's Light::SampleLe), for paths traced from the lights: the
+// radiance it carries, the density of its origin (area, or over a disk across the
+// scene for directional and environment light) and of its direction (solid angle; 1 for
+// a delta direction).
+struct LightLeSample {
+    Ray ray;
+    Color L;
+    double pdf_pos = 0, pdf_dir = 0;
+    Normal3 n{0, 0, 0}, ng{0, 0, 0};  // area lights: the emitting and geometric normals
 };
 
 // What a light BVH knows of a light (pbrt-v4's LightBounds): where it is, the cone of
@@ -114,6 +127,18 @@ class Light {
     virtual Color Le(const Ray&) const { return {}; }
     // Emitted power (for choosing lights in proportion to it).
     virtual Color power() const = 0;
+    // A ray leaving the light from (u1, u2); nothing where the light emits no ray there.
+    virtual std::optional<LightLeSample> sample_le(Point2 /*u1*/, Point2 /*u2*/,
+                                                   double /*time*/) const {
+        return std::nullopt;
+    }
+    // The densities sample_le has for a ray leaving `origin` along unit `w` (for an area
+    // light `on_light` is that point of its surface; null for the others).
+    virtual void pdf_le(const Point3& /*origin*/, const Vector3& /*w*/,
+                        const IsectPoint* /*on_light*/, double* pdf_pos,
+                        double* pdf_dir) const {
+        *pdf_pos = *pdf_dir = 0;
+    }
     // For the light BVH; nothing for infinite lights.
     virtual std::optional<LightBounds> bounds() const { return std::nullopt; }
     // Called once the scene is known (infinite lights need its extent).
@@ -141,6 +166,10 @@ class PointLight final : public Light {
         return 0;
     }
     Color power() const override { return e_ * (4 * kPi); }
+    std::optional<LightLeSample> sample_le(Point2 u1, Point2 u2,
+                                           double time) const override;
+    void pdf_le(const Point3& origin, const Vector3& w, const IsectPoint* on_light,
+                double* pdf_pos, double* pdf_dir) const override;
     std::optional<LightBounds> bounds() const override;
 
   private:
@@ -163,12 +192,21 @@ class DirectionalLight final : public Light {
         return 0;
     }
     Color power() const override { return e_ * (kPi * scene_radius_ * scene_radius_); }
+    std::optional<LightLeSample> sample_le(Point2 u1, Point2 u2,
+                                           double time) const override;
+    void pdf_le(const Point3& origin, const Vector3& w, const IsectPoint* on_light,
+                double* pdf_pos, double* pdf_dir) const override;
     void preprocess(const Bounds3& b) override;
+
+    // The disk light paths start on: across the scene's bounding sphere.
+    const Point3& center() const { return center_; }
+    double radius() const { return scene_radius_; }
 
   private:
     Vector3 to_light_;
     Color e_;
     double scene_radius_ = 1;
+    Point3 center_;
 };
 
 // A point light restricted to a cone of half-angle `angle` about `direction`, with
@@ -187,6 +225,10 @@ class SpotLight final : public Light {
         return 0;
     }
     Color power() const override;
+    std::optional<LightLeSample> sample_le(Point2 u1, Point2 u2,
+                                           double time) const override;
+    void pdf_le(const Point3& origin, const Vector3& w, const IsectPoint* on_light,
+                double* pdf_pos, double* pdf_dir) const override;
     std::optional<LightBounds> bounds() const override;
 
   private:
@@ -250,6 +292,10 @@ class ShapeLight final : public Light {
                   const IsectPoint* on_light) const override;
     Color L(const IsectPoint& on_light, const Vector3& w) const override;
     Color power() const override;
+    std::optional<LightLeSample> sample_le(Point2 u1, Point2 u2,
+                                           double time) const override;
+    void pdf_le(const Point3& origin, const Vector3& w, const IsectPoint* on_light,
+                double* pdf_pos, double* pdf_dir) const override;
     std::optional<LightBounds> bounds() const override;
 
   private:
@@ -282,9 +328,16 @@ class EnvironmentLight final : public Light {
                   const IsectPoint* on_light) const override;
     Color Le(const Ray& ray) const override;
     Color power() const override;
+    std::optional<LightLeSample> sample_le(Point2 u1, Point2 u2,
+                                           double time) const override;
+    void pdf_le(const Point3& origin, const Vector3& w, const IsectPoint* on_light,
+                double* pdf_pos, double* pdf_dir) const override;
     void preprocess(const Bounds3& b) override;
     // The radiance that arrives travelling along -dir, i.e. Le of a ray of direction dir.
     Color radiance(const Vector3& dir) const;
+    // The sphere around the scene that light paths from the environment start on.
+    const Point3& center() const { return center_; }
+    double radius() const { return radius_; }
 
   private:
     Vector3 to_local(const Vector3& w) const;

@@ -103,7 +103,7 @@ void write_checkpoint(const std::string& path, const CheckpointState& state,
     put(out, static_cast<int32_t>(film.width()));
     put(out, static_cast<int32_t>(film.height()));
     put(out, film.aovs());
-    put(out, Film::sums_bytes(film.width(), film.height(), film.aovs()));
+    put(out, film.stored_bytes());
     film.append_sums(&out);
     put(out, fnv1a(out.data(), out.size()));
 
@@ -170,7 +170,9 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (width < 1 || height < 1 || int64_t(width) * height > kMaxPixels || aovs > 15 ||
         flags > 1 || s.next_sample > s.end_sample || s.end_sample > (uint64_t(1) << 22) ||
         s.sampler_samples < 1 || s.sampler_samples > (uint64_t(1) << 22) ||
-        bytes != Film::sums_bytes(width, height, aovs))
+        (bytes != Film::sums_bytes(width, height, aovs) &&
+         bytes !=
+             Film::sums_bytes(width, height, aovs) + Film::splat_bytes(width, height)))
         in.fail("the file is damaged");
     const size_t header = in.at;
     if (uint64_t(file_size) != header + bytes + 8)
