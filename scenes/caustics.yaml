@@ -2,8 +2,9 @@
 # focuses a small lamp's light into a bright spot, and a polished metal ring (a CSG
 # cylinder minus a cylinder) throws its cardioid. Unidirectional path tracing finds this
 # light only by chance (a path must hit the tiny lamp after the glass or the ring);
-# bidirectional path tracing traces it from the lamp.
+# bidirectional path tracing and photon mapping trace it from the lamp.
 #   snell render scenes/caustics.yaml                      # bdpt, 64 samples
+#   snell render scenes/caustics.yaml --integrator sppm    # photon mapping: smoother
 #   snell render scenes/caustics.yaml --integrator path    # the same light, far noisier
 version: 1
 image: {width: 640, height: 400}

@@ -68,7 +68,7 @@ TEST(Integrators, TheTableNamesEachOnceAndBuildsTheAvailable) {
         EXPECT_NE(make_sampler(i.sampler, 4, 0, 8), nullptr) << i.name;
     }
     EXPECT_EQ(find_integrator("nonesuch"), nullptr);
-    EXPECT_EQ(integrator_list(), "whitted, distributed, path, volpath, bdpt");
+    EXPECT_EQ(integrator_list(), "whitted, distributed, path, volpath, bdpt, sppm");
 }
 
 // A plane under a square grid of n x n small emitting spheres `spacing` apart, five

@@ -4,6 +4,7 @@
 #include "snell/integrators/distributed.h"
 #include "snell/integrators/integrator.h"
 #include "snell/integrators/path.h"
+#include "snell/integrators/sppm.h"
 #include "snell/integrators/volpath.h"
 #include "snell/integrators/whitted.h"
 
@@ -27,8 +28,8 @@ const IntegratorInfo kIntegrators[] = {
      true, "sobol", true, create<VolPathIntegrator>},
     {"bdpt", "bidirectional path tracing with MIS (caustics from small lights)", true,
      "sobol", true, create<BdptIntegrator>},
-    {"sppm", "stochastic progressive photon mapping (not built yet)", true, "sobol",
-     false, nullptr},
+    {"sppm", "stochastic progressive photon mapping (caustics seen through glass)", true,
+     "sobol", true, create<SppmIntegrator>},
 };
 
 }  // namespace

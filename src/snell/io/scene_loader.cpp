@@ -207,6 +207,8 @@ class Loader {
             o.light_sampler =
                 p.choice("light_sampler", o.light_sampler, names(light_sampler_names()));
             o.rr_depth = static_cast<int>(p.integer("rr_depth", o.rr_depth, 1, 1000000));
+            o.photons = p.integer("photons", o.photons, 1, int64_t(1) << 32);
+            if (p.has("photon_radius")) o.photon_radius = p.positive("photon_radius");
             o.strategy = p.choice("strategy", o.strategy, {"mis", "light", "bsdf"});
             if (YAML::Node aa = p.get("antialias"); aa.IsDefined()) {
                 Params q(src, aa, "render.antialias");

@@ -315,8 +315,10 @@ TEST(SceneLoader, OrthographicCamerasAndSpotConesAreChecked) {
                  3, 76, {"either 'falloff' or 'inner_angle'"});
 }
 
-TEST(SceneLoader, NotYetImplementedIntegratorsSaySo) {
-    expect_error(kHead + "render: {integrator: sppm}\n", 3, 22, {"not available yet"});
+TEST(SceneLoader, PhotonMappingKeysAreChecked) {
+    expect_error(kHead + "render: {integrator: sppm, photons: 0}\n", 3, 37, {"photons"});
+    expect_error(kHead + "render: {integrator: sppm, photon_radius: -1}\n", 3, 43,
+                 {"photon_radius"});
 }
 
 TEST(SceneLoader, PhysicallyBasedKeysAreChecked) {

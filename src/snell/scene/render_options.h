@@ -29,6 +29,10 @@ struct RenderOptions {
     double clamp = 0;          // > 0: a sample's largest channel is scaled down to this
     std::string light_sampler = "bvh";
     int rr_depth = 3;  // Russian roulette from this depth on (camera hit = 0)
+    // sppm: photons per iteration (0: one per pixel) and the initial gather radius in
+    // scene units (0: 1/200 of the scene's bounding-box diagonal).
+    int64_t photons = 0;
+    double photon_radius = 0;
     // How direct light is estimated: "mis" (both and multiple importance sampling),
     // "light" (light samples only), "bsdf" (BSDF samples only, delta lights excepted):
     // the three estimators of Veach's thesis, for teaching and for tests.

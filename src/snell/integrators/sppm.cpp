@@ -1,0 +1,381 @@
+#include "snell/integrators/sppm.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include "snell/lights/light.h"
+#include "snell/math/random.h"
+#include "snell/scene/input_error.h"
+#include "snell/util/fork_join.h"
+#include "snell/util/memory_limit.h"
+
+namespace snell {
+namespace {
+
+constexpr double kAlpha = 2.0 / 3.0;  // the share of new photons a pixel keeps
+constexpr double kFixed = 0x1p64, kInvFixed = 0x1p-64;
+
+// Flux sums in fixed point (64 fraction bits in a 128-bit integer): exact, so the order
+// photons arrive in from the threads does not matter.
+__int128 to_fixed(double v) {
+    double x = v * kFixed;
+    double hi = std::floor(x * 0x1p-64);
+    double lo = x - hi * 0x1p64;
+    return static_cast<__int128>(static_cast<int64_t>(hi)) * (__int128(1) << 64) +
+           static_cast<__int128>(static_cast<uint64_t>(lo));
+}
+double from_fixed(__int128 f) {
+    int64_t hi = static_cast<int64_t>(f >> 64);
+    uint64_t lo = static_cast<uint64_t>(f);
+    return (static_cast<double>(hi) * 0x1p64 + static_cast<double>(lo)) * kInvFixed;
+}
+
+// A pixel's state between iterations (pbrt-v3's SPPMPixel).
+struct PixelState {
+    double radius = 0;
+    Color ld;   // emission and direct light the camera paths gathered, summed
+    Color tau;  // the flux estimate's numerator, rescaled as the radius shrinks
+    double n = 0;
+    // This iteration's visible point: where the camera path met a non-specular surface.
+    bool valid = false;
+    IsectPoint isect;
+    MaterialContext ctx;
+    Vector3 wo;
+    Color beta;
+    // This iteration's photons within the radius: their flux and their number.
+    __int128 phi[3] = {0, 0, 0};
+    uint64_t m = 0;
+};
+
+std::mutex& pixel_lock(size_t i) {
+    static std::mutex locks[1024];
+    return locks[(i * 0x9E3779B97F4A7C15ull) >> 54];
+}
+
+// The grid cell of a point.
+struct Grid {
+    Point3 lo;
+    double cell = 1;
+    int res[3] = {1, 1, 1};
+    std::vector<std::vector<uint32_t>> buckets;
+    size_t hash(int x, int y, int z) const {
+        uint64_t h = uint64_t(uint32_t(x)) * 73856093u ^
+                     uint64_t(uint32_t(y)) * 19349663u ^
+                     uint64_t(uint32_t(z)) * 83492791u;
+        return size_t(h % buckets.size());
+    }
+    void cell_of(const Point3& p, int c[3]) const {
+        for (int k = 0; k < 3; ++k)
+            c[k] = std::clamp(int(std::floor((p[k] - lo[k]) / cell)), 0, res[k] - 1);
+    }
+};
+
+}  // namespace
+
+SppmIntegrator::SppmIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
+                               std::unique_ptr<Filter> filter)
+    : TransportIntegrator(scene, std::move(sampler), std::move(filter)),
+      lights_(make_light_sampler("power", scene.transport_lights())) {
+    const RenderOptions& o = scene.options;
+    photons_ =
+        o.photons > 0 ? uint64_t(o.photons) : uint64_t(o.width) * uint64_t(o.height);
+    radius0_ = o.photon_radius;
+    if (!(radius0_ > 0)) {
+        Bounds3 b = scene.bounds();
+        double diag = b.empty() || !b.is_finite() ? 1 : length(b.diagonal());
+        radius0_ = std::max(diag, 1e-6) / 200;
+    }
+}
+
+void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
+                            std::atomic<uint64_t>* done,
+                            std::vector<ThreadStats>* stats) {
+    if (queue_)
+        throw InputError(
+            "snell: error: the sppm integrator's photons reach every pixel, so its tiles "
+            "cannot be shared between processes yet; render it on one machine");
+    if (first != 0) throw InputError("snell: error: " + unsplittable_reason());
+    const Camera& camera = scene_.camera();
+    const int width = film->width(), height = film->height();
+    const size_t pixels = size_t(width) * size_t(height);
+    check_memory(uint64_t(pixels) * sizeof(PixelState), "the sppm integrator's pixels");
+    std::vector<PixelState> px(pixels);
+    for (PixelState& p : px) p.radius = radius0_;
+    const bool lens = camera.has_lens(), moving = camera.has_shutter();
+    const bool aovs = film->aovs() != 0;
+    std::vector<AovSample> aov(aovs ? pixels : 0);
+    tbb::enumerable_thread_specific<ThreadStats> thread_stats;
+    tbb::enumerable_thread_specific<std::unique_ptr<Sampler>> samplers(
+        [this] { return sampler_->clone(); });
+    const int max_depth = opt_.max_depth;
+
+    for (uint64_t iter = 0; iter < end; ++iter) {
+        // 1. Camera paths to the visible points.
+        {
+            ForkJoin fj;
+            tbb::parallel_for(size_t(0), size_t(height), [&](size_t y) {
+                ForkJoin::Task task;
+                Sampler& sampler = *samplers.local();
+                RayCounts& counts = thread_stats.local().rays;
+                for (int x = 0; x < width; ++x) {
+                    PixelState& p = px[y * width + x];
+                    p.valid = false;
+                    sampler.start_pixel_sample({x, int(y)}, iter);
+                    FilterSample fs = filter_->sample(sampler.get_pixel_2d());
+                    Point2 lu{0.5, 0.5};
+                    if (lens) lu = sampler.get_2d();
+                    double t = moving ? sampler.get_1d() : 0;
+                    Ray ray = camera.generate(x + fs.p.x, y + fs.p.y, lu.x, lu.y);
+                    ray.time = camera.time(t);
+                    ++counts.primary;
+                    Color beta(1), ld;
+                    bool specular = true;
+                    MediumStack media;
+                    Vertex v;
+                    for (int depth = 0; depth <= max_depth; ++depth) {
+                        ShapeHit hit;
+                        bool found = scene_.intersect(ray, 0, kInfinity, &hit);
+                        const Color& sigma = media.absorption();
+                        if (!sigma.is_black())
+                            beta *= beer_lambert(sigma, found ? hit.t : kInfinity);
+                        if (!found) {
+                            if (specular)
+                                for (const Light* l : scene_.infinite_lights())
+                                    ld += beta * l->Le(ray);
+                            break;
+                        }
+                        make_vertex(ray, hit, media, &v);
+                        if (aovs && depth == 0 && iter == 0)
+                            record_aov(v, hit.t, &aov[y * width + x]);
+                        Vector3 wo = -ray.direction;
+                        if (specular && v.isect.material->emissive())
+                            ld += beta * v.isect.material->emitted(v.isect, wo);
+                        if (v.bsdf.empty()) break;
+                        if (v.bsdf.has_non_specular()) {
+                            // Direct light by light sampling alone: photons bring the
+                            // rest (they land from their second bounce on).
+                            LightSampleContext ctx{v.isect.point,
+                                                   v.isect.geometric_normal};
+                            if (auto c = choose_light(ctx, sampler)) {
+                                Color f = v.bsdf.f(wo, c->li.wi) *
+                                          absdot(c->li.wi, v.bsdf.frame().z);
+                                if (!f.is_black()) {
+                                    Ray shadow = spawn(v.isect, c->li.wi, ray.time);
+                                    double tmax = kInfinity;
+                                    bool ok = true;
+                                    if (!std::isinf(c->li.distance)) {
+                                        Vector3 d = c->li.p_light - shadow.origin;
+                                        double len = length(d);
+                                        ok = len > 0;
+                                        if (ok) shadow.direction = d / len;
+                                        tmax = len * (1 - 1e-9);
+                                    }
+                                    ++counts.shadow;
+                                    if (ok && !scene_.occluded(shadow, 0, tmax))
+                                        ld += beta * f * c->li.L / c->p_light;
+                                }
+                            }
+                            p.valid = true;
+                            p.isect = v.isect;
+                            p.wo = wo;
+                            p.beta = beta;
+                            // The index outside, as make_vertex found it.
+                            p.ctx.exterior_ior = 1;
+                            if (v.entering || !media.contains(v.isect.object_key)) {
+                                p.ctx.exterior_ior = media.ior();
+                            } else {
+                                MediumStack behind = media;
+                                behind.remove(v.isect.object_key);
+                                p.ctx.exterior_ior = behind.ior();
+                            }
+                            break;
+                        }
+                        double uc = sampler.get_1d();
+                        Point2 u = sampler.get_2d();
+                        auto bs = v.bsdf.sample(wo, uc, u);
+                        if (!bs || !(bs->pdf > 0)) break;
+                        beta *= bs->f * (absdot(bs->wi, v.bsdf.frame().z) / bs->pdf);
+                        specular = bs->specular();
+                        if (dot(bs->wi, v.isect.geometric_normal) *
+                                dot(wo, v.isect.geometric_normal) <
+                            0) {
+                            cross(v, &media);
+                            ++counts.refraction;
+                        } else {
+                            ++counts.reflection;
+                        }
+                        ray = spawn(v.isect, bs->wi, ray.time);
+                        if (beta.is_black()) break;
+                    }
+                    if (std::isfinite(ld.r) && std::isfinite(ld.g) && std::isfinite(ld.b))
+                        p.ld += ld;
+                    if (p.valid && p.beta.is_black()) p.valid = false;
+                }
+            });
+            fj.joined();
+        }
+        // 2. A hashed grid over the visible points' spheres.
+        Grid grid;
+        {
+            Bounds3 b;
+            double rmax = 0;
+            for (const PixelState& p : px)
+                if (p.valid) {
+                    b.extend(p.isect.point);
+                    rmax = std::max(rmax, p.radius);
+                }
+            if (!b.empty()) {
+                grid.cell = 2 * rmax;
+                grid.lo = b.lo - Vector3(rmax, rmax, rmax);
+                for (int k = 0; k < 3; ++k) {
+                    double extent = b.hi[k] - b.lo[k] + 2 * rmax;
+                    grid.res[k] =
+                        std::clamp(int(std::ceil(extent / grid.cell)), 1, 1 << 20);
+                }
+                grid.buckets.resize(std::max<size_t>(pixels, 1));
+                for (size_t i = 0; i < pixels; ++i) {
+                    const PixelState& p = px[i];
+                    if (!p.valid) continue;
+                    Vector3 r(p.radius, p.radius, p.radius);
+                    int c0[3], c1[3];
+                    grid.cell_of(p.isect.point - r, c0);
+                    grid.cell_of(p.isect.point + r, c1);
+                    for (int z = c0[2]; z <= c1[2]; ++z)
+                        for (int y = c0[1]; y <= c1[1]; ++y)
+                            for (int x = c0[0]; x <= c1[0]; ++x)
+                                grid.buckets[grid.hash(x, y, z)].push_back(uint32_t(i));
+                }
+            }
+        }
+        // 3. Photons (none needed when no pixel has a visible point).
+        if (!grid.buckets.empty()) {
+            ForkJoin fj;
+            const uint64_t chunk = 1024;
+            uint64_t chunks = (photons_ + chunk - 1) / chunk;
+            tbb::parallel_for(uint64_t(0), chunks, [&](uint64_t ci) {
+                ForkJoin::Task task;
+                RayCounts& counts = thread_stats.local().rays;
+                Bsdf bsdf;
+                for (uint64_t j = ci * chunk; j < std::min(photons_, (ci + 1) * chunk);
+                     ++j) {
+                    Rng rng(opt_.seed ^ (0x5bd1e995ull * (iter + 1)), j);
+                    auto u2d = [&] { return Point2{rng.uniform(), rng.uniform()}; };
+                    double ul = rng.uniform();
+                    Point2 u1 = u2d(), u2 = u2d();
+                    double time = camera.time(moving ? rng.uniform() : 0);
+                    if (!lights_) break;
+                    auto chosen = lights_->sample(LightSampleContext{}, ul);
+                    if (!chosen || !(chosen->pmf > 0)) continue;
+                    auto le = chosen->light->sample_le(u1, u2, time);
+                    if (!le || !(le->pdf_pos > 0) || !(le->pdf_dir > 0) ||
+                        le->L.is_black())
+                        continue;
+                    bool surface = le->ng.x != 0 || le->ng.y != 0 || le->ng.z != 0;
+                    double cos = surface ? absdot(le->n, le->ray.direction) : 1;
+                    Color beta =
+                        le->L * (cos / (chosen->pmf * le->pdf_pos * le->pdf_dir));
+                    Ray ray = le->ray;
+                    ++counts.primary;
+                    MediumStack media;
+                    Vertex v;
+                    for (int depth = 0; depth <= max_depth; ++depth) {
+                        ShapeHit hit;
+                        bool found = scene_.intersect(ray, 0, kInfinity, &hit);
+                        const Color& sigma = media.absorption();
+                        if (!sigma.is_black())
+                            beta *= beer_lambert(sigma, found ? hit.t : kInfinity);
+                        if (!found) break;
+                        make_vertex(ray, hit, media, &v);
+                        Vector3 wi = -ray.direction;
+                        if (depth > 0) {
+                            // Deposit at the visible points whose sphere holds the hit.
+                            int c[3];
+                            grid.cell_of(v.isect.point, c);
+                            for (uint32_t i : grid.buckets[grid.hash(c[0], c[1], c[2])]) {
+                                PixelState& p = px[i];
+                                double r2 = p.radius * p.radius;
+                                if (length_squared(p.isect.point - v.isect.point) > r2)
+                                    continue;
+                                make_bsdf(*p.isect.material, p.isect, p.ctx, &bsdf);
+                                Color phi = beta * bsdf.f(p.wo, wi);
+                                if (phi.is_black() || !std::isfinite(phi.r) ||
+                                    !std::isfinite(phi.g) || !std::isfinite(phi.b))
+                                    continue;
+                                __int128 f[3] = {to_fixed(phi.r), to_fixed(phi.g),
+                                                 to_fixed(phi.b)};
+                                std::lock_guard<std::mutex> hold(pixel_lock(i));
+                                for (int k = 0; k < 3; ++k) p.phi[k] += f[k];
+                                ++p.m;
+                            }
+                        }
+                        if (v.bsdf.empty()) {
+                            cross(v, &media);
+                            ray = spawn(v.isect, ray.direction, ray.time);
+                            continue;
+                        }
+                        auto bs = v.bsdf.sample(wi, rng.uniform(), u2d(),
+                                                TransportMode::kImportance);
+                        if (!bs || !(bs->pdf > 0)) break;
+                        // The adjoint BSDF's shading-normal factor (Veach 1997, 5.3.2).
+                        Vector3 ns(v.bsdf.frame().z);
+                        Normal3 ng = v.isect.geometric_normal;
+                        double den = absdot(wi, ng) * absdot(bs->wi, ns);
+                        double corr =
+                            den > 0 ? absdot(wi, ns) * absdot(bs->wi, ng) / den : 0;
+                        Color bnew = beta * bs->f * (absdot(bs->wi, ns) / bs->pdf * corr);
+                        // Russian roulette on the change of throughput (pbrt-v3).
+                        double q =
+                            std::max(0.0, 1 - bnew.luminance() /
+                                                  std::max(beta.luminance(), 1e-300));
+                        if (rng.uniform() < q) break;
+                        beta = bnew / (1 - q);
+                        if (dot(bs->wi, ng) * dot(wi, ng) < 0) {
+                            cross(v, &media);
+                            ++counts.refraction;
+                        } else {
+                            ++counts.reflection;
+                        }
+                        ray = spawn(v.isect, bs->wi, ray.time);
+                        if (beta.is_black()) break;
+                    }
+                }
+            });
+            fj.joined();
+        }
+        // 4. Each pixel keeps alpha of its new photons and narrows its radius to match.
+        for (PixelState& p : px) {
+            if (p.m > 0) {
+                double n_new = p.n + kAlpha * double(p.m);
+                double r_new = p.radius * std::sqrt(n_new / (p.n + double(p.m)));
+                Color phi(from_fixed(p.phi[0]), from_fixed(p.phi[1]),
+                          from_fixed(p.phi[2]));
+                p.tau = (p.tau + p.beta * phi) * (r_new * r_new / (p.radius * p.radius));
+                p.n = n_new;
+                p.radius = r_new;
+                p.m = 0;
+                p.phi[0] = p.phi[1] = p.phi[2] = 0;
+            }
+        }
+        done->fetch_add(pixels, std::memory_order_relaxed);
+    }
+    // The estimate: the camera paths' light over the iterations, and the photons' flux
+    // over the disk of each pixel's final radius.
+    const double iterations = double(end), np = iterations * double(photons_);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const PixelState& p = px[size_t(y) * width + x];
+            Color L = p.ld / iterations + p.tau / (np * kPi * p.radius * p.radius);
+            double m = L.max_component();
+            if (!std::isfinite(m)) continue;
+            if (m > kMaxSampleValue) L *= kMaxSampleValue / m;
+            film->add_sample(x, y, L, 1, aovs ? &aov[size_t(y) * width + x] : nullptr);
+        }
+    for (const ThreadStats& s : thread_stats) stats->push_back(s);
+}
+
+}  // namespace snell
