@@ -89,6 +89,8 @@ void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
             m->emission = et;
             m->chapter.emission = et->average();
         }
+        // KHR_materials_volume: Beer-Lambert absorption inside a transmissive solid.
+        if (g.transmission > 0) m->chapter.absorption = g.absorption;
         m->two_sided = g.double_sided;
         if (g.normal_texture) {
             double k = g.normal_scale;

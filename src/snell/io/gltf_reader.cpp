@@ -80,9 +80,10 @@ class Reader {
 
   private:
     static bool supported(const std::string& ext) {
-        static const char* known[] = {"KHR_materials_transmission", "KHR_materials_ior",
-                                      "KHR_materials_emissive_strength",
-                                      "KHR_texture_transform", "KHR_lights_punctual"};
+        static const char* known[] = {
+            "KHR_materials_transmission", "KHR_materials_ior",
+            "KHR_materials_volume",       "KHR_materials_emissive_strength",
+            "KHR_texture_transform",      "KHR_lights_punctual"};
         for (const char* k : known)
             if (ext == k) return true;
         return false;
@@ -185,6 +186,21 @@ class Reader {
                     g.transmission_texture =
                         texture(idx, int(number(ti, "texCoord", 0)), {}, what);
                 }
+            } else if (name == "KHR_materials_volume") {
+                double dist = number(v, "attenuationDistance", 0);
+                if (dist > 0 && std::isfinite(dist) && v.Has("attenuationColor") &&
+                    v.Get("attenuationColor").IsArray() &&
+                    v.Get("attenuationColor").ArrayLen() == 3) {
+                    for (int c = 0; c < 3; ++c) {
+                        double a = v.Get("attenuationColor").Get(c).GetNumberAsDouble();
+                        a = std::clamp(std::isfinite(a) ? a : 1.0, 1e-6, 1.0);
+                        g.absorption[c] = -std::log(a) / dist;
+                    }
+                }
+                if (v.Has("thicknessTexture"))
+                    warn(what +
+                         ": KHR_materials_volume's thickness texture is not used "
+                         "(snell traces the real geometry's thickness)");
             } else {
                 warn(what + ": the extension " + name + " is not rendered");
             }

@@ -41,6 +41,9 @@ struct GltfMaterial {
     double transmission = 0;              // KHR_materials_transmission
     GltfTextureRef transmission_texture;  // R channel
     double ior = 1.5;                     // KHR_materials_ior
+    // KHR_materials_volume: absorption per unit length inside, -ln(attenuationColor) /
+    // attenuationDistance (zero: none).
+    Color absorption{0};
     bool double_sided = false;
 };
 

@@ -281,6 +281,28 @@ TEST(Gltf, TextureTransformAndWrapModesMoveTheLookup) {
     EXPECT_NEAR(base_color_at(m, 1.25, 0.25).g, 1, 1e-3);
 }
 
+TEST(Gltf, TransmissionIorAndVolumeMakeAnAbsorbingDielectric) {
+    std::string g =
+        quad_gltf(R"(, "materials": [{"pbrMetallicRoughness": {"metallicFactor": 0},
+ "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1},
+  "KHR_materials_ior": {"ior": 1.33},
+  "KHR_materials_volume": {"thicknessFactor": 1, "attenuationDistance": 2,
+                           "attenuationColor": [0.5, 1, 0.25]}}}])",
+                  ", \"material\": 0");
+    std::string path = write_temp("volume.gltf", g);
+    auto scene = test::scene_from(
+        "version: 1\ncamera: {position: [0,0,1], look_at: [0,0,0]}\n"
+        "objects: [{type: mesh, file: " +
+        path + "}]\n");
+    const auto* mesh = dynamic_cast<const TriangleMesh*>(scene->shapes().at(0));
+    const Material* m = mesh->material_of(0);
+    EXPECT_DOUBLE_EQ(m->interior_ior(), 1.33);
+    Color a = m->interior_absorption();
+    EXPECT_NEAR(a.r, std::log(2.0) / 2, 1e-12);
+    EXPECT_NEAR(a.g, 0, 1e-12);
+    EXPECT_NEAR(a.b, std::log(4.0) / 2, 1e-12);
+}
+
 TEST(Gltf, CamerasAndLightsBecomeTheScenes) {
     // Cameras.gltf: a perspective camera (yfov 0.7, aspect 1) at [0.5, 0.5, 3.0], and an
     // orthographic one (xmag = ymag = 1) at the same place.
