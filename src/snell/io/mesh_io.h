@@ -28,6 +28,12 @@ struct MtlMaterial {
     Color kd{0.8};
     std::string map_kd;  // relative to the OBJ's folder; "" when none
     Color ke{0};
+    Color ks{0};
+    double ns = 0;   // Phong exponent
+    double ni = 1;   // index of refraction
+    double d = 1;    // dissolve: 1 opaque
+    Color tf{1};     // transmission filter
+    int illum = -1;  // illumination model; -1 when the file gives none
 };
 
 // Faces with a `usemtl` get mesh.face_material = their index in *mtls; the rest the index

@@ -1,5 +1,5 @@
-// Wavefront OBJ through tinyobjloader; MTL diffuse colours (Kd) become per-face
-// materials.
+// Wavefront OBJ through tinyobjloader; MTL materials (Kd and map_Kd, Ks and Ns, Ke,
+// d, Tf, Ni, illum) become per-face materials.
 #include <tiny_obj_loader.h>
 
 #include <filesystem>
@@ -38,6 +38,16 @@ MeshData read_obj(const std::string& path, const std::string& name,
         m.kd = Color(mtls[i].diffuse[0], mtls[i].diffuse[1], mtls[i].diffuse[2]);
         m.map_kd = mtls[i].diffuse_texname;
         m.ke = Color(mtls[i].emission[0], mtls[i].emission[1], mtls[i].emission[2]);
+        m.ks = Color(mtls[i].specular[0], mtls[i].specular[1], mtls[i].specular[2]);
+        m.ns = mtls[i].shininess;
+        m.ni = mtls[i].ior;
+        m.d = mtls[i].dissolve;
+        m.tf = Color(mtls[i].transmittance[0], mtls[i].transmittance[1],
+                     mtls[i].transmittance[2]);
+        // tinyobjloader leaves an absent Tf at 0 and an absent illum at 0: read both as
+        // not given (a clear filter; the model from Ks).
+        if (m.tf.is_black()) m.tf = Color(1);
+        m.illum = mtls[i].illum > 0 ? mtls[i].illum : -1;
         mtl_index[i] = static_cast<uint32_t>(materials->size());
         materials->push_back(m);
     }

@@ -564,6 +564,38 @@ void ObjectBuilder::mtl_materials(const Source& src, const YAML::Node& where,
             m->chapter.emission = mtl.ke;
             m->emission = constant_texture(mtl.ke);
         }
+        // The illumination models (illum 0-10 of the MTL specification) as the chapter's
+        // terms: a highlight Ks^Ns from 2 on, a mirror of Ks for 3 and 5, refraction of
+        // index Ni for 4, 6, 7 and 9; a dissolve d < 1 lets 1 - d through (tinted by Tf),
+        // bent by Ni only under the refracting models.
+        auto clamp01 = [](Color c) {
+            for (int k = 0; k < 3; ++k)
+                c[k] = std::clamp(std::isfinite(c[k]) ? c[k] : 0.0, 0.0, 1.0);
+            return c;
+        };
+        int illum = mtl.illum;
+        Color ks = clamp01(mtl.ks);
+        bool highlight = illum < 0 ? !ks.is_black() : illum >= 2;
+        bool mirror = illum == 3 || illum == 4 || illum == 5 || illum == 6 || illum == 7;
+        bool refract = illum == 4 || illum == 6 || illum == 7 || illum == 9;
+        if (highlight && !ks.is_black()) {
+            m->chapter.specular = 1;
+            m->chapter.specular_color = ks;
+            if (mtl.ns > 0 && std::isfinite(mtl.ns))
+                m->chapter.shininess = std::min(mtl.ns, 10000.0);
+        }
+        if (mirror) m->chapter.reflect = ks;
+        double d = std::isfinite(mtl.d) ? std::clamp(mtl.d, 0.0, 1.0) : 1.0;
+        double ni = std::isfinite(mtl.ni) && mtl.ni >= 1 ? std::min(mtl.ni, 10.0) : 1.0;
+        if (refract && d >= 1) d = 0;  // a refracting model without a dissolve: clear
+        if (d < 1) {
+            m->chapter.transmit = clamp01(mtl.tf) * (1 - d);
+            m->chapter.diffuse *= d;
+            m->chapter.ior = refract ? ni : 1;
+            m->chapter.fresnel = illum == 5 || illum == 7;
+            m->chapter.opacity = d;
+        }
+
         mesh->materials.push_back(m.get());
         scene_->materials.push_back(m);
     }

@@ -480,5 +480,58 @@ TEST(SceneLoader, MtlImageMapsAreTextures) {
     EXPECT_EQ(surface_colour(*s, 0.75, 0.5), Color(1, 1, 1));
 }
 
+// The MTL illumination models as the chapter's terms: a highlight (illum 2), a mirror
+// (3), glass of index Ni (7, with Fresnel), and a dissolve tinted by Tf.
+TEST(SceneLoader, MtlIlluminationModelsBecomeTheChaptersTerms) {
+    std::string dir = test::temp_dir();
+    std::ofstream(dir + "/models.mtl")
+        << "newmtl shiny\nKd 0.5 0.5 0.5\nKs 0.3 0.3 0.3\nNs 80\nillum 2\n"
+           "newmtl mirror\nKd 0 0 0\nKs 0.9 0.8 0.7\nillum 3\n"
+           "newmtl glass\nKd 0 0 0\nKs 1 1 1\nNi 1.5\nillum 7\n"
+           "newmtl veil\nKd 1 1 1\nd 0.25\nTf 1 0.5 0.5\n";
+    std::ofstream obj(dir + "/models.obj");
+    obj << "mtllib models.mtl\n";
+    for (int q = 0; q < 4; ++q) {
+        double x = q * 2;
+        obj << "v " << x << " 0 0\nv " << x + 1 << " 0 0\nv " << x + 1 << " 1 0\nv " << x
+            << " 1 0\n";
+    }
+    const char* names[] = {"shiny", "mirror", "glass", "veil"};
+    for (int q = 0; q < 4; ++q)
+        obj << "usemtl " << names[q] << "\nf " << 4 * q + 1 << " " << 4 * q + 2 << " "
+            << 4 * q + 3 << " " << 4 * q + 4 << "\n";
+    obj.close();
+    auto s = test::scene_from(kHead + "objects: [{type: mesh, file: " + dir +
+                              "/models.obj}]\n");
+    s->prepare();
+    auto material_at = [&](double x) {
+        Ray r(Point3(x, 0.5, 5), Vector3(0, 0, -1));
+        ShapeHit h;
+        EXPECT_TRUE(s->intersect(r, 0, kInfinity, &h));
+        IsectPoint i;
+        s->fill(r, h, &i);
+        return i.material->chapter;
+    };
+    // MTL numbers arrive as tinyobjloader's floats.
+    auto near = [](const Color& a, const Color& b) {
+        return std::abs(a.r - b.r) < 1e-6 && std::abs(a.g - b.g) < 1e-6 &&
+               std::abs(a.b - b.b) < 1e-6;
+    };
+    ChapterModel shiny = material_at(0.5), mirror = material_at(2.5),
+                 glass = material_at(4.5), veil = material_at(6.5);
+    EXPECT_EQ(shiny.specular, 1);
+    EXPECT_TRUE(near(shiny.specular_color, Color(0.3)));
+    EXPECT_EQ(shiny.shininess, 80);
+    EXPECT_TRUE(shiny.reflect.is_black());
+    EXPECT_TRUE(near(mirror.reflect, Color(0.9, 0.8, 0.7)));
+    EXPECT_FALSE(mirror.transmissive());
+    EXPECT_TRUE(glass.transmissive());
+    EXPECT_NEAR(glass.ior, 1.5, 1e-6);
+    EXPECT_TRUE(glass.fresnel);
+    EXPECT_TRUE(near(veil.transmit, Color(0.75, 0.375, 0.375)));
+    EXPECT_EQ(veil.ior, 1);  // a dissolve does not bend light
+    EXPECT_NEAR(veil.opacity, 0.25, 1e-6);
+}
+
 }  // namespace
 }  // namespace snell
