@@ -221,8 +221,12 @@ PYBIND11_MODULE(snell, m) {
 
     m.def(
         "load",
-        [](const std::string& path) { return wrap(snell::load_scene_file(path)); },
-        py::arg("path"), "Loads a scene file (snell YAML).");
+        [](const std::string& path, const std::string& camera) {
+            return wrap(snell::load_scene_file(path, snell::LoadOptions{camera}));
+        },
+        py::arg("path"), py::arg("camera") = "",
+        "Loads a scene file: snell YAML, or a glTF 2.0 file (.gltf, .glb) as a whole "
+        "scene, whose camera `camera` names (default: its first).");
     m.def(
         "load_string",
         [](const std::string& text, const std::string& name, const std::string& dir) {

@@ -135,3 +135,13 @@ def test_rendering_releases_the_gil():
     t.join()
     assert done and done[0].shape == (30, 40, 3)
     assert ticks > 10000, "the main thread did not run while the scene rendered"
+
+
+def test_a_gltf_file_loads_as_a_scene_with_its_cameras():
+    path = os.path.join(SOURCE, "tests", "data", "gltf", "Cameras.gltf")
+    image = snell.load(path).render(spp=2, width=16, height=16)
+    assert image.shape == (16, 16, 3)
+    assert image.mean() > 0
+    with pytest.raises(ValueError, match="no camera named 'nope'"):
+        snell.load(path, camera="nope")
+
