@@ -24,6 +24,8 @@ packages=(
   python3-dev            #   with the system Python's headers,
   python3-numpy          #   NumPy arrays for images,
   python3-pytest         #   and its tests
+  libopenvdb-dev         # OpenVDB density grids for media (optional: built when found)
+  libboost-dev           #   whose headers OpenVDB's include (Debian omits the dependency)
   libopenmpi-dev         # distributed rendering over MPI (optional: built when found)
   openmpi-bin            # mpirun, for the distributed tests
 )

@@ -19,6 +19,7 @@
 #include "snell/io/gltf_scene.h"
 #include "snell/io/object_builder.h"
 #include "snell/io/params.h"
+#include "snell/io/vdb_reader.h"
 #include "snell/lights/light_sampler.h"
 #include "snell/sampling/sampler.h"
 #include "snell/util/memory_limit.h"
@@ -355,6 +356,26 @@ class Loader {
     // to `max`, from `density: [...]` (x fastest) or `file:` (raw little-endian float32).
     std::shared_ptr<DensityGrid> read_density_grid(const Source& src, Params& p) {
         auto grid = std::make_shared<DensityGrid>();
+        if (p.has("file")) {
+            std::string file = p.string("file");
+            std::string ext = fs::path(file).extension().string();
+            std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+            if (ext == ".vdb") {
+                // An OpenVDB file places and sizes its own grid.
+                for (const char* k : {"min", "max", "resolution", "density"})
+                    if (p.has(k))
+                        p.fail(k, std::string("a .vdb file gives the grid's box and "
+                                              "resolution itself; remove '") +
+                                      k + "'");
+                std::string name = p.string("grid", "");
+                fs::path path = fs::path(src.dir) / file;
+                uint64_t max_voxels = memory_limit() / sizeof(float);
+                std::string why =
+                    read_vdb_density(path.string(), name, max_voxels, grid.get());
+                if (!why.empty()) p.fail("file", "'" + path.string() + "': " + why);
+                return grid;
+            }
+        }
         Point3 lo = p.point("min"), hi = p.point("max");
         if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
             p.fail("max", "expected a box: every coordinate of max above min's");

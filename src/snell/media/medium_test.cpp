@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "snell/io/vdb_reader.h"
 #include "snell/math/frame.h"
 #include "snell/math/random.h"
 #include "test_util.h"
@@ -212,6 +213,63 @@ TEST(DensityGrid, DeltaTrackingScattersAsTheDensityDoes) {
         }
         EXPECT_NEAR(scattered[c] / n, expect, 0.02 * expect) << "channel " << c;
     }
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+// A density grid written as OpenVDB and read back through the scene format is the same
+// grid: its box, resolution and values, and so the same image.
+TEST(VdbMedia, AGridWrittenAsVdbLoadsAsTheSameMedium) {
+    if (!vdb_supported()) GTEST_SKIP() << "built without OpenVDB";
+    DensityGrid g;
+    g.nx = 4, g.ny = 3, g.nz = 2;
+    g.box = Bounds3(Point3(-1, -0.5, -0.25), Point3(0.5, 0.5, 0.25));
+    for (int i = 0; i < 24; ++i) g.values.push_back(float(1 + (i * 7) % 5));
+    std::string path = test::temp_dir() + "/smoke.vdb";
+    ASSERT_EQ(write_vdb_density(path, "density", g), "");
+    auto scene_with = [&](const std::string& medium) {
+        return "version: 1\nimage: {width: 6, height: 4}\n"
+               "camera: {position: [0, 0, 3], look_at: [0, 0, 0], fov: 50}\n"
+               "render: {integrator: volpath, samples: 16}\n"
+               "media: {smoke: " +
+               medium +
+               "}\nlights: [{type: point, position: [0, 2, 2], intensity: 5}]\n"
+               "objects: [{type: box, min: [-1, -0.5, -0.25], max: [0.5, 0.5, 0.25], "
+               "interior: smoke}]\n";
+    };
+    std::string inline_grid =
+        "{type: grid, sigma_s: 2, sigma_a: 0.5, min: [-1, -0.5, -0.25], max: [0.5, 0.5, "
+        "0.25], resolution: [4, 3, 2], density: [";
+    for (size_t i = 0; i < g.values.size(); ++i)
+        inline_grid += (i ? ", " : "") + std::to_string(int(g.values[i]));
+    inline_grid += "]}";
+    auto a = test::scene_from(scene_with(inline_grid));
+    auto b = test::scene_from(
+        scene_with("{type: grid, sigma_s: 2, sigma_a: 0.5, file: " + path + "}"));
+    const DensityGrid* ga = a->find_medium("smoke")->grid();
+    const DensityGrid* gb = b->find_medium("smoke")->grid();
+    ASSERT_TRUE(ga && gb);
+    EXPECT_EQ(gb->nx, 4);
+    EXPECT_EQ(gb->ny, 3);
+    EXPECT_EQ(gb->nz, 2);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(gb->box.lo[k], ga->box.lo[k], 1e-9);
+        EXPECT_NEAR(gb->box.hi[k], ga->box.hi[k], 1e-9);
+    }
+    EXPECT_EQ(gb->values, ga->values);
+    EXPECT_EQ(test::max_difference(test::render_scene(*a), test::render_scene(*b)), 0);
+    // Mistakes: a grid name the file lacks, a box given beside the file, a missing file.
+    std::string e = test::load_error(
+        scene_with("{type: grid, file: " + path + ", grid: temperature}"));
+    EXPECT_NE(e.find("no float grid named 'temperature'"), std::string::npos) << e;
+    e = test::load_error(scene_with("{type: grid, file: " + path + ", min: [0, 0, 0]}"));
+    EXPECT_NE(e.find("gives the grid's box"), std::string::npos) << e;
+    e = test::load_error(scene_with("{type: grid, file: nope.vdb}"));
+    EXPECT_NE(e.find("cannot read it as OpenVDB"), std::string::npos) << e;
 }
 
 }  // namespace
