@@ -507,16 +507,14 @@ bool BdptIntegrator::inside_light_cylinder(const PathVertex& end,
 double BdptIntegrator::mis_weight(PathVertex* lv, PathVertex* cv, PathVertex& sampled,
                                   int s, int t) const {
     if (s + t == 2) return 1;
-    PathVertex* qs = s > 0 ? &lv[s - 1] : nullptr;
-    PathVertex* pt = t > 0 ? &cv[t - 1] : nullptr;
-    PathVertex* qs_minus = s > 1 ? &lv[s - 2] : nullptr;
-    PathVertex* pt_minus = t > 1 ? &cv[t - 2] : nullptr;
-    // The sampled endpoint of the s = 1 or t = 1 strategy stands in for the subpath's.
-    Scoped<PathVertex> a1;
-    if (s == 1)
-        a1 = Scoped<PathVertex>(qs, sampled);
-    else if (t == 1)
-        a1 = Scoped<PathVertex>(pt, sampled);
+    // The sampled endpoint of the s = 1 or t = 1 strategy stands in for the subpath's
+    // (by reference: a vertex is over a kilobyte).
+    auto L = [&](int i) -> PathVertex& { return s == 1 && i == 0 ? sampled : lv[i]; };
+    auto C = [&](int i) -> PathVertex& { return t == 1 && i == 0 ? sampled : cv[i]; };
+    PathVertex* qs = s > 0 ? &L(s - 1) : nullptr;
+    PathVertex* pt = t > 0 ? &C(t - 1) : nullptr;
+    PathVertex* qs_minus = s > 1 ? &L(s - 2) : nullptr;
+    PathVertex* pt_minus = t > 1 ? &C(t - 2) : nullptr;
     // The connection's vertices scatter into the connection: not delta there.
     Scoped<bool> a2, a3;
     if (pt) a2 = Scoped<bool>(&pt->delta, false);
@@ -535,22 +533,22 @@ double BdptIntegrator::mis_weight(PathVertex* lv, PathVertex* cv, PathVertex& sa
     // disk sweeps: an unbounded plane's points past it come from no light path, so the
     // strategies that would start one there (two or more light vertices) are out.
     int max_light = s + t;
-    const PathVertex& end = s == 0 ? cv[t - 1] : lv[0];
-    const PathVertex* next = s == 0 ? (t > 1 ? &cv[t - 2] : nullptr)
-                                    : (s > 1 ? &lv[1] : (t > 0 ? &cv[t - 1] : nullptr));
+    const PathVertex& end = s == 0 ? C(t - 1) : L(0);
+    const PathVertex* next = s == 0 ? (t > 1 ? &C(t - 2) : nullptr)
+                                    : (s > 1 ? &L(1) : (t > 0 ? &C(t - 1) : nullptr));
     if (end.infinite && next && !inside_light_cylinder(end, *next)) max_light = 1;
     // The balance heuristic over the strategies that make this path.
     double sum = 0, ri = 1;
     for (int i = t - 1; i > 0; --i) {
-        ri *= remap0(cv[i].pdf_rev) / remap0(cv[i].pdf_fwd);
+        ri *= remap0(C(i).pdf_rev) / remap0(C(i).pdf_fwd);
         if (s + t - i > max_light) break;
-        if (!cv[i].delta && !cv[i - 1].delta) sum += ri;
+        if (!C(i).delta && !C(i - 1).delta) sum += ri;
     }
     ri = 1;
     for (int i = s - 1; i >= 0; --i) {
-        ri *= remap0(lv[i].pdf_rev) / remap0(lv[i].pdf_fwd);
-        bool delta_light = i > 0 ? lv[i - 1].delta : lv[0].is_delta_light();
-        if (!lv[i].delta && !delta_light) sum += ri;
+        ri *= remap0(L(i).pdf_rev) / remap0(L(i).pdf_fwd);
+        bool delta_light = i > 0 ? L(i - 1).delta : L(0).is_delta_light();
+        if (!L(i).delta && !delta_light) sum += ri;
     }
     return 1 / (1 + sum);
 }
