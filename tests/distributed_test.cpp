@@ -61,6 +61,23 @@ TEST(Distributed, EveryRankCountGivesTheSingleProcessImage) {
     }
 }
 
+TEST(Distributed, BidirectionalSplatsFromEveryRankGiveTheSingleProcessImage) {
+    if (!have_mpi()) GTEST_SKIP() << "snell was built without MPI, or mpirun is missing";
+    std::string dir = test::temp_dir(), snell = SNELL_BINARY;
+    std::string scene = test::source_dir() + "/scenes/caustics.yaml";
+    std::string args = " --width 48 --height 30 --samples 4 --quiet";
+    ASSERT_EQ(test::run(snell + " render " + scene + " -o " + dir + "/bd1.exr" + args),
+              0);
+    std::string one = bytes_of(dir + "/bd1.exr"), log;
+    ASSERT_FALSE(one.empty());
+    ASSERT_EQ(test::run(mpirun(2) + snell + " render " + scene + " -o " + dir +
+                            "/bd2.exr" + args,
+                        &log),
+              0)
+        << log;
+    EXPECT_TRUE(bytes_of(dir + "/bd2.exr") == one) << "the image differs";
+}
+
 TEST(Distributed, TheWhittedDemoWithAdaptiveAntialiasing) {
     if (!have_mpi()) GTEST_SKIP() << "snell was built without MPI, or mpirun is missing";
     std::string dir = test::temp_dir(), snell = SNELL_BINARY;

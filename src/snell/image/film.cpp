@@ -278,4 +278,21 @@ bool Film::add_packed(int x0, int y0, int x1, int y1, const unsigned char* data,
     return true;
 }
 
+std::vector<unsigned char> Film::pack_splats() const {
+    std::vector<unsigned char> out(splats_.size() * sizeof(SplatSums));
+    if (!out.empty()) std::memcpy(out.data(), splats_.data(), out.size());
+    return out;
+}
+
+bool Film::add_packed_splats(const unsigned char* data, size_t size) {
+    if (size != sums_.size() * sizeof(SplatSums)) return false;
+    enable_splats();
+    for (size_t i = 0; i < splats_.size(); ++i) {
+        SplatSums s;
+        std::memcpy(&s, data + i * sizeof(SplatSums), sizeof s);
+        for (int c = 0; c < 3; ++c) splats_[i].rgb[c] += s.rgb[c];
+    }
+    return true;
+}
+
 }  // namespace snell

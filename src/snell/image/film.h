@@ -90,6 +90,11 @@ class Film {
     std::vector<unsigned char> pack(int x0, int y0, int x1, int y1) const;
     bool add_packed(int x0, int y0, int x1, int y1, const unsigned char* data,
                     size_t size);
+    // Every pixel's splat sums as bytes (empty without splats), and those bytes added to
+    // a film of the same size (exact; enables splats; false if the size is wrong): how
+    // processes rendering light paths send what landed outside their tiles.
+    std::vector<unsigned char> pack_splats() const;
+    bool add_packed_splats(const unsigned char* data, size_t size);
 
   private:
     using Fixed = __int128;

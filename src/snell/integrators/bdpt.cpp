@@ -136,11 +136,8 @@ BdptIntegrator::BdptIntegrator(const Scene& scene, std::unique_ptr<Sampler> samp
 void BdptIntegrator::render(uint64_t first, uint64_t end, Film* film,
                             std::atomic<uint64_t>* done,
                             std::vector<ThreadStats>* stats) {
-    if (queue_)
-        throw InputError(
-            "snell: error: the bdpt integrator splats light paths onto any pixel, so "
-            "its tiles cannot be shared between processes yet; render it on one "
-            "machine");
+    // Under a tile queue (MPI) the splats collect in this process's film, whichever
+    // pixels they reach; render/distributed.cpp sends them to rank 0 at the end.
     film->enable_splats();
     film_ = film;
     TileIntegrator::render(first, end, film, done, stats);

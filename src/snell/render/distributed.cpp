@@ -8,6 +8,7 @@
 #include <exception>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -17,7 +18,7 @@
 namespace snell::distributed {
 namespace {
 
-enum Tag : int { kRequest = 1, kResult = 2, kWork = 3 };
+enum Tag : int { kRequest = 1, kResult = 2, kWork = 3, kSplats = 4 };
 
 bool g_started = false;
 int g_rank = 0, g_size = 1;
@@ -194,6 +195,24 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
             renderer.join();
             if (error) std::rethrow_exception(error);
             film.merge(remote);
+            // Light paths (bdpt) splat anywhere: every other rank's splats come last.
+            if (film.has_splats()) {
+                std::vector<unsigned char> splats;
+                for (int r = 1; r < g_size; ++r) {
+                    MPI_Status st;
+                    MPI_Probe(r, kSplats, MPI_COMM_WORLD, &st);
+                    int n = 0;
+                    MPI_Get_count(&st, MPI_BYTE, &n);
+                    splats.resize(size_t(n));
+                    MPI_Recv(splats.data(), n, MPI_BYTE, r, kSplats, MPI_COMM_WORLD,
+                             MPI_STATUS_IGNORE);
+                    if (!film.add_packed_splats(splats.data(), splats.size())) {
+                        std::cerr << "snell: error: rank " << r
+                                  << " sent splats that do not fit the image\n";
+                        MPI_Abort(MPI_COMM_WORLD, 1);
+                    }
+                }
+            }
             if (report) report(total);
         } else {
             std::mutex mpi;        // SERIALIZED: one thread in MPI at a time
@@ -219,7 +238,17 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                          MPI_COMM_WORLD);
             };
             req.tiles = &queue;
-            render_film(scene, req, &mine);  // its tiles went to rank 0 as they finished
+            // Its tiles went to rank 0 as they finished; its splats go now, at once.
+            Film own = render_film(scene, req, &mine);
+            if (own.has_splats()) {
+                std::vector<unsigned char> splats = own.pack_splats();
+                if (splats.size() > size_t(std::numeric_limits<int>::max()))
+                    throw InputError(
+                        "the image is too large to send its splats in one "
+                        "message");
+                MPI_Send(splats.data(), int(splats.size()), MPI_BYTE, 0, kSplats,
+                         MPI_COMM_WORLD);
+            }
         }
     } catch (const std::exception& e) {
         // The other ranks would wait for this one for ever: end the job.
