@@ -5,27 +5,11 @@
 #include <cstring>
 #include <mutex>
 
+#include "snell/util/fixed_point.h"
+
 namespace snell {
 namespace {
 
-constexpr double kScale = 0x1p72, kInvScale = 0x1p-72;
-
-// The conversions split the 128 bits in two 64-bit halves, which the processor converts
-// directly (the library's __int128 conversions cost several times as much, per sample).
-__int128 to_fixed(double v) {
-    double x = v * kScale;  // |x| < 2^127: the film's limits keep it there
-    double hi = std::floor(x * 0x1p-64);
-    double lo = x - hi * 0x1p64;  // exact: in [0, 2^64)
-    return static_cast<__int128>(static_cast<int64_t>(hi)) * (__int128(1) << 64) +
-           static_cast<__int128>(static_cast<uint64_t>(lo));
-}
-// Exact for any value a single sample put there (the round trip of one sample is the
-// identity); for sums, within an ulp, and always the same for the same bits.
-double from_fixed(__int128 f) {
-    int64_t hi = static_cast<int64_t>(f >> 64);
-    uint64_t lo = static_cast<uint64_t>(f);
-    return (static_cast<double>(hi) * 0x1p64 + static_cast<double>(lo)) * kInvScale;
-}
 double luminance(const Color& c) { return c.luminance(); }
 
 }  // namespace
@@ -69,19 +53,10 @@ void Film::enable_splats() {
     if (splats_.empty()) splats_.resize(sums_.size());
 }
 
-namespace {
-// Splats from many threads: one of these locks per stripe of pixels guards the adds
-// (integer sums, so the order they come in does not matter).
-std::mutex& splat_lock(size_t i) {
-    static std::mutex locks[1024];
-    return locks[(i * 0x9E3779B97F4A7C15ull) >> 54];
-}
-}  // namespace
-
 void Film::add_splat(int x, int y, const Color& L) {
     size_t i = index(x, y);
     Fixed f[3] = {to_fixed(L[0]), to_fixed(L[1]), to_fixed(L[2])};
-    std::lock_guard<std::mutex> hold(splat_lock(i));
+    std::lock_guard<std::mutex> hold(stripe_lock(i));
     for (int c = 0; c < 3; ++c) splats_[i].rgb[c] += f[c];
 }
 

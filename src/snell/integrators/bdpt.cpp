@@ -80,14 +80,11 @@ namespace {
 
 using PV = BdptIntegrator::PathVertex;
 
-// pbrt-v3's CorrectShadingNormal: the adjoint BSDF's factor for shading normals when
-// importance is transported.
+// pbrt-v3's CorrectShadingNormal at vertex v, for importance.
 double shading_correction(const PV& v, const Vector3& wo, const Vector3& wi,
                           TransportMode mode) {
     if (mode != TransportMode::kImportance) return 1;
-    double num = absdot(wo, v.ns) * absdot(wi, v.ng);
-    double den = absdot(wo, v.ng) * absdot(wi, v.ns);
-    return den == 0 ? 0 : num / den;
+    return importance_shading_factor(wo, wi, Vector3(v.ns), v.ng);
 }
 
 // The BSDF of surface vertex v toward `next` (pbrt-v3's Vertex::f).
@@ -209,14 +206,7 @@ int BdptIntegrator::random_walk(Ray ray, Sampler& sampler, RayCounts& counts, Co
             pdf_rev = pdf_fwd = 0;
         }
         beta *= shading_correction(v, v.wo, bs->wi, mode);
-        bool through = dot(bs->wi, v.ng) * dot(v.wo, v.ng) < 0;
-        if (through) {
-            cross(v.sv, &media);
-            ++counts.refraction;
-        } else {
-            ++counts.reflection;
-        }
-        ray = spawn(v.sv.isect, bs->wi, ray.time);
+        ray = continue_path(v.sv, v.wo, bs->wi, ray.time, &media, counts);
         prev.pdf_rev = v.convert_density(pdf_rev, prev);
     }
     return bounces;
@@ -311,6 +301,24 @@ double BdptIntegrator::pdf(const PathVertex& v, const PathVertex* prev,
     return v.convert_density(p, next);
 }
 
+namespace {
+
+// The densities of v's light emitting along w: from the surface point itself for an
+// emitter a path hit, from the point and normals a light sample gave otherwise.
+void light_pdf_le(const PV& v, const Vector3& w, double* pos, double* dir) {
+    if (v.kind == PV::Kind::kSurface) {
+        v.light->pdf_le(v.p, w, &v.sv.isect, pos, dir);
+        return;
+    }
+    IsectPoint at;
+    at.point = v.p;
+    at.normal = v.ns;
+    at.geometric_normal = v.ng;
+    v.light->pdf_le(v.p, w, v.on_surface() ? &at : nullptr, pos, dir);
+}
+
+}  // namespace
+
 double BdptIntegrator::pdf_light(const PathVertex& v, const PathVertex& next) const {
     Vector3 w;
     double d2;
@@ -326,15 +334,7 @@ double BdptIntegrator::pdf_light(const PathVertex& v, const PathVertex& next) co
         l->pdf_le(v.p, w, nullptr, &p, &dir);
     } else {
         double pos, dir;
-        if (v.kind == PathVertex::Kind::kSurface) {
-            v.light->pdf_le(v.p, w, &v.sv.isect, &pos, &dir);
-        } else {
-            IsectPoint at;
-            at.point = v.p;
-            at.normal = v.ns;
-            at.geometric_normal = v.ng;
-            v.light->pdf_le(v.p, w, v.on_surface() ? &at : nullptr, &pos, &dir);
-        }
+        light_pdf_le(v, w, &pos, &dir);
         p = dir / d2;
     }
     if (next.on_surface()) p *= absdot(next.ng, w);
@@ -349,15 +349,7 @@ double BdptIntegrator::pdf_light_origin(const PathVertex& v,
     if (v.infinite) return infinite_light_density(-w);
     if (!v.light) return 0;
     double pos, dir;
-    if (v.kind == PathVertex::Kind::kSurface) {
-        v.light->pdf_le(v.p, w, &v.sv.isect, &pos, &dir);
-    } else {
-        IsectPoint at;
-        at.point = v.p;
-        at.normal = v.ns;
-        at.geometric_normal = v.ng;
-        v.light->pdf_le(v.p, w, v.on_surface() ? &at : nullptr, &pos, &dir);
-    }
+    light_pdf_le(v, w, &pos, &dir);
     return pos * lights_->pmf(LightSampleContext{}, v.light);
 }
 

@@ -42,14 +42,7 @@ Color DistributedIntegrator::li(const Ray& camera_ray, Sampler& sampler,
         bsdf_pdf = bs->pdf;
         specular = bs->specular();
         prev = {v.isect.point, v.isect.geometric_normal};
-        if (dot(bs->wi, v.isect.geometric_normal) * dot(wo, v.isect.geometric_normal) <
-            0) {
-            cross(v, &media);
-            ++counts.refraction;
-        } else {
-            ++counts.reflection;
-        }
-        ray = spawn(v.isect, bs->wi, ray.time);
+        ray = continue_path(v, wo, bs->wi, ray.time, &media, counts);
         if (beta.is_black()) break;
     }
     return L;

@@ -39,16 +39,9 @@ Color PathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats& s
         bsdf_pdf = bs->pdf;
         specular = bs->specular();
         prev = {v.isect.point, v.isect.geometric_normal};
-        bool through =
-            dot(bs->wi, v.isect.geometric_normal) * dot(wo, v.isect.geometric_normal) < 0;
-        if (through) {
-            cross(v, &media);
-            eta_scale *= sqr(bs->eta);
-            ++counts.refraction;
-        } else {
-            ++counts.reflection;
-        }
-        ray = spawn(v.isect, bs->wi, ray.time);
+        bool through;
+        ray = continue_path(v, wo, bs->wi, ray.time, &media, counts, &through);
+        if (through) eta_scale *= sqr(bs->eta);
         if (beta.is_black()) break;
         // Russian roulette on the throughput without the radiance scaling of refraction.
         Color rr = beta * eta_scale;

@@ -11,6 +11,7 @@
 #include "snell/lights/light.h"
 #include "snell/math/random.h"
 #include "snell/scene/input_error.h"
+#include "snell/util/fixed_point.h"
 #include "snell/util/fork_join.h"
 #include "snell/util/memory_limit.h"
 
@@ -18,22 +19,6 @@ namespace snell {
 namespace {
 
 constexpr double kAlpha = 2.0 / 3.0;  // the share of new photons a pixel keeps
-constexpr double kFixed = 0x1p64, kInvFixed = 0x1p-64;
-
-// Flux sums in fixed point (64 fraction bits in a 128-bit integer): exact, so the order
-// photons arrive in from the threads does not matter.
-__int128 to_fixed(double v) {
-    double x = v * kFixed;
-    double hi = std::floor(x * 0x1p-64);
-    double lo = x - hi * 0x1p64;
-    return static_cast<__int128>(static_cast<int64_t>(hi)) * (__int128(1) << 64) +
-           static_cast<__int128>(static_cast<uint64_t>(lo));
-}
-double from_fixed(__int128 f) {
-    int64_t hi = static_cast<int64_t>(f >> 64);
-    uint64_t lo = static_cast<uint64_t>(f);
-    return (static_cast<double>(hi) * 0x1p64 + static_cast<double>(lo)) * kInvFixed;
-}
 
 // A pixel's state between iterations (pbrt-v3's SPPMPixel).
 struct PixelState {
@@ -51,11 +36,6 @@ struct PixelState {
     __int128 phi[3] = {0, 0, 0};
     uint64_t m = 0;
 };
-
-std::mutex& pixel_lock(size_t i) {
-    static std::mutex locks[1024];
-    return locks[(i * 0x9E3779B97F4A7C15ull) >> 54];
-}
 
 // The grid cell of a point.
 struct Grid {
@@ -159,40 +139,13 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                         if (v.bsdf.has_non_specular()) {
                             // Direct light by light sampling alone: photons bring the
                             // rest (they land from their second bounce on).
-                            LightSampleContext ctx{v.isect.point,
-                                                   v.isect.geometric_normal};
-                            if (auto c = choose_light(ctx, sampler)) {
-                                Color f = v.bsdf.f(wo, c->li.wi) *
-                                          absdot(c->li.wi, v.bsdf.frame().z);
-                                if (!f.is_black()) {
-                                    Ray shadow = spawn(v.isect, c->li.wi, ray.time);
-                                    double tmax = kInfinity;
-                                    bool ok = true;
-                                    if (!std::isinf(c->li.distance)) {
-                                        Vector3 d = c->li.p_light - shadow.origin;
-                                        double len = length(d);
-                                        ok = len > 0;
-                                        if (ok) shadow.direction = d / len;
-                                        tmax = len * (1 - 1e-9);
-                                    }
-                                    ++counts.shadow;
-                                    if (ok && !scene_.occluded(shadow, 0, tmax))
-                                        ld += beta * f * c->li.L / c->p_light;
-                                }
-                            }
+                            ld += beta * sample_direct(v, wo, ray.time, sampler, counts,
+                                                       SampleLobes::kAll, false);
                             p.valid = true;
                             p.isect = v.isect;
                             p.wo = wo;
                             p.beta = beta;
-                            // The index outside, as make_vertex found it.
-                            p.ctx.exterior_ior = 1;
-                            if (v.entering || !media.contains(v.isect.object_key)) {
-                                p.ctx.exterior_ior = media.ior();
-                            } else {
-                                MediumStack behind = media;
-                                behind.remove(v.isect.object_key);
-                                p.ctx.exterior_ior = behind.ior();
-                            }
+                            p.ctx = v.ctx;
                             break;
                         }
                         double uc = sampler.get_1d();
@@ -201,15 +154,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                         if (!bs || !(bs->pdf > 0)) break;
                         beta *= bs->f * (absdot(bs->wi, v.bsdf.frame().z) / bs->pdf);
                         specular = bs->specular();
-                        if (dot(bs->wi, v.isect.geometric_normal) *
-                                dot(wo, v.isect.geometric_normal) <
-                            0) {
-                            cross(v, &media);
-                            ++counts.refraction;
-                        } else {
-                            ++counts.reflection;
-                        }
-                        ray = spawn(v.isect, bs->wi, ray.time);
+                        ray = continue_path(v, wo, bs->wi, ray.time, &media, counts);
                         if (beta.is_black()) break;
                     }
                     if (std::isfinite(ld.r) && std::isfinite(ld.g) && std::isfinite(ld.b))
@@ -308,7 +253,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                                     continue;
                                 __int128 f[3] = {to_fixed(phi.r), to_fixed(phi.g),
                                                  to_fixed(phi.b)};
-                                std::lock_guard<std::mutex> hold(pixel_lock(i));
+                                std::lock_guard<std::mutex> hold(stripe_lock(i));
                                 for (int k = 0; k < 3; ++k) p.phi[k] += f[k];
                                 ++p.m;
                             }
@@ -321,12 +266,9 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                         auto bs = v.bsdf.sample(wi, rng.uniform(), u2d(),
                                                 TransportMode::kImportance);
                         if (!bs || !(bs->pdf > 0)) break;
-                        // The adjoint BSDF's shading-normal factor (Veach 1997, 5.3.2).
                         Vector3 ns(v.bsdf.frame().z);
-                        Normal3 ng = v.isect.geometric_normal;
-                        double den = absdot(wi, ng) * absdot(bs->wi, ns);
-                        double corr =
-                            den > 0 ? absdot(wi, ns) * absdot(bs->wi, ng) / den : 0;
+                        double corr = importance_shading_factor(wi, bs->wi, ns,
+                                                                v.isect.geometric_normal);
                         Color bnew = beta * bs->f * (absdot(bs->wi, ns) / bs->pdf * corr);
                         // Russian roulette on the change of throughput (pbrt-v3).
                         double q =
@@ -334,13 +276,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                                                   std::max(beta.luminance(), 1e-300));
                         if (rng.uniform() < q) break;
                         beta = bnew / (1 - q);
-                        if (dot(bs->wi, ng) * dot(wi, ng) < 0) {
-                            cross(v, &media);
-                            ++counts.refraction;
-                        } else {
-                            ++counts.reflection;
-                        }
-                        ray = spawn(v.isect, bs->wi, ray.time);
+                        ray = continue_path(v, wi, bs->wi, ray.time, &media, counts);
                         if (beta.is_black()) break;
                     }
                 }

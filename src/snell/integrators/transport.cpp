@@ -21,7 +21,8 @@ void TransportIntegrator::make_vertex(const Ray& ray, const ShapeHit& hit,
     const IsectPoint& isect = v->isect;
     const Material& m = *isect.material;
     v->entering = dot(ray.direction, isect.geometric_normal) < 0;
-    MaterialContext ctx;
+    MaterialContext& ctx = v->ctx;
+    ctx = MaterialContext{};
     // The index on the normal's side: where the ray is now when it enters, what lies
     // behind this object's medium when it leaves.
     if (v->entering || !media.contains(isect.object_key)) {
@@ -53,6 +54,28 @@ Ray TransportIntegrator::spawn(const IsectPoint& isect, const Vector3& dir, doub
     return r;
 }
 
+Ray TransportIntegrator::continue_path(const Vertex& v, const Vector3& wo,
+                                       const Vector3& wi, double time, MediumStack* media,
+                                       RayCounts& counts, bool* through) const {
+    const Normal3& ng = v.isect.geometric_normal;
+    bool crossed = dot(wi, ng) * dot(wo, ng) < 0;
+    if (crossed) {
+        cross(v, media);
+        ++counts.refraction;
+    } else {
+        ++counts.reflection;
+    }
+    if (through) *through = crossed;
+    return spawn(v.isect, wi, time);
+}
+
+double importance_shading_factor(const Vector3& wo, const Vector3& wi, const Vector3& ns,
+                                 const Normal3& ng) {
+    double num = absdot(wo, ns) * absdot(wi, ng);
+    double den = absdot(wo, ng) * absdot(wi, ns);
+    return den == 0 ? 0 : num / den;
+}
+
 std::optional<TransportIntegrator::LightChoice> TransportIntegrator::choose_light(
     const LightSampleContext& ctx, Sampler& sampler) const {
     double ul = sampler.get_1d();
@@ -70,7 +93,7 @@ std::optional<TransportIntegrator::LightChoice> TransportIntegrator::choose_ligh
 
 Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, double time,
                                          Sampler& sampler, RayCounts& counts,
-                                         SampleLobes mis_lobes) const {
+                                         SampleLobes mis_lobes, bool weighted) const {
     const IsectPoint& isect = v.isect;
     LightSampleContext ctx{isect.point, isect.geometric_normal};
     auto choice = choose_light(ctx, sampler);
@@ -102,7 +125,7 @@ Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, dou
     ++counts.shadow;
     if (scene_.occluded(shadow, 0, tmax)) return {};
     double p_light = choice->p_light;
-    if (choice->light->is_delta() || strategy_ == Strategy::kLight)
+    if (!weighted || choice->light->is_delta() || strategy_ == Strategy::kLight)
         return f_all * li->L / p_light;
     // MIS (power heuristic) for the lobes BSDF sampling also covers (f); the rest of the
     // BSDF (f_all - f) only light samples reach.

@@ -11,6 +11,12 @@
 
 namespace snell {
 
+// The adjoint BSDF's factor for shading normals where importance travels (Veach 1997,
+// 5.3.2; pbrt-v3's CorrectShadingNormal): for paths traced from the lights, with ns the
+// shading and ng the geometric normal.
+double importance_shading_factor(const Vector3& wo, const Vector3& wi, const Vector3& ns,
+                                 const Normal3& ng);
+
 class TransportIntegrator : public TileIntegrator {
   public:
     TransportIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
@@ -21,6 +27,7 @@ class TransportIntegrator : public TileIntegrator {
     struct Vertex {
         IsectPoint isect;
         Bsdf bsdf;
+        MaterialContext ctx;    // what the BSDF was built with (the index outside)
         bool entering = false;  // the ray came from the side the normal points to
     };
     // Builds the vertex at a hit: the index outside comes from the stack.
@@ -30,6 +37,12 @@ class TransportIntegrator : public TileIntegrator {
     void cross(const Vertex& v, MediumStack* media) const;
     // A ray leaving the vertex along dir, offset off the surface to the side it goes.
     static Ray spawn(const IsectPoint& isect, const Vector3& dir, double time);
+    // The ray that continues a path from v along wi (wo: the way it arrived): spawned
+    // off the surface, the stack crossing v's surface when wi goes through it, the
+    // segment counted as reflected or transmitted; *through says which, when asked.
+    Ray continue_path(const Vertex& v, const Vector3& wo, const Vector3& wi, double time,
+                      MediumStack* media, RayCounts& counts,
+                      bool* through = nullptr) const;
 
     // One light chosen by the light sampler at ctx and a point sampled on it (two sample
     // dimensions, then two more); nothing when there is none to sample, or when BSDF
@@ -43,9 +56,12 @@ class TransportIntegrator : public TileIntegrator {
                                             Sampler& sampler) const;
     // Direct light at the vertex from one light chosen by the light sampler, weighted
     // by MIS against BSDF sampling with the density `bsdf_pdf_lobes` selects; lobes
-    // outside `mis_lobes` take the light sample alone (weight 1).
+    // outside `mis_lobes` take the light sample alone (weight 1). Unweighted (the light
+    // sample alone for every lobe) where no BSDF-sampled continuation will count the
+    // emitters it reaches (sppm's visible points).
     Color sample_direct(const Vertex& v, const Vector3& wo, double time, Sampler& sampler,
-                        RayCounts& counts, SampleLobes mis_lobes) const;
+                        RayCounts& counts, SampleLobes mis_lobes,
+                        bool weighted = true) const;
     // Emission found by a BSDF-sampled ray (hit: the surface it reached), MIS-weighted
     // against the light sampler's density from the previous vertex.
     Color emitted_hit(const Ray& ray, const ShapeHit& hit, const IsectPoint& isect,
