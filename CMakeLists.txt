@@ -57,13 +57,22 @@ endif()
 file(READ ${CMAKE_SOURCE_DIR}/scenes/whitted.yaml SNELL_DEMO_SCENE)
 configure_file(src/snell/io/demo_scene.cpp.in ${CMAKE_BINARY_DIR}/generated/demo_scene.cpp @ONLY)
 configure_file(src/snell/version.h.in ${CMAKE_BINARY_DIR}/generated/snell/version.h @ONLY)
+# The CIE tables (generated/cie_data.cpp) and the RGB-to-spectrum table that a
+# generator in tools/ fits at build time.
+include(cmake/CieData.cmake)
+add_subdirectory(tools)
 
 file(GLOB SNELL_SOURCES CONFIGURE_DEPENDS src/snell/*/*.cpp)
 list(FILTER SNELL_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 if(NOT MPI_CXX_FOUND)
   list(FILTER SNELL_SOURCES EXCLUDE REGEX "render/distributed\\.cpp$")
 endif()
-add_library(snell_lib STATIC ${SNELL_SOURCES} ${CMAKE_BINARY_DIR}/generated/demo_scene.cpp)
+add_library(snell_lib STATIC ${SNELL_SOURCES} ${CMAKE_BINARY_DIR}/generated/demo_scene.cpp
+            ${CMAKE_BINARY_DIR}/generated/cie_data.cpp)
+add_dependencies(snell_lib snell_rgb2spec)
+set_source_files_properties(src/snell/spectrum/rgb_to_spectrum.cpp PROPERTIES
+  OBJECT_DEPENDS ${SNELL_RGB2SPEC_BIN}
+  COMPILE_DEFINITIONS SNELL_RGB2SPEC_BIN="${SNELL_RGB2SPEC_BIN}")
 set_target_properties(snell_lib PROPERTIES OUTPUT_NAME snell)
 target_include_directories(snell_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(snell_lib SYSTEM PRIVATE ${STB_INCLUDE_DIR})

@@ -28,6 +28,7 @@ packages=(
   libboost-dev           #   whose headers OpenVDB's include (Debian omits the dependency)
   libopenmpi-dev         # distributed rendering over MPI (optional: built when found)
   openmpi-bin            # mpirun, for the distributed tests
+  colord-data            # CIE colour-matching functions and illuminants (spectral rendering)
 )
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
