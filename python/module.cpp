@@ -19,6 +19,7 @@
 #include "snell/io/scene_loader.h"
 #include "snell/render/renderer.h"
 #include "snell/scene/input_error.h"
+#include "snell/spectrum/color_space.h"
 #include "snell/util/memory_limit.h"
 #include "snell/version.h"
 
@@ -173,7 +174,9 @@ py::object render(PyScene& ps, std::optional<int> spp, std::optional<int> thread
         film = snell::render_film(scene, req);
     }
     if (callback_failed) throw py::error_already_set();
-    py::array_t<float> image = to_array(film.image());
+    snell::Image pixels = film.image();
+    snell::convert_pixels(&pixels.pixels, o.color_space);  // render.color_space
+    py::array_t<float> image = to_array(pixels);
     if (!bits) return image;
     py::dict layers;
     for (const snell::ImageLayer& l : film.aov_layers()) {

@@ -26,6 +26,7 @@
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
 #include "snell/render/checkpoint.h"
+#include "snell/spectrum/color_space.h"
 #ifdef SNELL_HAVE_MPI
 #include "snell/render/distributed.h"
 #endif
@@ -288,6 +289,14 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     if (!info || !info->available)
         return bad("unknown integrator '" + o.integrator +
                    "' (this snell has: " + snell::integrator_list() + ")");
+    if (std::string why = snell::resolve_spectral(o, *scene); !why.empty())
+        return bad(why);
+    if (scene->spectral_used && !o.spectral && !a.quiet)
+        std::fprintf(stderr,
+                     "snell: note: the scene's dispersion and light spectra are reduced "
+                     "to RGB (%s)\n",
+                     scene->spectral_asked ? "render.spectral is false"
+                                           : "the integrator renders in RGB");
     uint32_t aovs = 0;
     if (!a.aov.empty()) {
         std::string which;
@@ -310,6 +319,10 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     if (format.empty())
         return bad("cannot tell the format of '" + out +
                    "': use .png, .exr, .pfm or .ppm");
+    if (o.color_space != "srgb" && format != "exr" && format != "pfm")
+        return bad("render.color_space: " + o.color_space +
+                   " is written to linear outputs (.exr, .pfm); a ." + format +
+                   " is sRGB");
     if (aovs && format != "exr" && format != "pfm")
         return bad(
             "--aov needs an .exr output (layers) or .pfm (files beside it), not '" + out +
@@ -453,7 +466,9 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
             std::signal(SIGINT, on_terminating_signal);
             std::signal(SIGTERM, on_terminating_signal);
         }
-        snell::write_image(film.image(), out, film.aov_layers(), display);
+        snell::Image image = film.image();
+        snell::convert_pixels(&image.pixels, o.color_space);
+        snell::write_image(image, out, film.aov_layers(), display);
         double total = static_cast<double>(stats.rays.total());
         if (!a.quiet)
             std::fprintf(

@@ -545,7 +545,7 @@ double BdptIntegrator::mis_weight(PathVertex* lv, PathVertex* cv, PathVertex& sa
 // --- one pixel sample ---
 
 Color BdptIntegrator::li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
-                         AovSample* aov) const {
+                         AovSample* aov, SampledWavelengths*) const {
     thread_local std::vector<PathVertex> cam_buf, light_buf;
     if (cam_buf.size() < size_t(max_depth_ + 2)) cam_buf.resize(max_depth_ + 2);
     if (light_buf.size() < size_t(max_depth_ + 1)) light_buf.resize(max_depth_ + 1);

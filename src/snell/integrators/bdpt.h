@@ -23,8 +23,8 @@ class BdptIntegrator final : public TransportIntegrator {
                    std::unique_ptr<Filter> filter);
     void render(uint64_t first, uint64_t end, Film* film, std::atomic<uint64_t>* done,
                 std::vector<ThreadStats>* stats) override;
-    Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
-             AovSample* aov) const override;
+    Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats, AovSample* aov,
+             SampledWavelengths* lambda) const override;
 
     // Renders strategy (s, t) alone, without MIS weights (each strategy is an unbiased
     // estimate of the paths it can make: the tests compare them).

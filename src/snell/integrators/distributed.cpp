@@ -3,7 +3,8 @@
 namespace snell {
 
 Color DistributedIntegrator::li(const Ray& camera_ray, Sampler& sampler,
-                                ThreadStats& stats, AovSample* aov) const {
+                                ThreadStats& stats, AovSample* aov,
+                                SampledWavelengths*) const {
     RayCounts& counts = stats.rays;
     ++counts.primary;
     Color L, beta(1);

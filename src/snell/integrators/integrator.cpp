@@ -23,6 +23,7 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
     int tiles_x = (width + kTile - 1) / kTile;
     bool lens = camera.has_lens(), moving = camera.has_shutter();
     bool aovs = film->aovs() != 0;
+    bool spectral = opt.spectral;
     double clamp = opt.clamp > 0 ? std::min(opt.clamp, kMaxSampleValue) : kMaxSampleValue;
     tbb::enumerable_thread_specific<ThreadStats> thread_stats;
     tbb::enumerable_thread_specific<std::unique_ptr<Sampler>> samplers(
@@ -44,7 +45,18 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     Ray ray = camera.generate(x + fs.p.x, y + fs.p.y, lu.x, lu.y);
                     ray.time = camera.time(t);
                     AovSample aov;
-                    Color L = li(ray, sampler, ts, aovs ? &aov : nullptr);
+                    Color L;
+                    if (spectral) {
+                        // The wavelengths take the sample's next dimension; the path's
+                        // values at them become linear sRGB here, before the film.
+                        auto lambda =
+                            SampledWavelengths::sample_visible(sampler.get_1d());
+                        L = lambda.to_rgb(
+                            li(ray, sampler, ts, aovs ? &aov : nullptr, &lambda));
+                        if (aovs) aov.albedo = lambda.to_rgb(aov.albedo * lambda.d65());
+                    } else {
+                        L = li(ray, sampler, ts, aovs ? &aov : nullptr, nullptr);
+                    }
                     if (!std::isfinite(L.r) || !std::isfinite(L.g) ||
                         !std::isfinite(L.b)) {
                         ++ts.nonfinite;  // never reaches the film

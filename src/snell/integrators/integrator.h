@@ -20,6 +20,7 @@
 #include "snell/image/filter.h"
 #include "snell/sampling/sampler.h"
 #include "snell/scene/scene.h"
+#include "snell/spectrum/wavelengths.h"
 
 namespace snell {
 
@@ -108,9 +109,11 @@ class TileIntegrator : public Integrator {
     bool splittable() const override { return sampler_->splittable(); }
 
     // Radiance along a camera ray. `aov`, when not null, receives what the first hit
-    // shows (albedo, normal, depth).
-    virtual Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
-                     AovSample* aov) const = 0;
+    // shows (albedo, normal, depth). In a spectral render `lambda` is the path's
+    // wavelengths and the result is its radiance at them (render() takes it to RGB);
+    // null for an RGB render.
+    virtual Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats, AovSample* aov,
+                     SampledWavelengths* lambda) const = 0;
 
   protected:
     std::unique_ptr<Sampler> sampler_;
@@ -124,6 +127,7 @@ struct IntegratorInfo {
     bool physically_based;  // reads materials as BSDFs and lights radiometrically
     const char* sampler;    // its default sampler
     bool available;         // false: named by the contract, not built yet
+    bool spectral;          // renders render.spectral (hero wavelengths); else RGB only
     std::unique_ptr<Integrator> (*create)(const Scene& scene);
 };
 std::span<const IntegratorInfo> integrators();
@@ -131,6 +135,12 @@ std::span<const IntegratorInfo> integrators();
 const IntegratorInfo* find_integrator(std::string_view name);
 // "whitted, distributed, path": the available names, for messages.
 std::string integrator_list();
+
+// Settles o.spectral for the integrator o names: where the scene did not set
+// render.spectral, on when something in it is spectral and the integrator renders
+// spectra. "" or why the combination cannot render (spectral asked of an RGB-only
+// integrator).
+std::string resolve_spectral(RenderOptions& o, const Scene& scene);
 
 // The sampler and filter a scene's options ask for (defaults per integrator).
 std::unique_ptr<Sampler> make_scene_sampler(const Scene& scene);

@@ -17,7 +17,8 @@ namespace {
 class Misbehaving final : public TileIntegrator {
   public:
     using TileIntegrator::TileIntegrator;
-    Color li(const Ray& ray, Sampler& sampler, ThreadStats&, AovSample*) const override {
+    Color li(const Ray& ray, Sampler& sampler, ThreadStats&, AovSample*,
+             SampledWavelengths*) const override {
         double u = sampler.get_1d();
         if (ray.direction.x < -0.1) return Color(std::nan(""), 1, 1);
         if (ray.direction.x > 0.1) return u < 0.5 ? Color(kInfinity) : Color(2);

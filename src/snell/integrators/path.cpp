@@ -3,7 +3,7 @@
 namespace snell {
 
 Color PathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats& stats,
-                         AovSample* aov) const {
+                         AovSample* aov, SampledWavelengths* lambda) const {
     RayCounts& counts = stats.rays;
     ++counts.primary;
     Color L, beta(1);
@@ -17,14 +17,16 @@ Color PathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats& s
         ShapeHit hit;
         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
         const Color& sigma = media.absorption();
-        if (!sigma.is_black()) beta *= beer_lambert(sigma, found ? hit.t : kInfinity);
+        if (!sigma.is_black())
+            beta *= beer_lambert(lambda ? lambda->unbounded(sigma) : sigma,
+                                 found ? hit.t : kInfinity);
         if (!found) {
-            L += beta * emitted_escape(ray, specular, prev, bsdf_pdf);
+            L += beta * emitted_escape(ray, specular, prev, bsdf_pdf, lambda);
             break;
         }
-        make_vertex(ray, hit, media, &v);
+        make_vertex(ray, hit, media, &v, lambda);
         if (aov && depth == 0) record_aov(v, hit.t, aov);
-        L += beta * emitted_hit(ray, hit, v.isect, specular, prev, bsdf_pdf);
+        L += beta * emitted_hit(ray, hit, v.isect, specular, prev, bsdf_pdf, lambda);
         if (depth > opt_.max_depth) break;  // the vertex past the last bounce
         if (v.bsdf.empty()) break;
         Vector3 wo = -ray.direction;

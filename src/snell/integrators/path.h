@@ -14,8 +14,8 @@ namespace snell {
 class PathIntegrator final : public TransportIntegrator {
   public:
     using TransportIntegrator::TransportIntegrator;
-    Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
-             AovSample* aov) const override;
+    Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats, AovSample* aov,
+             SampledWavelengths* lambda) const override;
 };
 
 }  // namespace snell

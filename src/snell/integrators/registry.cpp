@@ -19,22 +19,34 @@ std::unique_ptr<Integrator> create(const Scene& scene) {
 
 const IntegratorInfo kIntegrators[] = {
     {"whitted", "the chapter's recursive ray tracer (Whitted 1980)", false, "jittered",
-     true, create<WhittedIntegrator>},
+     true, false, create<WhittedIntegrator>},
     {"distributed", "distributed ray tracing (Cook, Porter and Carpenter 1984)", true,
-     "stratified", true, create<DistributedIntegrator>},
+     "stratified", true, false, create<DistributedIntegrator>},
     {"path", "unidirectional path tracing with next-event estimation and MIS", true,
-     "sobol", true, create<PathIntegrator>},
+     "sobol", true, true, create<PathIntegrator>},
     {"volpath", "path tracing through participating media (homogeneous, spectral MIS)",
-     true, "sobol", true, create<VolPathIntegrator>},
+     true, "sobol", true, false, create<VolPathIntegrator>},
     {"bdpt", "bidirectional path tracing with MIS (caustics from small lights)", true,
-     "sobol", true, create<BdptIntegrator>},
+     "sobol", true, false, create<BdptIntegrator>},
     {"sppm", "stochastic progressive photon mapping (caustics seen through glass)", true,
-     "sobol", true, create<SppmIntegrator>},
+     "sobol", true, false, create<SppmIntegrator>},
 };
 
 }  // namespace
 
 std::span<const IntegratorInfo> integrators() { return kIntegrators; }
+
+std::string resolve_spectral(RenderOptions& o, const Scene& scene) {
+    const IntegratorInfo* info = find_integrator(o.integrator);
+    bool can = info && info->spectral;
+    if (!scene.spectral_asked) o.spectral = scene.spectral_used && can;
+    if (!o.spectral || can) return "";
+    std::string list;
+    for (const IntegratorInfo& i : kIntegrators)
+        if (i.spectral) list += (list.empty() ? "" : ", ") + std::string(i.name);
+    return "render.spectral: the '" + o.integrator +
+           "' integrator renders in RGB; spectral transport is in: " + list;
+}
 
 bool integrator_uses_light_transport(const std::string& name) {
     const IntegratorInfo* i = find_integrator(name);

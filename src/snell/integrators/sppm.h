@@ -34,7 +34,10 @@ class SppmIntegrator final : public TransportIntegrator {
                "no --time-limit, --checkpoint or --resume yet";
     }
     // Not used: render() runs its own passes.
-    Color li(const Ray&, Sampler&, ThreadStats&, AovSample*) const override { return {}; }
+    Color li(const Ray&, Sampler&, ThreadStats&, AovSample*,
+             SampledWavelengths*) const override {
+        return {};
+    }
 
     double initial_radius() const { return radius0_; }
     uint64_t photons_per_iteration() const { return photons_; }

@@ -16,13 +16,15 @@ TransportIntegrator::TransportIntegrator(const Scene& scene,
                                           : Strategy::kMis) {}
 
 void TransportIntegrator::make_vertex(const Ray& ray, const ShapeHit& hit,
-                                      const MediumStack& media, Vertex* v) const {
+                                      const MediumStack& media, Vertex* v,
+                                      SampledWavelengths* lambda) const {
     scene_.fill(ray, hit, &v->isect);
     const IsectPoint& isect = v->isect;
     const Material& m = *isect.material;
     v->entering = dot(ray.direction, isect.geometric_normal) < 0;
     MaterialContext& ctx = v->ctx;
     ctx = MaterialContext{};
+    ctx.lambda = lambda;
     // The index on the normal's side: where the ray is now when it enters, what lies
     // behind this object's medium when it leaves.
     if (v->entering || !media.contains(isect.object_key)) {
@@ -125,22 +127,25 @@ Color TransportIntegrator::sample_direct(const Vertex& v, const Vector3& wo, dou
     ++counts.shadow;
     if (scene_.occluded(shadow, 0, tmax)) return {};
     double p_light = choice->p_light;
+    Color L = v.ctx.lambda ? choice->light->spectral(li->L, *v.ctx.lambda) : li->L;
     if (!weighted || choice->light->is_delta() || strategy_ == Strategy::kLight)
-        return f_all * li->L / p_light;
+        return f_all * L / p_light;
     // MIS (power heuristic) for the lobes BSDF sampling also covers (f); the rest of the
     // BSDF (f_all - f) only light samples reach.
     double w = power_heuristic(1, p_light, 1, p_bsdf);
-    return ((f_all - f) + f * w) * li->L / p_light;
+    return ((f_all - f) + f * w) * L / p_light;
 }
 
 Color TransportIntegrator::emitted_hit(const Ray& ray, const ShapeHit& hit,
                                        const IsectPoint& isect, bool count_all,
-                                       const LightSampleContext& prev,
-                                       double bsdf_pdf) const {
+                                       const LightSampleContext& prev, double bsdf_pdf,
+                                       const SampledWavelengths* lambda) const {
     const Material& m = *isect.material;
     if (!m.emissive()) return {};
     Color Le = m.emitted(isect, -ray.direction);
-    if (Le.is_black() || count_all) return Le;
+    if (Le.is_black()) return Le;
+    if (lambda) Le = lambda->illuminant(Le);
+    if (count_all) return Le;
     // A light the light sampler could have chosen: weigh against that choice.
     const Light* light = scene_.area_light(hit);
     if (!light || strategy_ == Strategy::kBsdf) return Le;
@@ -151,13 +156,14 @@ Color TransportIntegrator::emitted_hit(const Ray& ray, const ShapeHit& hit,
 }
 
 Color TransportIntegrator::emitted_escape(const Ray& ray, bool count_all,
-                                          const LightSampleContext& prev,
-                                          double bsdf_pdf) const {
+                                          const LightSampleContext& prev, double bsdf_pdf,
+                                          const SampledWavelengths* lambda) const {
     Color L;
     const LightSampler* ls = scene_.light_sampler();
     for (const Light* env : scene_.infinite_lights()) {
         Color Le = env->Le(ray);
         if (Le.is_black()) continue;
+        if (lambda) Le = env->spectral(Le, *lambda);
         if (count_all || strategy_ == Strategy::kBsdf) {
             L += Le;
             continue;

@@ -30,9 +30,11 @@ class TransportIntegrator : public TileIntegrator {
         MaterialContext ctx;    // what the BSDF was built with (the index outside)
         bool entering = false;  // the ray came from the side the normal points to
     };
-    // Builds the vertex at a hit: the index outside comes from the stack.
+    // Builds the vertex at a hit: the index outside comes from the stack; in a spectral
+    // render the BSDF is at the wavelengths `lambda` (which a dispersive material may
+    // reduce to the hero).
     void make_vertex(const Ray& ray, const ShapeHit& hit, const MediumStack& media,
-                     Vertex* v) const;
+                     Vertex* v, SampledWavelengths* lambda = nullptr) const;
     // The stack after a path crosses the surface of `v` (transmission).
     void cross(const Vertex& v, MediumStack* media) const;
     // A ray leaving the vertex along dir, offset off the surface to the side it goes.
@@ -64,11 +66,13 @@ class TransportIntegrator : public TileIntegrator {
                         bool weighted = true) const;
     // Emission found by a BSDF-sampled ray (hit: the surface it reached), MIS-weighted
     // against the light sampler's density from the previous vertex.
+    // In a spectral render (lambda not null) both are at the wavelengths.
     Color emitted_hit(const Ray& ray, const ShapeHit& hit, const IsectPoint& isect,
-                      bool count_all, const LightSampleContext& prev,
-                      double bsdf_pdf) const;
+                      bool count_all, const LightSampleContext& prev, double bsdf_pdf,
+                      const SampledWavelengths* lambda = nullptr) const;
     Color emitted_escape(const Ray& ray, bool count_all, const LightSampleContext& prev,
-                         double bsdf_pdf) const;
+                         double bsdf_pdf,
+                         const SampledWavelengths* lambda = nullptr) const;
     // The first-hit values of the AOVs.
     static void record_aov(const Vertex& v, double t, AovSample* aov);
 

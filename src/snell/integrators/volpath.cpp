@@ -97,7 +97,7 @@ Color VolPathIntegrator::direct(const LightSampleContext& ctx, double time,
 }
 
 Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats& stats,
-                            AovSample* aov) const {
+                            AovSample* aov, SampledWavelengths*) const {
     RayCounts& counts = stats.rays;
     ++counts.primary;
     Color L, beta(1);

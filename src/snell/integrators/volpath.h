@@ -17,8 +17,8 @@ class VolPathIntegrator final : public TransportIntegrator {
   public:
     VolPathIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
                       std::unique_ptr<Filter> filter);
-    Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
-             AovSample* aov) const override;
+    Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats, AovSample* aov,
+             SampledWavelengths* lambda) const override;
 
   private:
     // The stack after a path crosses the surface of `v`: a dielectric's index and

@@ -121,7 +121,7 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
                     double t = moving ? sampler.get_1d() : 0;
                     Ray ray = camera.generate(double(gx) / n, double(gy) / n, lu.x, lu.y);
                     ray.time = camera.time(t);
-                    Color L = li(ray, sampler, ts, nullptr);
+                    Color L = li(ray, sampler, ts, nullptr, nullptr);
                     if (!std::isfinite(L.r) || !std::isfinite(L.g) ||
                         !std::isfinite(L.b)) {
                         ++ts.nonfinite;
@@ -168,7 +168,7 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
 }
 
 Color WhittedIntegrator::li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
-                            AovSample* aov) const {
+                            AovSample* aov, SampledWavelengths*) const {
     ++stats.rays.primary;
     if (aov) {
         ShapeHit hit;

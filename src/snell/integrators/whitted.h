@@ -64,8 +64,8 @@ class WhittedIntegrator final : public TileIntegrator {
     }
     std::string unsplittable_reason() const override;
     // Radiance along a primary ray (depth 0).
-    Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
-             AovSample* aov) const override;
+    Color li(const Ray& ray, Sampler& sampler, ThreadStats& stats, AovSample* aov,
+             SampledWavelengths* lambda) const override;
     // Radiance along any ray, inside the given media (the chapter's raytrace()).
     Color trace(const WhittedRay& ray, const MediumStack& media, Sampler& sampler,
                 RayCounts& counts) const;

@@ -121,6 +121,7 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         c.ambient = 1;
     } else if (type == "conductor") {
         TexturePtr te, tk;
+        std::string metal_name;
         if (p.has("metal")) {
             std::string metal = p.choice("metal", "Cu", metal_names());
             if (p.has("eta") || p.has("k"))
@@ -128,6 +129,7 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
             auto rgb = metal_rgb(metal);
             te = constant_texture(rgb->eta);
             tk = constant_texture(rgb->k);
+            metal_name = metal;
         } else if (p.has("eta") || p.has("k")) {
             te = color_texture(p, "eta", Color(1));
             tk = color_texture(p, "k", Color(0));
@@ -135,10 +137,13 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
             auto rgb = metal_rgb("Cu");  // pbrt-v4's default conductor
             te = constant_texture(rgb->eta);
             tk = constant_texture(rgb->k);
+            metal_name = "Cu";
         }
         FloatTexture ru, rv;
         FloatTexture r = roughness_pair(0, &ru, &rv);
-        m = std::make_shared<ConductorMaterial>(te, tk, ru, rv);
+        auto cm = std::make_shared<ConductorMaterial>(te, tk, ru, rv);
+        cm->set_metal(metal_name);
+        m = cm;
         Color f0 = fresnel_complex(1.0, te->average(), tk->average());
         c.color = constant_texture(f0);
         c.diffuse = 0;
@@ -151,12 +156,17 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
             c.shininess = phong_exponent(r.average());
         }
     } else if (type == "dielectric") {
-        double ior = index_of_refraction(p, 1.5);
+        std::optional<Dispersion> dispersion;
+        double ior = dielectric_ior(p, 1.5, &dispersion);
         FloatTexture ru, rv;
         roughness_pair(0, &ru, &rv);
         bool thin = p.boolean("thin", false);
         TexturePtr tint = p.has("tint") ? color_texture(p, "tint", Color(1)) : nullptr;
         auto dm = std::make_shared<DielectricMaterial>(ior, ru, rv, thin, tint);
+        if (dispersion) {
+            dm->set_dispersion(*dispersion);
+            scene_->spectral_used = true;
+        }
         dm->chapter.absorption = p.color("absorption", Color(0));
         c.absorption = dm->chapter.absorption;
         m = dm;
@@ -247,6 +257,60 @@ double ObjectBuilder::index_of_refraction(Params& p, double def) {
         p.fail("ior",
                "expected an index of refraction >= 1, found " + describe(p.get("ior")));
     return ior;
+}
+
+double ObjectBuilder::dielectric_ior(Params& p, double def,
+                                     std::optional<Dispersion>* dispersion) {
+    YAML::Node n = p.get("ior");
+    const Source& src = p.source();
+    if (!n.IsDefined()) return def;
+    if (n.IsScalar()) {
+        if (auto g = named_glass(n.Scalar())) {
+            *dispersion = g;
+            return g->n_d();
+        }
+        double v = 0;
+        if (!YAML::convert<double>::decode(n, v)) {
+            std::string names;
+            for (const auto& g : glass_names()) names += (names.empty() ? "" : ", ") + g;
+            fail_at(src, n,
+                    "ior: expected an index of refraction, a named glass (" + names +
+                        "), {sellmeier: [B1, B2, B3, C1, C2, C3]} or {cauchy: [A, B]}, "
+                        "found " +
+                        describe(n));
+        }
+        return index_of_refraction(p, def);
+    }
+    if (!n.IsMap() || n.size() != 1)
+        fail_at(src, n,
+                "ior: expected a number, a named glass, {sellmeier: [B1, B2, B3, C1, C2, "
+                "C3]} or {cauchy: [A, B]}, found " +
+                    describe(n));
+    std::string law = n.begin()->first.as<std::string>("");
+    YAML::Node c = n.begin()->second;
+    Dispersion d;
+    size_t count = 0;
+    if (law == "sellmeier") {
+        d.law = Dispersion::Law::kSellmeier, count = 6;
+    } else if (law == "cauchy") {
+        d.law = Dispersion::Law::kCauchy, count = 2;
+    } else {
+        fail_at(
+            src, n.begin()->first,
+            "ior: unknown dispersion law '" + law + "' (expected sellmeier or cauchy)");
+    }
+    if (!c.IsSequence() || c.size() != count)
+        fail_at(src, c,
+                "ior." + law + ": expected a list of " + std::to_string(count) +
+                    " numbers (" +
+                    (count == 6 ? "B1, B2, B3, C1, C2, C3 with C in um^2"
+                                : "A, B with B in um^2") +
+                    "), found " + describe(c));
+    for (size_t i = 0; i < count; ++i) d.c[i] = read_number(src, c[i], "ior." + law);
+    if (std::string why = dispersion_problem(d); !why.empty())
+        fail_at(src, c, "ior." + law + ": " + why);
+    *dispersion = d;
+    return d.n_d();
 }
 
 TexturePtr ObjectBuilder::color_texture(Params& p, const std::string& key,

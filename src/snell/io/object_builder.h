@@ -11,6 +11,7 @@
 #include "snell/io/params.h"
 #include "snell/scene/instance.h"
 #include "snell/scene/scene.h"
+#include "snell/shading/dispersion.h"
 
 namespace snell {
 
@@ -68,6 +69,9 @@ class ObjectBuilder {
     TexturePtr color_texture(Params& p, const std::string& key, const Color& def);
     FloatTexture float_texture(Params& p, const std::string& key, double def);
     double index_of_refraction(Params& p, double def);
+    // A dielectric's `ior`: a number, a named glass, {sellmeier: [B1,B2,B3,C1,C2,C3]} or
+    // {cauchy: [A, B]}; the index at the d line, and the dispersion if it has one.
+    double dielectric_ior(Params& p, double def, std::optional<Dispersion>* dispersion);
     std::shared_ptr<const Image> load_image(const Source& src, const YAML::Node& where,
                                             const std::string& file, bool srgb);
     Transform read_transform(const Source& src, const YAML::Node& node);

@@ -22,6 +22,8 @@
 #include "snell/io/vdb_reader.h"
 #include "snell/lights/light_sampler.h"
 #include "snell/sampling/sampler.h"
+#include "snell/spectrum/color_space.h"
+#include "snell/spectrum/spectrum.h"
 #include "snell/util/memory_limit.h"
 
 namespace snell {
@@ -112,6 +114,9 @@ class Loader {
             for (const auto& o : list) objects_.count(src, o);
         for (const auto& [src, list] : lists_["objects"])
             for (const auto& o : list) objects_.build(src, o);
+        if (std::string why = resolve_spectral(scene_->options, *scene_);
+            !why.empty() && spectral_node_.IsDefined())
+            fail_at(spectral_src_, spectral_node_, why);
     }
 
   private:
@@ -229,6 +234,13 @@ class Loader {
             o.terminator_offset =
                 p.choice("shadow_terminator", o.terminator_offset ? "offset" : "none",
                          {"offset", "none"}) == "offset";
+            if (YAML::Node sp = p.get("spectral"); sp.IsDefined()) {
+                o.spectral = p.boolean("spectral", false);
+                scene_->spectral_asked = true;
+                spectral_src_ = src, spectral_node_ = sp;
+            }
+            o.color_space =
+                p.choice("color_space", o.color_space, {"srgb", "rec2020", "acescg"});
             p.finish();
         }
     }
@@ -474,6 +486,20 @@ class Loader {
         Params q(src, node, type + " light");
         q.has("type");
         Color e = q.color("color", Color(1)) * q.non_negative("intensity", 1);
+        SpectrumPtr spectrum;
+        Color tint = e;
+        if (YAML::Node sn = q.get("spectrum"); sn.IsDefined()) {
+            std::string error;
+            spectrum = named_light_spectrum(q.string("spectrum"), &error);
+            if (!spectrum) fail_at(src, sn, "spectrum: " + error);
+            if (type == "environment" && q.has("file"))
+                fail_at(src, sn,
+                        "spectrum: an environment map's texels are RGB; give 'spectrum' "
+                        "to a constant environment");
+            // In RGB the light is its spectrum's sRGB (at luminance 1) times the tint.
+            e = tint * (xyz_to_rgb(ColorSpace::kSrgb) * spectrum_to_xyz(*spectrum));
+            scene_->spectral_used = true;
+        }
         bool transport = integrator_uses_light_transport(scene_->options.integrator);
         Attenuation att;
         std::string attenuation_error;
@@ -553,6 +579,7 @@ class Loader {
             light = std::make_unique<EnvironmentLight>(e, image, rot);
         }
         light->local_model_only = attenuation_error;
+        if (spectrum) light->set_spectrum(spectrum, tint, e);
         q.finish();
         return light;
     }
@@ -564,6 +591,8 @@ class Loader {
     Scene* scene_;
     ObjectBuilder objects_;
     std::map<std::string, std::vector<std::pair<Source, YAML::Node>>> blocks_, lists_;
+    Source spectral_src_;  // where render.spectral was set, if it was
+    YAML::Node spectral_node_;
 };
 
 std::unique_ptr<Scene> load(const std::string& text, const std::string& display_name,

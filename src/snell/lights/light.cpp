@@ -9,6 +9,14 @@
 #include "snell/shading/material.h"
 
 namespace snell {
+
+Color Light::spectral(const Color& value, const SampledWavelengths& lambda) const {
+    if (!spectrum_) return lambda.illuminant(value);
+    double m = rgb_.max_component();
+    if (!(m > 0)) return {};
+    return lambda.unbounded(tint_) * lambda.sample(*spectrum_) *
+           (value.max_component() / m);
+}
 namespace {
 
 bool toward(const Point3& from, const Point3& to, const Color& e, const Attenuation& att,

@@ -19,6 +19,7 @@
 #include "snell/math/color.h"
 #include "snell/math/transform.h"
 #include "snell/math/vector.h"
+#include "snell/spectrum/wavelengths.h"
 
 namespace snell {
 
@@ -144,6 +145,19 @@ class Light {
     // Called once the scene is known (infinite lights need its extent).
     virtual void preprocess(const Bounds3& /*scene_bounds*/) {}
 
+    // --- spectral rendering ---
+    // The light's radiance at the wavelengths, from a value its methods above returned:
+    // an RGB light's value as an illuminant spectrum (times D65); a light with a
+    // spectrum (set_spectrum) gives that spectrum, tinted and scaled as the value is.
+    Color spectral(const Color& value, const SampledWavelengths& lambda) const;
+    // Emits `s` (of luminance 1) tinted by `tint` (colour times intensity); `rgb` is the
+    // value the light was made with (tint times the spectrum's sRGB), whose ratio to
+    // what the light returns is its falloff.
+    void set_spectrum(SpectrumPtr s, const Color& tint, const Color& rgb) {
+        spectrum_ = std::move(s), tint_ = tint, rgb_ = rgb;
+    }
+    bool has_spectrum() const { return spectrum_ != nullptr; }
+
     // Where the scene file set a key that only the chapter's model reads (attenuation),
     // as "file:line:column", for the error a physically based render reports.
     std::string local_model_only;
@@ -151,6 +165,10 @@ class Light {
 
   protected:
     LightType type_;
+
+  private:
+    SpectrumPtr spectrum_;
+    Color tint_, rgb_;
 };
 
 class PointLight final : public Light {

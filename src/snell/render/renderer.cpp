@@ -19,6 +19,9 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
     if (!info || !info->available)
         throw InputError("snell: error: the integrator '" + opt.integrator +
                          "' is not available; this snell has: " + integrator_list());
+    if (opt.spectral && !info->spectral)
+        throw InputError("snell: error: render.spectral: the '" + opt.integrator +
+                         "' integrator renders in RGB");
     std::unique_ptr<Integrator> integrator = info->create(scene);
     uint64_t first = req.first_sample;
     uint64_t end = req.end_sample ? req.end_sample : uint64_t(opt.samples);

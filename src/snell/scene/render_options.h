@@ -52,6 +52,13 @@ struct RenderOptions {
     // What 8-bit outputs show (image/tonemap.h): exposure in stops, then a tone curve.
     double exposure = 0;
     std::string tonemap = "clamp";
+    // Spectral transport (spectrum/wavelengths.h): paths carry radiance at hero-sampled
+    // wavelengths instead of RGB. On by default where a material or light is spectral
+    // (a dispersive glass, a light's `spectrum`).
+    bool spectral = false;
+    // The colour space written images are in: "srgb" (the renderer's own, linear Rec.
+    // 709), "rec2020" or "acescg" (spectrum/color_space.h).
+    std::string color_space = "srgb";
 };
 
 // Largest image the renderer accepts (pixels), checked before anything is allocated.

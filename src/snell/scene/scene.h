@@ -35,6 +35,10 @@ class Scene {
     const Medium* find_medium(const std::string& name) const;
     bool has_media() const { return camera_medium || media_used; }
     bool media_used = false;  // some object has an interior medium or an interface
+    // Some material or light is spectral (a dispersive glass, a light's spectrum), and
+    // whether the scene set render.spectral itself (resolve_spectral()).
+    bool spectral_used = false;
+    bool spectral_asked = false;
     // Contents of groups and definitions; prepare() builds their accelerators too.
     std::vector<std::shared_ptr<Prototype>> prototypes;
 

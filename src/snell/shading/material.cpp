@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "snell/shading/fresnel.h"
+#include "snell/shading/metals.h"
 
 namespace snell {
 namespace {
@@ -76,41 +77,57 @@ Bsdf make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext
 void PhongMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
                               const Color& w, Bsdf* bsdf) const {
     const ChapterModel& c = chapter;
-    if (c.diffuse > 0) bsdf->add(LambertLobe{c.color->evaluate(isect) * c.diffuse}, w);
+    if (c.diffuse > 0)
+        bsdf->add(LambertLobe{ctx.albedo(c.color->evaluate(isect)) * c.diffuse}, w);
     if (c.specular > 0)
-        bsdf->add(PhongLobe{c.specular_color * c.specular, c.shininess}, w);
+        bsdf->add(PhongLobe{ctx.albedo(c.specular_color) * c.specular, c.shininess}, w);
     if (c.transmissive()) {
-        DielectricLobe d{c.ior / ctx.exterior_ior, TrowbridgeReitz(), c.reflect,
-                         c.transmit};
+        DielectricLobe d{c.ior / ctx.exterior_ior, TrowbridgeReitz(),
+                         ctx.albedo(c.reflect), ctx.albedo(c.transmit)};
         bsdf->add(d, w);
     } else if (!c.reflect.is_black()) {
-        bsdf->add(MirrorLobe{c.reflect}, w);
+        bsdf->add(MirrorLobe{ctx.albedo(c.reflect)}, w);
     }
 }
 
-void DiffuseMaterial::add_lobes(const IsectPoint& isect, const MaterialContext&,
+void DiffuseMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
                                 const Color& w, Bsdf* bsdf) const {
-    bsdf->add(LambertLobe{reflectance_->evaluate(isect)}, w);
+    bsdf->add(LambertLobe{ctx.albedo(reflectance_->evaluate(isect))}, w);
 }
 
 void ConductorMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
                                   const Color& w, Bsdf* bsdf) const {
     // The index relative to the medium outside.
     double e = ctx.exterior_ior;
-    ConductorLobe l{eta_->evaluate(isect) / e, k_->evaluate(isect) / e,
-                    roughness(ru_, rv_, isect)};
+    Color eta, k;
+    if (ctx.lambda && !metal_.empty()) {
+        for (int i = 0; i < kSpectrumSamples; ++i) {
+            MetalIndex m = *metal_spectral(metal_, (*ctx.lambda)[i]);
+            eta[i] = m.eta, k[i] = m.k;
+        }
+    } else {
+        eta = ctx.unbounded(eta_->evaluate(isect));
+        k = ctx.unbounded(k_->evaluate(isect));
+    }
+    ConductorLobe l{eta / e, k / e, roughness(ru_, rv_, isect)};
     bsdf->add(l, w);
 }
 
 void DielectricMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
                                    const Color& w, Bsdf* bsdf) const {
-    Color tint = tint_ ? tint_->evaluate(isect) : Color(1);
+    Color tint = tint_ ? ctx.albedo(tint_->evaluate(isect)) : Color(1);
+    double ior = ior_;
+    if (dispersion_ && ctx.lambda) {
+        // One index per path: the hero's; the other wavelengths refract elsewhere.
+        ctx.lambda->terminate_secondary();
+        ior = dispersion_->n((*ctx.lambda)[0]);
+    }
     if (thin_) {
-        bsdf->add(ThinDielectricLobe{ior_}, w * tint);
+        bsdf->add(ThinDielectricLobe{ior}, w * tint);
         return;
     }
-    bsdf->add(DielectricLobe{ior_ / ctx.exterior_ior, roughness(ru_, rv_, isect),
-                             Color(1), tint},
+    bsdf->add(DielectricLobe{ior / ctx.exterior_ior, roughness(ru_, rv_, isect), Color(1),
+                             tint},
               w);
 }
 
@@ -122,10 +139,11 @@ PlasticMaterial::PlasticMaterial(TexturePtr reflectance, double ior, FloatTextur
         table_ = coat_albedo_table(ior_, roughness_.pick(*c));
 }
 
-void PlasticMaterial::add_lobes(const IsectPoint& isect, const MaterialContext&,
+void PlasticMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
                                 const Color& w, Bsdf* bsdf) const {
     double a = std::max(0.0, roughness_.evaluate(isect));
-    PlasticLobe l{kd_->evaluate(isect), ior_, TrowbridgeReitz(a, a), fdr_int_, table_};
+    PlasticLobe l{ctx.albedo(kd_->evaluate(isect)), ior_, TrowbridgeReitz(a, a), fdr_int_,
+                  table_};
     if (!l.mf.effectively_smooth() && !table_) l.coat_albedo = coat_albedo_table(ior_, a);
     bsdf->add(l, w);
 }
@@ -144,7 +162,7 @@ double MixMaterial::interior_ior() const {
 
 void PrincipledMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
                                    const Color& w, Bsdf* bsdf) const {
-    Color base = base_->evaluate(isect);
+    Color base = ctx.albedo(base_->evaluate(isect));
     double m = std::clamp(metallic_.evaluate(isect), 0.0, 1.0);
     double r = std::clamp(roughness_.evaluate(isect), 0.0, 1.0);
     double t = std::clamp(transmission_.evaluate(isect), 0.0, 1.0);

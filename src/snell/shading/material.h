@@ -12,7 +12,9 @@
 #include "snell/geometry/interaction.h"
 #include "snell/math/color.h"
 #include "snell/shading/bsdf.h"
+#include "snell/shading/dispersion.h"
 #include "snell/shading/texture.h"
+#include "snell/spectrum/wavelengths.h"
 
 namespace snell {
 
@@ -43,6 +45,15 @@ struct MaterialContext {
     // Index of refraction on the outside of the surface hit (the side its normal points
     // to): the medium the integrator's index stack has there.
     double exterior_ior = 1;
+    // A spectral render's wavelengths (null: RGB). Materials uplift their RGB values to
+    // them; a dispersive one may leave the hero alone (terminate_secondary()).
+    SampledWavelengths* lambda = nullptr;
+    // An RGB reflectance, and an RGB value not bounded by 1 (an index, k), as the
+    // transport carries them: unchanged in RGB, at the wavelengths in spectral mode.
+    Color albedo(const Color& rgb) const { return lambda ? lambda->albedo(rgb) : rgb; }
+    Color unbounded(const Color& rgb) const {
+        return lambda ? lambda->unbounded(rgb) : rgb;
+    }
 };
 
 class Material {
@@ -140,9 +151,13 @@ class ConductorMaterial final : public Material {
     const char* type_name() const override { return "conductor"; }
     void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
                    Bsdf* bsdf) const override;
+    // A named metal (metals.h): its measured eta and k at each wavelength of a spectral
+    // render, instead of the RGB reduction in the textures.
+    void set_metal(std::string name) { metal_ = std::move(name); }
 
   private:
     TexturePtr eta_, k_;
+    std::string metal_;
     FloatTexture ru_, rv_;
 };
 
@@ -159,9 +174,13 @@ class DielectricMaterial final : public Material {
     void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
                    Bsdf* bsdf) const override;
     double interior_ior() const override { return thin_ ? 0 : ior_; }
+    // An index that varies with wavelength (ior_ is then its n_d).
+    void set_dispersion(const Dispersion& d) { dispersion_ = d; }
+    const std::optional<Dispersion>& dispersion() const { return dispersion_; }
 
   private:
     double ior_;
+    std::optional<Dispersion> dispersion_;
     FloatTexture ru_, rv_;
     bool thin_;
     TexturePtr tint_;  // colours the transmitted light (1: clear)
