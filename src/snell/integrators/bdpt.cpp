@@ -145,7 +145,7 @@ void BdptIntegrator::render(uint64_t first, uint64_t end, Film* film,
 
 int BdptIntegrator::random_walk(Ray ray, Sampler& sampler, RayCounts& counts, Color beta,
                                 double pdf_dir, int max_vertices, TransportMode mode,
-                                PathVertex* path) const {
+                                PathVertex* path, SampledWavelengths* lambda) const {
     if (max_vertices == 0) return 0;
     int bounces = 0;
     double pdf_fwd = pdf_dir;
@@ -155,7 +155,9 @@ int BdptIntegrator::random_walk(Ray ray, Sampler& sampler, RayCounts& counts, Co
         ShapeHit hit;
         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
         const Color& sigma = media.absorption();
-        if (!sigma.is_black()) beta *= beer_lambert(sigma, found ? hit.t : kInfinity);
+        if (!sigma.is_black())
+            beta *= beer_lambert(lambda ? lambda->unbounded(sigma) : sigma,
+                                 found ? hit.t : kInfinity);
         if (beta.is_black()) break;
         PathVertex& v = path[bounces];
         PathVertex& prev = path[bounces - 1];
@@ -176,7 +178,7 @@ int BdptIntegrator::random_walk(Ray ray, Sampler& sampler, RayCounts& counts, Co
         v.kind = PathVertex::Kind::kSurface;
         v.delta = false;
         v.infinite = false;
-        make_vertex(ray, hit, media, &v.sv);
+        make_vertex(ray, hit, media, &v.sv, lambda);
         if (v.sv.bsdf.empty()) {  // a medium's boundary: straight on
             if (++passes > 64) break;
             cross(v.sv, &media);
@@ -213,7 +215,8 @@ int BdptIntegrator::random_walk(Ray ray, Sampler& sampler, RayCounts& counts, Co
 }
 
 int BdptIntegrator::camera_subpath(const Ray& ray, Sampler& sampler, RayCounts& counts,
-                                   PathVertex* path, AovSample* aov) const {
+                                   PathVertex* path, AovSample* aov,
+                                   SampledWavelengths* lambda) const {
     const Camera& cam = scene_.camera();
     PathVertex& c = path[0];
     c = PathVertex{};
@@ -225,7 +228,7 @@ int BdptIntegrator::camera_subpath(const Ray& ray, Sampler& sampler, RayCounts& 
     cam.pdf_we(c.p, ray.direction, &pdf_pos, &pdf_dir);
     ++counts.primary;
     int n = random_walk(ray, sampler, counts, Color(1), pdf_dir, max_depth_ + 1,
-                        TransportMode::kRadiance, path + 1) +
+                        TransportMode::kRadiance, path + 1, lambda) +
             1;
     if (aov && n > 1 && path[1].kind == PathVertex::Kind::kSurface)
         record_aov(path[1].sv, distance(path[1].p, ray.origin), aov);  // as path's
@@ -233,7 +236,7 @@ int BdptIntegrator::camera_subpath(const Ray& ray, Sampler& sampler, RayCounts& 
 }
 
 int BdptIntegrator::light_subpath(double time, Sampler& sampler, RayCounts& counts,
-                                  PathVertex* path) const {
+                                  PathVertex* path, SampledWavelengths* lambda) const {
     double ul = sampler.get_1d();
     Point2 u1 = sampler.get_2d(), u2 = sampler.get_2d();
     if (!lights_) return 0;
@@ -242,6 +245,7 @@ int BdptIntegrator::light_subpath(double time, Sampler& sampler, RayCounts& coun
     const Light* light = chosen->light;
     auto le = light->sample_le(u1, u2, time);
     if (!le || !(le->pdf_pos > 0) || !(le->pdf_dir > 0) || le->L.is_black()) return 0;
+    if (lambda) le->L = light->spectral(le->L, *lambda);
     PathVertex& l = path[0];
     l = PathVertex{};
     l.kind = PathVertex::Kind::kLight;
@@ -259,7 +263,7 @@ int BdptIntegrator::light_subpath(double time, Sampler& sampler, RayCounts& coun
     Color beta = le->L * (cos / (chosen->pmf * le->pdf_pos * le->pdf_dir));
     ++counts.primary;  // rays that start a subpath: from the camera or from a light
     int n = random_walk(le->ray, sampler, counts, beta, le->pdf_dir, max_depth_,
-                        TransportMode::kImportance, path + 1);
+                        TransportMode::kImportance, path + 1, lambda);
     if (l.infinite) {
         // Densities of the infinite light's paths: over the disk at path[1], over
         // directions at the light (pbrt-v3).
@@ -353,17 +357,20 @@ double BdptIntegrator::pdf_light_origin(const PathVertex& v,
     return pos * lights_->pmf(LightSampleContext{}, v.light);
 }
 
-Color BdptIntegrator::emitted(const PathVertex& v, const PathVertex& toward) const {
+Color BdptIntegrator::emitted(const PathVertex& v, const PathVertex& toward,
+                              const SampledWavelengths* lambda) const {
     if (v.infinite) {
         Color L;
         Ray r(toward.p, v.toward);
-        for (const Light* l : scene_.infinite_lights()) L += l->Le(r);
+        for (const Light* l : scene_.infinite_lights())
+            L += lambda ? l->spectral(l->Le(r), *lambda) : l->Le(r);
         return L;
     }
     Vector3 w;
     double d2;
     if (!v.direction_to(toward, &w, &d2)) return {};
-    return v.sv.isect.material->emitted(v.sv.isect, w);
+    Color Le = v.sv.isect.material->emitted(v.sv.isect, w);
+    return lambda ? lambda->illuminant(Le) : Le;
 }
 
 // --- connections ---
@@ -398,8 +405,8 @@ bool BdptIntegrator::visible(const PathVertex& a, const PathVertex& b,
 }
 
 Color BdptIntegrator::connect(PathVertex* lv, PathVertex* cv, int s, int t,
-                              Sampler& sampler, RayCounts& counts, double* x,
-                              double* y) const {
+                              Sampler& sampler, RayCounts& counts, double* x, double* y,
+                              const SampledWavelengths* lambda) const {
     if (t > 1 && s != 0 && cv[t - 1].kind == PathVertex::Kind::kLight) return {};
     Color L;
     PathVertex sampled;
@@ -408,9 +415,9 @@ Color BdptIntegrator::connect(PathVertex* lv, PathVertex* cv, int s, int t,
         if (pt.kind == PathVertex::Kind::kSurface && !pt.light &&
             pt.sv.isect.material->emissive()) {
             // An emitter no light stands for (inside CSG): only this strategy finds it.
-            return emitted(pt, cv[t - 2]) * pt.beta;
+            return emitted(pt, cv[t - 2], lambda) * pt.beta;
         }
-        if (pt.is_light()) L = emitted(pt, cv[t - 2]) * pt.beta;
+        if (pt.is_light()) L = emitted(pt, cv[t - 2], lambda) * pt.beta;
     } else if (t == 1) {
         const PathVertex& qs = lv[s - 1];
         Point2 u = sampler.get_2d();
@@ -442,7 +449,8 @@ Color BdptIntegrator::connect(PathVertex* lv, PathVertex* cv, int s, int t,
         sampled.kind = PathVertex::Kind::kLight;
         sampled.light = chosen->light;
         sampled.time = pt.time;
-        sampled.beta = li->L / (li->pdf * chosen->pmf);
+        Color Ls = lambda ? chosen->light->spectral(li->L, *lambda) : li->L;
+        sampled.beta = Ls / (li->pdf * chosen->pmf);
         sampled.infinite = std::isinf(li->distance);
         if (sampled.infinite) {
             sampled.toward = li->wi;
@@ -545,15 +553,15 @@ double BdptIntegrator::mis_weight(PathVertex* lv, PathVertex* cv, PathVertex& sa
 // --- one pixel sample ---
 
 Color BdptIntegrator::li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
-                         AovSample* aov, SampledWavelengths*) const {
+                         AovSample* aov, SampledWavelengths* lambda) const {
     thread_local std::vector<PathVertex> cam_buf, light_buf;
     if (cam_buf.size() < size_t(max_depth_ + 2)) cam_buf.resize(max_depth_ + 2);
     if (light_buf.size() < size_t(max_depth_ + 1)) light_buf.resize(max_depth_ + 1);
     PathVertex* cv = cam_buf.data();
     PathVertex* lv = light_buf.data();
     RayCounts& counts = stats.rays;
-    int nc = camera_subpath(ray, sampler, counts, cv, aov);
-    int nl = light_subpath(ray.time, sampler, counts, lv);
+    int nc = camera_subpath(ray, sampler, counts, cv, aov, lambda);
+    int nl = light_subpath(ray.time, sampler, counts, lv, lambda);
     Color L;
     const double limit =
         opt_.clamp > 0 ? std::min(opt_.clamp, kMaxSampleValue) : kMaxSampleValue;
@@ -563,12 +571,14 @@ Color BdptIntegrator::li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
             if ((s == 1 && t == 1) || depth < 0 || depth > max_depth_) continue;
             if (only_s_ >= 0 && (s != only_s_ || t != only_t_)) continue;
             double x = 0, y = 0;
-            Color c = connect(lv, cv, s, t, sampler, counts, &x, &y);
+            Color c = connect(lv, cv, s, t, sampler, counts, &x, &y, lambda);
             if (t != 1) {
                 L += c;
             } else if (!c.is_black() && film_ && std::isfinite(c.r) &&
                        std::isfinite(c.g) && std::isfinite(c.b)) {
-                double m = c.max_component();
+                // A splat goes to the film directly: in RGB, whatever the transport.
+                if (lambda) c = lambda->to_rgb(c);
+                double m = std::max({std::abs(c.r), std::abs(c.g), std::abs(c.b)});
                 if (m > limit) c *= limit / m;
                 int px = std::clamp(int(x), 0, film_->width() - 1);
                 int py = std::clamp(int(y), 0, film_->height() - 1);

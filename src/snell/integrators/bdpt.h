@@ -33,16 +33,22 @@ class BdptIntegrator final : public TransportIntegrator {
     struct PathVertex;
 
   private:
+    // In a spectral render both subpaths and their connections are at the sample's
+    // wavelengths `lambda` (null: RGB); a dispersive glass on either subpath leaves the
+    // hero alone for the whole sample, as in pbrt-v4.
     int camera_subpath(const Ray& ray, Sampler& sampler, RayCounts& counts,
-                       PathVertex* path, AovSample* aov) const;
-    int light_subpath(double time, Sampler& sampler, RayCounts& counts,
-                      PathVertex* path) const;
+                       PathVertex* path, AovSample* aov,
+                       SampledWavelengths* lambda) const;
+    int light_subpath(double time, Sampler& sampler, RayCounts& counts, PathVertex* path,
+                      SampledWavelengths* lambda) const;
     int random_walk(Ray ray, Sampler& sampler, RayCounts& counts, Color beta, double pdf,
-                    int max_vertices, TransportMode mode, PathVertex* path) const;
+                    int max_vertices, TransportMode mode, PathVertex* path,
+                    SampledWavelengths* lambda) const;
     // The contribution of strategy (s, t), MIS-weighted; for t = 1, *x, *y receive the
     // image position it lands on.
     Color connect(PathVertex* light, PathVertex* camera, int s, int t, Sampler& sampler,
-                  RayCounts& counts, double* x, double* y) const;
+                  RayCounts& counts, double* x, double* y,
+                  const SampledWavelengths* lambda) const;
     double mis_weight(PathVertex* light, PathVertex* camera, PathVertex& sampled, int s,
                       int t) const;
     bool visible(const PathVertex& a, const PathVertex& b, RayCounts& counts) const;
@@ -54,7 +60,8 @@ class BdptIntegrator final : public TransportIntegrator {
     double pdf_light(const PathVertex& v, const PathVertex& next) const;
     double pdf_light_origin(const PathVertex& v, const PathVertex& next) const;
     double infinite_light_density(const Vector3& toward_light) const;
-    Color emitted(const PathVertex& v, const PathVertex& toward) const;
+    Color emitted(const PathVertex& v, const PathVertex& toward,
+                  const SampledWavelengths* lambda) const;
 
     std::unique_ptr<LightSampler> lights_;  // by power: the same choice everywhere
     int max_depth_;                         // pbrt's: interior vertices of a path

@@ -25,9 +25,9 @@ const IntegratorInfo kIntegrators[] = {
     {"path", "unidirectional path tracing with next-event estimation and MIS", true,
      "sobol", true, true, create<PathIntegrator>},
     {"volpath", "path tracing through participating media (homogeneous, spectral MIS)",
-     true, "sobol", true, false, create<VolPathIntegrator>},
+     true, "sobol", true, true, create<VolPathIntegrator>},
     {"bdpt", "bidirectional path tracing with MIS (caustics from small lights)", true,
-     "sobol", true, false, create<BdptIntegrator>},
+     "sobol", true, true, create<BdptIntegrator>},
     {"sppm", "stochastic progressive photon mapping (caustics seen through glass)", true,
      "sobol", true, false, create<SppmIntegrator>},
 };

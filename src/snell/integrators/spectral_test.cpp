@@ -50,6 +50,33 @@ TEST(Spectral, DiffuseFurnaceReproducesRgbAlbedos) {
     }
 }
 
+// volpath and bdpt carry the same wavelengths: the furnace under each, and a ball of a
+// coloured medium that scatters without absorbing, which stays white at every
+// wavelength (energy conservation).
+TEST(Spectral, VolpathAndBdptRenderSpectraToo) {
+    for (const char* integrator : {"volpath", "bdpt"}) {
+        std::string s = furnace("spectral: true, samples: 256", "[0.7, 0.4, 0.2]");
+        s.replace(s.find("integrator: path"), 16,
+                  std::string("integrator: ") + integrator);
+        Color m = mean_of(test::render_text(s));
+        Color want(0.7, 0.4, 0.2);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(m[k], want[k], 0.012) << integrator;
+    }
+    Image img = test::render_text(R"(version: 1
+image: {width: 16, height: 16}
+camera: {position: [0, 0, 4], look_at: [0, 0, 0], fov: 40}
+render: {integrator: volpath, samples: 256, max_depth: 1000, spectral: true}
+media:
+  cloud: {sigma_s: [2, 1.5, 1], g: 0.6}
+lights: [{type: environment, color: 1}]
+objects:
+  - {type: sphere, radius: 1, interior: cloud}
+)");
+    // Seeds 0-3 give 0.9977-1.0035 in every channel: the tolerance is their noise.
+    Color m = mean_of(img);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(m[k], 1.0, 0.01);
+}
+
 // The same, per pixel, deterministic: the same seed gives the same image on 1 and 2
 // threads.
 TEST(Spectral, SameImageOnAnyThreadCount) {

@@ -26,7 +26,8 @@ void VolPathIntegrator::cross_media(const Vertex& v, MediumStack* media) const {
 
 Color VolPathIntegrator::transmittance(Ray r, const Point3& target, bool infinite,
                                        double tmax, MediumStack media, Sampler& sampler,
-                                       RayCounts& counts) const {
+                                       RayCounts& counts,
+                                       const SampledWavelengths* lambda) const {
     Color tr(1);
     for (int crossings = 0; crossings < 256; ++crossings) {
         ++counts.shadow;
@@ -34,9 +35,11 @@ Color VolPathIntegrator::transmittance(Ray r, const Point3& target, bool infinit
         bool found = scene_.intersect(r, 0, tmax, &hit);
         double seg = found ? hit.t : tmax;
         if (const Medium* m = media.volume())
-            tr *= m->transmittance_ray(r, seg, [&] { return sampler.get_1d(); });
+            tr *= m->transmittance_ray(
+                r, seg, [&] { return sampler.get_1d(); }, lambda);
         const Color& sigma = media.absorption();
-        if (!sigma.is_black()) tr *= beer_lambert(sigma, seg);
+        if (!sigma.is_black())
+            tr *= beer_lambert(lambda ? lambda->unbounded(sigma) : sigma, seg);
         if (!found) return tr;
         if (tr.is_black()) return {};
         IsectPoint isect;
@@ -62,7 +65,8 @@ Color VolPathIntegrator::transmittance(Ray r, const Point3& target, bool infinit
 template <class F, class O, class M>
 Color VolPathIntegrator::direct(const LightSampleContext& ctx, double time,
                                 Sampler& sampler, RayCounts& counts, F&& f, O&& origin,
-                                M&& media_toward) const {
+                                M&& media_toward,
+                                const SampledWavelengths* lambda) const {
     auto choice = choose_light(ctx, sampler);
     if (!choice) return {};
     const LightLiSample* li = &choice->li;
@@ -83,7 +87,7 @@ Color VolPathIntegrator::direct(const LightSampleContext& ctx, double time,
     Color tr(1);
     if (scene_.has_media()) {
         tr = transmittance(shadow, li->p_light, infinite, tmax, media_toward(li->wi),
-                           sampler, counts);
+                           sampler, counts, lambda);
         if (tr.is_black()) return {};
     } else {
         // No medium and no interface anywhere: path's shadow ray (any hit).
@@ -91,13 +95,14 @@ Color VolPathIntegrator::direct(const LightSampleContext& ctx, double time,
         if (scene_.occluded(shadow, 0, tmax)) return {};
     }
     double p_light = choice->p_light;
+    Color L = lambda ? choice->light->spectral(li->L, *lambda) : li->L;
     if (choice->light->is_delta() || strategy_ == Strategy::kLight)
-        return fv * tr * li->L / p_light;
-    return fv * tr * li->L * (power_heuristic(1, p_light, 1, p_f) / p_light);
+        return fv * tr * L / p_light;
+    return fv * tr * L * (power_heuristic(1, p_light, 1, p_f) / p_light);
 }
 
 Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats& stats,
-                            AovSample* aov, SampledWavelengths*) const {
+                            AovSample* aov, SampledWavelengths* lambda) const {
     RayCounts& counts = stats.rays;
     ++counts.primary;
     Color L, beta(1);
@@ -116,11 +121,12 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
         double tmax = found ? hit.t : kInfinity;
         // A dielectric's own absorption over the length travelled in it: to the
         // scattering event when the medium inside scatters, else to the hit.
-        const Color sigma = media.absorption();
+        const Color sigma =
+            lambda ? lambda->unbounded(media.absorption()) : media.absorption();
         if (const Medium* m = media.volume()) {
             Color emitted;
             auto ms = m->sample_ray(
-                ray, tmax, [&] { return sampler.get_1d(); }, &emitted);
+                ray, tmax, [&] { return sampler.get_1d(); }, &emitted, lambda);
             L += beta * emitted;
             beta *= ms.weight;
             if (!sigma.is_black())
@@ -140,7 +146,7 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
                                     return Color(*pdf);
                                 },
                                 [&](const Vector3&) { return p; },
-                                [&](const Vector3&) { return media; });
+                                [&](const Vector3&) { return media; }, lambda);
                 double pdf;
                 Vector3 wi = phase.sample(wo, sampler.get_2d(), &pdf);
                 scatter_pdf = pdf;  // f / pdf = 1
@@ -160,10 +166,10 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
         }
         if (!media.volume() && !sigma.is_black()) beta *= beer_lambert(sigma, tmax);
         if (!found) {
-            L += beta * emitted_escape(ray, specular, prev, scatter_pdf);
+            L += beta * emitted_escape(ray, specular, prev, scatter_pdf, lambda);
             break;
         }
-        make_vertex(ray, hit, media, &v);
+        make_vertex(ray, hit, media, &v, lambda);
         if (v.isect.material->is_interface()) {
             // A medium's boundary: the ray goes on unchanged, into or out of it.
             if (++crossings > 1024) break;
@@ -173,7 +179,7 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
         }
         if (aov && first_surface) record_aov(v, hit.t, aov);
         first_surface = false;
-        L += beta * emitted_hit(ray, hit, v.isect, specular, prev, scatter_pdf);
+        L += beta * emitted_hit(ray, hit, v.isect, specular, prev, scatter_pdf, lambda);
         if (depth > opt_.max_depth) break;  // the vertex past the last bounce
         if (v.bsdf.empty()) break;
         Vector3 wo = -ray.direction;
@@ -199,7 +205,8 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
                                 MediumStack m = media;
                                 if (dot(wi, ng) * dot(wo, ng) < 0) cross_media(v, &m);
                                 return m;
-                            });
+                            },
+                            lambda);
         }
         double uc = sampler.get_1d();
         Point2 u = sampler.get_2d();

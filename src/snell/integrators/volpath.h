@@ -29,13 +29,16 @@ class VolPathIntegrator final : public TransportIntegrator {
     // surface blocks it, interfaces crossed (ratio tracking in grids takes its random
     // numbers from sampler).
     Color transmittance(Ray shadow, const Point3& target, bool infinite, double tmax,
-                        MediumStack media, Sampler& sampler, RayCounts& counts) const;
+                        MediumStack media, Sampler& sampler, RayCounts& counts,
+                        const SampledWavelengths* lambda) const;
     // Light from one sampled light at `ctx`: f(wi, &pdf) is the BSDF times the cosine
     // (or the phase function) and its sampling density; `origin(wi)` the shadow ray's
-    // start; `media_toward(wi)` the media it starts in.
+    // start; `media_toward(wi)` the media it starts in. At lambda's wavelengths in a
+    // spectral render.
     template <class F, class O, class M>
     Color direct(const LightSampleContext& ctx, double time, Sampler& sampler,
-                 RayCounts& counts, F&& f, O&& origin, M&& media_toward) const;
+                 RayCounts& counts, F&& f, O&& origin, M&& media_toward,
+                 const SampledWavelengths* lambda) const;
 };
 
 }  // namespace snell

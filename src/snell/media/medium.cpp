@@ -37,13 +37,27 @@ Vector3 HenyeyGreenstein::sample(const Vector3& wo, const Point2& u, double* pdf
 Medium::Medium(std::string name, const Color& sigma_a, const Color& sigma_s, double g,
                const Color& Le, std::shared_ptr<const DensityGrid> grid)
     : name_(std::move(name)),
-      sigma_a_(sigma_a),
-      sigma_s_(sigma_s),
-      sigma_t_(sigma_a + sigma_s),
-      Le_(Le),
+      rgb_{sigma_a, sigma_s, sigma_a + sigma_s, Le},
+      sigma_a_spectrum_(rgb_unbounded(sigma_a)),
+      sigma_s_spectrum_(rgb_unbounded(sigma_s)),
+      Le_spectrum_(rgb_unbounded(Le)),
       phase_{g},
       grid_(std::move(grid)) {
-    if (grid_) majorant_ = sigma_t_.max_component() * grid_->max_value;
+    if (grid_) rgb_.majorant = rgb_.sigma_t.max_component() * grid_->max_value;
+}
+
+MediumCoefficients Medium::coefficients(const SampledWavelengths* lambda) const {
+    if (!lambda) return rgb_;
+    MediumCoefficients c;
+    const SampledWavelengths& l = *lambda;
+    for (int i = 0; i < kSpectrumSamples; ++i) {
+        c.sigma_a[i] = sigma_a_spectrum_(l[i]);
+        c.sigma_s[i] = sigma_s_spectrum_(l[i]);
+        c.Le[i] = Le_spectrum_(l[i]) * l.d65()[i];
+    }
+    c.sigma_t = c.sigma_a + c.sigma_s;
+    if (grid_) c.majorant = c.sigma_t.max_component() * grid_->max_value;
+    return c;
 }
 
 double DensityGrid::at(const Point3& p) const {
@@ -87,21 +101,21 @@ bool Medium::grid_span(const Ray& ray, double tmax, double* t0, double* t1) cons
     return a < b;
 }
 
-Color Medium::transmittance(double d) const {
+Color Medium::transmittance(const MediumCoefficients& m, double d) {
     Color tr;
     for (int c = 0; c < 3; ++c)
         tr[c] =
-            sigma_t_[c] > 0 ? (std::isinf(d) ? 0.0 : std::exp(-sigma_t_[c] * d)) : 1.0;
+            m.sigma_t[c] > 0 ? (std::isinf(d) ? 0.0 : std::exp(-m.sigma_t[c] * d)) : 1.0;
     return tr;
 }
 
-Color Medium::emission(double d) const {
+Color Medium::emission(const MediumCoefficients& m, double d) {
     Color e;
-    if (Le_.is_black()) return e;
+    if (m.Le.is_black()) return e;
     for (int c = 0; c < 3; ++c) {
-        double st = sigma_t_[c];
+        double st = m.sigma_t[c];
         if (st > 0)
-            e[c] = sigma_a_[c] * Le_[c] *
+            e[c] = m.sigma_a[c] * m.Le[c] *
                    (std::isinf(d) ? 1 / st : -std::expm1(-st * d) / st);
         else
             e[c] = 0;  // sigma_t = 0: no absorption, so no emission (and no 0 * inf)
@@ -109,31 +123,32 @@ Color Medium::emission(double d) const {
     return e;
 }
 
-Medium::Sample Medium::sample(double tmax, double u_channel, double u_distance) const {
+Medium::Sample Medium::sample(const MediumCoefficients& m, double tmax, double u_channel,
+                              double u_distance) {
     Sample s;
-    if (sigma_s_.is_black()) {
+    if (m.sigma_s.is_black()) {
         // Absorption alone: nothing scatters, so the exact transmittance is the weight
         // (no distance to sample, no noise).
         s.t = tmax;
-        s.weight = transmittance(tmax);
+        s.weight = transmittance(m, tmax);
         return s;
     }
     int c = std::min(2, static_cast<int>(u_channel * 3));
-    double st = sigma_t_[c];
+    double st = m.sigma_t[c];
     double t = st > 0 ? -std::log1p(-u_distance) / st : kInfinity;
     if (t < tmax) {
         // Scattered at t: the density is the mean of sigma_t[k] exp(-sigma_t[k] t).
-        Color tr = transmittance(t);
+        Color tr = transmittance(m, t);
         double pdf = 0;
-        for (int k = 0; k < 3; ++k) pdf += sigma_t_[k] * tr[k];
+        for (int k = 0; k < 3; ++k) pdf += m.sigma_t[k] * tr[k];
         pdf /= 3;
         s.scattered = true;
         s.t = t;
-        s.weight = pdf > 0 ? tr * sigma_s_ / pdf : Color(0);
+        s.weight = pdf > 0 ? tr * m.sigma_s / pdf : Color(0);
         return s;
     }
     // Through to tmax: the probability is the mean of exp(-sigma_t[k] tmax).
-    Color tr = transmittance(tmax);
+    Color tr = transmittance(m, tmax);
     double p = (tr[0] + tr[1] + tr[2]) / 3;
     s.t = tmax;
     s.weight = p > 0 ? tr / p : Color(0);

@@ -12,6 +12,7 @@
 #include "snell/math/color.h"
 #include "snell/math/ray.h"
 #include "snell/math/vector.h"
+#include "snell/spectrum/wavelengths.h"
 
 namespace snell {
 
@@ -41,6 +42,13 @@ struct DensityGrid {
 // closed forms for a homogeneous medium; delta tracking and ratio tracking against the
 // grid's majorant (Woodcock et al. 1965; Novak et al. 2014; null collisions weighted
 // per channel as in Kutz et al. 2017) for a grid.
+// A medium's coefficients as a path sees them: RGB, or at a spectral path's wavelengths
+// (sigma_a and sigma_s uplifted as unbounded spectra, Le as an illuminant).
+struct MediumCoefficients {
+    Color sigma_a, sigma_s, sigma_t, Le;
+    double majorant = 0;  // max of sigma_t times the grid's max density
+};
+
 class Medium {
   public:
     Medium(std::string name, const Color& sigma_a, const Color& sigma_s, double g,
@@ -48,18 +56,25 @@ class Medium {
     bool homogeneous() const { return grid_ == nullptr; }
     const DensityGrid* grid() const { return grid_.get(); }
     const std::string& name() const { return name_; }
-    const Color& sigma_a() const { return sigma_a_; }
-    const Color& sigma_s() const { return sigma_s_; }
-    const Color& sigma_t() const { return sigma_t_; }
+    const Color& sigma_a() const { return rgb_.sigma_a; }
+    const Color& sigma_s() const { return rgb_.sigma_s; }
+    const Color& sigma_t() const { return rgb_.sigma_t; }
     const HenyeyGreenstein& phase() const { return phase_; }
-    bool emissive() const { return !Le_.is_black(); }
+    bool emissive() const { return !rgb_.Le.is_black(); }
+    // The coefficients in RGB (lambda null) or at a spectral path's wavelengths; every
+    // method below takes the same optional lambda.
+    MediumCoefficients coefficients(const SampledWavelengths* lambda) const;
 
     // Beer-Lambert transmittance over distance d: exp(-sigma_t d) per channel.
-    Color transmittance(double d) const;
+    Color transmittance(double d, const SampledWavelengths* lambda = nullptr) const {
+        return transmittance(coeffs(lambda), d);
+    }
     // The emission a ray gathers over [0, d]: the integral of Tr(s) sigma_a Le ds,
     // sigma_a Le (1 - exp(-sigma_t d)) / sigma_t per channel (sigma_a Le d where
     // sigma_t = 0).
-    Color emission(double d) const;
+    Color emission(double d, const SampledWavelengths* lambda = nullptr) const {
+        return emission(coeffs(lambda), d);
+    }
 
     // Distance sampling with spectral MIS over the channels (pbrt-v3's
     // HomogeneousMedium::Sample): a channel chosen by u_channel, a free-flight distance
@@ -72,39 +87,54 @@ class Medium {
         double t = 0;
         Color weight{1};
     };
-    Sample sample(double tmax, double u_channel, double u_distance) const;
+    Sample sample(double tmax, double u_channel, double u_distance,
+                  const SampledWavelengths* lambda = nullptr) const {
+        return sample(coeffs(lambda), tmax, u_channel, u_distance);
+    }
 
     // Along ray (unit direction) up to tmax, for either kind: the event, and in
     // *emitted the emission gathered on the way (already weighted, to be added times
     // the path's throughput before `weight`).
     template <class U>
-    Sample sample_ray(const Ray& ray, double tmax, U&& u, Color* emitted) const;
+    Sample sample_ray(const Ray& ray, double tmax, U&& u, Color* emitted,
+                      const SampledWavelengths* lambda = nullptr) const;
     // Transmittance along ray over [0, tmax]: exact for a homogeneous medium, ratio
     // tracking (unbiased) for a grid.
     template <class U>
-    Color transmittance_ray(const Ray& ray, double tmax, U&& u) const;
+    Color transmittance_ray(const Ray& ray, double tmax, U&& u,
+                            const SampledWavelengths* lambda = nullptr) const;
     // The same by delta tracking (a 0 or weighted-1 estimate per call; for tests).
     template <class U>
-    Color transmittance_delta(const Ray& ray, double tmax, U&& u) const;
+    Color transmittance_delta(const Ray& ray, double tmax, U&& u,
+                              const SampledWavelengths* lambda = nullptr) const;
 
   private:
     // The part [t0, t1] of [0, tmax] inside the grid's box; false if none.
     bool grid_span(const Ray& ray, double tmax, double* t0, double* t1) const;
+    static Color transmittance(const MediumCoefficients& c, double d);
+    static Color emission(const MediumCoefficients& c, double d);
+    static Sample sample(const MediumCoefficients& c, double tmax, double u_channel,
+                         double u_distance);
+    MediumCoefficients coeffs(const SampledWavelengths* lambda) const {
+        return lambda ? coefficients(lambda) : rgb_;
+    }
     std::string name_;
-    Color sigma_a_, sigma_s_, sigma_t_, Le_;
+    MediumCoefficients rgb_;
+    RgbSpectrum sigma_a_spectrum_, sigma_s_spectrum_, Le_spectrum_;
     HenyeyGreenstein phase_;
     std::shared_ptr<const DensityGrid> grid_;
-    double majorant_ = 0;  // max over channels of sigma_t, times the grid's max density
 };
 
 template <class U>
-Medium::Sample Medium::sample_ray(const Ray& ray, double tmax, U&& u,
-                                  Color* emitted) const {
+Medium::Sample Medium::sample_ray(const Ray& ray, double tmax, U&& u, Color* emitted,
+                                  const SampledWavelengths* lambda) const {
+    const MediumCoefficients c = coeffs(lambda);
     if (!grid_) {
-        *emitted = emission(tmax);
+        *emitted = emission(c, tmax);
         double u1 = u(), u2 = u();
-        return sample(tmax, u1, u2);
+        return sample(c, tmax, u1, u2);
     }
+    const double majorant_ = c.majorant;
     Sample s;
     *emitted = Color(0);
     double t0, t1;
@@ -117,8 +147,8 @@ Medium::Sample Medium::sample_ray(const Ray& ray, double tmax, U&& u,
         t -= std::log1p(-u()) / majorant_;
         if (!(t < t1)) return s;
         double d = grid_->at(ray.origin + ray.direction * t);
-        Color sa = sigma_a_ * d, ss = sigma_s_ * d;
-        if (!Le_.is_black()) *emitted += s.weight * sa * Le_ / majorant_;
+        Color sa = c.sigma_a * d, ss = c.sigma_s * d;
+        if (!c.Le.is_black()) *emitted += s.weight * sa * c.Le / majorant_;
         double pa = sa.average() / majorant_, ps = ss.average() / majorant_;
         double pn = std::max(0.0, 1 - pa - ps);
         double x = u();
@@ -142,8 +172,11 @@ Medium::Sample Medium::sample_ray(const Ray& ray, double tmax, U&& u,
 }
 
 template <class U>
-Color Medium::transmittance_ray(const Ray& ray, double tmax, U&& u) const {
-    if (!grid_) return transmittance(tmax);
+Color Medium::transmittance_ray(const Ray& ray, double tmax, U&& u,
+                                const SampledWavelengths* lambda) const {
+    const MediumCoefficients c = coeffs(lambda);
+    if (!grid_) return transmittance(c, tmax);
+    const double majorant_ = c.majorant;
     Color tr(1);
     double t0, t1;
     if (!grid_span(ray, tmax, &t0, &t1) || !(majorant_ > 0)) return tr;
@@ -152,15 +185,18 @@ Color Medium::transmittance_ray(const Ray& ray, double tmax, U&& u) const {
         t -= std::log1p(-u()) / majorant_;
         if (!(t < t1)) return tr;
         double d = grid_->at(ray.origin + ray.direction * t);
-        tr *= Color(1) - sigma_t_ * (d / majorant_);
+        tr *= Color(1) - c.sigma_t * (d / majorant_);
         if (tr.max_component() < 1e-6) return Color(0);  // biased by at most 1e-6
     }
     return Color(0);
 }
 
 template <class U>
-Color Medium::transmittance_delta(const Ray& ray, double tmax, U&& u) const {
-    if (!grid_) return transmittance(tmax);
+Color Medium::transmittance_delta(const Ray& ray, double tmax, U&& u,
+                                  const SampledWavelengths* lambda) const {
+    const MediumCoefficients c = coeffs(lambda);
+    if (!grid_) return transmittance(c, tmax);
+    const double majorant_ = c.majorant;
     Color w(1);
     double t0, t1;
     if (!grid_span(ray, tmax, &t0, &t1) || !(majorant_ > 0)) return w;
@@ -169,7 +205,7 @@ Color Medium::transmittance_delta(const Ray& ray, double tmax, U&& u) const {
         t -= std::log1p(-u()) / majorant_;
         if (!(t < t1)) return w;
         double d = grid_->at(ray.origin + ray.direction * t);
-        Color st = sigma_t_ * d;
+        Color st = c.sigma_t * d;
         double pt = st.average() / majorant_;
         if (u() < pt) return Color(0);  // a real collision: not transmitted
         w *= (Color(majorant_) - st) / (majorant_ * (1 - pt));
