@@ -41,6 +41,14 @@ TriangleMesh::TriangleMesh(const Transform& world_from_object, MeshData data)
         normals_.push_back(length_squared(w) > 0 ? normalize(w) : w);
     }
     extent_ = b.empty() ? 0 : length(b.diagonal());
+    // A mirroring transform (negative determinant) would turn the faces' winding, and
+    // with it their normals, inside out: keep the side the file calls outward.
+    const auto& m = world_from_object.matrix().m;
+    double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                 m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                 m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    if (det < 0)
+        for (auto& f : indices_) std::swap(f[1], f[2]);
     // Watertight: every undirected edge used by exactly two triangles.
     std::vector<uint64_t> edges;
     edges.reserve(indices_.size() * 3);

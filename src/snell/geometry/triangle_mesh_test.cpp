@@ -4,6 +4,7 @@
 
 #include "snell/geometry/triangle.h"
 #include "snell/math/random.h"
+#include "test_util.h"
 
 namespace snell {
 namespace {
@@ -144,6 +145,35 @@ TEST(TriangleMesh, AreaWeightedVertexNormals) {
         EXPECT_NEAR(n[i].x, m.positions[i].x, 1e-12);
         EXPECT_NEAR(n[i].y, m.positions[i].y, 1e-12);
         EXPECT_NEAR(n[i].z, m.positions[i].z, 1e-12);
+    }
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+// A mirroring transform must not turn a mesh inside out: a one-sided emitting triangle
+// facing the camera still faces it when mirrored in x or y (its normal, transformed as
+// normals are, still points at the camera); mirrored in all three and turned around,
+// too.
+TEST(TriangleMesh, MirroringTransformsKeepTheOutwardSide) {
+    for (const char* scale : {"[1, 1, 1]", "[-1, 1, 1]", "[1, -1, 1]", "[-1, -1, -1]"}) {
+        Image img = test::render_text(
+            std::string(R"(version: 1
+image: {width: 4, height: 4}
+camera: {position: [0, 0, 3], look_at: [0, 0, 0], fov: 30}
+render: {integrator: path, samples: 1, max_depth: 0}
+objects:
+  - type: mesh
+    positions: [[-2, -2, 0], [2, -2, 0], [0, 2, 0]]
+    indices: [[0, 1, 2]]
+    material: {type: diffuse, reflectance: 0, emission: 1}
+    transform: [{scale: )") +
+            scale + R"(}, {rotate_y: )" +
+            (std::string(scale) == "[-1, -1, -1]" ? "180" : "0") + "}]\n");
+        EXPECT_NEAR(img.at(2, 2).g, 1.0, 1e-12) << scale;
     }
 }
 
