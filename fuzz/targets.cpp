@@ -129,6 +129,24 @@ void gltf(const uint8_t* data, size_t size) {
     }
 }
 
+void pbrt(const uint8_t* data, size_t size) {
+    SmallMemoryLimit limit;
+    try {
+        auto s = load_scene_file(scratch_file(".pbrt", data, size));
+        RenderOptions& o = s->options;
+        o.width = 4;
+        o.height = 3;
+        o.samples = 1;
+        o.max_depth = 2;
+        o.threads = 1;
+        if (!s->prepare()) return;
+        RenderRequest req;
+        (void)render_film(*s, req, nullptr);
+    } catch (const InputError&) {
+    } catch (const MeshError&) {
+    }
+}
+
 void checkpoint(const uint8_t* data, size_t size) {
     SmallMemoryLimit limit;
     try {
@@ -145,7 +163,7 @@ const std::vector<Target>& targets() {
     static const std::vector<Target> t = {{"scene", scene}, {"ply", ply},
                                           {"obj", obj},     {"bpt", bpt},
                                           {"image", image}, {"checkpoint", checkpoint},
-                                          {"gltf", gltf}};
+                                          {"gltf", gltf},   {"pbrt", pbrt}};
     return t;
 }
 

@@ -23,6 +23,7 @@
 #include "snell/image/image_io.h"
 #include "snell/io/gltf_scene.h"
 #include "snell/io/params.h"
+#include "snell/io/pbrt_scene.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
 #include "snell/render/checkpoint.h"
@@ -223,7 +224,8 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     std::string scene_text;
     std::unique_ptr<snell::Scene> scene;
 #ifdef SNELL_HAVE_MPI
-    if (distributed() && a.broadcast_scene && snell::is_gltf_path(scene_path))
+    if (distributed() && a.broadcast_scene &&
+        (snell::is_gltf_path(scene_path) || snell::is_pbrt_path(scene_path)))
         return bad("--broadcast-scene sends snell YAML; convert " + scene_path +
                    " first (snell convert) or let every rank read it");
     if (distributed() && a.broadcast_scene) {
@@ -560,14 +562,18 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     return 0;
 }
 
-// snell convert IN.gltf OUT.yaml: the YAML the glTF front end builds, naming the glTF
-// file relative to OUT's folder; written to a temporary name, then renamed.
+// snell convert IN.gltf|IN.pbrt OUT.yaml: the YAML the glTF or pbrt front end builds,
+// naming the files it reads relative to OUT's folder; written to a temporary name, then
+// renamed.
 int cmd_convert(const std::string& in, const std::string& out,
                 const std::string& camera) {
     namespace fs = std::filesystem;
-    if (!snell::is_gltf_path(in))
-        return bad("convert reads glTF files (.gltf, .glb); '" + in +
-                   "' is not one (snell YAML needs no conversion)");
+    bool pbrt = snell::is_pbrt_path(in);
+    if (!snell::is_gltf_path(in) && !pbrt)
+        return bad("convert reads glTF files (.gltf, .glb) and pbrt-v4 files (.pbrt); '" +
+                   in + "' is neither (snell YAML needs no conversion)");
+    if (pbrt && !camera.empty())
+        return bad("--camera chooses among a glTF file's cameras; a pbrt file has one");
     std::string ext = fs::path(out).extension().string();
     if (ext != ".yaml" && ext != ".yml")
         return bad("convert writes snell YAML: OUT must end in .yaml, not '" + out + "'");
@@ -575,7 +581,17 @@ int cmd_convert(const std::string& in, const std::string& out,
     std::error_code ec;
     fs::path rel = fs::relative(fs::absolute(in), out_dir, ec);
     if (ec || rel.empty()) rel = fs::absolute(in);
-    snell::GltfSceneText g = snell::gltf_scene(in, camera, rel.generic_string());
+    snell::GltfSceneText g;
+    if (pbrt) {
+        // The files a pbrt scene names are relative to its folder: named from OUT's.
+        fs::path dir = fs::relative(fs::absolute(in).parent_path(), out_dir, ec);
+        snell::PbrtSceneText p = snell::pbrt_scene(
+            in, ec ? fs::absolute(in).parent_path().string() : dir.generic_string());
+        g.yaml = p.yaml;
+        g.warnings = p.warnings;
+    } else {
+        g = snell::gltf_scene(in, camera, rel.generic_string());
+    }
     for (const std::string& w : g.warnings) std::cerr << w << "\n";
     // The result must load: check it as the renderer would read it from OUT's folder.
     snell::load_scene_string(g.yaml, out, out_dir.string());
@@ -704,9 +720,9 @@ int main(int argc, char** argv) {
     std::string convert_in, convert_out, convert_camera;
     auto* convert = app.add_subcommand(
         "convert",
-        "write a glTF file (.gltf, .glb) as a snell YAML scene that renders the "
-        "same image");
-    convert->add_option("IN", convert_in, "the glTF file")->required();
+        "write a glTF file (.gltf, .glb) or a pbrt-v4 file (.pbrt) as a snell YAML "
+        "scene that renders the same image");
+    convert->add_option("IN", convert_in, "the glTF or pbrt file")->required();
     convert->add_option("OUT", convert_out, "the YAML file to write")->required();
     convert->add_option("--camera", convert_camera,
                         "the glTF camera to keep, by name (default: its first)");

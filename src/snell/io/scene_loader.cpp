@@ -19,6 +19,7 @@
 #include "snell/io/gltf_scene.h"
 #include "snell/io/object_builder.h"
 #include "snell/io/params.h"
+#include "snell/io/pbrt_scene.h"
 #include "snell/io/vdb_reader.h"
 #include "snell/lights/light_sampler.h"
 #include "snell/sampling/sampler.h"
@@ -623,6 +624,18 @@ std::unique_ptr<Scene> load_scene_file(const std::string& path,
         auto scene = load(g.yaml, path, fs::path(path).parent_path().string(), "");
         scene->warnings.insert(scene->warnings.begin(), g.warnings.begin(),
                                g.warnings.end());
+        return scene;
+    }
+    if (is_pbrt_path(path)) {
+        if (!options.camera.empty())
+            throw SceneError(
+                path, 0, 0,
+                "--camera chooses among a glTF file's cameras; a pbrt file has "
+                "one 'Camera'");
+        PbrtSceneText p = pbrt_scene(path);
+        auto scene = load(p.yaml, path, fs::path(path).parent_path().string(), "");
+        scene->warnings.insert(scene->warnings.begin(), p.warnings.begin(),
+                               p.warnings.end());
         return scene;
     }
     if (!options.camera.empty())

@@ -1,0 +1,1505 @@
+#include "snell/io/pbrt_scene.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "snell/io/scene_error.h"
+#include "snell/math/transform.h"
+#include "snell/shading/dispersion.h"
+#include "snell/shading/metals.h"
+#include "snell/spectrum/color_space.h"
+#include "snell/spectrum/spectrum.h"
+
+namespace snell {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxIncludeDepth = 32;
+
+struct Loc {
+    std::string file;
+    int line = 0, col = 0;
+};
+
+[[noreturn]] void fail(const Loc& l, const std::string& msg) {
+    throw SceneError(l.file, l.line, l.col, msg);
+}
+
+std::string where(const Loc& l) {
+    return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.col);
+}
+
+struct Token {
+    std::string text;
+    Loc loc;
+    bool quoted = false;
+};
+
+// pbrt's tokens: [ and ], quoted strings (with \n \t \\ \" escapes), and runs of other
+// characters; # starts a comment to the end of the line.
+class Lexer {
+  public:
+    Lexer(std::string file, std::string text)
+        : file_(std::move(file)), s_(std::move(text)) {}
+    bool next(Token* t) {
+        for (;;) {
+            if (i_ >= s_.size()) return false;
+            char c = s_[i_];
+            if (c == '\n') {
+                ++i_, ++line_, col_ = 1;
+            } else if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+                ++i_, ++col_;
+            } else if (c == '#') {
+                while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+            } else {
+                break;
+            }
+        }
+        t->loc = {file_, line_, col_};
+        t->quoted = false;
+        t->text.clear();
+        char c = s_[i_];
+        if (c == '[' || c == ']') {
+            t->text = c;
+            ++i_, ++col_;
+            return true;
+        }
+        if (c == '"') {
+            ++i_, ++col_;
+            for (;;) {
+                if (i_ >= s_.size() || s_[i_] == '\n')
+                    fail(t->loc, "a string that does not end on its line");
+                char d = s_[i_++];
+                ++col_;
+                if (d == '"') break;
+                if (d == '\\') {
+                    if (i_ >= s_.size()) fail(t->loc, "a string that does not end");
+                    char e = s_[i_++];
+                    ++col_;
+                    d = e == 'n' ? '\n' : e == 't' ? '\t' : e;
+                }
+                t->text += d;
+            }
+            t->quoted = true;
+            return true;
+        }
+        while (i_ < s_.size()) {
+            char d = s_[i_];
+            if (d == ' ' || d == '\t' || d == '\n' || d == '\r' || d == '[' || d == ']' ||
+                d == '"' || d == '#')
+                break;
+            t->text += d;
+            ++i_, ++col_;
+        }
+        return true;
+    }
+
+  private:
+    std::string file_, s_;
+    size_t i_ = 0;
+    int line_ = 1, col_ = 1;
+};
+
+struct Param {
+    std::string type, name;
+    Loc loc;
+    std::vector<double> num;
+    std::vector<std::string> str;
+    bool used = false;
+};
+
+double parse_number(const Token& t) {
+    const char* b = t.text.c_str();
+    char* e = nullptr;
+    double v = std::strtod(b, &e);
+    if (t.quoted || e == b || *e != 0 || !std::isfinite(v))
+        fail(t.loc, "expected a number, found '" + t.text + "'");
+    return v;
+}
+
+class Params {
+  public:
+    std::vector<Param> list;
+
+    Param* get(const std::string& name) {
+        for (Param& p : list)
+            if (p.name == name) {
+                p.used = true;
+                return &p;
+            }
+        return nullptr;
+    }
+    bool has(const std::string& name) const {
+        for (const Param& p : list)
+            if (p.name == name) return true;
+        return false;
+    }
+    double number(const std::string& name, double def) {
+        Param* p = get(name);
+        if (!p) return def;
+        if (p->num.size() != 1)
+            fail(p->loc, "'" + name + "': expected one number, found " +
+                             std::to_string(p->num.size()));
+        return p->num[0];
+    }
+    std::string string(const std::string& name, const std::string& def) {
+        Param* p = get(name);
+        if (!p) return def;
+        if (p->str.size() != 1) fail(p->loc, "'" + name + "': expected one string");
+        return p->str[0];
+    }
+    bool boolean(const std::string& name, bool def) {
+        Param* p = get(name);
+        if (!p) return def;
+        if (p->str.size() != 1 || (p->str[0] != "true" && p->str[0] != "false"))
+            fail(p->loc, "'" + name + "': expected true or false");
+        return p->str[0] == "true";
+    }
+    std::vector<double> numbers(const std::string& name, size_t multiple) {
+        Param* p = get(name);
+        if (!p) return {};
+        if (p->num.empty() || p->num.size() % multiple != 0)
+            fail(p->loc, "'" + name + "': expected a multiple of " +
+                             std::to_string(multiple) + " numbers, found " +
+                             std::to_string(p->num.size()));
+        return p->num;
+    }
+};
+
+// --- matrices ---
+
+Matrix4 mat(std::initializer_list<double> rows) {
+    Matrix4 m;
+    auto it = rows.begin();
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) m.m[i][j] = *it++;
+    return m;
+}
+
+double det3(const Matrix4& a) {
+    const auto& m = a.m;
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
+Vector3 apply_point(const Matrix4& a, const Vector3& p) {
+    const auto& m = a.m;
+    double w = m[3][0] * p.x + m[3][1] * p.y + m[3][2] * p.z + m[3][3];
+    return Vector3(m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
+                   m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
+                   m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]) /
+           w;
+}
+
+Vector3 apply_vector(const Matrix4& a, const Vector3& v) {
+    const auto& m = a.m;
+    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+            m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+}
+
+YAML::Node vec_node(double x, double y, double z) {
+    YAML::Node n(YAML::NodeType::Sequence);
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    n.push_back(x), n.push_back(y), n.push_back(z);
+    return n;
+}
+YAML::Node vec_node(const Vector3& v) { return vec_node(v.x, v.y, v.z); }
+YAML::Node color_node(const Color& c) { return vec_node(c.r, c.g, c.b); }
+
+YAML::Node matrix_node(const Matrix4& m) {
+    YAML::Node list(YAML::NodeType::Sequence);
+    YAML::Node op;
+    YAML::Node v(YAML::NodeType::Sequence);
+    v.SetStyle(YAML::EmitterStyle::Flow);
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) v.push_back(m.m[i][j]);
+    op["matrix"] = v;
+    list.push_back(op);
+    return list;
+}
+
+// A spectrum as its RGB: a reflectance's colour under D65 (albedo), or an emitter's
+// colour at luminance times its own (illuminant).
+Color tabulated_rgb(const std::vector<double>& pairs, bool illuminant) {
+    class Table final : public Spectrum {
+      public:
+        explicit Table(const std::vector<double>& p) : p_(p) {}
+        double operator()(double nm) const override {
+            size_t n = p_.size() / 2;
+            if (nm <= p_[0]) return p_[1];
+            if (nm >= p_[2 * (n - 1)]) return p_[2 * n - 1];
+            for (size_t i = 0; i + 1 < n; ++i)
+                if (nm <= p_[2 * (i + 1)]) {
+                    double f = (nm - p_[2 * i]) / (p_[2 * (i + 1)] - p_[2 * i]);
+                    return p_[2 * i + 1] * (1 - f) + p_[2 * i + 3] * f;
+                }
+            return 0;
+        }
+
+      private:
+        const std::vector<double>& p_;
+    };
+    Table t(pairs);
+    class Product final : public Spectrum {
+      public:
+        Product(const Spectrum& a, const Spectrum& b) : a_(a), b_(b) {}
+        double operator()(double nm) const override { return a_(nm) * b_(nm); }
+
+      private:
+        const Spectrum &a_, &b_;
+    };
+    Mat3 m = xyz_to_rgb(ColorSpace::kSrgb);
+    if (illuminant) return m * spectrum_to_xyz(t);
+    return m * spectrum_to_xyz(Product(t, d65_unit()));
+}
+
+// pbrt-v4's RoughnessToAlpha (remaproughness): alpha = sqrt(roughness).
+double alpha_of(double r, bool remap) { return remap ? std::sqrt(std::max(r, 0.0)) : r; }
+
+struct GraphicsState {
+    Matrix4 ctm[2] = {Matrix4::identity(), Matrix4::identity()};
+    int active = 3;       // bit 0: the start transform, bit 1: the end transform
+    YAML::Node material;  // inline snell material, or a scalar naming one
+    bool area = false;
+    YAML::Node area_emission;
+    bool area_two_sided = false;
+    bool reverse = false;
+    std::string interior, exterior;
+};
+
+class Translator {
+  public:
+    Translator(const std::string& path, std::string prefix)
+        : top_(path), prefix_(std::move(prefix)) {
+        base_dir_ = fs::path(path).parent_path().string();
+        gs_.material = YAML::Node(YAML::NodeType::Map);
+        gs_.material["type"] = "diffuse";
+        gs_.material["reflectance"] = 0.5;  // pbrt-v4's default material
+        objects_ = &objects_root_;
+    }
+
+    PbrtSceneText run() {
+        open(top_, Loc{top_, 0, 0}, 0);
+        Token t;
+        while (next(&t)) directive(t);
+        if (!world_begun_) start_world();
+        return finish();
+    }
+
+  private:
+    // --- tokens across Include ---
+    struct Open {
+        Lexer lexer;
+        std::string path;
+    };
+    void open(const std::string& path, const Loc& from, int depth) {
+        if (depth > kMaxIncludeDepth) fail(from, "Includes nest deeper than 32 files");
+        std::ifstream in(path, std::ios::binary);
+        if (!in) fail(from, "cannot read '" + path + "'");
+        std::stringstream ss;
+        ss << in.rdbuf();
+        files_.push_back(std::make_unique<Open>(Open{Lexer(path, ss.str()), path}));
+    }
+    bool next(Token* t) {
+        if (peeked_) {
+            *t = peek_;
+            peeked_ = false;
+            return true;
+        }
+        while (!files_.empty()) {
+            if (files_.back()->lexer.next(t)) return true;
+            files_.pop_back();
+        }
+        return false;
+    }
+    bool peek(Token* t) {
+        if (!peeked_) {
+            if (!next(&peek_)) return false;
+            peeked_ = true;
+        }
+        *t = peek_;
+        return true;
+    }
+    Token expect_string(const Token& after, const std::string& what) {
+        Token t;
+        if (!next(&t) || !t.quoted)
+            fail(t.loc.file.empty() ? after.loc : t.loc,
+                 after.text + ": expected " + what + " (a quoted string)");
+        return t;
+    }
+    double expect_number(const Token& after) {
+        Token t;
+        if (!next(&t)) fail(after.loc, after.text + ": expected a number");
+        return parse_number(t);
+    }
+    std::vector<double> numbers(const Token& after, int n) {
+        std::vector<double> v;
+        Token t;
+        bool bracket = peek(&t) && t.text == "[" && !t.quoted;
+        if (bracket) next(&t);
+        for (int i = 0; i < n; ++i) v.push_back(expect_number(after));
+        if (bracket && (!next(&t) || t.text != "]"))
+            fail(t.loc,
+                 after.text + ": expected ']' after " + std::to_string(n) + " numbers");
+        return v;
+    }
+    // The parameter list after a directive: "type name" value, ...
+    Params params() {
+        Params ps;
+        Token t;
+        while (peek(&t) && t.quoted) {
+            next(&t);
+            std::istringstream decl(t.text);
+            Param p;
+            p.loc = t.loc;
+            if (!(decl >> p.type >> p.name) || !(decl >> std::ws).eof())
+                fail(t.loc, "expected a parameter declaration \"type name\", found \"" +
+                                t.text + "\"");
+            static const std::set<std::string> kTypes = {
+                "integer",  "float",     "point2", "vector2", "point3", "vector3",
+                "normal",   "normal3",   "point",  "vector",  "color",  "rgb",
+                "spectrum", "blackbody", "bool",   "string",  "texture"};
+            if (!kTypes.count(p.type))
+                fail(t.loc, "unknown parameter type '" + p.type + "'");
+            Token v;
+            if (!next(&v)) fail(t.loc, "the parameter '" + p.name + "' has no value");
+            auto add = [&](const Token& x) {
+                bool text = p.type == "string" || p.type == "texture" ||
+                            p.type == "bool" || (p.type == "spectrum" && x.quoted);
+                if (text) {
+                    if (p.type != "bool" && !x.quoted)
+                        fail(x.loc, "'" + p.name + "': expected a quoted string");
+                    p.str.push_back(x.text);
+                } else {
+                    p.num.push_back(parse_number(x));
+                }
+            };
+            if (v.text == "[" && !v.quoted) {
+                for (;;) {
+                    Token x;
+                    if (!next(&x)) fail(v.loc, "'[' without ']'");
+                    if (x.text == "]" && !x.quoted) break;
+                    add(x);
+                }
+            } else {
+                add(v);
+            }
+            ps.list.push_back(std::move(p));
+        }
+        return ps;
+    }
+    void warn(const Loc& l, const std::string& msg) {
+        out_.warnings.push_back(where(l) + ": warning: " + msg);
+    }
+    void unused(Params& ps, const std::string& what) {
+        for (const Param& p : ps.list)
+            if (!p.used)
+                warn(p.loc, what + ": the parameter '" + p.name + "' is ignored");
+    }
+
+    // --- transforms ---
+    void apply(const Matrix4& m) {
+        for (int i = 0; i < 2; ++i)
+            if (gs_.active & (1 << i)) gs_.ctm[i] = gs_.ctm[i] * m;
+    }
+    void set(const Matrix4& m) {
+        for (int i = 0; i < 2; ++i)
+            if (gs_.active & (1 << i)) gs_.ctm[i] = m;
+    }
+    static Matrix4 look_at(const Vector3& eye, const Vector3& at, const Vector3& up,
+                           const Loc& loc) {
+        // pbrt-v4's LookAt: the world-from-camera's columns are right, up, dir, eye;
+        // the transform is its inverse.
+        Vector3 dir = at - eye;
+        if (!(length(dir) > 0)) fail(loc, "LookAt: the eye is the point looked at");
+        dir = normalize(dir);
+        Vector3 right = cross(normalize(up), dir);
+        if (!(length(right) > 0))
+            fail(loc, "LookAt: up is parallel to the view direction");
+        right = normalize(right);
+        Vector3 nup = cross(dir, right);
+        Matrix4 c = mat({right.x, nup.x, dir.x, eye.x, right.y, nup.y, dir.y, eye.y,
+                         right.z, nup.z, dir.z, eye.z, 0, 0, 0, 1});
+        return *c.inverse();
+    }
+
+    // --- directives ---
+    void directive(const Token& t) {
+        if (t.quoted)
+            fail(t.loc, "expected a directive, found the string \"" + t.text + "\"");
+        const std::string& d = t.text;
+        if (d == "Translate") {
+            auto v = numbers(t, 3);
+            apply(mat({1, 0, 0, v[0], 0, 1, 0, v[1], 0, 0, 1, v[2], 0, 0, 0, 1}));
+        } else if (d == "Scale") {
+            auto v = numbers(t, 3);
+            if (v[0] == 0 || v[1] == 0 || v[2] == 0) fail(t.loc, "Scale: a zero factor");
+            apply(mat({v[0], 0, 0, 0, 0, v[1], 0, 0, 0, 0, v[2], 0, 0, 0, 0, 1}));
+        } else if (d == "Rotate") {
+            auto v = numbers(t, 4);
+            Vector3 axis(v[1], v[2], v[3]);
+            if (!(length(axis) > 0)) fail(t.loc, "Rotate: the axis is the zero vector");
+            apply(Transform::rotate(v[0], axis).matrix());
+        } else if (d == "LookAt") {
+            auto v = numbers(t, 9);
+            apply(look_at({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]},
+                          t.loc));
+        } else if (d == "Identity") {
+            set(Matrix4::identity());
+        } else if (d == "Transform" || d == "ConcatTransform") {
+            auto v = numbers(t, 16);
+            // pbrt lists the matrix column by column (its transpose, row-major).
+            Matrix4 m;
+            for (int i = 0; i < 4; ++i)
+                for (int j = 0; j < 4; ++j) m.m[j][i] = v[i * 4 + j];
+            if (!m.inverse()) fail(t.loc, d + ": the matrix is singular");
+            if (d == "Transform")
+                set(m);
+            else
+                apply(m);
+        } else if (d == "CoordinateSystem") {
+            Token n = expect_string(t, "a name");
+            named_cs_[n.text] = {gs_.ctm[0], gs_.ctm[1]};
+        } else if (d == "CoordSysTransform") {
+            Token n = expect_string(t, "a name");
+            auto it = named_cs_.find(n.text);
+            if (it == named_cs_.end()) {
+                warn(n.loc,
+                     "CoordSysTransform: no coordinate system named '" + n.text + "'");
+            } else {
+                for (int i = 0; i < 2; ++i)
+                    if (gs_.active & (1 << i)) gs_.ctm[i] = it->second[i];
+            }
+        } else if (d == "ActiveTransform") {
+            Token w;
+            if (!next(&w))
+                fail(t.loc, "ActiveTransform: expected StartTime, EndTime or All");
+            gs_.active = w.text == "StartTime" ? 1
+                         : w.text == "EndTime" ? 2
+                         : w.text == "All"     ? 3
+                                               : -1;
+            if (gs_.active < 0)
+                fail(w.loc,
+                     "ActiveTransform: expected StartTime, EndTime or All, found '" +
+                         w.text + "'");
+        } else if (d == "TransformTimes") {
+            auto v = numbers(t, 2);
+            times_[0] = v[0], times_[1] = v[1];
+        } else if (d == "ReverseOrientation") {
+            gs_.reverse = !gs_.reverse;
+        } else if (d == "AttributeBegin" || d == "TransformBegin") {
+            stack_.push_back({gs_, d == "TransformBegin"});
+        } else if (d == "AttributeEnd" || d == "TransformEnd") {
+            if (stack_.empty()) fail(t.loc, d + " without a matching begin");
+            auto [saved, transform_only] = stack_.back();
+            stack_.pop_back();
+            if (transform_only) {
+                gs_.ctm[0] = saved.ctm[0], gs_.ctm[1] = saved.ctm[1];
+                gs_.active = saved.active;
+            } else {
+                gs_ = saved;
+            }
+        } else if (d == "Attribute") {
+            expect_string(t, "a target");
+            Params ps = params();
+            for (const Param& p : ps.list)
+                warn(p.loc,
+                     "Attribute: shared parameters are not read ('" + p.name + "')");
+        } else if (d == "Option") {
+            Params ps = params();
+            for (const Param& p : ps.list)
+                warn(p.loc, "Option '" + p.name + "' is not read");
+        } else if (d == "ColorSpace") {
+            Token n = expect_string(t, "a colour space");
+            if (n.text != "srgb")
+                warn(n.loc,
+                     "ColorSpace '" + n.text + "': snell reads RGB values as sRGB");
+        } else if (d == "Camera") {
+            camera_type_ = expect_string(t, "a camera type");
+            camera_params_ = params();
+            camera_from_world_ = gs_.ctm[0];
+            have_camera_ = true;
+            named_cs_["camera"] = {*gs_.ctm[0].inverse(), *gs_.ctm[1].inverse()};
+            camera_medium_ = gs_.exterior;
+        } else if (d == "Film") {
+            film_type_ = expect_string(t, "a film type").text;
+            film_params_ = params();
+        } else if (d == "Sampler") {
+            sampler_type_ = expect_string(t, "a sampler type").text;
+            sampler_params_ = params();
+        } else if (d == "Integrator") {
+            integrator_type_ = expect_string(t, "an integrator type").text;
+            integrator_params_ = params();
+        } else if (d == "PixelFilter") {
+            filter_type_ = expect_string(t, "a filter type").text;
+            filter_params_ = params();
+        } else if (d == "Accelerator") {
+            expect_string(t, "an accelerator type");
+            params();  // snell chooses its own
+        } else if (d == "WorldBegin") {
+            start_world();
+        } else if (d == "WorldEnd") {
+            // pbrt-v3's; pbrt-v4 ends the world at the end of the file.
+        } else if (d == "Include" || d == "Import") {
+            Token f = expect_string(t, "a file name");
+            fs::path p = fs::path(f.text).is_absolute() ? fs::path(f.text)
+                                                        : fs::path(base_dir_) / f.text;
+            open(p.string(), f.loc, static_cast<int>(files_.size()));
+        } else if (d == "MakeNamedMaterial") {
+            Token n = expect_string(t, "a material name");
+            Params ps = params();
+            Param* type = ps.get("type");
+            if (!type || type->str.size() != 1)
+                fail(n.loc, "MakeNamedMaterial: expected a \"string type\" parameter");
+            materials_[n.text] = material(type->str[0], ps, n.loc);
+            material_names_.insert(n.text);
+        } else if (d == "Material") {
+            Token type = expect_string(t, "a material type");
+            Params ps = params();
+            gs_.material = material(type.text, ps, type.loc);
+        } else if (d == "NamedMaterial") {
+            Token n = expect_string(t, "a material name");
+            if (!materials_.count(n.text))
+                fail(n.loc, "NamedMaterial: no material named '" + n.text + "'");
+            gs_.material = YAML::Node(safe_name(n.text));
+        } else if (d == "Texture") {
+            Token n = expect_string(t, "a texture name");
+            Token kind = expect_string(t, "\"spectrum\" or \"float\"");
+            Token cls = expect_string(t, "a texture class");
+            Params ps = params();
+            textures_[n.text] = texture(cls.text, ps, cls.loc);
+        } else if (d == "LightSource") {
+            Token type = expect_string(t, "a light type");
+            Params ps = params();
+            light(type.text, ps, type.loc);
+        } else if (d == "AreaLightSource") {
+            Token type = expect_string(t, "an area light type");
+            Params ps = params();
+            if (type.text != "diffuse")
+                fail(type.loc, "AreaLightSource: unknown type '" + type.text +
+                                   "' (pbrt-v4 has 'diffuse')");
+            double scale = ps.number("scale", 1);
+            gs_.area = true;
+            gs_.area_emission = emitted(ps, "L", Color(1), scale, type.loc);
+            gs_.area_two_sided = ps.boolean("twosided", false);
+            if (ps.has("filename"))
+                warn(type.loc, "AreaLightSource: 'filename' (an image) is not read");
+            if (ps.has("power"))
+                warn(type.loc, "AreaLightSource: 'power' is not read; 'L' is used");
+            unused(ps, "AreaLightSource");
+        } else if (d == "Shape") {
+            Token type = expect_string(t, "a shape type");
+            Params ps = params();
+            shape(type.text, ps, type.loc);
+        } else if (d == "ObjectBegin") {
+            Token n = expect_string(t, "an object name");
+            if (in_object_) fail(n.loc, "ObjectBegin inside another ObjectBegin");
+            stack_.push_back({gs_, false});
+            in_object_ = true;
+            object_name_ = n.text;
+            definition_ = YAML::Node(YAML::NodeType::Sequence);
+            objects_ = &definition_;
+        } else if (d == "ObjectEnd") {
+            if (!in_object_) fail(t.loc, "ObjectEnd without ObjectBegin");
+            in_object_ = false;
+            YAML::Node group;
+            group["type"] = "group";
+            group["children"] = definition_;
+            definitions_[safe_name(object_name_)] = group;
+            defined_.insert(object_name_);
+            objects_ = &objects_root_;
+            gs_ = stack_.back().first;
+            stack_.pop_back();
+        } else if (d == "ObjectInstance") {
+            Token n = expect_string(t, "an object name");
+            if (!defined_.count(n.text))
+                fail(n.loc, "ObjectInstance: no object named '" + n.text + "'");
+            YAML::Node inst;
+            inst["type"] = "instance";
+            inst["of"] = safe_name(n.text);
+            place(inst);
+            objects_->push_back(inst);
+        } else if (d == "MakeNamedMedium") {
+            Token n = expect_string(t, "a medium name");
+            Params ps = params();
+            medium(n.text, ps, n.loc);
+        } else if (d == "MediumInterface") {
+            Token a = expect_string(t, "the interior medium's name");
+            Token b;
+            std::string exterior = a.text;
+            if (peek(&b) && b.quoted) {
+                next(&b);
+                exterior = b.text;
+            }
+            gs_.interior = a.text;
+            gs_.exterior = exterior;
+        } else {
+            fail(t.loc, "unknown directive '" + d + "'");
+        }
+    }
+
+    static std::string safe_name(const std::string& n) { return n.empty() ? "_" : n; }
+
+    // --- the world ---
+    void start_world() {
+        world_begun_ = true;
+        // The mirror that makes snell's right-handed view pbrt's (see the header).
+        Matrix4 world_from_camera = *camera_from_world_.inverse();
+        mirror_ = det3(world_from_camera) > 0
+                      ? mat({-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})
+                      : Matrix4::identity();
+        gs_.ctm[0] = gs_.ctm[1] = Matrix4::identity();
+        named_cs_["world"] = {Matrix4::identity(), Matrix4::identity()};
+    }
+
+    // The object's transform (and its end, where it moves), mirrored.
+    void place(YAML::Node& obj) {
+        Matrix4 a = in_object_ ? gs_.ctm[0] : mirror_ * gs_.ctm[0];
+        Matrix4 b = in_object_ ? gs_.ctm[1] : mirror_ * gs_.ctm[1];
+        obj["transform"] = matrix_node(a);
+        if (!(a == b)) obj["transform_end"] = matrix_node(b);
+    }
+
+    YAML::Node current_material() {
+        if (!gs_.area) return gs_.material;
+        YAML::Node m = gs_.material.IsScalar()
+                           ? YAML::Clone(materials_[gs_.material.Scalar()])
+                           : YAML::Clone(gs_.material);
+        if (m["type"] && m["type"].Scalar() == "mix") {
+            // An emitter's surface: the first of the mix, as snell emits per material.
+            m = YAML::Node(YAML::NodeType::Map);
+            m["type"] = "diffuse";
+            m["reflectance"] = 0.5;
+        }
+        m["emission"] = gs_.area_emission;
+        if (gs_.area_two_sided) m["two_sided"] = true;
+        return m;
+    }
+
+    void shape(const std::string& type, Params& ps, const Loc& loc) {
+        if (!world_begun_) start_world();
+        YAML::Node obj;
+        if (ps.has("alpha")) {
+            ps.get("alpha");
+            warn(loc, "Shape: 'alpha' (cut-outs) is not read");
+        }
+        bool closed = false;
+        Matrix4 local = Matrix4::identity();
+        if (type == "sphere") {
+            obj["type"] = "sphere";
+            obj["radius"] = ps.number("radius", 1);
+            if (ps.has("zmin") || ps.has("zmax") || ps.has("phimax")) {
+                ps.get("zmin"), ps.get("zmax"), ps.get("phimax");
+                warn(loc,
+                     "sphere: a partial sphere (zmin, zmax, phimax) is rendered whole");
+            }
+            closed = true;
+        } else if (type == "disk") {
+            // pbrt's disk: in the xy plane at z = height, facing +z; snell's faces +y.
+            obj["type"] = "disk";
+            obj["radius"] = ps.number("radius", 1);
+            double h = ps.number("height", 0);
+            if (ps.has("innerradius") || ps.has("phimax")) {
+                ps.get("innerradius"), ps.get("phimax");
+                warn(loc, "disk: 'innerradius' and 'phimax' are not read");
+            }
+            local = mat({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, h, 0, 0, 0, 1});
+        } else if (type == "cylinder") {
+            // pbrt's: about z from zmin to zmax, open; snell's: about y from 0.
+            double r = ps.number("radius", 1), z0 = ps.number("zmin", -1),
+                   z1 = ps.number("zmax", 1);
+            if (z1 < z0) std::swap(z0, z1);
+            if (!(z1 > z0)) fail(loc, "cylinder: zmin and zmax are equal");
+            if (ps.has("phimax"))
+                ps.get("phimax"), warn(loc, "cylinder: 'phimax' is not read");
+            obj["type"] = "cylinder";
+            obj["radius"] = r;
+            obj["height"] = z1 - z0;
+            obj["capped"] = false;
+            local = mat({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, z0, 0, 0, 0, 1});
+        } else if (type == "trianglemesh" || type == "bilinearmesh" ||
+                   type == "loopsubdiv") {
+            obj = inline_mesh(type, ps, loc, &closed);
+        } else if (type == "plymesh") {
+            std::string f = ps.string("filename", "");
+            if (f.empty()) fail(loc, "plymesh: expected a \"string filename\"");
+            if (f.size() > 3 && f.substr(f.size() - 3) == ".gz")
+                fail(loc, "plymesh: '" + f +
+                              "' is compressed; snell reads uncompressed PLY "
+                              "(gunzip it first)");
+            if (ps.has("displacement"))
+                ps.get("displacement"), warn(loc, "plymesh: displacement is not read");
+            obj["type"] = "mesh";
+            obj["file"] = file_name(f);
+            closed = true;  // snell checks; only closed meshes may hold media
+            if (gs_.reverse)
+                warn(loc, "plymesh: ReverseOrientation is not applied to PLY files");
+        } else {
+            warn(loc, "Shape '" + type +
+                          "' is not read (snell reads sphere, disk, cylinder, "
+                          "trianglemesh, bilinearmesh, loopsubdiv, plymesh)");
+            return;
+        }
+        unused(ps, type);
+        YAML::Node m = current_material();
+        obj["material"] = m;
+        Matrix4 a = (in_object_ ? gs_.ctm[0] : mirror_ * gs_.ctm[0]) * local;
+        Matrix4 b = (in_object_ ? gs_.ctm[1] : mirror_ * gs_.ctm[1]) * local;
+        obj["transform"] = matrix_node(a);
+        if (!(a == b)) obj["transform_end"] = matrix_node(b);
+        if (!gs_.interior.empty() && gs_.interior != gs_.exterior && !closed)
+            warn(loc, type + ": not closed, so it cannot hold the medium '" +
+                          gs_.interior + "'");
+        if (!gs_.interior.empty() && gs_.interior != gs_.exterior && closed) {
+            if (!media_.count(gs_.interior))
+                warn(loc, "the medium '" + gs_.interior + "' is not defined; ignored");
+            else
+                obj["interior"] = gs_.interior;
+        }
+        objects_->push_back(obj);
+    }
+
+    YAML::Node inline_mesh(const std::string& type, Params& ps, const Loc& loc,
+                           bool* closed) {
+        std::vector<double> P = ps.numbers("P", 3);
+        if (P.empty()) fail(loc, type + ": expected \"point3 P\"");
+        size_t nv = P.size() / 3;
+        std::vector<double> idx = ps.numbers("indices", type == "bilinearmesh" ? 4 : 3);
+        if (idx.empty()) {
+            if (type == "trianglemesh" && nv == 3)
+                idx = {0, 1, 2};
+            else if (type == "bilinearmesh" && nv == 4)
+                idx = {0, 1, 2, 3};
+            else
+                fail(loc, type + ": expected \"integer indices\"");
+        }
+        for (double i : idx)
+            if (!(i >= 0 && i < static_cast<double>(nv)) || i != std::floor(i))
+                fail(loc, type + ": the index " + std::to_string(i) +
+                              " is not a vertex (" + std::to_string(nv) + " vertices)");
+        std::vector<std::array<int, 3>> tris;
+        if (type == "bilinearmesh") {
+            // pbrt's bilinear patch (p00, p10, p01, p11) split into two triangles: exact
+            // for a planar quad.
+            for (size_t q = 0; q + 3 < idx.size(); q += 4) {
+                int a = int(idx[q]), b = int(idx[q + 1]), c = int(idx[q + 2]),
+                    d = int(idx[q + 3]);
+                tris.push_back({a, b, d});
+                tris.push_back({a, d, c});
+            }
+        } else {
+            for (size_t k = 0; k + 2 < idx.size(); k += 3)
+                tris.push_back({int(idx[k]), int(idx[k + 1]), int(idx[k + 2])});
+        }
+        if (type == "loopsubdiv") {
+            ps.number("levels", 3);
+            warn(loc, "loopsubdiv: rendered as its control mesh, not subdivided");
+        }
+        YAML::Node obj;
+        obj["type"] = "mesh";
+        YAML::Node pos(YAML::NodeType::Sequence);
+        for (size_t i = 0; i < nv; ++i)
+            pos.push_back(vec_node(P[3 * i], P[3 * i + 1], P[3 * i + 2]));
+        obj["positions"] = pos;
+        YAML::Node ind(YAML::NodeType::Sequence);
+        for (auto f : tris) {
+            // pbrt flips the normal of a reversed shape; snell's follows the winding.
+            if (gs_.reverse) std::swap(f[1], f[2]);
+            YAML::Node tri(YAML::NodeType::Sequence);
+            tri.SetStyle(YAML::EmitterStyle::Flow);
+            tri.push_back(f[0]), tri.push_back(f[1]), tri.push_back(f[2]);
+            ind.push_back(tri);
+        }
+        obj["indices"] = ind;
+        std::vector<double> N = ps.numbers("N", 3);
+        if (!N.empty()) {
+            if (N.size() != P.size())
+                fail(loc, type + ": \"normal N\" has not one normal per vertex");
+            YAML::Node nn(YAML::NodeType::Sequence);
+            for (size_t i = 0; i < nv; ++i) {
+                double s = gs_.reverse ? -1 : 1;
+                nn.push_back(vec_node(s * N[3 * i], s * N[3 * i + 1], s * N[3 * i + 2]));
+            }
+            obj["normals"] = nn;
+        }
+        std::vector<double> uv = ps.numbers("uv", 2);
+        if (uv.empty()) uv = ps.numbers("st", 2);
+        if (!uv.empty()) {
+            if (uv.size() / 2 != nv)
+                fail(loc, type + ": \"point2 uv\" has not one per vertex");
+            YAML::Node u(YAML::NodeType::Sequence);
+            for (size_t i = 0; i < nv; ++i) {
+                YAML::Node p(YAML::NodeType::Sequence);
+                p.SetStyle(YAML::EmitterStyle::Flow);
+                p.push_back(uv[2 * i]), p.push_back(uv[2 * i + 1]);
+                u.push_back(p);
+            }
+            obj["uvs"] = u;
+        }
+        for (const char* k : {"S", "faceIndices", "edgeLength"})
+            if (ps.has(k)) ps.get(k), warn(loc, type + ": '" + k + "' is not read");
+        // Closed (every edge shared by two triangles): only then may it hold a medium.
+        std::map<std::pair<int, int>, int> edges;
+        for (const auto& f : tris)
+            for (int e = 0; e < 3; ++e)
+                ++edges[{std::min(f[e], f[(e + 1) % 3]), std::max(f[e], f[(e + 1) % 3])}];
+        *closed = !edges.empty();
+        for (const auto& [e, n] : edges)
+            if (n != 2) *closed = false;
+        return obj;
+    }
+
+    // A colour parameter (rgb, spectrum, blackbody, or a texture's name) as a snell
+    // value: a number, [r, g, b], or a texture.
+    YAML::Node color_value(Params& ps, const std::string& name, const YAML::Node& def,
+                           bool reflectance) {
+        Param* p = ps.get(name);
+        if (!p) return def;
+        if (p->type == "texture") {
+            if (p->str.size() != 1)
+                fail(p->loc, "'" + name + "': expected a texture name");
+            auto it = textures_.find(p->str[0]);
+            if (it == textures_.end())
+                fail(p->loc, "no texture named '" + p->str[0] + "'");
+            return YAML::Clone(it->second);
+        }
+        if (p->type == "float") {
+            if (p->num.size() != 1) fail(p->loc, "'" + name + "': expected one number");
+            return YAML::Node(p->num[0]);
+        }
+        if (p->type == "rgb" || p->type == "color") {
+            if (p->num.size() != 3)
+                fail(p->loc, "'" + name + "': expected three numbers");
+            return color_node({p->num[0], p->num[1], p->num[2]});
+        }
+        if (p->type == "blackbody") {
+            if (p->num.size() != 1)
+                fail(p->loc, "'" + name + "': expected a temperature");
+            std::string error;
+            SpectrumPtr s =
+                named_light_spectrum("blackbody " + std::to_string(p->num[0]), &error);
+            if (!s) fail(p->loc, error);
+            return color_node(xyz_to_rgb(ColorSpace::kSrgb) * spectrum_to_xyz(*s));
+        }
+        if (p->type == "spectrum") {
+            if (!p->str.empty()) {
+                std::string error;
+                std::string n = p->str[0];
+                if (n.rfind("stdillum-", 0) == 0) {
+                    SpectrumPtr s = named_light_spectrum(n.substr(9), &error);
+                    if (s)
+                        return color_node(xyz_to_rgb(ColorSpace::kSrgb) *
+                                          spectrum_to_xyz(*s));
+                }
+                warn(p->loc, "the named spectrum '" + n + "' is not known here; using 1");
+                return YAML::Node(1.0);
+            }
+            if (p->num.size() < 4 || p->num.size() % 2)
+                fail(p->loc, "'" + name + "': expected wavelength-value pairs");
+            return color_node(tabulated_rgb(p->num, !reflectance));
+        }
+        fail(p->loc, "'" + name + "': expected a colour, not a " + p->type);
+    }
+
+    // An emitter's radiance: the YAML value (colour times scale).
+    YAML::Node emitted(Params& ps, const std::string& name, const Color& def,
+                       double scale, const Loc&) {
+        YAML::Node v = color_value(ps, name, color_node(def), false);
+        if (v.IsScalar()) return YAML::Node(v.as<double>() * scale);
+        if (v.IsSequence())
+            return color_node(
+                Color(v[0].as<double>(), v[1].as<double>(), v[2].as<double>()) * scale);
+        return v;  // a texture
+    }
+
+    YAML::Node float_value(Params& ps, const std::string& name, double def) {
+        Param* p = ps.get(name);
+        if (!p) return YAML::Node(def);
+        if (p->type == "texture") {
+            auto it = textures_.find(p->str.empty() ? "" : p->str[0]);
+            if (it == textures_.end())
+                fail(p->loc,
+                     "no texture named '" + (p->str.empty() ? "" : p->str[0]) + "'");
+            return YAML::Clone(it->second);
+        }
+        if (p->num.size() != 1) fail(p->loc, "'" + name + "': expected one number");
+        return YAML::Node(p->num[0]);
+    }
+
+    void roughness(Params& ps, YAML::Node& m, const Loc& loc) {
+        bool remap = ps.boolean("remaproughness", true);
+        auto alpha = [&](const std::string& k) -> YAML::Node {
+            YAML::Node v = float_value(ps, k, 0);
+            if (v.IsScalar()) return YAML::Node(alpha_of(v.as<double>(), remap));
+            if (remap) warn(loc, "a roughness texture is used as alpha (not remapped)");
+            return v;
+        };
+        if (ps.has("uroughness") || ps.has("vroughness")) {
+            m["roughness_u"] = alpha("uroughness");
+            m["roughness_v"] = alpha("vroughness");
+            ps.get("roughness");
+        } else {
+            m["roughness"] = alpha("roughness");
+        }
+    }
+
+    YAML::Node material(const std::string& type, Params& ps, const Loc& loc) {
+        YAML::Node m;
+        if (ps.has("normalmap"))
+            ps.get("normalmap"), warn(loc, "'normalmap' is not read");
+        if (ps.has("displacement"))
+            ps.get("displacement"), warn(loc, "'displacement' is not read");
+        ps.get("type");
+        if (type == "diffuse") {
+            m["type"] = "diffuse";
+            m["reflectance"] = color_value(ps, "reflectance", YAML::Node(0.5), true);
+        } else if (type == "conductor" || type == "coatedconductor") {
+            m["type"] = "conductor";
+            std::string prefix = type == "coatedconductor" ? "conductor." : "";
+            if (type == "coatedconductor")
+                warn(loc, "coatedconductor: rendered as its conductor, without the coat");
+            Param* eta = ps.get(prefix + "eta");
+            Param* k = ps.get(prefix + "k");
+            Param* refl = ps.get("reflectance");
+            std::string metal;
+            auto named = [&](Param* p) -> std::string {
+                if (!p || p->str.size() != 1) return "";
+                const std::string& s = p->str[0];
+                if (s.rfind("metal-", 0) != 0) return "";
+                size_t dash = s.find('-', 6);
+                return dash == std::string::npos ? "" : s.substr(6, dash - 6);
+            };
+            std::string ne = named(eta), nk = named(k);
+            auto known = [](const std::string& n) {
+                for (const auto& m : metal_names())
+                    if (m == n) return true;
+                return false;
+            };
+            if (refl) {
+                warn(loc,
+                     "conductor: 'reflectance' is read as a metal of that normal-"
+                     "incidence colour (Schlick)");
+                YAML::Node pm;
+                pm["type"] = "principled";
+                pm["metallic"] = 1;
+                refl->used = false;
+                pm["base_color"] = color_value(ps, "reflectance", YAML::Node(1.0), true);
+                double r = ps.number("roughness", 0);
+                pm["roughness"] =
+                    std::sqrt(alpha_of(r, ps.boolean("remaproughness", true)));
+                return pm;
+            }
+            if (!eta && !k) {
+                m["metal"] = "Cu";  // pbrt-v4's default: metal-Cu-eta, metal-Cu-k
+            } else if (!ne.empty() && ne == nk && known(ne)) {
+                m["metal"] = ne;
+            } else {
+                auto value = [&](Param* p, const std::string& key,
+                                 double def) -> std::optional<YAML::Node> {
+                    if (!p) return YAML::Node(def);
+                    if (!p->str.empty()) {
+                        warn(p->loc, "the spectrum '" + p->str[0] +
+                                         "' is not known here; using Cu");
+                        return std::nullopt;
+                    }
+                    p->used = false;
+                    return color_value(ps, key, YAML::Node(def), false);
+                };
+                auto e = value(eta, prefix + "eta", 1), kk = value(k, prefix + "k", 0);
+                if (!e || !kk) {
+                    m["metal"] = "Cu";
+                } else {
+                    m["eta"] = *e;
+                    m["k"] = *kk;
+                }
+            }
+            if (type == "coatedconductor") {
+                for (const char* key :
+                     {"interface.roughness", "interface.uroughness",
+                      "interface.vroughness", "interface.eta", "thickness", "albedo", "g",
+                      "maxdepth", "nsamples"})
+                    ps.get(key);
+                Param* r = ps.get("conductor.roughness");
+                double a = r && r->num.size() == 1 ? r->num[0] : 0;
+                m["roughness"] = alpha_of(a, ps.boolean("remaproughness", true));
+            } else {
+                roughness(ps, m, loc);
+            }
+        } else if (type == "dielectric" || type == "thindielectric") {
+            m["type"] = "dielectric";
+            Param* eta = ps.get("eta");
+            if (eta && !eta->str.empty()) {
+                // pbrt-v4's named glasses that snell has.
+                std::string n = eta->str[0];
+                static const std::map<std::string, std::string> kGlass = {
+                    {"glass-BK7", "BK7"},
+                    {"glass-BAF10", ""},
+                    {"glass-SF11", "SF11"},
+                    {"glass-F11", "SF11"}};
+                auto it = kGlass.find(n);
+                if (it != kGlass.end() && !it->second.empty()) {
+                    m["ior"] = it->second;
+                } else {
+                    warn(eta->loc, "the glass '" + n + "' is not known here; ior 1.5");
+                    m["ior"] = 1.5;
+                }
+            } else if (eta && eta->type == "spectrum") {
+                warn(eta->loc, "a tabulated index is read at 587.56 nm only");
+                double best = 1.5, dist = 1e9;
+                for (size_t i = 0; i + 1 < eta->num.size(); i += 2)
+                    if (std::abs(eta->num[i] - 587.56) < dist)
+                        dist = std::abs(eta->num[i] - 587.56), best = eta->num[i + 1];
+                m["ior"] = best;
+            } else {
+                double e = eta && eta->num.size() == 1 ? eta->num[0] : 1.5;
+                if (!(e >= 1)) {
+                    warn(loc, "dielectric: an index below 1 is read as its inverse");
+                    e = e > 0 ? 1 / e : 1.5;
+                }
+                m["ior"] = e;
+            }
+            if (type == "thindielectric") {
+                m["thin"] = true;
+            } else {
+                roughness(ps, m, loc);
+            }
+        } else if (type == "coateddiffuse") {
+            // A dielectric coat over a diffuse base: snell's plastic (the same structure,
+            // summed in closed form rather than by pbrt-v4's random walk).
+            m["type"] = "plastic";
+            m["reflectance"] = color_value(ps, "reflectance", YAML::Node(0.5), true);
+            Param* eta = ps.get("eta");
+            m["ior"] = eta && eta->num.size() == 1 ? eta->num[0] : 1.5;
+            bool remap = ps.boolean("remaproughness", true);
+            Param* r = ps.get("roughness");
+            double a = r && r->num.size() == 1 ? r->num[0] : 0;
+            if (ps.has("uroughness"))
+                a = ps.number("uroughness", 0), ps.get("vroughness");
+            m["roughness"] = alpha_of(a, remap);
+            for (const char* key : {"thickness", "albedo", "g", "maxdepth", "nsamples"})
+                if (ps.has(key)) ps.get(key);
+        } else if (type == "mix") {
+            Param* list = ps.get("materials");
+            if (!list || list->str.size() != 2)
+                fail(loc, "mix: expected \"string materials\" [two names]");
+            YAML::Node names(YAML::NodeType::Sequence);
+            names.SetStyle(YAML::EmitterStyle::Flow);
+            for (const std::string& n : list->str) {
+                if (!materials_.count(n))
+                    fail(list->loc, "mix: no material named '" + n + "'");
+                names.push_back(safe_name(n));
+            }
+            m["type"] = "mix";
+            m["materials"] = names;
+            m["amount"] = float_value(ps, "amount", 0.5);
+        } else if (type == "interface") {
+            m["type"] = "interface";
+        } else if (type == "diffusetransmission") {
+            warn(loc, "diffusetransmission: rendered as diffuse reflection alone");
+            m["type"] = "diffuse";
+            m["reflectance"] = color_value(ps, "reflectance", YAML::Node(0.25), true);
+            ps.get("transmittance"), ps.get("scale");
+        } else if (type == "" || type == "none") {
+            m["type"] = "interface";
+        } else {
+            warn(loc, "the material '" + type + "' is not read; diffuse 0.5 instead");
+            for (Param& p : ps.list) p.used = true;
+            m["type"] = "diffuse";
+            m["reflectance"] = 0.5;
+        }
+        unused(ps, type);
+        return m;
+    }
+
+    YAML::Node texture(const std::string& cls, Params& ps, const Loc& loc) {
+        YAML::Node t;
+        if (cls == "imagemap") {
+            std::string f = ps.string("filename", "");
+            if (f.empty()) fail(loc, "imagemap: expected a \"string filename\"");
+            t["type"] = "image";
+            t["file"] = file_name(f);
+            for (const char* k : {"uscale", "vscale", "udelta", "vdelta"})
+                if (ps.has(k))
+                    ps.get(k),
+                        warn(loc, std::string("imagemap: '") + k + "' is not read");
+            for (const char* k :
+                 {"filter", "wrap", "encoding", "invert", "maxanisotropy", "scale"})
+                ps.get(k);
+        } else if (cls == "checkerboard") {
+            warn(loc,
+                 "checkerboard: pbrt's checks are in (u, v); snell's checker is 3D in "
+                 "the object's frame");
+            t["type"] = "checker";
+            t["a"] = color_value(ps, "tex1", YAML::Node(1.0), true);
+            t["b"] = color_value(ps, "tex2", YAML::Node(0.0), true);
+            double us = ps.number("uscale", 1);
+            ps.get("vscale"), ps.get("dimension");
+            t["scale"] = us != 0 ? 1 / std::abs(us) : 1;
+        } else if (cls == "constant") {
+            Param* v = ps.get("value");
+            if (v) v->used = false;
+            return color_value(ps, "value", YAML::Node(1.0), true);
+        } else if (cls == "scale") {
+            YAML::Node a = color_value(ps, "tex", YAML::Node(1.0), true);
+            Param* s = ps.get("scale");
+            double k = s && s->num.size() == 1 ? s->num[0] : 1;
+            if (a.IsScalar()) return YAML::Node(a.as<double>() * k);
+            if (a.IsSequence())
+                return color_node(
+                    Color(a[0].as<double>(), a[1].as<double>(), a[2].as<double>()) * k);
+            if (k != 1) warn(loc, "scale: a scaled texture is read unscaled");
+            return a;
+        } else {
+            warn(loc, "the texture '" + cls + "' is not read; constant 0.5 instead");
+            for (Param& p : ps.list) p.used = true;
+            return YAML::Node(0.5);
+        }
+        unused(ps, cls);
+        return t;
+    }
+
+    void light(const std::string& type, Params& ps, const Loc& loc) {
+        YAML::Node l;
+        double scale = ps.number("scale", 1);
+        if (ps.has("power")) ps.get("power"), warn(loc, type + ": 'power' is not read");
+        // A light's spectrum: RGB as snell's colour, a CIE illuminant or blackbody as its
+        // spectrum (each at luminance 1, as pbrt-v4 normalizes them).
+        auto radiance = [&](const std::string& key) {
+            Param* p = ps.get(key);
+            l["intensity"] = scale;
+            if (!p) return;
+            if (p->type == "blackbody" && p->num.size() == 1) {
+                l["spectrum"] = "blackbody " + std::to_string(p->num[0]);
+                return;
+            }
+            if (p->type == "spectrum" && p->str.size() == 1 &&
+                p->str[0].rfind("stdillum-", 0) == 0) {
+                std::string error;
+                if (named_light_spectrum(p->str[0].substr(9), &error)) {
+                    l["spectrum"] = p->str[0].substr(9);
+                    return;
+                }
+            }
+            p->used = false;
+            YAML::Node v = color_value(ps, key, YAML::Node(1.0), false);
+            if (!v.IsScalar() && !v.IsSequence())
+                fail(p->loc, "a light's colour cannot be a texture");
+            l["color"] = v;
+        };
+        Matrix4 m = mirror_ * gs_.ctm[0];
+        if (type == "point") {
+            l["type"] = "point";
+            auto from = ps.numbers("from", 3);
+            Vector3 f =
+                from.empty() ? Vector3(0, 0, 0) : Vector3(from[0], from[1], from[2]);
+            l["position"] = vec_node(apply_point(m, f));
+            radiance("I");
+        } else if (type == "spot") {
+            l["type"] = "spot";
+            auto from = ps.numbers("from", 3), to = ps.numbers("to", 3);
+            Vector3 f =
+                from.empty() ? Vector3(0, 0, 0) : Vector3(from[0], from[1], from[2]);
+            Vector3 t = to.empty() ? Vector3(0, 0, 1) : Vector3(to[0], to[1], to[2]);
+            Vector3 d = apply_vector(m, t - f);
+            if (!(length(d) > 0)) fail(loc, "spot: 'from' and 'to' are the same point");
+            double cone = ps.number("coneangle", 30), delta = ps.number("conedelta", 5);
+            if (!(cone > 0 && cone < 180))
+                fail(loc, "spot: 'coneangle' must be in (0, 180)");
+            l["position"] = vec_node(apply_point(m, f));
+            l["direction"] = vec_node(d);
+            l["angle"] = cone;
+            l["inner_angle"] = std::clamp(cone - delta, 0.0, cone);
+            radiance("I");
+        } else if (type == "distant") {
+            l["type"] = "directional";
+            auto from = ps.numbers("from", 3), to = ps.numbers("to", 3);
+            Vector3 f =
+                from.empty() ? Vector3(0, 0, 0) : Vector3(from[0], from[1], from[2]);
+            Vector3 t = to.empty() ? Vector3(0, 0, 1) : Vector3(to[0], to[1], to[2]);
+            Vector3 d = apply_vector(m, t - f);  // the way the light travels
+            if (!(length(d) > 0))
+                fail(loc, "distant: 'from' and 'to' are the same point");
+            l["direction"] = vec_node(d);
+            radiance("L");
+        } else if (type == "infinite") {
+            l["type"] = "environment";
+            if (ps.has("filename")) {
+                ps.get("filename");
+                warn(loc,
+                     "infinite: pbrt-v4's equal-area environment images are not read; "
+                     "a constant sky of 'L' (or 1) instead");
+            }
+            if (ps.has("illuminance"))
+                ps.get("illuminance"), warn(loc, "infinite: 'illuminance' is not read");
+            if (ps.has("portal"))
+                ps.get("portal"), warn(loc, "infinite: 'portal' is not read");
+            radiance("L");
+            if (!(m == Matrix4::identity()) && ps.has("filename"))
+                warn(loc, "infinite: its transform is not read");
+        } else {
+            warn(loc, "the light '" + type + "' is not read");
+            for (Param& p : ps.list) p.used = true;
+            return;
+        }
+        unused(ps, type);
+        lights_.push_back(l);
+    }
+
+    void medium(const std::string& name, Params& ps, const Loc& loc) {
+        std::string type = ps.string("type", "");
+        if (type != "homogeneous") {
+            warn(loc, "the medium '" + name + "' of type '" + type +
+                          "' is not read (snell reads pbrt's homogeneous media)");
+            for (Param& p : ps.list) p.used = true;
+            return;
+        }
+        if (ps.has("preset")) ps.get("preset"), warn(loc, "medium: 'preset' is not read");
+        double scale = ps.number("scale", 1);
+        YAML::Node m;
+        auto coeff = [&](const std::string& key, double def) {
+            YAML::Node v = color_value(ps, key, YAML::Node(def), false);
+            if (v.IsScalar()) return YAML::Node(v.as<double>() * scale);
+            if (!v.IsSequence()) fail(loc, "medium: '" + key + "' cannot be a texture");
+            return color_node(
+                Color(v[0].as<double>(), v[1].as<double>(), v[2].as<double>()) * scale);
+        };
+        m["sigma_a"] = coeff("sigma_a", 1);
+        m["sigma_s"] = coeff("sigma_s", 1);
+        m["g"] = ps.number("g", 0);
+        if (ps.has("Le")) {
+            double ls = ps.number("Lescale", 1);
+            m["Le"] = emitted(ps, "Le", Color(0), ls, loc);
+        }
+        unused(ps, "medium");
+        media_[name] = m;
+    }
+
+    // --- the result ---
+    PbrtSceneText finish() {
+        if (!stack_.empty()) warn(Loc{top_, 0, 0}, "the file ends inside AttributeBegin");
+        YAML::Node root;
+        root["version"] = 1;
+        int w = static_cast<int>(film_params_.number("xresolution", 1280));
+        int h = static_cast<int>(film_params_.number("yresolution", 720));
+        if (w < 1 || h < 1)
+            fail(Loc{top_, 0, 0}, "Film: the resolution must be positive");
+        film_params_.get("filename");
+        for (const char* k : {"iso", "exposuretime", "whitebalance", "sensor", "savefp16",
+                              "maxcomponentvalue", "diagonal"})
+            film_params_.get(k);
+        if (film_params_.has("cropwindow")) {
+            film_params_.get("cropwindow");
+            warn(Loc{top_, 0, 0},
+                 "Film: 'cropwindow' is not read (the whole image renders)");
+        }
+        YAML::Node image;
+        image["width"] = w;
+        image["height"] = h;
+        root["image"] = image;
+        root["camera"] = camera(w, h);
+        YAML::Node r;
+        std::string integ = integrator_type_.empty() ? "volpath" : integrator_type_;
+        static const std::map<std::string, std::string> kIntegrators = {
+            {"path", "path"},       {"volpath", "volpath"}, {"bdpt", "bdpt"},
+            {"sppm", "sppm"},       {"simplepath", "path"}, {"simplevolpath", "volpath"},
+            {"randomwalk", "path"}, {"lightpath", "bdpt"}};
+        auto it = kIntegrators.find(integ);
+        std::string ours = it != kIntegrators.end() ? it->second : "path";
+        if (it == kIntegrators.end())
+            warn(Loc{top_, 0, 0},
+                 "Integrator '" + integ + "' is rendered by snell's path");
+        bool media = !media_.empty();
+        if (ours == "path" && media) ours = "volpath";
+        r["integrator"] = ours;
+        r["max_depth"] = static_cast<int>(integrator_params_.number("maxdepth", 5));
+        for (const char* k :
+             {"regularize", "lightsampler", "visualizestrategies", "visualizeweights",
+              "photonsperiteration", "radius", "seed"})
+            integrator_params_.get(k);
+        int spp = static_cast<int>(sampler_params_.number("pixelsamples", 16));
+        r["samples"] = std::max(spp, 1);
+        sampler_params_.get("seed"), sampler_params_.get("randomization");
+        static const std::map<std::string, std::string> kSamplers = {
+            {"zsobol", "sobol"},         {"sobol", "sobol"},
+            {"paddedsobol", "sobol"},    {"halton", "sobol"},
+            {"pmj02bn", "sobol"},        {"independent", "independent"},
+            {"stratified", "stratified"}};
+        if (!sampler_type_.empty()) {
+            auto s = kSamplers.find(sampler_type_);
+            r["sampler"] = s != kSamplers.end() ? s->second : "sobol";
+            sampler_params_.get("xsamples"), sampler_params_.get("ysamples");
+            sampler_params_.get("jitter");
+        }
+        {
+            // pbrt-v4's filters and their default radii (gaussian when none is named).
+            static const std::map<std::string, std::pair<std::string, double>> kFilters =
+                {{"box", {"box", 0.5}},
+                 {"triangle", {"triangle", 2}},
+                 {"gaussian", {"gaussian", 1.5}},
+                 {"mitchell", {"mitchell", 2}},
+                 {"sinc", {"blackman_harris", 4}}};
+            std::string name = filter_type_.empty() ? "gaussian" : filter_type_;
+            auto f = kFilters.find(name);
+            if (f == kFilters.end()) {
+                warn(Loc{top_, 0, 0}, "PixelFilter '" + name + "' is read as gaussian");
+                f = kFilters.find("gaussian");
+            }
+            r["filter"] = f->second.first;
+            r["filter_radius"] = filter_params_.number("xradius", f->second.second);
+            if (filter_params_.has("yradius") &&
+                filter_params_.number("yradius", 0) != r["filter_radius"].as<double>())
+                warn(Loc{top_, 0, 0}, "PixelFilter: 'yradius' is read as 'xradius'");
+            for (const char* k : {"sigma", "B", "C", "tau"}) filter_params_.get(k);
+        }
+        unused(film_params_, "Film");
+        unused(sampler_params_, "Sampler");
+        unused(integrator_params_, "Integrator");
+        unused(filter_params_, "PixelFilter");
+        root["render"] = r;
+        if (!materials_.empty()) {
+            YAML::Node mats;
+            for (const auto& [n, m] : materials_) mats[safe_name(n)] = m;
+            root["materials"] = mats;
+        }
+        if (!media_.empty()) {
+            YAML::Node md;
+            for (const auto& [n, m] : media_) md[n] = m;
+            root["media"] = md;
+        }
+        if (lights_.size() > 0) root["lights"] = lights_;
+        if (definitions_.size() > 0) root["definitions"] = definitions_;
+        if (objects_root_.size() == 0) fail(Loc{top_, 0, 0}, "the file has no shapes");
+        root["objects"] = objects_root_;
+        YAML::Emitter e;
+        // 15 digits give back every decimal the pbrt file wrote; `snell render x.pbrt`
+        // reads this same text, so it and its conversion render alike either way.
+        e.SetDoublePrecision(15);
+        e << root;
+        out_.yaml = std::string(e.c_str()) + "\n";
+        return out_;
+    }
+
+    YAML::Node camera(int w, int h) {
+        Matrix4 world_from_camera = *camera_from_world_.inverse();
+        Matrix4 m = mirror_ * world_from_camera;
+        Vector3 eye = apply_point(m, {0, 0, 0});
+        Vector3 dir = normalize(apply_vector(m, {0, 0, 1}));
+        Vector3 up = normalize(apply_vector(m, {0, 1, 0}));
+        YAML::Node c;
+        c["position"] = vec_node(eye);
+        c["look_at"] = vec_node(eye + dir);
+        c["up"] = vec_node(up);
+        Loc here{top_, 0, 0};
+        std::string type = camera_type_.text.empty() ? "perspective" : camera_type_.text;
+        if (!camera_type_.text.empty()) here = camera_type_.loc;
+        if (type == "perspective") {
+            // pbrt's fov spans the image's shorter side; snell's the width.
+            double fov = camera_params_.number("fov", 90);
+            if (!(fov > 0 && fov < 180)) fail(here, "Camera: 'fov' must be in (0, 180)");
+            double aspect = double(w) / h;
+            double full =
+                aspect >= 1
+                    ? 2 * std::atan(std::tan(fov * kPi / 360) * aspect) * 180 / kPi
+                    : fov;
+            c["fov"] = full;
+        } else if (type == "orthographic") {
+            // pbrt's screen window is [-1, 1] on the shorter side (camera space units).
+            double aspect = double(w) / h;
+            c["projection"] = "orthographic";
+            c["view_width"] = aspect >= 1 ? 2 * aspect : 2.0;
+        } else {
+            warn(here, "Camera '" + type +
+                           "' is rendered as a perspective camera of 90 degrees");
+            for (Param& p : camera_params_.list) p.used = true;
+            c["fov"] = 90;
+        }
+        double lens = camera_params_.number("lensradius", 0);
+        if (lens > 0) {
+            c["aperture"] = 2 * lens;
+            c["focus_distance"] = camera_params_.number("focaldistance", 1e6);
+        } else {
+            camera_params_.get("focaldistance");
+        }
+        double open = camera_params_.number("shutteropen", 0),
+               close = camera_params_.number("shutterclose", 1);
+        bool moving = false;
+        for (YAML::Node o : objects_root_)
+            if (o["transform_end"]) moving = true;
+        if (moving && close > open) {
+            YAML::Node s(YAML::NodeType::Sequence);
+            s.SetStyle(YAML::EmitterStyle::Flow);
+            s.push_back(0), s.push_back(1);
+            c["shutter"] = s;
+            if (times_[0] != 0 || times_[1] != 1 || open != 0 || close != 1)
+                warn(here, "Camera: the shutter and TransformTimes are read as [0, 1]");
+        }
+        if (camera_params_.has("screenwindow")) {
+            camera_params_.get("screenwindow");
+            warn(here, "Camera: 'screenwindow' is not read");
+        }
+        camera_params_.get("frameaspectratio");
+        camera_params_.get("lensfile"), camera_params_.get("aperturediameter");
+        unused(camera_params_, "Camera");
+        if (!camera_medium_.empty() && media_.count(camera_medium_))
+            c["medium"] = camera_medium_;
+        return c;
+    }
+
+    // How the YAML names a file the pbrt file names (relative to the pbrt file's folder).
+    std::string file_name(const std::string& f) const {
+        if (prefix_.empty() || fs::path(f).is_absolute()) return f;
+        return (fs::path(prefix_) / f).lexically_normal().generic_string();
+    }
+
+    std::string top_, prefix_, base_dir_;
+    std::vector<std::unique_ptr<Open>> files_;
+    Token peek_;
+    bool peeked_ = false;
+    PbrtSceneText out_;
+    GraphicsState gs_;
+    std::vector<std::pair<GraphicsState, bool>> stack_;
+    std::map<std::string, std::array<Matrix4, 2>> named_cs_;
+    double times_[2] = {0, 1};
+    bool world_begun_ = false, have_camera_ = false, in_object_ = false;
+    Token camera_type_;
+    std::string film_type_, sampler_type_, integrator_type_, filter_type_, camera_medium_;
+    Params camera_params_, film_params_, sampler_params_, integrator_params_,
+        filter_params_;
+    Matrix4 camera_from_world_ = Matrix4::identity();
+    Matrix4 mirror_ = Matrix4::identity();
+    std::map<std::string, YAML::Node> materials_, textures_, media_;
+    std::set<std::string> material_names_, defined_;
+    YAML::Node lights_{YAML::NodeType::Sequence};
+    YAML::Node definitions_{YAML::NodeType::Map};
+    YAML::Node objects_root_{YAML::NodeType::Sequence};
+    YAML::Node definition_;
+    YAML::Node* objects_;
+    std::string object_name_;
+};
+
+}  // namespace
+
+bool is_pbrt_path(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    return ext == ".pbrt";
+}
+
+PbrtSceneText pbrt_scene(const std::string& path, const std::string& file_prefix) {
+    return Translator(path, file_prefix).run();
+}
+
+}  // namespace snell

@@ -1,0 +1,285 @@
+// pbrt-v4 files as scenes: the tokenizer and parameter lists, the graphics state,
+// handedness (what pbrt shows on the right must be on the right), the mapping of
+// cameras, materials, lights and shapes, and located errors.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "snell/io/pbrt_scene.h"
+#include "snell/io/scene_error.h"
+#include "snell/io/scene_loader.h"
+#include "test_util.h"
+
+namespace snell {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Pbrt : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("snell-pbrt-" +
+                std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    std::string write(const std::string& name, const std::string& text) {
+        std::ofstream(dir_ / name) << text;
+        return (dir_ / name).string();
+    }
+    YAML::Node yaml(const std::string& text) {
+        return YAML::Load(pbrt_scene(write("s.pbrt", text)).yaml);
+    }
+    std::string error(const std::string& text) {
+        try {
+            load_scene_file(write("bad.pbrt", text));
+        } catch (const SceneError& e) {
+            return e.what();
+        }
+        return "";
+    }
+    fs::path dir_;
+};
+
+// A glowing ball at +x and a dark one at -x, seen from -z looking at the origin with +y
+// up: pbrt draws +x on the right (its LookAt's right is up x dir).
+std::string two_balls(const std::string& before_lookat) {
+    return R"(# comment
+Film "rgb" "integer xresolution" [32] "integer yresolution" [16]
+Sampler "independent" "integer pixelsamples" 4
+)" + before_lookat +
+           R"(
+LookAt 0 0 -5  0 0 0  0 1 0
+Camera "perspective" "float fov" [30]
+WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [4 4 4]
+  Translate 1.2 0 0
+  Shape "sphere" "float radius" 0.8
+AttributeEnd
+Material "diffuse" "rgb reflectance" [0.1 0.1 0.1]
+Shape "sphere" "float radius" 0.8 "float zmin" -0.5
+)";
+}
+
+double half_mean(const Image& img, bool right) {
+    double s = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width / 2; ++x)
+            s += img.at(right ? img.width - 1 - x : x, y).g;
+    return s;
+}
+
+TEST_F(Pbrt, PlusXIsOnTheRightAsInPbrt) {
+    auto scene = load_scene_file(write("balls.pbrt", two_balls("")));
+    Image img = test::render_scene(*scene);
+    EXPECT_GT(half_mean(img, true), 10 * half_mean(img, false));
+    // Scale -1 1 1 before the camera mirrors pbrt's own view: +x on the left.
+    auto mirrored = load_scene_file(write("mirrored.pbrt", two_balls("Scale -1 1 1")));
+    Image m = test::render_scene(*mirrored);
+    EXPECT_GT(half_mean(m, false), 10 * half_mean(m, true));
+    // The partial sphere's zmin is named in a warning.
+    bool warned = false;
+    for (const std::string& w : scene->warnings)
+        warned |= w.find("balls.pbrt:14:") != std::string::npos &&
+                  w.find("partial sphere") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+TEST_F(Pbrt, CameraFilmSamplerAndIntegratorMap) {
+    YAML::Node y = yaml(R"(
+Film "rgb" "integer xresolution" 200 "integer yresolution" 100 "string filename" "x.exr"
+Sampler "zsobol" "integer pixelsamples" 64
+Integrator "bdpt" "integer maxdepth" [7]
+PixelFilter "gaussian"
+LookAt 1 2 3  0 0 0  0 0 1
+Camera "perspective" "float fov" 30 "float lensradius" 0.1 "float focaldistance" 4
+WorldBegin
+Shape "sphere"
+)");
+    EXPECT_EQ(y["image"]["width"].as<int>(), 200);
+    EXPECT_EQ(y["image"]["height"].as<int>(), 100);
+    EXPECT_EQ(y["render"]["integrator"].as<std::string>(), "bdpt");
+    EXPECT_EQ(y["render"]["max_depth"].as<int>(), 7);
+    EXPECT_EQ(y["render"]["samples"].as<int>(), 64);
+    EXPECT_EQ(y["render"]["sampler"].as<std::string>(), "sobol");
+    EXPECT_EQ(y["render"]["filter"].as<std::string>(), "gaussian");
+    // fov spans the shorter side (the height here): snell's horizontal fov is wider.
+    double want = 2 * std::atan(std::tan(15 * M_PI / 180) * 2) * 180 / M_PI;
+    EXPECT_NEAR(y["camera"]["fov"].as<double>(), want, 1e-9);
+    EXPECT_NEAR(y["camera"]["aperture"].as<double>(), 0.2, 1e-12);
+    EXPECT_NEAR(y["camera"]["focus_distance"].as<double>(), 4, 1e-12);
+    // The eye, mirrored through x = 0, and up (0, 0, 1).
+    EXPECT_NEAR(y["camera"]["position"][0].as<double>(), -1, 1e-12);
+    EXPECT_NEAR(y["camera"]["position"][1].as<double>(), 2, 1e-12);
+    EXPECT_NEAR(y["camera"]["position"][2].as<double>(), 3, 1e-12);
+    // pbrt's up is z made orthogonal to the view direction: (-3, -6, 5) / sqrt(70),
+    // mirrored.
+    EXPECT_NEAR(y["camera"]["up"][0].as<double>(), 3 / std::sqrt(70.0), 1e-12);
+    EXPECT_NEAR(y["camera"]["up"][2].as<double>(), 5 / std::sqrt(70.0), 1e-12);
+}
+
+TEST_F(Pbrt, MaterialsMapOntoSnells) {
+    YAML::Node y = yaml(R"(
+WorldBegin
+MakeNamedMaterial "gold" "string type" "conductor"
+    "spectrum eta" "metal-Au-eta" "spectrum k" "metal-Au-k" "float roughness" 0.04
+MakeNamedMaterial "glass" "string type" "dielectric" "spectrum eta" "glass-BK7"
+MakeNamedMaterial "coat" "string type" "coateddiffuse" "rgb reflectance" [0.2 0.3 0.4]
+    "float roughness" 0 "float eta" 1.4
+MakeNamedMaterial "half" "string type" "mix" "string materials" ["gold" "coat"]
+    "float amount" 0.25
+MakeNamedMaterial "pane" "string type" "thindielectric" "float eta" 1.33
+Texture "check" "spectrum" "checkerboard" "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
+    "float uscale" 4 "float vscale" 4
+Material "diffuse" "texture reflectance" "check"
+Shape "sphere"
+)");
+    YAML::Node m = y["materials"];
+    EXPECT_EQ(m["gold"]["type"].as<std::string>(), "conductor");
+    EXPECT_EQ(m["gold"]["metal"].as<std::string>(), "Au");
+    EXPECT_NEAR(m["gold"]["roughness"].as<double>(), 0.2, 1e-12);  // remapped: sqrt
+    EXPECT_EQ(m["glass"]["ior"].as<std::string>(), "BK7");
+    EXPECT_EQ(m["coat"]["type"].as<std::string>(), "plastic");
+    EXPECT_NEAR(m["coat"]["ior"].as<double>(), 1.4, 1e-12);
+    EXPECT_EQ(m["half"]["type"].as<std::string>(), "mix");
+    EXPECT_EQ(m["half"]["materials"][1].as<std::string>(), "coat");
+    EXPECT_NEAR(m["half"]["amount"].as<double>(), 0.25, 1e-12);
+    EXPECT_TRUE(m["pane"]["thin"].as<bool>());
+    YAML::Node obj = y["objects"][0];
+    EXPECT_EQ(obj["material"]["reflectance"]["type"].as<std::string>(), "checker");
+    // And it builds: every material is one snell reads.
+    auto scene = load_scene_file((dir_ / "s.pbrt").string());
+    EXPECT_GE(scene->materials.size(), 5u);
+}
+
+TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {
+    write("inc.pbrt", R"(
+ObjectBegin "tri"
+  Shape "trianglemesh" "point3 P" [0 0 0  1 0 0  0 1 0] "integer indices" [0 1 2]
+      "point2 uv" [0 0 1 0 0 1]
+ObjectEnd
+)");
+    YAML::Node y = yaml(R"(
+WorldBegin
+LightSource "point" "point3 from" [1 2 3] "blackbody I" [3000] "float scale" 5
+LightSource "spot" "point3 from" [0 5 0] "point3 to" [0 0 0] "float coneangle" 20
+    "float conedelta" 4 "rgb I" [1 0.5 0.25]
+LightSource "distant" "point3 from" [0 0 0] "point3 to" [0 -1 0] "spectrum L" "stdillum-D65"
+LightSource "infinite" "rgb L" [0.1 0.2 0.3]
+Include "inc.pbrt"
+ObjectInstance "tri"
+Translate 0 0 2
+ObjectInstance "tri"
+Shape "disk" "float radius" 2 "float height" 0.5
+Shape "cylinder" "float radius" 1 "float zmin" -1 "float zmax" 2
+Shape "bilinearmesh" "point3 P" [0 0 0 1 0 0 0 1 0 1 1 0]
+)");
+    YAML::Node l = y["lights"];
+    ASSERT_EQ(l.size(), 4u);
+    EXPECT_EQ(l[0]["type"].as<std::string>(), "point");
+    EXPECT_NEAR(l[0]["position"][0].as<double>(), -1, 1e-12);  // mirrored
+    EXPECT_EQ(l[0]["spectrum"].as<std::string>().rfind("blackbody 3000", 0), 0u);
+    EXPECT_NEAR(l[0]["intensity"].as<double>(), 5, 1e-12);
+    EXPECT_EQ(l[1]["type"].as<std::string>(), "spot");
+    EXPECT_NEAR(l[1]["angle"].as<double>(), 20, 1e-12);
+    EXPECT_NEAR(l[1]["inner_angle"].as<double>(), 16, 1e-12);
+    EXPECT_EQ(l[2]["type"].as<std::string>(), "directional");
+    EXPECT_NEAR(l[2]["direction"][1].as<double>(), -1, 1e-12);
+    EXPECT_EQ(l[2]["spectrum"].as<std::string>(), "D65");
+    EXPECT_EQ(l[3]["type"].as<std::string>(), "environment");
+    EXPECT_EQ(y["definitions"]["tri"]["type"].as<std::string>(), "group");
+    YAML::Node o = y["objects"];
+    ASSERT_EQ(o.size(), 5u);
+    EXPECT_EQ(o[0]["type"].as<std::string>(), "instance");
+    EXPECT_EQ(o[1]["type"].as<std::string>(), "instance");
+    EXPECT_EQ(o[2]["type"].as<std::string>(), "disk");
+    EXPECT_EQ(o[3]["type"].as<std::string>(), "cylinder");
+    EXPECT_NEAR(o[3]["height"].as<double>(), 3, 1e-12);
+    EXPECT_EQ(o[4]["indices"].size(), 2u);  // the quad as two triangles
+    auto scene = load_scene_file((dir_ / "s.pbrt").string());
+    EXPECT_EQ(scene->lights.size(), 4u);
+}
+
+// A mirroring transform keeps a mesh's outward side: a one-sided emitting triangle
+// facing the camera, placed by Scale -1 1 1, still lights the image.
+TEST_F(Pbrt, MirroredMeshesKeepTheirOutwardSide) {
+    std::string s = R"(
+Film "rgb" "integer xresolution" 8 "integer yresolution" 8
+Sampler "independent" "integer pixelsamples" 1
+LookAt 0 0 -3  0 0 0  0 1 0
+Camera "perspective" "float fov" 60
+WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [1 1 1]
+  SCALE
+  Shape "trianglemesh" "point3 P" [-2 -2 0  2 -2 0  0 2 0] "integer indices" [0 2 1]
+AttributeEnd
+)";
+    for (const char* scale : {"", "Scale -1 1 1", "Scale 1 -1 1"}) {
+        std::string t = s;
+        t.replace(t.find("SCALE"), 5, scale);
+        auto scene = load_scene_file(write("tri.pbrt", t));
+        Image img = test::render_scene(*scene);
+        EXPECT_NEAR(img.at(4, 4).g, 1.0, 1e-9) << scale;
+    }
+}
+
+// scenes/cornell.pbrt is scenes/cornell.yaml written in pbrt-v4's format (its view
+// mirrored by Scale -1 1 1, as pbrt needs for the red wall to be on the left): the two
+// render the same image, to rounding (the camera's position comes back through the
+// inverse of pbrt's LookAt).
+TEST(PbrtFiles, TheCornellBoxRendersAsItsYamlTwin) {
+    Image img[2];
+    int k = 0;
+    for (const char* f : {"/scenes/cornell.yaml", "/scenes/cornell.pbrt"}) {
+        auto scene = load_scene_file(test::source_dir() + f);
+        scene->options.width = scene->options.height = 32;
+        scene->options.samples = 4;
+        img[k++] = test::render_scene(*scene);
+    }
+    EXPECT_LT(test::max_difference(img[0], img[1]), 1e-9);
+}
+
+TEST_F(Pbrt, BadInputIsALocatedError) {
+    EXPECT_NE(error("WorldBegin\nShape \"sphere\"\nFrobnicate 1 2\n")
+                  .find("bad.pbrt:3:1: error: unknown directive 'Frobnicate'"),
+              std::string::npos);
+    EXPECT_NE(
+        error("WorldBegin\nShape \"sphere\" \"float radius\" [1\n").find("bad.pbrt:2:"),
+        std::string::npos);
+    EXPECT_NE(
+        error("WorldBegin\nNamedMaterial \"nope\"\n").find("no material named 'nope'"),
+        std::string::npos);
+    EXPECT_NE(error("WorldBegin\nShape \"sphere\" \"float radius\" [one]\n")
+                  .find("expected a number, found 'one'"),
+              std::string::npos);
+    EXPECT_NE(error("WorldBegin\nShape \"sphere\" \"floaty radius\" 1\n")
+                  .find("unknown parameter type 'floaty'"),
+              std::string::npos);
+    EXPECT_NE(error("WorldBegin\nInclude \"missing.pbrt\"\n").find("cannot read"),
+              std::string::npos);
+    EXPECT_NE(error("WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] "
+                    "\"integer indices\" [0 1 7]\n")
+                  .find("is not a vertex"),
+              std::string::npos);
+    EXPECT_NE(error("WorldBegin\nShape \"sphere\" \"string name\" \"open\n")
+                  .find("does not end"),
+              std::string::npos);
+    // Include of itself nests until the limit.
+    std::string loop = write("loop.pbrt", "Include \"loop.pbrt\"\n");
+    try {
+        load_scene_file(loop);
+        FAIL() << "no error";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("deeper than 32"), std::string::npos);
+    }
+}
+
+}  // namespace
+}  // namespace snell
