@@ -38,6 +38,7 @@ endif()
 find_package(yaml-cpp REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(pugixml REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
@@ -82,7 +83,7 @@ if(SNELL_SANITIZE OR SNELL_FUZZ)
                               COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
 endif()
 target_link_libraries(snell_lib PUBLIC yaml-cpp TBB::tbb
-                      PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenEXR::OpenEXR PNG::PNG
+                      PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF pugixml::pugixml OpenEXR::OpenEXR PNG::PNG
                               JPEG::JPEG)
 if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY)
   target_include_directories(snell_lib SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})

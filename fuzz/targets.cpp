@@ -129,10 +129,11 @@ void gltf(const uint8_t* data, size_t size) {
     }
 }
 
-void pbrt(const uint8_t* data, size_t size) {
+// A whole-scene file of another renderer's format (`ext`), loaded and rendered small.
+void foreign_scene(const char* ext, const uint8_t* data, size_t size) {
     SmallMemoryLimit limit;
     try {
-        auto s = load_scene_file(scratch_file(".pbrt", data, size));
+        auto s = load_scene_file(scratch_file(ext, data, size));
         RenderOptions& o = s->options;
         o.width = 4;
         o.height = 3;
@@ -147,6 +148,9 @@ void pbrt(const uint8_t* data, size_t size) {
     }
 }
 
+void pbrt(const uint8_t* data, size_t size) { foreign_scene(".pbrt", data, size); }
+void mitsuba(const uint8_t* data, size_t size) { foreign_scene(".xml", data, size); }
+
 void checkpoint(const uint8_t* data, size_t size) {
     SmallMemoryLimit limit;
     try {
@@ -160,10 +164,10 @@ void checkpoint(const uint8_t* data, size_t size) {
 }  // namespace
 
 const std::vector<Target>& targets() {
-    static const std::vector<Target> t = {{"scene", scene}, {"ply", ply},
-                                          {"obj", obj},     {"bpt", bpt},
-                                          {"image", image}, {"checkpoint", checkpoint},
-                                          {"gltf", gltf},   {"pbrt", pbrt}};
+    static const std::vector<Target> t = {
+        {"scene", scene}, {"ply", ply},     {"obj", obj},
+        {"bpt", bpt},     {"image", image}, {"checkpoint", checkpoint},
+        {"gltf", gltf},   {"pbrt", pbrt},   {"mitsuba", mitsuba}};
     return t;
 }
 

@@ -145,3 +145,15 @@ def test_a_gltf_file_loads_as_a_scene_with_its_cameras():
     with pytest.raises(ValueError, match="no camera named 'nope'"):
         snell.load(path, camera="nope")
 
+
+
+def test_pbrt_and_mitsuba_files_load_as_their_yaml_twins():
+    # scenes/cornell.pbrt and scenes/cornell.xml are scenes/cornell.yaml in pbrt-v4's
+    # and Mitsuba 3's formats: the same image.
+    images = [
+        snell.load(os.path.join(SOURCE, "scenes", name)).render(spp=2, width=16, height=16)
+        for name in ("cornell.yaml", "cornell.pbrt", "cornell.xml")
+    ]
+    assert images[0].mean() > 0
+    for other in images[1:]:
+        assert np.abs(other - images[0]).max() < 1e-5

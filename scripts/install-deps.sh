@@ -8,6 +8,7 @@ packages=(
   libtinyobjloader-dev   # OBJ meshes and their MTL materials
   libtinygltf-dev        # glTF 2.0 meshes, materials, cameras and lights
   nlohmann-json3-dev     #   tinygltf's JSON parser
+  libpugixml-dev         # Mitsuba 3 scenes (XML)
   libstb-dev             # Radiance HDR reading, PNG writing
   libpng-dev             # PNG reading
   libjpeg-dev            # JPEG reading (libjpeg-turbo)

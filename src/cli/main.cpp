@@ -22,6 +22,7 @@
 #include "snell/accel/aggregate.h"
 #include "snell/image/image_io.h"
 #include "snell/io/gltf_scene.h"
+#include "snell/io/mitsuba_scene.h"
 #include "snell/io/params.h"
 #include "snell/io/pbrt_scene.h"
 #include "snell/io/scene_error.h"
@@ -225,7 +226,8 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     std::unique_ptr<snell::Scene> scene;
 #ifdef SNELL_HAVE_MPI
     if (distributed() && a.broadcast_scene &&
-        (snell::is_gltf_path(scene_path) || snell::is_pbrt_path(scene_path)))
+        (snell::is_gltf_path(scene_path) || snell::is_pbrt_path(scene_path) ||
+         snell::is_mitsuba_path(scene_path)))
         return bad("--broadcast-scene sends snell YAML; convert " + scene_path +
                    " first (snell convert) or let every rank read it");
     if (distributed() && a.broadcast_scene) {
@@ -568,12 +570,14 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
 int cmd_convert(const std::string& in, const std::string& out,
                 const std::string& camera) {
     namespace fs = std::filesystem;
-    bool pbrt = snell::is_pbrt_path(in);
-    if (!snell::is_gltf_path(in) && !pbrt)
-        return bad("convert reads glTF files (.gltf, .glb) and pbrt-v4 files (.pbrt); '" +
-                   in + "' is neither (snell YAML needs no conversion)");
-    if (pbrt && !camera.empty())
-        return bad("--camera chooses among a glTF file's cameras; a pbrt file has one");
+    bool pbrt = snell::is_pbrt_path(in), mitsuba = snell::is_mitsuba_path(in);
+    if (!snell::is_gltf_path(in) && !pbrt && !mitsuba)
+        return bad(
+            "convert reads glTF files (.gltf, .glb), pbrt-v4 files (.pbrt) and "
+            "Mitsuba 3 files (.xml); '" +
+            in + "' is none of them (snell YAML needs no conversion)");
+    if ((pbrt || mitsuba) && !camera.empty())
+        return bad("--camera chooses among a glTF file's cameras; this file has one");
     std::string ext = fs::path(out).extension().string();
     if (ext != ".yaml" && ext != ".yml")
         return bad("convert writes snell YAML: OUT must end in .yaml, not '" + out + "'");
@@ -582,13 +586,18 @@ int cmd_convert(const std::string& in, const std::string& out,
     fs::path rel = fs::relative(fs::absolute(in), out_dir, ec);
     if (ec || rel.empty()) rel = fs::absolute(in);
     snell::GltfSceneText g;
-    if (pbrt) {
-        // The files a pbrt scene names are relative to its folder: named from OUT's.
+    if (pbrt || mitsuba) {
+        // The files such a scene names are relative to its folder: named from OUT's.
         fs::path dir = fs::relative(fs::absolute(in).parent_path(), out_dir, ec);
-        snell::PbrtSceneText p = snell::pbrt_scene(
-            in, ec ? fs::absolute(in).parent_path().string() : dir.generic_string());
-        g.yaml = p.yaml;
-        g.warnings = p.warnings;
+        std::string prefix =
+            ec ? fs::absolute(in).parent_path().string() : dir.generic_string();
+        if (pbrt) {
+            snell::PbrtSceneText p = snell::pbrt_scene(in, prefix);
+            g.yaml = p.yaml, g.warnings = p.warnings;
+        } else {
+            snell::MitsubaSceneText m = snell::mitsuba_scene(in, prefix);
+            g.yaml = m.yaml, g.warnings = m.warnings;
+        }
     } else {
         g = snell::gltf_scene(in, camera, rel.generic_string());
     }
@@ -720,9 +729,9 @@ int main(int argc, char** argv) {
     std::string convert_in, convert_out, convert_camera;
     auto* convert = app.add_subcommand(
         "convert",
-        "write a glTF file (.gltf, .glb) or a pbrt-v4 file (.pbrt) as a snell YAML "
-        "scene that renders the same image");
-    convert->add_option("IN", convert_in, "the glTF or pbrt file")->required();
+        "write a glTF file (.gltf, .glb), a pbrt-v4 file (.pbrt) or a Mitsuba 3 file "
+        "(.xml) as a snell YAML scene that renders the same image");
+    convert->add_option("IN", convert_in, "the glTF, pbrt or Mitsuba file")->required();
     convert->add_option("OUT", convert_out, "the YAML file to write")->required();
     convert->add_option("--camera", convert_camera,
                         "the glTF camera to keep, by name (default: its first)");

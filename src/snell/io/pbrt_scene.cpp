@@ -231,41 +231,6 @@ YAML::Node matrix_node(const Matrix4& m) {
     return list;
 }
 
-// A spectrum as its RGB: a reflectance's colour under D65 (albedo), or an emitter's
-// colour at luminance times its own (illuminant).
-Color tabulated_rgb(const std::vector<double>& pairs, bool illuminant) {
-    class Table final : public Spectrum {
-      public:
-        explicit Table(const std::vector<double>& p) : p_(p) {}
-        double operator()(double nm) const override {
-            size_t n = p_.size() / 2;
-            if (nm <= p_[0]) return p_[1];
-            if (nm >= p_[2 * (n - 1)]) return p_[2 * n - 1];
-            for (size_t i = 0; i + 1 < n; ++i)
-                if (nm <= p_[2 * (i + 1)]) {
-                    double f = (nm - p_[2 * i]) / (p_[2 * (i + 1)] - p_[2 * i]);
-                    return p_[2 * i + 1] * (1 - f) + p_[2 * i + 3] * f;
-                }
-            return 0;
-        }
-
-      private:
-        const std::vector<double>& p_;
-    };
-    Table t(pairs);
-    class Product final : public Spectrum {
-      public:
-        Product(const Spectrum& a, const Spectrum& b) : a_(a), b_(b) {}
-        double operator()(double nm) const override { return a_(nm) * b_(nm); }
-
-      private:
-        const Spectrum &a_, &b_;
-    };
-    Mat3 m = xyz_to_rgb(ColorSpace::kSrgb);
-    if (illuminant) return m * spectrum_to_xyz(t);
-    return m * spectrum_to_xyz(Product(t, d65_unit()));
-}
-
 // pbrt-v4's RoughnessToAlpha (remaproughness): alpha = sqrt(roughness).
 double alpha_of(double r, bool remap) { return remap ? std::sqrt(std::max(r, 0.0)) : r; }
 
@@ -909,7 +874,7 @@ class Translator {
             }
             if (p->num.size() < 4 || p->num.size() % 2)
                 fail(p->loc, "'" + name + "': expected wavelength-value pairs");
-            return color_node(tabulated_rgb(p->num, !reflectance));
+            return color_node(tabulated_spectrum_rgb(p->num, !reflectance));
         }
         fail(p->loc, "'" + name + "': expected a colour, not a " + p->type);
     }
@@ -1383,10 +1348,8 @@ class Translator {
         if (definitions_.size() > 0) root["definitions"] = definitions_;
         if (objects_root_.size() == 0) fail(Loc{top_, 0, 0}, "the file has no shapes");
         root["objects"] = objects_root_;
+        // `snell render` reads this same text, so a file and its conversion render alike.
         YAML::Emitter e;
-        // 15 digits give back every decimal the pbrt file wrote; `snell render x.pbrt`
-        // reads this same text, so it and its conversion render alike either way.
-        e.SetDoublePrecision(15);
         e << root;
         out_.yaml = std::string(e.c_str()) + "\n";
         return out_;

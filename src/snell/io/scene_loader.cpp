@@ -17,6 +17,7 @@
 #include "snell/image/tonemap.h"
 #include "snell/integrators/integrator.h"
 #include "snell/io/gltf_scene.h"
+#include "snell/io/mitsuba_scene.h"
 #include "snell/io/object_builder.h"
 #include "snell/io/params.h"
 #include "snell/io/pbrt_scene.h"
@@ -624,6 +625,18 @@ std::unique_ptr<Scene> load_scene_file(const std::string& path,
         auto scene = load(g.yaml, path, fs::path(path).parent_path().string(), "");
         scene->warnings.insert(scene->warnings.begin(), g.warnings.begin(),
                                g.warnings.end());
+        return scene;
+    }
+    if (is_mitsuba_path(path)) {
+        if (!options.camera.empty())
+            throw SceneError(
+                path, 0, 0,
+                "--camera chooses among a glTF file's cameras; a Mitsuba file "
+                "has one <sensor>");
+        MitsubaSceneText m = mitsuba_scene(path);
+        auto scene = load(m.yaml, path, fs::path(path).parent_path().string(), "");
+        scene->warnings.insert(scene->warnings.begin(), m.warnings.begin(),
+                               m.warnings.end());
         return scene;
     }
     if (is_pbrt_path(path)) {

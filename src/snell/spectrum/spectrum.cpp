@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "snell/spectrum/color_space.h"
+
 namespace snell {
 
 double planck(double nm, double kelvin) {
@@ -76,6 +78,37 @@ const Spectrum& d65_unit() {
         return named_light_spectrum("D65", &error);
     }();
     return *s;
+}
+
+Color tabulated_spectrum_rgb(const std::vector<double>& p, bool illuminant) {
+    class Table final : public Spectrum {
+      public:
+        explicit Table(const std::vector<double>& pairs) : p_(pairs) {}
+        double operator()(double nm) const override {
+            size_t n = p_.size() / 2;
+            if (n == 0) return 0;
+            if (nm <= p_[0]) return p_[1];
+            if (nm >= p_[2 * (n - 1)]) return p_[2 * n - 1];
+            size_t i = 0;
+            while (i + 2 < n && nm > p_[2 * (i + 1)]) ++i;
+            double f = (nm - p_[2 * i]) / (p_[2 * (i + 1)] - p_[2 * i]);
+            return p_[2 * i + 1] * (1 - f) + p_[2 * i + 3] * f;
+        }
+
+      private:
+        const std::vector<double>& p_;
+    };
+    class Lit final : public Spectrum {
+      public:
+        explicit Lit(const Spectrum& s) : s_(s) {}
+        double operator()(double nm) const override { return s_(nm) * d65_unit()(nm); }
+
+      private:
+        const Spectrum& s_;
+    };
+    Table t(p);
+    Mat3 m = xyz_to_rgb(ColorSpace::kSrgb);
+    return illuminant ? m * spectrum_to_xyz(t) : m * spectrum_to_xyz(Lit(t));
 }
 
 }  // namespace snell

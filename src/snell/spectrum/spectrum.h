@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "snell/math/color.h"
 #include "snell/spectrum/cie.h"
@@ -68,5 +69,10 @@ SpectrumPtr named_light_spectrum(const std::string& name, std::string* error);
 
 // CIE illuminant D65 divided by its luminance: the spectrum of RGB white light.
 const Spectrum& d65_unit();
+
+// A spectrum given as increasing (nm, value) pairs (held constant beyond the ends), as
+// linear sRGB: a reflectance's colour under unit-luminance D65, or an emitter's colour
+// (illuminant: its own XYZ). For scenes from other renderers that give spectra.
+Color tabulated_spectrum_rgb(const std::vector<double>& nm_value_pairs, bool illuminant);
 
 }  // namespace snell

@@ -1,0 +1,231 @@
+// Mitsuba 3 files as scenes: defaults and $substitution, includes, references,
+// transforms, handedness (Mitsuba's is snell's), the mapping of sensors, BSDFs,
+// emitters, shapes and media, and located errors.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "snell/io/mitsuba_scene.h"
+#include "snell/io/scene_error.h"
+#include "snell/io/scene_loader.h"
+#include "test_util.h"
+
+namespace snell {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Mitsuba : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("snell-mitsuba-" +
+                std::string(
+                    ::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    std::string write(const std::string& name, const std::string& text) {
+        std::ofstream(dir_ / name) << text;
+        return (dir_ / name).string();
+    }
+    YAML::Node yaml(const std::string& text) {
+        return YAML::Load(mitsuba_scene(write("s.xml", text)).yaml);
+    }
+    std::string error(const std::string& text) {
+        try {
+            load_scene_file(write("bad.xml", text));
+        } catch (const SceneError& e) {
+            return e.what();
+        }
+        return "";
+    }
+    fs::path dir_;
+};
+
+const char* kSensor = R"(
+  <sensor type="perspective">
+    <float name="fov" value="40"/>
+    <transform name="to_world"><lookat origin="0, 0, -5" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <sampler type="independent"><integer name="sample_count" value="$spp"/></sampler>
+    <film type="hdrfilm"><integer name="width" value="32"/><integer name="height" value="16"/>
+      <rfilter type="box"/></film>
+  </sensor>)";
+
+double half_mean(const Image& img, bool right) {
+    double s = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width / 2; ++x)
+            s += img.at(right ? img.width - 1 - x : x, y).g;
+    return s;
+}
+
+// Mitsuba looks along +z with +x on the left, as snell's camera does: a glowing ball at
+// +x is on the left of the image.
+TEST_F(Mitsuba, PlusXIsOnTheLeftAsInMitsuba) {
+    std::string s = std::string(R"(<scene version="3.0.0">
+  <default name="spp" value="4"/>)") +
+                    kSensor + R"(
+  <bsdf type="diffuse" id="grey"><rgb name="reflectance" value="0.1"/></bsdf>
+  <shape type="sphere">
+    <point name="center" x="1.2" y="0" z="0"/>
+    <float name="radius" value="0.8"/>
+    <emitter type="area"><rgb name="radiance" value="4, 4, 4"/></emitter>
+  </shape>
+  <shape type="sphere"><float name="radius" value="0.8"/><point name="center" value="-1.2 0 0"/>
+    <ref id="grey"/></shape>
+</scene>
+)";
+    auto scene = load_scene_file(write("balls.xml", s));
+    Image img = test::render_scene(*scene);
+    EXPECT_GT(half_mean(img, false), 10 * half_mean(img, true));
+}
+
+// scenes/cornell.xml is scenes/cornell.yaml as a Mitsuba 3 scene (its meshes in
+// scenes/assets/cornell): the same image.
+TEST(MitsubaFiles, TheCornellBoxRendersAsItsYamlTwin) {
+    Image img[2];
+    int k = 0;
+    for (const char* f : {"/scenes/cornell.yaml", "/scenes/cornell.xml"}) {
+        auto scene = load_scene_file(test::source_dir() + f);
+        scene->options.width = scene->options.height = 32;
+        scene->options.samples = 4;
+        img[k++] = test::render_scene(*scene);
+    }
+    EXPECT_LT(test::max_difference(img[0], img[1]), 1e-9);
+}
+
+TEST_F(Mitsuba, SensorFilmIntegratorAndDefaultsMap) {
+    YAML::Node y = yaml(R"(<scene version="3.0.0">
+  <default name="spp" value="32"/>
+  <default name="res" value="200"/>
+  <integrator type="volpath"><integer name="max_depth" value="6"/></integrator>
+  <sensor type="thinlens">
+    <float name="fov" value="30"/>
+    <string name="fov_axis" value="smaller"/>
+    <float name="aperture_radius" value="0.05"/>
+    <float name="focus_distance" value="4"/>
+    <transform name="to_world">
+      <translate x="1"/>
+      <rotate y="1" angle="90"/>
+    </transform>
+    <sampler type="stratified"><integer name="sample_count" value="$spp"/></sampler>
+    <film type="hdrfilm"><integer name="width" value="$res"/><integer name="height" value="100"/></film>
+  </sensor>
+  <shape type="cube"/>
+</scene>
+)");
+    EXPECT_EQ(y["image"]["width"].as<int>(), 200);
+    EXPECT_EQ(y["render"]["integrator"].as<std::string>(), "volpath");
+    EXPECT_EQ(y["render"]["max_depth"].as<int>(), 4);  // Mitsuba counts vertices
+    EXPECT_EQ(y["render"]["samples"].as<int>(), 32);
+    EXPECT_EQ(y["render"]["sampler"].as<std::string>(), "stratified");
+    EXPECT_EQ(y["render"]["filter"].as<std::string>(), "gaussian");  // Mitsuba's default
+    // fov on the smaller side (the height): snell's horizontal one is wider.
+    double want = 2 * std::atan(std::tan(15 * M_PI / 180) * 2) * 180 / M_PI;
+    EXPECT_NEAR(y["camera"]["fov"].as<double>(), want, 1e-9);
+    EXPECT_NEAR(y["camera"]["aperture"].as<double>(), 0.1, 1e-12);
+    // Translated, then turned 90 degrees about +y: the eye at (0, 0, -1), looking +x.
+    EXPECT_NEAR(y["camera"]["position"][2].as<double>(), -1, 1e-12);
+    EXPECT_NEAR(y["camera"]["look_at"][0].as<double>(), 1, 1e-12);
+}
+
+TEST_F(Mitsuba, BsdfsEmittersShapesAndMediaMap) {
+    write("more.xml", R"(<scene version="3.0.0">
+  <bsdf type="roughconductor" id="gold"><string name="material" value="Au"/>
+    <float name="alpha" value="0.2"/><string name="distribution" value="ggx"/></bsdf>
+</scene>)");
+    YAML::Node y = yaml(R"(<scene version="3.0.0">
+  <include filename="more.xml"/>
+  <bsdf type="dielectric" id="water"><string name="int_ior" value="water"/></bsdf>
+  <bsdf type="twosided" id="plastic">
+    <bsdf type="roughplastic"><rgb name="diffuse_reflectance" value="0.2, 0.3, 0.4"/>
+      <float name="alpha" value="0.05"/></bsdf>
+  </bsdf>
+  <bsdf type="blendbsdf" id="blend"><float name="weight" value="0.25"/>
+    <ref id="gold"/><bsdf type="diffuse"/></bsdf>
+  <bsdf type="conductor" id="mirror"/>
+  <emitter type="point"><point name="position" value="1, 2, 3"/><rgb name="intensity" value="5"/></emitter>
+  <emitter type="spot"><transform name="to_world"><lookat origin="0,5,0" target="0,0,0" up="1,0,0"/></transform>
+    <float name="cutoff_angle" value="30"/><rgb name="intensity" value="2"/></emitter>
+  <emitter type="directional"><vector name="direction" value="0, -1, 0"/><rgb name="irradiance" value="3"/></emitter>
+  <emitter type="constant"><rgb name="radiance" value="0.1"/></emitter>
+  <medium type="homogeneous" id="smoke"><rgb name="sigma_t" value="2"/><rgb name="albedo" value="0.5"/>
+    <phase type="hg"><float name="g" value="0.4"/></phase></medium>
+  <shape type="sphere"><ref id="water"/><ref name="interior" id="smoke"/></shape>
+  <shape type="rectangle"><ref id="plastic"/></shape>
+  <shape type="disk"><ref id="blend"/></shape>
+  <shape type="cylinder"><point name="p0" value="0 0 0"/><point name="p1" value="0 0 2"/><ref id="mirror"/></shape>
+  <shape type="shapegroup" id="g"><shape type="cube"/></shape>
+  <shape type="instance"><ref id="g"/><transform name="to_world"><translate x="3"/></transform></shape>
+</scene>
+)");
+    YAML::Node m = y["materials"];
+    EXPECT_EQ(m["gold"]["metal"].as<std::string>(), "Au");
+    EXPECT_NEAR(m["gold"]["roughness"].as<double>(), 0.2, 1e-12);
+    EXPECT_NEAR(m["water"]["ior"].as<double>(), 1.333, 1e-12);
+    EXPECT_EQ(m["plastic"]["type"].as<std::string>(), "plastic");
+    EXPECT_EQ(m["blend"]["type"].as<std::string>(), "mix");
+    EXPECT_NEAR(m["blend"]["amount"].as<double>(), 0.25, 1e-12);
+    EXPECT_EQ(m["mirror"]["type"].as<std::string>(), "phong");
+    YAML::Node l = y["lights"];
+    ASSERT_EQ(l.size(), 4u);
+    EXPECT_EQ(l[0]["type"].as<std::string>(), "point");
+    EXPECT_NEAR(l[0]["position"][0].as<double>(), 1, 1e-12);  // not mirrored
+    EXPECT_EQ(l[1]["type"].as<std::string>(), "spot");
+    EXPECT_NEAR(l[1]["direction"][1].as<double>(), -1, 1e-12);
+    EXPECT_NEAR(l[1]["inner_angle"].as<double>(), 22.5, 1e-12);
+    EXPECT_EQ(l[2]["type"].as<std::string>(), "directional");
+    EXPECT_EQ(l[3]["type"].as<std::string>(), "environment");
+    EXPECT_NEAR(y["media"]["smoke"]["sigma_s"][0].as<double>(), 1, 1e-12);
+    EXPECT_NEAR(y["media"]["smoke"]["g"].as<double>(), 0.4, 1e-12);
+    YAML::Node o = y["objects"];
+    ASSERT_EQ(o.size(), 5u);
+    EXPECT_EQ(o[0]["interior"].as<std::string>(), "smoke");
+    EXPECT_EQ(o[1]["type"].as<std::string>(), "mesh");
+    EXPECT_EQ(o[3]["type"].as<std::string>(), "cylinder");
+    EXPECT_NEAR(o[3]["height"].as<double>(), 2, 1e-12);
+    EXPECT_EQ(o[4]["type"].as<std::string>(), "instance");
+    // And it builds.
+    auto scene = load_scene_file((dir_ / "s.xml").string());
+    EXPECT_EQ(scene->lights.size(), 4u);
+}
+
+TEST_F(Mitsuba, BadInputIsALocatedError) {
+    EXPECT_NE(error("<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n</scene>\n")
+                  .find("bad.xml:3:"),
+              std::string::npos);
+    EXPECT_NE(
+        error(
+            "<scene version=\"3.0.0\">\n  <shape type=\"sphere\"><float name=\"radius\" "
+            "value=\"$r\"/></shape>\n</scene>\n")
+            .find("bad.xml:2:25: error: '$r' has no <default"),
+        std::string::npos);
+    EXPECT_NE(error("<scene version=\"3.0.0\">\n  <shape type=\"sphere\"><ref "
+                    "id=\"nope\"/></shape>\n"
+                    "</scene>\n")
+                  .find("no <bsdf> with id 'nope'"),
+              std::string::npos);
+    EXPECT_NE(error("<scene version=\"3.0.0\">\n  <shape type=\"cube\"><transform "
+                    "name=\"to_world\">"
+                    "<shear x=\"1\"/></transform></shape>\n</scene>\n")
+                  .find("unknown operation <shear>"),
+              std::string::npos);
+    EXPECT_NE(
+        error(
+            "<scene version=\"3.0.0\">\n  <shape type=\"sphere\"><float name=\"radius\" "
+            "value=\"big\"/></shape>\n</scene>\n")
+            .find("expected numbers, found 'big'"),
+        std::string::npos);
+    EXPECT_NE(error("<notascene/>\n").find("expected a <scene>"), std::string::npos);
+    EXPECT_NE(error("<scene version=\"3.0.0\">\n  <include "
+                    "filename=\"missing.xml\"/>\n</scene>\n")
+                  .find("cannot read"),
+              std::string::npos);
+}
+
+}  // namespace
+}  // namespace snell
