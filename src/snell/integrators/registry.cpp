@@ -29,7 +29,7 @@ const IntegratorInfo kIntegrators[] = {
     {"bdpt", "bidirectional path tracing with MIS (caustics from small lights)", true,
      "sobol", true, true, create<BdptIntegrator>},
     {"sppm", "stochastic progressive photon mapping (caustics seen through glass)", true,
-     "sobol", true, false, create<SppmIntegrator>},
+     "sobol", true, true, create<SppmIntegrator>},
 };
 
 }  // namespace

@@ -50,11 +50,11 @@ TEST(Spectral, DiffuseFurnaceReproducesRgbAlbedos) {
     }
 }
 
-// volpath and bdpt carry the same wavelengths: the furnace under each, and a ball of a
-// coloured medium that scatters without absorbing, which stays white at every
+// volpath, bdpt and sppm carry the same wavelengths: the furnace under each, and a ball
+// of a coloured medium that scatters without absorbing, which stays white at every
 // wavelength (energy conservation).
 TEST(Spectral, VolpathAndBdptRenderSpectraToo) {
-    for (const char* integrator : {"volpath", "bdpt"}) {
+    for (const char* integrator : {"volpath", "bdpt", "sppm"}) {
         std::string s = furnace("spectral: true, samples: 256", "[0.7, 0.4, 0.2]");
         s.replace(s.find("integrator: path"), 16,
                   std::string("integrator: ") + integrator);

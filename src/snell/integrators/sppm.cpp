@@ -10,6 +10,7 @@
 
 #include "snell/lights/light.h"
 #include "snell/math/random.h"
+#include "snell/sampling/sobol.h"
 #include "snell/scene/input_error.h"
 #include "snell/util/fixed_point.h"
 #include "snell/util/fork_join.h"
@@ -31,7 +32,8 @@ struct PixelState {
     IsectPoint isect;
     MaterialContext ctx;
     Vector3 wo;
-    Color beta;
+    Color beta;              // in a spectral render, at the iteration's wavelengths
+    bool hero_only = false;  // the camera path kept its hero wavelength alone
     // This iteration's photons within the radius: their flux and their number.
     __int128 phi[3] = {0, 0, 0};
     uint64_t m = 0;
@@ -93,8 +95,17 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
     tbb::enumerable_thread_specific<std::unique_ptr<Sampler>> samplers(
         [this] { return sampler_->clone(); });
     const int max_depth = opt_.max_depth;
+    const bool spectral = opt_.spectral;
 
     for (uint64_t iter = 0; iter < end; ++iter) {
+        // A spectral render gives every camera path and photon of an iteration the same
+        // hero wavelengths, so that a photon's flux and a visible point's throughput are
+        // at the same wavelengths where they meet; the iterations stratify the spectrum
+        // (van der Corput's sequence over the iterations, rotated by the seed).
+        double u_lambda = std::ldexp(double(sobol::reverse_bits(uint32_t(iter))), -32) +
+                          Rng(opt_.seed ^ 0x9e3779b97f4a7c15ull, 0).uniform();
+        const SampledWavelengths lambda_iter =
+            SampledWavelengths::sample_visible(u_lambda - std::floor(u_lambda));
         // 1. Camera paths to the visible points.
         {
             ForkJoin fj;
@@ -117,24 +128,33 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     bool specular = true;
                     MediumStack media;
                     Vertex v;
+                    SampledWavelengths lambda = lambda_iter;
+                    SampledWavelengths* lw = spectral ? &lambda : nullptr;
                     for (int depth = 0; depth <= max_depth; ++depth) {
                         ShapeHit hit;
                         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
                         const Color& sigma = media.absorption();
                         if (!sigma.is_black())
-                            beta *= beer_lambert(sigma, found ? hit.t : kInfinity);
+                            beta *= beer_lambert(lw ? lw->unbounded(sigma) : sigma,
+                                                 found ? hit.t : kInfinity);
                         if (!found) {
                             if (specular)
                                 for (const Light* l : scene_.infinite_lights())
-                                    ld += beta * l->Le(ray);
+                                    ld += beta * (lw ? l->spectral(l->Le(ray), *lw)
+                                                     : l->Le(ray));
                             break;
                         }
-                        make_vertex(ray, hit, media, &v);
-                        if (aovs && depth == 0 && iter == 0)
-                            record_aov(v, hit.t, &aov[y * width + x]);
+                        make_vertex(ray, hit, media, &v, lw);
+                        if (aovs && depth == 0 && iter == 0) {
+                            AovSample& a = aov[y * width + x];
+                            record_aov(v, hit.t, &a);
+                            if (lw) a.albedo = lw->to_rgb(a.albedo * lw->d65());
+                        }
                         Vector3 wo = -ray.direction;
-                        if (specular && v.isect.material->emissive())
-                            ld += beta * v.isect.material->emitted(v.isect, wo);
+                        if (specular && v.isect.material->emissive()) {
+                            Color Le = v.isect.material->emitted(v.isect, wo);
+                            ld += beta * (lw ? lw->illuminant(Le) : Le);
+                        }
                         if (v.bsdf.empty()) break;
                         if (v.bsdf.has_non_specular()) {
                             // Direct light by light sampling alone: photons bring the
@@ -146,6 +166,8 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                             p.wo = wo;
                             p.beta = beta;
                             p.ctx = v.ctx;
+                            p.ctx.lambda = nullptr;  // the deposits give their own
+                            p.hero_only = lambda.secondary_terminated();
                             break;
                         }
                         double uc = sampler.get_1d();
@@ -157,6 +179,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                         ray = continue_path(v, wo, bs->wi, ray.time, &media, counts);
                         if (beta.is_black()) break;
                     }
+                    if (lw) ld = lw->to_rgb(ld);
                     if (std::isfinite(ld.r) && std::isfinite(ld.g) && std::isfinite(ld.b))
                         p.ld += ld;
                     if (p.valid && p.beta.is_black()) p.valid = false;
@@ -220,6 +243,9 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     if (!le || !(le->pdf_pos > 0) || !(le->pdf_dir > 0) ||
                         le->L.is_black())
                         continue;
+                    SampledWavelengths lambda = lambda_iter;
+                    SampledWavelengths* lw = spectral ? &lambda : nullptr;
+                    if (lw) le->L = chosen->light->spectral(le->L, *lw);
                     bool surface = le->ng.x != 0 || le->ng.y != 0 || le->ng.z != 0;
                     double cos = surface ? absdot(le->n, le->ray.direction) : 1;
                     Color beta =
@@ -233,9 +259,10 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
                         const Color& sigma = media.absorption();
                         if (!sigma.is_black())
-                            beta *= beer_lambert(sigma, found ? hit.t : kInfinity);
+                            beta *= beer_lambert(lw ? lw->unbounded(sigma) : sigma,
+                                                 found ? hit.t : kInfinity);
                         if (!found) break;
-                        make_vertex(ray, hit, media, &v);
+                        make_vertex(ray, hit, media, &v, lw);
                         Vector3 wi = -ray.direction;
                         if (depth > 0) {
                             // Deposit at the visible points whose sphere holds the hit.
@@ -246,8 +273,18 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                                 double r2 = p.radius * p.radius;
                                 if (length_squared(p.isect.point - v.isect.point) > r2)
                                     continue;
-                                make_bsdf(*p.isect.material, p.isect, p.ctx, &bsdf);
+                                SampledWavelengths at = lambda_iter;
+                                MaterialContext ctx = p.ctx;
+                                if (lw) ctx.lambda = &at;
+                                make_bsdf(*p.isect.material, p.isect, ctx, &bsdf);
                                 Color phi = beta * bsdf.f(p.wo, wi);
+                                if (lw) {
+                                    // The whole path (camera, visible point, photon)
+                                    // keeps the hero alone if any part of it does.
+                                    if (p.hero_only || lambda.secondary_terminated())
+                                        at.terminate_secondary();
+                                    phi = at.to_rgb(p.beta * phi);
+                                }
                                 if (phi.is_black() || !std::isfinite(phi.r) ||
                                     !std::isfinite(phi.g) || !std::isfinite(phi.b))
                                     continue;
@@ -270,9 +307,13 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                         double corr = importance_shading_factor(wi, bs->wi, ns,
                                                                 v.isect.geometric_normal);
                         Color bnew = beta * bs->f * (absdot(bs->wi, ns) / bs->pdf * corr);
-                        // Russian roulette on the change of throughput (pbrt-v3).
+                        // Russian roulette on the change of throughput (pbrt-v3); the
+                        // channels' mean where they are wavelengths.
                         double q =
-                            std::max(0.0, 1 - bnew.luminance() /
+                            lw ? std::max(0.0, 1 - bnew.average() /
+                                                       std::max(beta.average(), 1e-300))
+                               : std::max(0.0,
+                                          1 - bnew.luminance() /
                                                   std::max(beta.luminance(), 1e-300));
                         if (rng.uniform() < q) break;
                         beta = bnew / (1 - q);
@@ -290,7 +331,9 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                 double r_new = p.radius * std::sqrt(n_new / (p.n + double(p.m)));
                 Color phi(from_fixed(p.phi[0]), from_fixed(p.phi[1]),
                           from_fixed(p.phi[2]));
-                p.tau = (p.tau + p.beta * phi) * (r_new * r_new / (p.radius * p.radius));
+                // Spectral deposits already hold the visible point's throughput.
+                Color through = spectral ? Color(1) : p.beta;
+                p.tau = (p.tau + through * phi) * (r_new * r_new / (p.radius * p.radius));
                 p.n = n_new;
                 p.radius = r_new;
                 p.m = 0;
