@@ -60,6 +60,29 @@ TEST(ColorSpace, SrgbMatrixMatchesTheStandard) {
         for (int j = 0; j < 3; ++j) EXPECT_NEAR(id.m[i][j], i == j ? 1 : 0, 1e-12);
 }
 
+// render.color_space: sRGB's primaries in Rec. 2020 (ITU-R BT.2087's matrix) and in
+// ACEScg (through Bradford from D65 to the ACES white, as OpenColorIO's configurations
+// convert), to the four places those tables print.
+TEST(ColorSpace, OutputConversionsMatchPublishedMatrices) {
+    std::vector<Color> px = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    std::vector<Color> rec = px, aces = px, same = px;
+    convert_pixels(&rec, "rec2020");
+    convert_pixels(&aces, "acescg");
+    convert_pixels(&same, "srgb");
+    const double bt2087[3][3] = {{0.6274, 0.3293, 0.0433},
+                                 {0.0691, 0.9195, 0.0114},
+                                 {0.0164, 0.0880, 0.8956}};
+    const double acescg[3][3] = {{0.6131, 0.3395, 0.0474},
+                                 {0.0702, 0.9164, 0.0134},
+                                 {0.0206, 0.1096, 0.8698}};
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_NEAR(rec[j][i], bt2087[i][j], 2e-4) << i << j;
+            EXPECT_NEAR(aces[j][i], acescg[i][j], 2e-3) << i << j;
+            EXPECT_EQ(same[j][i], px[j][i]);
+        }
+}
+
 TEST(Spectrum, BlackbodyPeaksAtWien) {
     for (double t : {3000.0, 5000.0, 6500.0}) {
         BlackbodySpectrum b(t);
