@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "snell/io/scene_error.h"
+#include "snell/io/yaml_writer.h"
 #include "snell/math/transform.h"
 #include "snell/shading/metals.h"
 #include "snell/spectrum/color_space.h"
@@ -20,6 +21,8 @@
 
 namespace snell {
 namespace fs = std::filesystem;
+
+using namespace yaml_writer;
 
 namespace {
 
@@ -51,55 +54,6 @@ struct XmlFile {
         return l;
     }
 };
-
-Matrix4 mat(std::initializer_list<double> rows) {
-    Matrix4 m;
-    auto it = rows.begin();
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) m.m[i][j] = *it++;
-    return m;
-}
-
-double det3(const Matrix4& a) {
-    const auto& m = a.m;
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-}
-
-Vector3 apply_point(const Matrix4& a, const Vector3& p) {
-    const auto& m = a.m;
-    return {m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
-            m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
-            m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]};
-}
-
-Vector3 apply_vector(const Matrix4& a, const Vector3& v) {
-    const auto& m = a.m;
-    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
-            m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
-}
-
-YAML::Node vec_node(const Vector3& v) {
-    YAML::Node n(YAML::NodeType::Sequence);
-    n.SetStyle(YAML::EmitterStyle::Flow);
-    n.push_back(v.x), n.push_back(v.y), n.push_back(v.z);
-    return n;
-}
-YAML::Node color_node(const Color& c) { return vec_node({c.r, c.g, c.b}); }
-
-YAML::Node matrix_node(const Matrix4& m) {
-    YAML::Node list(YAML::NodeType::Sequence);
-    YAML::Node op;
-    YAML::Node v(YAML::NodeType::Sequence);
-    v.SetStyle(YAML::EmitterStyle::Flow);
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) v.push_back(m.m[i][j]);
-    op["matrix"] = v;
-    list.push_back(op);
-    return list;
-}
 
 // Mitsuba 3's named indices of refraction (its documentation's table).
 const std::map<std::string, double>& named_iors() {
@@ -322,10 +276,7 @@ class Translator {
              std::string("'") + name + "': expected a colour, not <" + tag + ">");
     }
 
-    std::string file_name(const std::string& f) const {
-        if (prefix_.empty() || fs::path(f).is_absolute()) return f;
-        return (fs::path(prefix_) / f).lexically_normal().generic_string();
-    }
+    std::string file_name(const std::string& f) const { return prefixed(prefix_, f); }
 
     // --- transforms ---
     Matrix4 transform(const XmlFile& f, const pugi::xml_node& t) {
@@ -353,12 +304,12 @@ class Translator {
             Matrix4 s;
             if (k == "translate") {
                 Vector3 d = xyz(0);
-                s = mat({1, 0, 0, d.x, 0, 1, 0, d.y, 0, 0, 1, d.z, 0, 0, 0, 1});
+                s = rows({1, 0, 0, d.x, 0, 1, 0, d.y, 0, 0, 1, d.z, 0, 0, 0, 1});
             } else if (k == "scale") {
                 Vector3 d = xyz(1);
                 if (d.x == 0 || d.y == 0 || d.z == 0)
                     fail(here(f, op), "<scale>: a zero factor");
-                s = mat({d.x, 0, 0, 0, 0, d.y, 0, 0, 0, 0, d.z, 0, 0, 0, 0, 1});
+                s = rows({d.x, 0, 0, 0, 0, d.y, 0, 0, 0, 0, d.z, 0, 0, 0, 0, 1});
             } else if (k == "rotate") {
                 Vector3 axis = xyz(0);
                 if (op.attribute("value") == nullptr && !op.attribute("x") &&
@@ -374,11 +325,11 @@ class Translator {
                 if (v.size() != 16 && v.size() != 9)
                     fail(here(f, op), "<matrix>: expected 16 (or 9) numbers");
                 if (v.size() == 9)
-                    s = mat({v[0], v[1], v[2], 0, v[3], v[4], v[5], 0, v[6], v[7], v[8],
-                             0, 0, 0, 0, 1});
+                    s = rows({v[0], v[1], v[2], 0, v[3], v[4], v[5], 0, v[6], v[7], v[8],
+                              0, 0, 0, 0, 1});
                 else
-                    s = mat({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9],
-                             v[10], v[11], v[12], v[13], v[14], v[15]});
+                    s = rows({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9],
+                              v[10], v[11], v[12], v[13], v[14], v[15]});
                 if (!s.inverse()) fail(here(f, op), "<matrix>: singular");
             } else if (k == "lookat") {
                 auto o = numbers(f, op, attr(f, op, "origin")),
@@ -396,8 +347,8 @@ class Translator {
                     fail(here(f, op), "<lookat>: up is parallel to the view");
                 left = normalize(left);
                 Vector3 nup = cross(dir, left);
-                s = mat({left.x, nup.x, dir.x, eye.x, left.y, nup.y, dir.y, eye.y, left.z,
-                         nup.z, dir.z, eye.z, 0, 0, 0, 1});
+                s = rows({left.x, nup.x, dir.x, eye.x, left.y, nup.y, dir.y, eye.y,
+                          left.z, nup.z, dir.z, eye.z, 0, 0, 0, 1});
             } else {
                 fail(here(f, op), "<transform>: unknown operation <" + k + ">");
             }
@@ -437,7 +388,7 @@ class Translator {
             // A mirroring camera transform is matched by mirroring the world (snell's
             // camera cannot mirror), for the shapes that follow.
             if (det3(to_world(f, n)) < 0) {
-                mirror_ = mat({-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+                mirror_ = mirror_x();
                 warn(here(f, n),
                      "the camera's to_world mirrors: the scene is mirrored to match");
                 if (objects_.size() > 0)
@@ -860,7 +811,7 @@ class Translator {
         } else if (type == "disk") {
             obj["type"] = "disk";
             obj["radius"] = 1;
-            local = mat({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1});
+            local = rows({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1});
             closed = false;
         } else if (type == "cylinder") {
             auto pt = [&](const char* key, Vector3 def) {
@@ -886,8 +837,8 @@ class Translator {
             // snell's cylinder stands on y from 0 to its height: a frame with y = axis.
             Vector3 a = std::abs(axis.x) < 0.9 ? Vector3(1, 0, 0) : Vector3(0, 1, 0);
             Vector3 x = normalize(cross(a, axis)), z = cross(x, axis);
-            local = mat({x.x, axis.x, z.x, p0.x, x.y, axis.y, z.y, p0.y, x.z, axis.z, z.z,
-                         p0.z, 0, 0, 0, 1});
+            local = rows({x.x, axis.x, z.x, p0.x, x.y, axis.y, z.y, p0.y, x.z, axis.z,
+                          z.z, p0.z, 0, 0, 0, 1});
             obj["type"] = "cylinder";
             obj["radius"] = float_prop(f, n, "radius", 1);
             obj["height"] = h;

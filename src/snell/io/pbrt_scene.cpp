@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "snell/io/scene_error.h"
+#include "snell/io/yaml_writer.h"
 #include "snell/math/transform.h"
 #include "snell/shading/dispersion.h"
 #include "snell/shading/metals.h"
@@ -21,6 +22,8 @@
 
 namespace snell {
 namespace fs = std::filesystem;
+
+using namespace yaml_writer;
 
 namespace {
 
@@ -178,58 +181,6 @@ class Params {
 };
 
 // --- matrices ---
-
-Matrix4 mat(std::initializer_list<double> rows) {
-    Matrix4 m;
-    auto it = rows.begin();
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) m.m[i][j] = *it++;
-    return m;
-}
-
-double det3(const Matrix4& a) {
-    const auto& m = a.m;
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-}
-
-Vector3 apply_point(const Matrix4& a, const Vector3& p) {
-    const auto& m = a.m;
-    double w = m[3][0] * p.x + m[3][1] * p.y + m[3][2] * p.z + m[3][3];
-    return Vector3(m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
-                   m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
-                   m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]) /
-           w;
-}
-
-Vector3 apply_vector(const Matrix4& a, const Vector3& v) {
-    const auto& m = a.m;
-    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
-            m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
-}
-
-YAML::Node vec_node(double x, double y, double z) {
-    YAML::Node n(YAML::NodeType::Sequence);
-    n.SetStyle(YAML::EmitterStyle::Flow);
-    n.push_back(x), n.push_back(y), n.push_back(z);
-    return n;
-}
-YAML::Node vec_node(const Vector3& v) { return vec_node(v.x, v.y, v.z); }
-YAML::Node color_node(const Color& c) { return vec_node(c.r, c.g, c.b); }
-
-YAML::Node matrix_node(const Matrix4& m) {
-    YAML::Node list(YAML::NodeType::Sequence);
-    YAML::Node op;
-    YAML::Node v(YAML::NodeType::Sequence);
-    v.SetStyle(YAML::EmitterStyle::Flow);
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) v.push_back(m.m[i][j]);
-    op["matrix"] = v;
-    list.push_back(op);
-    return list;
-}
 
 // pbrt-v4's RoughnessToAlpha (remaproughness): alpha = sqrt(roughness).
 double alpha_of(double r, bool remap) { return remap ? std::sqrt(std::max(r, 0.0)) : r; }
@@ -396,8 +347,8 @@ class Translator {
             fail(loc, "LookAt: up is parallel to the view direction");
         right = normalize(right);
         Vector3 nup = cross(dir, right);
-        Matrix4 c = mat({right.x, nup.x, dir.x, eye.x, right.y, nup.y, dir.y, eye.y,
-                         right.z, nup.z, dir.z, eye.z, 0, 0, 0, 1});
+        Matrix4 c = rows({right.x, nup.x, dir.x, eye.x, right.y, nup.y, dir.y, eye.y,
+                          right.z, nup.z, dir.z, eye.z, 0, 0, 0, 1});
         return *c.inverse();
     }
 
@@ -408,11 +359,11 @@ class Translator {
         const std::string& d = t.text;
         if (d == "Translate") {
             auto v = numbers(t, 3);
-            apply(mat({1, 0, 0, v[0], 0, 1, 0, v[1], 0, 0, 1, v[2], 0, 0, 0, 1}));
+            apply(rows({1, 0, 0, v[0], 0, 1, 0, v[1], 0, 0, 1, v[2], 0, 0, 0, 1}));
         } else if (d == "Scale") {
             auto v = numbers(t, 3);
             if (v[0] == 0 || v[1] == 0 || v[2] == 0) fail(t.loc, "Scale: a zero factor");
-            apply(mat({v[0], 0, 0, 0, 0, v[1], 0, 0, 0, 0, v[2], 0, 0, 0, 0, 1}));
+            apply(rows({v[0], 0, 0, 0, 0, v[1], 0, 0, 0, 0, v[2], 0, 0, 0, 0, 1}));
         } else if (d == "Rotate") {
             auto v = numbers(t, 4);
             Vector3 axis(v[1], v[2], v[3]);
@@ -623,9 +574,7 @@ class Translator {
         world_begun_ = true;
         // The mirror that makes snell's right-handed view pbrt's (see the header).
         Matrix4 world_from_camera = *camera_from_world_.inverse();
-        mirror_ = det3(world_from_camera) > 0
-                      ? mat({-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})
-                      : Matrix4::identity();
+        mirror_ = det3(world_from_camera) > 0 ? mirror_x() : Matrix4::identity();
         gs_.ctm[0] = gs_.ctm[1] = Matrix4::identity();
         named_cs_["world"] = {Matrix4::identity(), Matrix4::identity()};
     }
@@ -681,7 +630,7 @@ class Translator {
                 ps.get("innerradius"), ps.get("phimax");
                 warn(loc, "disk: 'innerradius' and 'phimax' are not read");
             }
-            local = mat({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, h, 0, 0, 0, 1});
+            local = rows({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, h, 0, 0, 0, 1});
         } else if (type == "cylinder") {
             // pbrt's: about z from zmin to zmax, open; snell's: about y from 0.
             double r = ps.number("radius", 1), z0 = ps.number("zmin", -1),
@@ -694,7 +643,7 @@ class Translator {
             obj["radius"] = r;
             obj["height"] = z1 - z0;
             obj["capped"] = false;
-            local = mat({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, z0, 0, 0, 0, 1});
+            local = rows({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, z0, 0, 0, 0, 1});
         } else if (type == "trianglemesh" || type == "bilinearmesh" ||
                    type == "loopsubdiv") {
             obj = inline_mesh(type, ps, loc, &closed);
@@ -777,7 +726,7 @@ class Translator {
         obj["type"] = "mesh";
         YAML::Node pos(YAML::NodeType::Sequence);
         for (size_t i = 0; i < nv; ++i)
-            pos.push_back(vec_node(P[3 * i], P[3 * i + 1], P[3 * i + 2]));
+            pos.push_back(vec_node({P[3 * i], P[3 * i + 1], P[3 * i + 2]}));
         obj["positions"] = pos;
         YAML::Node ind(YAML::NodeType::Sequence);
         for (auto f : tris) {
@@ -796,7 +745,8 @@ class Translator {
             YAML::Node nn(YAML::NodeType::Sequence);
             for (size_t i = 0; i < nv; ++i) {
                 double s = gs_.reverse ? -1 : 1;
-                nn.push_back(vec_node(s * N[3 * i], s * N[3 * i + 1], s * N[3 * i + 2]));
+                nn.push_back(
+                    vec_node({s * N[3 * i], s * N[3 * i + 1], s * N[3 * i + 2]}));
             }
             obj["normals"] = nn;
         }
@@ -1422,10 +1372,7 @@ class Translator {
     }
 
     // How the YAML names a file the pbrt file names (relative to the pbrt file's folder).
-    std::string file_name(const std::string& f) const {
-        if (prefix_.empty() || fs::path(f).is_absolute()) return f;
-        return (fs::path(prefix_) / f).lexically_normal().generic_string();
-    }
+    std::string file_name(const std::string& f) const { return prefixed(prefix_, f); }
 
     std::string top_, prefix_, base_dir_;
     std::vector<std::unique_ptr<Open>> files_;

@@ -1,0 +1,84 @@
+// What the front ends that translate other formats into snell YAML (pbrt_scene.cpp,
+// mitsuba_scene.cpp) share: matrices as those formats build them, and the YAML values
+// snell's loader reads for vectors, colours, transforms and file names.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+
+#include "snell/math/color.h"
+#include "snell/math/transform.h"
+
+namespace snell::yaml_writer {
+
+// A matrix from its 16 entries, row by row.
+inline Matrix4 rows(std::initializer_list<double> v) {
+    Matrix4 m;
+    auto it = v.begin();
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) m.m[i][j] = *it++;
+    return m;
+}
+
+// The determinant of the linear part (negative: the transform mirrors).
+inline double det3(const Matrix4& a) {
+    const auto& m = a.m;
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
+// The mirror through x = 0.
+inline Matrix4 mirror_x() {
+    return rows({-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+}
+
+inline Vector3 apply_point(const Matrix4& a, const Vector3& p) {
+    const auto& m = a.m;
+    double w = m[3][0] * p.x + m[3][1] * p.y + m[3][2] * p.z + m[3][3];
+    return Vector3(m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
+                   m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
+                   m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]) /
+           w;
+}
+
+inline Vector3 apply_vector(const Matrix4& a, const Vector3& v) {
+    const auto& m = a.m;
+    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+            m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+}
+
+// [x, y, z] in flow style.
+inline YAML::Node vec_node(const Vector3& v) {
+    YAML::Node n(YAML::NodeType::Sequence);
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    n.push_back(v.x), n.push_back(v.y), n.push_back(v.z);
+    return n;
+}
+inline YAML::Node color_node(const Color& c) { return vec_node({c.r, c.g, c.b}); }
+
+// A `transform:` list of one matrix.
+inline YAML::Node matrix_node(const Matrix4& m) {
+    YAML::Node v(YAML::NodeType::Sequence);
+    v.SetStyle(YAML::EmitterStyle::Flow);
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) v.push_back(m.m[i][j]);
+    YAML::Node op;
+    op["matrix"] = v;
+    YAML::Node list(YAML::NodeType::Sequence);
+    list.push_back(op);
+    return list;
+}
+
+// A file the translated scene names (relative to its own folder), as the YAML must name
+// it: behind `prefix` (the way from the YAML's folder to the scene's; empty: the same).
+inline std::string prefixed(const std::string& prefix, const std::string& file) {
+    if (prefix.empty() || std::filesystem::path(file).is_absolute()) return file;
+    return (std::filesystem::path(prefix) / file).lexically_normal().generic_string();
+}
+
+}  // namespace snell::yaml_writer
