@@ -169,7 +169,7 @@ ObjectEnd
 WorldBegin
 LightSource "point" "point3 from" [1 2 3] "blackbody I" [3000] "float scale" 5
 LightSource "spot" "point3 from" [0 5 0] "point3 to" [0 0 0] "float coneangle" 20
-    "float conedelta" 4 "rgb I" [1 0.5 0.25]
+    "float conedeltaangle" 4 "rgb I" [1 0.5 0.25]
 LightSource "distant" "point3 from" [0 0 0] "point3 to" [0 -1 0] "spectrum L" "stdillum-D65"
 LightSource "infinite" "rgb L" [0.1 0.2 0.3]
 Include "inc.pbrt"
