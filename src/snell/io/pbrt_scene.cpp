@@ -1130,7 +1130,8 @@ class Translator {
             Vector3 t = to.empty() ? Vector3(0, 0, 1) : Vector3(to[0], to[1], to[2]);
             Vector3 d = apply_vector(m, t - f);
             if (!(length(d) > 0)) fail(loc, "spot: 'from' and 'to' are the same point");
-            double cone = ps.number("coneangle", 30), delta = ps.number("conedeltaangle", 5);
+            double cone = ps.number("coneangle", 30),
+                   delta = ps.number("conedeltaangle", 5);
             if (!(cone > 0 && cone < 180))
                 fail(loc, "spot: 'coneangle' must be in (0, 180)");
             l["position"] = vec_node(apply_point(m, f));
