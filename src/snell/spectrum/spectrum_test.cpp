@@ -69,12 +69,10 @@ TEST(ColorSpace, OutputConversionsMatchPublishedMatrices) {
     convert_pixels(&rec, "rec2020");
     convert_pixels(&aces, "acescg");
     convert_pixels(&same, "srgb");
-    const double bt2087[3][3] = {{0.6274, 0.3293, 0.0433},
-                                 {0.0691, 0.9195, 0.0114},
-                                 {0.0164, 0.0880, 0.8956}};
-    const double acescg[3][3] = {{0.6131, 0.3395, 0.0474},
-                                 {0.0702, 0.9164, 0.0134},
-                                 {0.0206, 0.1096, 0.8698}};
+    const double bt2087[3][3] = {
+        {0.6274, 0.3293, 0.0433}, {0.0691, 0.9195, 0.0114}, {0.0164, 0.0880, 0.8956}};
+    const double acescg[3][3] = {
+        {0.6131, 0.3395, 0.0474}, {0.0702, 0.9164, 0.0134}, {0.0206, 0.1096, 0.8698}};
     for (int j = 0; j < 3; ++j)
         for (int i = 0; i < 3; ++i) {
             EXPECT_NEAR(rec[j][i], bt2087[i][j], 2e-4) << i << j;
