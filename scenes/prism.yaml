@@ -11,7 +11,7 @@ render: {integrator: path, samples: 64, max_depth: 12, spectral: true}
 lights:
   # A vertical slit 3 cm wide, 5 m from the prism's left face, facing it.
   - {type: area, corner: [-4.4176, -0.3, -2.3346], u: [0, 0.6, 0], v: [-0.01644, 0, 0.02508],
-     color: 1, intensity: 60, spectrum: D65}
+     color: 1, intensity: 60}  # RGB white: D65 in a spectral render
   - {type: environment, color: 0.03}
 objects:
   # Three faces of an equilateral triangle (apex toward +z) between two caps.

@@ -47,8 +47,9 @@ TriangleMesh::TriangleMesh(const Transform& world_from_object, MeshData data)
     double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
                  m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
                  m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    if (det < 0)
-        for (auto& f : indices_) std::swap(f[1], f[2]);
+    // The faces' order of corners stays (per-corner data and barycentrics refer to it);
+    // the geometric normal is negated instead.
+    flip_ = det < 0;
     // Watertight: every undirected edge used by exactly two triangles.
     std::vector<uint64_t> edges;
     edges.reserve(indices_.size() * 3);
@@ -103,7 +104,7 @@ void TriangleMesh::fill_at(uint32_t prim, Real b1, Real b2, IsectPoint* isect) c
         Point3(Vector3(p0.x, p0.y, p0.z) * b0 + Vector3(p1.x, p1.y, p1.z) * b1 +
                Vector3(p2.x, p2.y, p2.z) * b2);
     Vector3 ng = cross(p1 - p0, p2 - p0);
-    isect->geometric_normal = Normal3(normalize(ng));
+    isect->geometric_normal = Normal3(normalize(flip_ ? -ng : ng));
     if (!normals_.empty()) {
         const Normal3 &n0 = normals_[f[0]], &n1 = normals_[f[1]], &n2 = normals_[f[2]];
         Normal3 n = n0 * b0 + n1 * b1 + n2 * b2;

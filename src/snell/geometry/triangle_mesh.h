@@ -79,6 +79,7 @@ class TriangleMesh final : public Shape {
     std::vector<const Material*> materials_;
     Real extent_ = 0;
     bool closed_ = false;
+    bool flip_ = false;  // a mirroring transform: the winding's normal is negated
 };
 
 }  // namespace snell

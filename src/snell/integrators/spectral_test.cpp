@@ -197,6 +197,13 @@ lights: [{type: point, position: [0, 2, 2], spectrum: blackbody -5}]
 objects: [{type: sphere}]
 )");
     EXPECT_NE(e.find("kelvin"), std::string::npos) << e;
+    e = test::load_error(R"(version: 1
+camera: {position: [0, 0, 4], look_at: [0, 0, 0]}
+lights: [{type: area, corner: [0, 2, 0], u: [1, 0, 0], v: [0, 0, 1], spectrum: A}]
+objects: [{type: sphere}]
+)");
+    EXPECT_NE(e.find("test.yaml:3:"), std::string::npos) << e;
+    EXPECT_NE(e.find("area light"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -182,6 +182,13 @@ class Translator {
                                  "\">: expected one number");
         return v[0];
     }
+    // The number in attribute `key` (0 when absent).
+    double one_number(const XmlFile& f, const pugi::xml_node& n, const char* key) {
+        auto v = numbers(f, n, attr(f, n, key, "0"));
+        if (v.size() != 1)
+            fail(here(f, n), std::string("'") + key + "': expected a number");
+        return v[0];
+    }
     // The child property named `name` (any tag), or an empty node.
     static pugi::xml_node prop(const pugi::xml_node& parent, const char* name) {
         for (pugi::xml_node c : parent.children())
@@ -501,8 +508,9 @@ class Translator {
             for (const auto& k : metal_names()) known |= k == name;
             if (prop(n, "eta") || prop(n, "k")) {
                 m["type"] = "conductor";
-                m["eta"] = color_prop(f, n, "eta", YAML::Node(0.0), false);
-                m["k"] = color_prop(f, n, "k", YAML::Node(1.0), false);
+                // Unbounded values: a tabulated one's colour under D65 (flat is flat).
+                m["eta"] = color_prop(f, n, "eta", YAML::Node(0.0), true);
+                m["k"] = color_prop(f, n, "k", YAML::Node(1.0), true);
             } else if (known) {
                 m["type"] = "conductor";
                 m["metal"] = name;
@@ -780,7 +788,7 @@ class Translator {
                     v = numbers(f, c, attr(f, c, "value"));
                 else
                     for (const char* a : {"x", "y", "z"})
-                        v.push_back(numbers(f, c, attr(f, c, a, "0"))[0]);
+                        v.push_back(one_number(f, c, a));
                 if (v.size() != 3) fail(here(f, c), "'center': expected three numbers");
                 obj["center"] = vec_node({v[0], v[1], v[2]});
             }
@@ -823,7 +831,7 @@ class Translator {
                     v = numbers(f, p, attr(f, p, "value"));
                 else
                     for (const char* a : {"x", "y", "z"})
-                        v.push_back(numbers(f, p, attr(f, p, a, "0"))[0]);
+                        v.push_back(one_number(f, p, a));
                 if (v.size() != 3)
                     fail(here(f, p),
                          std::string("'") + key + "': expected three numbers");
@@ -1026,19 +1034,26 @@ class Translator {
             if (type == "perspective" || type == "thinlens") {
                 double fov = 0;
                 std::string axis = string_prop(sf, sensor_, "fov_axis", "x");
-                if (pugi::xml_node fl = prop(sensor_, "focal_length")) {
-                    used(fl);
-                    std::string v = attr(sf, fl, "value");
-                    if (v.size() > 2 && v.substr(v.size() - 2) == "mm")
-                        v = v.substr(0, v.size() - 2);
-                    auto x = numbers(sf, fl, v);
-                    if (x.size() != 1 || !(x[0] > 0))
-                        fail(here(sf, fl), "focal_length: expected millimetres");
-                    fov = 2 * std::atan(36 / (2 * x[0])) * 180 /
-                          kPi;  // 35 mm film, 36 mm wide
-                    axis = "x";
+                pugi::xml_node fl = prop(sensor_, "focal_length");
+                if (fl || !prop(sensor_, "fov")) {
+                    // Mitsuba's focal length (default 50 mm) is in 35 mm film units: the
+                    // fov over the film's 36 x 24 mm diagonal.
+                    double mm = 50;
+                    if (fl) {
+                        used(fl);
+                        std::string v = attr(sf, fl, "value");
+                        if (v.size() > 2 && v.substr(v.size() - 2) == "mm")
+                            v = v.substr(0, v.size() - 2);
+                        auto x = numbers(sf, fl, v);
+                        if (x.size() != 1 || !(x[0] > 0))
+                            fail(here(sf, fl), "focal_length: expected millimetres");
+                        mm = x[0];
+                    }
+                    fov = 2 * std::atan(std::sqrt(36.0 * 36 + 24 * 24) / (2 * mm)) * 180 /
+                          kPi;
+                    axis = "diagonal";
                 } else {
-                    fov = float_prop(sf, sensor_, "fov", 39.597755);
+                    fov = float_prop(sf, sensor_, "fov", 40);
                 }
                 if (!(fov > 0 && fov < 180))
                     fail(here(sf, sensor_), "fov must be in (0, 180)");

@@ -133,6 +133,22 @@ TEST_F(Mitsuba, SensorFilmIntegratorAndDefaultsMap) {
     EXPECT_NEAR(y["camera"]["look_at"][0].as<double>(), 1, 1e-12);
 }
 
+// Without fov, Mitsuba's perspective camera has a 50 mm focal length in 35 mm film
+// units: its fov spans the film's 36 x 24 mm diagonal (46.8 degrees), which at
+// 768 x 576 is 38.2 degrees across.
+TEST_F(Mitsuba, FocalLengthIsOverTheFilmsDiagonal) {
+    YAML::Node y = yaml(R"(<scene version="3.0.0">
+  <sensor type="perspective"/>
+  <shape type="cube"/>
+</scene>
+)");
+    double tan_d = std::sqrt(36.0 * 36 + 24 * 24) / 100, aspect = 768.0 / 576;
+    double want =
+        2 * std::atan(tan_d * aspect / std::sqrt(1 + aspect * aspect)) * 180 / M_PI;
+    EXPECT_NEAR(y["camera"]["fov"].as<double>(), want, 1e-9);
+    EXPECT_NEAR(want, 38.18, 0.01);
+}
+
 TEST_F(Mitsuba, BsdfsEmittersShapesAndMediaMap) {
     write("more.xml", R"(<scene version="3.0.0">
   <bsdf type="roughconductor" id="gold"><string name="material" value="Au"/>
@@ -219,6 +235,12 @@ TEST_F(Mitsuba, BadInputIsALocatedError) {
             "<scene version=\"3.0.0\">\n  <shape type=\"sphere\"><float name=\"radius\" "
             "value=\"big\"/></shape>\n</scene>\n")
             .find("expected numbers, found 'big'"),
+        std::string::npos);
+    EXPECT_NE(
+        error(
+            "<scene version=\"3.0.0\">\n  <shape type=\"sphere\"><point name=\"center\" "
+            "x=\"\"/></shape>\n</scene>\n")
+            .find("'x': expected a number"),
         std::string::npos);
     EXPECT_NE(error("<notascene/>\n").find("expected a <scene>"), std::string::npos);
     EXPECT_NE(error("<scene version=\"3.0.0\">\n  <include "

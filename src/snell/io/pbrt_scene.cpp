@@ -349,7 +349,9 @@ class Translator {
         Vector3 nup = cross(dir, right);
         Matrix4 c = rows({right.x, nup.x, dir.x, eye.x, right.y, nup.y, dir.y, eye.y,
                           right.z, nup.z, dir.z, eye.z, 0, 0, 0, 1});
-        return *c.inverse();
+        auto inv = c.inverse();
+        if (!inv) fail(loc, "LookAt: the view is degenerate");
+        return *inv;
     }
 
     // --- directives ---
@@ -419,7 +421,8 @@ class Translator {
         } else if (d == "AttributeBegin" || d == "TransformBegin") {
             stack_.push_back({gs_, d == "TransformBegin"});
         } else if (d == "AttributeEnd" || d == "TransformEnd") {
-            if (stack_.empty()) fail(t.loc, d + " without a matching begin");
+            if (stack_.empty() || (in_object_ && stack_.size() <= object_depth_))
+                fail(t.loc, d + " without a matching begin");
             auto [saved, transform_only] = stack_.back();
             stack_.pop_back();
             if (transform_only) {
@@ -448,7 +451,10 @@ class Translator {
             camera_params_ = params();
             camera_from_world_ = gs_.ctm[0];
             have_camera_ = true;
-            named_cs_["camera"] = {*gs_.ctm[0].inverse(), *gs_.ctm[1].inverse()};
+            auto inv0 = gs_.ctm[0].inverse(), inv1 = gs_.ctm[1].inverse();
+            if (!inv0 || !inv1)
+                fail(camera_type_.loc, "Camera: the current transform is singular");
+            named_cs_["camera"] = {*inv0, *inv1};
             camera_medium_ = gs_.exterior;
         } else if (d == "Film") {
             film_type_ = expect_string(t, "a film type").text;
@@ -476,6 +482,7 @@ class Translator {
             open(p.string(), f.loc, static_cast<int>(files_.size()));
         } else if (d == "MakeNamedMaterial") {
             Token n = expect_string(t, "a material name");
+            if (n.text.empty()) fail(n.loc, "MakeNamedMaterial: the name is empty");
             Params ps = params();
             Param* type = ps.get("type");
             if (!type || type->str.size() != 1)
@@ -488,7 +495,7 @@ class Translator {
             gs_.material = material(type.text, ps, type.loc);
         } else if (d == "NamedMaterial") {
             Token n = expect_string(t, "a material name");
-            if (!materials_.count(n.text))
+            if (!materials_.count(n.text) || n.text.empty())
                 fail(n.loc, "NamedMaterial: no material named '" + n.text + "'");
             gs_.material = YAML::Node(safe_name(n.text));
         } else if (d == "Texture") {
@@ -524,12 +531,15 @@ class Translator {
             Token n = expect_string(t, "an object name");
             if (in_object_) fail(n.loc, "ObjectBegin inside another ObjectBegin");
             stack_.push_back({gs_, false});
+            object_depth_ = stack_.size();
             in_object_ = true;
             object_name_ = n.text;
             definition_ = YAML::Node(YAML::NodeType::Sequence);
             objects_ = &definition_;
         } else if (d == "ObjectEnd") {
             if (!in_object_) fail(t.loc, "ObjectEnd without ObjectBegin");
+            if (stack_.size() != object_depth_)
+                fail(t.loc, "ObjectEnd inside an AttributeBegin of its object");
             in_object_ = false;
             YAML::Node group;
             group["type"] = "group";
@@ -573,6 +583,7 @@ class Translator {
     void start_world() {
         world_begun_ = true;
         // The mirror that makes snell's right-handed view pbrt's (see the header).
+        // Checked invertible when the Camera directive was read (identity without one).
         Matrix4 world_from_camera = *camera_from_world_.inverse();
         mirror_ = det3(world_from_camera) > 0 ? mirror_x() : Matrix4::identity();
         gs_.ctm[0] = gs_.ctm[1] = Matrix4::identity();
@@ -779,8 +790,12 @@ class Translator {
 
     // A colour parameter (rgb, spectrum, blackbody, or a texture's name) as a snell
     // value: a number, [r, g, b], or a texture.
+    // How a tabulated spectrum becomes RGB: a reflectance or another unbounded value
+    // (its colour under D65: a flat 1 is white), a light's (pbrt-v4 divides it by its
+    // luminance), or a medium's emission (as it is).
+    enum class Spd { kReflectance, kLight, kEmission };
     YAML::Node color_value(Params& ps, const std::string& name, const YAML::Node& def,
-                           bool reflectance) {
+                           Spd spd) {
         Param* p = ps.get(name);
         if (!p) return def;
         if (p->type == "texture") {
@@ -824,15 +839,22 @@ class Translator {
             }
             if (p->num.size() < 4 || p->num.size() % 2)
                 fail(p->loc, "'" + name + "': expected wavelength-value pairs");
-            return color_node(tabulated_spectrum_rgb(p->num, !reflectance));
+            Color rgb = tabulated_spectrum_rgb(p->num, spd != Spd::kReflectance);
+            if (spd == Spd::kLight) {
+                double y = rgb.luminance();
+                if (!(y > 0))
+                    fail(p->loc, "'" + name + "': the spectrum has no luminance");
+                rgb = rgb / y;
+            }
+            return color_node(rgb);
         }
         fail(p->loc, "'" + name + "': expected a colour, not a " + p->type);
     }
 
     // An emitter's radiance: the YAML value (colour times scale).
     YAML::Node emitted(Params& ps, const std::string& name, const Color& def,
-                       double scale, const Loc&) {
-        YAML::Node v = color_value(ps, name, color_node(def), false);
+                       double scale, const Loc&, Spd spd = Spd::kLight) {
+        YAML::Node v = color_value(ps, name, color_node(def), spd);
         if (v.IsScalar()) return YAML::Node(v.as<double>() * scale);
         if (v.IsSequence())
             return color_node(
@@ -863,8 +885,11 @@ class Translator {
             return v;
         };
         if (ps.has("uroughness") || ps.has("vroughness")) {
-            m["roughness_u"] = alpha("uroughness");
-            m["roughness_v"] = alpha("vroughness");
+            // pbrt-v4 takes 'roughness' for whichever of the two is missing.
+            std::string u = ps.has("uroughness") ? "uroughness" : "roughness";
+            std::string v = ps.has("vroughness") ? "vroughness" : "roughness";
+            m["roughness_u"] = alpha(u);
+            m["roughness_v"] = alpha(v);
             ps.get("roughness");
         } else {
             m["roughness"] = alpha("roughness");
@@ -880,7 +905,8 @@ class Translator {
         ps.get("type");
         if (type == "diffuse") {
             m["type"] = "diffuse";
-            m["reflectance"] = color_value(ps, "reflectance", YAML::Node(0.5), true);
+            m["reflectance"] =
+                color_value(ps, "reflectance", YAML::Node(0.5), Spd::kReflectance);
         } else if (type == "conductor" || type == "coatedconductor") {
             m["type"] = "conductor";
             std::string prefix = type == "coatedconductor" ? "conductor." : "";
@@ -911,7 +937,8 @@ class Translator {
                 pm["type"] = "principled";
                 pm["metallic"] = 1;
                 refl->used = false;
-                pm["base_color"] = color_value(ps, "reflectance", YAML::Node(1.0), true);
+                pm["base_color"] =
+                    color_value(ps, "reflectance", YAML::Node(1.0), Spd::kReflectance);
                 double r = ps.number("roughness", 0);
                 pm["roughness"] =
                     std::sqrt(alpha_of(r, ps.boolean("remaproughness", true)));
@@ -931,7 +958,7 @@ class Translator {
                         return std::nullopt;
                     }
                     p->used = false;
-                    return color_value(ps, key, YAML::Node(def), false);
+                    return color_value(ps, key, YAML::Node(def), Spd::kReflectance);
                 };
                 auto e = value(eta, prefix + "eta", 1), kk = value(k, prefix + "k", 0);
                 if (!e || !kk) {
@@ -995,7 +1022,8 @@ class Translator {
             // A dielectric coat over a diffuse base: snell's plastic (the same structure,
             // summed in closed form rather than by pbrt-v4's random walk).
             m["type"] = "plastic";
-            m["reflectance"] = color_value(ps, "reflectance", YAML::Node(0.5), true);
+            m["reflectance"] =
+                color_value(ps, "reflectance", YAML::Node(0.5), Spd::kReflectance);
             Param* eta = ps.get("eta");
             m["ior"] = eta && eta->num.size() == 1 ? eta->num[0] : 1.5;
             bool remap = ps.boolean("remaproughness", true);
@@ -1025,7 +1053,8 @@ class Translator {
         } else if (type == "diffusetransmission") {
             warn(loc, "diffusetransmission: rendered as diffuse reflection alone");
             m["type"] = "diffuse";
-            m["reflectance"] = color_value(ps, "reflectance", YAML::Node(0.25), true);
+            m["reflectance"] =
+                color_value(ps, "reflectance", YAML::Node(0.25), Spd::kReflectance);
             ps.get("transmittance"), ps.get("scale");
         } else if (type == "" || type == "none") {
             m["type"] = "interface";
@@ -1058,17 +1087,17 @@ class Translator {
                  "checkerboard: pbrt's checks are in (u, v); snell's checker is 3D in "
                  "the object's frame");
             t["type"] = "checker";
-            t["a"] = color_value(ps, "tex1", YAML::Node(1.0), true);
-            t["b"] = color_value(ps, "tex2", YAML::Node(0.0), true);
+            t["a"] = color_value(ps, "tex1", YAML::Node(1.0), Spd::kReflectance);
+            t["b"] = color_value(ps, "tex2", YAML::Node(0.0), Spd::kReflectance);
             double us = ps.number("uscale", 1);
             ps.get("vscale"), ps.get("dimension");
             t["scale"] = us != 0 ? 1 / std::abs(us) : 1;
         } else if (cls == "constant") {
             Param* v = ps.get("value");
             if (v) v->used = false;
-            return color_value(ps, "value", YAML::Node(1.0), true);
+            return color_value(ps, "value", YAML::Node(1.0), Spd::kReflectance);
         } else if (cls == "scale") {
-            YAML::Node a = color_value(ps, "tex", YAML::Node(1.0), true);
+            YAML::Node a = color_value(ps, "tex", YAML::Node(1.0), Spd::kReflectance);
             Param* s = ps.get("scale");
             double k = s && s->num.size() == 1 ? s->num[0] : 1;
             if (a.IsScalar()) return YAML::Node(a.as<double>() * k);
@@ -1087,6 +1116,7 @@ class Translator {
     }
 
     void light(const std::string& type, Params& ps, const Loc& loc) {
+        if (!world_begun_) start_world();
         YAML::Node l;
         double scale = ps.number("scale", 1);
         if (ps.has("power")) ps.get("power"), warn(loc, type + ": 'power' is not read");
@@ -1109,7 +1139,7 @@ class Translator {
                 }
             }
             p->used = false;
-            YAML::Node v = color_value(ps, key, YAML::Node(1.0), false);
+            YAML::Node v = color_value(ps, key, YAML::Node(1.0), Spd::kLight);
             if (!v.IsScalar() && !v.IsSequence())
                 fail(p->loc, "a light's colour cannot be a texture");
             l["color"] = v;
@@ -1186,7 +1216,7 @@ class Translator {
         double scale = ps.number("scale", 1);
         YAML::Node m;
         auto coeff = [&](const std::string& key, double def) {
-            YAML::Node v = color_value(ps, key, YAML::Node(def), false);
+            YAML::Node v = color_value(ps, key, YAML::Node(def), Spd::kReflectance);
             if (v.IsScalar()) return YAML::Node(v.as<double>() * scale);
             if (!v.IsSequence()) fail(loc, "medium: '" + key + "' cannot be a texture");
             return color_node(
@@ -1197,7 +1227,7 @@ class Translator {
         m["g"] = ps.number("g", 0);
         if (ps.has("Le")) {
             double ls = ps.number("Lescale", 1);
-            m["Le"] = emitted(ps, "Le", Color(0), ls, loc);
+            m["Le"] = emitted(ps, "Le", Color(0), ls, loc, Spd::kEmission);
         }
         unused(ps, "medium");
         media_[name] = m;
@@ -1307,7 +1337,7 @@ class Translator {
     }
 
     YAML::Node camera(int w, int h) {
-        Matrix4 world_from_camera = *camera_from_world_.inverse();
+        Matrix4 world_from_camera = *camera_from_world_.inverse();  // checked at Camera
         Matrix4 m = mirror_ * world_from_camera;
         Vector3 eye = apply_point(m, {0, 0, 0});
         Vector3 dir = normalize(apply_vector(m, {0, 0, 1}));
@@ -1385,6 +1415,7 @@ class Translator {
     std::map<std::string, std::array<Matrix4, 2>> named_cs_;
     double times_[2] = {0, 1};
     bool world_begun_ = false, have_camera_ = false, in_object_ = false;
+    size_t object_depth_ = 0;  // the stack's size inside ObjectBegin
     Token camera_type_;
     std::string film_type_, sampler_type_, integrator_type_, filter_type_, camera_medium_;
     Params camera_params_, film_params_, sampler_params_, integrator_params_,

@@ -271,6 +271,16 @@ TEST_F(Pbrt, BadInputIsALocatedError) {
     EXPECT_NE(error("WorldBegin\nShape \"sphere\" \"string name\" \"open\n")
                   .find("does not end"),
               std::string::npos);
+    EXPECT_NE(error("WorldBegin\nObjectBegin \"a\"\nAttributeEnd\nObjectEnd\n")
+                  .find("AttributeEnd without a matching begin"),
+              std::string::npos);
+    EXPECT_NE(
+        error("Scale 1e-200 1 1\nCamera \"perspective\"\nWorldBegin\nShape \"sphere\"\n")
+            .find("singular"),
+        std::string::npos);
+    EXPECT_NE(error("WorldBegin\nMakeNamedMaterial \"\" \"string type\" \"diffuse\"\n")
+                  .find("the name is empty"),
+              std::string::npos);
     // Include of itself nests until the limit.
     std::string loop = write("loop.pbrt", "Include \"loop.pbrt\"\n");
     try {

@@ -47,8 +47,9 @@ const float* table() {
 }  // namespace
 
 SigmoidPolynomial rgb_to_spectrum(const Color& in) {
-    Color rgb(std::clamp(in.r, 0.0, 1.0), std::clamp(in.g, 0.0, 1.0),
-              std::clamp(in.b, 0.0, 1.0));
+    // NaN (from a broken texel) reads as 0; the rest is clamped to a reflectance.
+    auto clamp01 = [](double v) { return v > 0 ? std::min(v, 1.0) : 0.0; };
+    Color rgb(clamp01(in.r), clamp01(in.g), clamp01(in.b));
     if (rgb.r == rgb.g && rgb.g == rgb.b) {
         double v = rgb.r;  // S(c2) = v
         double c2 = v <= 0   ? -std::numeric_limits<double>::infinity()
@@ -88,7 +89,7 @@ SigmoidPolynomial rgb_to_spectrum(const Color& in) {
 
 RgbSpectrum rgb_unbounded(const Color& rgb) {
     double m = std::max({rgb.r, rgb.g, rgb.b});
-    if (!(m > 0)) return {};
+    if (!(m > 0) || !std::isfinite(m)) return {};
     double scale = 2 * m;
     return {rgb_to_spectrum(rgb / scale), scale};
 }

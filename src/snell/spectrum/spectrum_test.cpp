@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "snell/spectrum/cie.h"
@@ -140,6 +142,11 @@ TEST(RgbToSpectrum, ReproducesRgbUnderD65) {
         }
     }
     RecordProperty("worst_rgb_error", std::to_string(worst));
+    // Broken values (a NaN or infinite texel) give a spectrum, not undefined behaviour.
+    const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+    for (Color c : {Color(nan, 0.5, 0.5), Color(inf, 0.2, 0.1), Color(-1, nan, 2)})
+        EXPECT_TRUE(std::isfinite(rgb_to_spectrum(c)(550)));
+    EXPECT_EQ(rgb_unbounded(Color(inf, 1, 1)).scale, 0.0);
     EXPECT_EQ(rgb_to_spectrum(Color(1))(500), 1.0);
     EXPECT_EQ(rgb_to_spectrum(Color(0))(500), 0.0);
 }
