@@ -369,8 +369,9 @@ Color BdptIntegrator::emitted(const PathVertex& v, const PathVertex& toward,
     Vector3 w;
     double d2;
     if (!v.direction_to(toward, &w, &d2)) return {};
-    Color Le = v.sv.isect.material->emitted(v.sv.isect, w);
-    return lambda ? lambda->illuminant(Le) : Le;
+    const Material& m = *v.sv.isect.material;
+    Color Le = m.emitted(v.sv.isect, w);
+    return lambda ? m.spectral_emission(Le, *lambda) : Le;
 }
 
 // --- connections ---

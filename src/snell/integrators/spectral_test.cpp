@@ -113,6 +113,34 @@ TEST(Spectral, LightSpectraMatchTheirRgbReduction) {
     EXPECT_FALSE(test::scene_from(w)->options.spectral);
 }
 
+// Emitting surfaces with a spectrum (an emissive material's emission_spectrum, an area
+// light's spectrum), seen directly and lighting a white wall: the spectral render and
+// the RGB render (the spectrum's sRGB) agree, and both are the blackbody's colour.
+TEST(Spectral, EmissionSpectraOnSurfacesAndAreaLights) {
+    std::string error;
+    SpectrumPtr s = named_light_spectrum("blackbody 3000", &error);
+    Color want = xyz_to_rgb(ColorSpace::kSrgb) * spectrum_to_xyz(*s) * 2;
+    for (const char* emitter :
+         {"objects: [{type: sphere, radius: 5, material: {type: diffuse, reflectance: 0, "
+          "emission: 2, emission_spectrum: blackbody 3000, two_sided: true}}]",
+          "lights: [{type: area, corner: [-20, -20, -1], u: [40, 0, 0], v: [0, 40, 0], "
+          "intensity: 2, spectrum: blackbody 3000}]\nobjects: [{type: sphere, radius: "
+          "0.001, center: [50, 50, 50]}]"}) {
+        for (const char* mode : {"true", "false"}) {
+            auto scene = test::scene_from(std::string(R"(version: 1
+image: {width: 8, height: 8}
+camera: {position: [0, 0, 0], look_at: [0, 0, -1], fov: 20}
+render: {integrator: path, samples: 256, spectral: )") +
+                                          mode + "}\n" + emitter + "\n");
+            EXPECT_TRUE(scene->spectral_used);
+            Color m = mean_of(test::render_scene(*scene));
+            for (int k = 0; k < 3; ++k)
+                EXPECT_NEAR(m[k], want[k], 0.01 * want[k] + 1e-3)
+                    << mode << " " << emitter;
+        }
+    }
+}
+
 // The chapter's prism (15.11-15.12): a ray through a 60-degree BK7 prism, refracted at
 // both faces by the material at the path's hero wavelength, leaves deviated by
 // delta = theta1 + theta2' - A with the Sellmeier index, each wavelength by its own.
@@ -199,11 +227,10 @@ objects: [{type: sphere}]
     EXPECT_NE(e.find("kelvin"), std::string::npos) << e;
     e = test::load_error(R"(version: 1
 camera: {position: [0, 0, 4], look_at: [0, 0, 0]}
-lights: [{type: area, corner: [0, 2, 0], u: [1, 0, 0], v: [0, 0, 1], spectrum: A}]
-objects: [{type: sphere}]
+objects: [{type: sphere, material: {type: diffuse, emission: 1, emission_spectrum: D99}}]
 )");
     EXPECT_NE(e.find("test.yaml:3:"), std::string::npos) << e;
-    EXPECT_NE(e.find("area light"), std::string::npos) << e;
+    EXPECT_NE(e.find("unknown spectrum"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -152,8 +152,9 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                         }
                         Vector3 wo = -ray.direction;
                         if (specular && v.isect.material->emissive()) {
-                            Color Le = v.isect.material->emitted(v.isect, wo);
-                            ld += beta * (lw ? lw->illuminant(Le) : Le);
+                            const Material& m = *v.isect.material;
+                            Color Le = m.emitted(v.isect, wo);
+                            ld += beta * (lw ? m.spectral_emission(Le, *lw) : Le);
                         }
                         if (v.bsdf.empty()) break;
                         if (v.bsdf.has_non_specular()) {

@@ -144,7 +144,7 @@ Color TransportIntegrator::emitted_hit(const Ray& ray, const ShapeHit& hit,
     if (!m.emissive()) return {};
     Color Le = m.emitted(isect, -ray.direction);
     if (Le.is_black()) return Le;
-    if (lambda) Le = lambda->illuminant(Le);
+    if (lambda) Le = m.spectral_emission(Le, *lambda);
     if (count_all) return Le;
     // A light the light sampler could have chosen: weigh against that choice.
     const Light* light = scene_.area_light(hit);

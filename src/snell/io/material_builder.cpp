@@ -8,6 +8,8 @@
 #include "snell/io/object_builder.h"
 #include "snell/shading/fresnel.h"
 #include "snell/shading/metals.h"
+#include "snell/spectrum/color_space.h"
+#include "snell/spectrum/spectrum.h"
 
 namespace snell {
 namespace fs = std::filesystem;
@@ -234,6 +236,21 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
             c.emission = e->average();
         }
         m->chapter = c;
+    }
+    if (YAML::Node sn = p.get("emission_spectrum"); sn.IsDefined()) {
+        // The emission (a tint and scale, 1 when absent) times the spectrum's sRGB.
+        std::string error;
+        SpectrumPtr spectrum =
+            named_light_spectrum(p.string("emission_spectrum"), &error);
+        if (!spectrum) fail_at(src, sn, "emission_spectrum: " + error);
+        Color rgb = xyz_to_rgb(ColorSpace::kSrgb) * spectrum_to_xyz(*spectrum);
+        m->emission = std::make_shared<ProductTexture>(
+            m->emission ? m->emission : constant_texture(Color(1)),
+            constant_texture(rgb));
+        m->emission_spectrum = spectrum;
+        m->emission_spectrum_rgb = rgb;
+        m->chapter.emission = m->emission->average();
+        scene_->spectral_used = true;
     }
     m->name = name;
     m->two_sided = p.boolean("two_sided", false);

@@ -191,6 +191,7 @@ struct GraphicsState {
     YAML::Node material;  // inline snell material, or a scalar naming one
     bool area = false;
     YAML::Node area_emission;
+    std::string area_spectrum;  // a named spectrum the area light's emission has
     bool area_two_sided = false;
     bool reverse = false;
     std::string interior, exterior;
@@ -516,7 +517,23 @@ class Translator {
                                    "' (pbrt-v4 has 'diffuse')");
             double scale = ps.number("scale", 1);
             gs_.area = true;
-            gs_.area_emission = emitted(ps, "L", Color(1), scale, type.loc);
+            // A blackbody or CIE illuminant stays a spectrum (snell's emission_spectrum,
+            // at luminance 1 as pbrt-v4 normalizes it); anything else becomes RGB.
+            gs_.area_spectrum.clear();
+            if (Param* l = ps.get("L");
+                l && l->type == "blackbody" && l->num.size() == 1) {
+                gs_.area_spectrum = "blackbody " + std::to_string(l->num[0]);
+            } else if (l && l->type == "spectrum" && l->str.size() == 1 &&
+                       l->str[0].rfind("stdillum-", 0) == 0) {
+                std::string error;
+                if (named_light_spectrum(l->str[0].substr(9), &error))
+                    gs_.area_spectrum = l->str[0].substr(9);
+            }
+            if (Param* l = ps.get("L"))
+                l->used = gs_.area_spectrum.empty() ? false : true;
+            gs_.area_emission = gs_.area_spectrum.empty()
+                                    ? emitted(ps, "L", Color(1), scale, type.loc)
+                                    : YAML::Node(scale);
             gs_.area_two_sided = ps.boolean("twosided", false);
             if (ps.has("filename"))
                 warn(type.loc, "AreaLightSource: 'filename' (an image) is not read");
@@ -610,6 +627,7 @@ class Translator {
             m["reflectance"] = 0.5;
         }
         m["emission"] = gs_.area_emission;
+        if (!gs_.area_spectrum.empty()) m["emission_spectrum"] = gs_.area_spectrum;
         if (gs_.area_two_sided) m["two_sided"] = true;
         return m;
     }

@@ -246,6 +246,36 @@ TEST(PbrtFiles, TheCornellBoxRendersAsItsYamlTwin) {
     EXPECT_LT(test::max_difference(img[0], img[1]), 1e-9);
 }
 
+// A blackbody or CIE illuminant area light keeps its spectrum (snell's
+// emission_spectrum); an RGB one is RGB.
+TEST_F(Pbrt, AreaLightSpectraStaySpectra) {
+    YAML::Node y = yaml(R"(
+WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "blackbody L" [3000] "float scale" 4
+  Shape "sphere"
+AttributeEnd
+AttributeBegin
+  AreaLightSource "diffuse" "spectrum L" "stdillum-F2"
+  Shape "disk"
+AttributeEnd
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [1 2 3]
+  Shape "disk"
+AttributeEnd
+)");
+    YAML::Node o = y["objects"];
+    EXPECT_EQ(o[0]["material"]["emission_spectrum"].as<std::string>().rfind(
+                  "blackbody 3000", 0),
+              0u);
+    EXPECT_NEAR(o[0]["material"]["emission"].as<double>(), 4, 1e-12);
+    EXPECT_EQ(o[1]["material"]["emission_spectrum"].as<std::string>(), "F2");
+    EXPECT_FALSE(o[2]["material"]["emission_spectrum"]);
+    EXPECT_NEAR(o[2]["material"]["emission"][2].as<double>(), 3, 1e-12);
+    auto scene = load_scene_file((dir_ / "s.pbrt").string());
+    EXPECT_TRUE(scene->spectral_used);
+}
+
 TEST_F(Pbrt, BadInputIsALocatedError) {
     EXPECT_NE(error("WorldBegin\nShape \"sphere\"\nFrobnicate 1 2\n")
                   .find("bad.pbrt:3:1: error: unknown directive 'Frobnicate'"),

@@ -494,11 +494,6 @@ class Loader {
             std::string error;
             spectrum = named_light_spectrum(q.string("spectrum"), &error);
             if (!spectrum) fail_at(src, sn, "spectrum: " + error);
-            if (type == "area")
-                fail_at(src, sn,
-                        "spectrum: an area light's surface emits its RGB colour (as "
-                        "emissive materials do); give 'spectrum' to point, spot, "
-                        "directional or environment lights");
             if (type == "environment" && q.has("file"))
                 fail_at(src, sn,
                         "spectrum: an environment map's texels are RGB; give 'spectrum' "

@@ -7,8 +7,18 @@
 #include "snell/math/frame.h"
 #include "snell/sampling/warp.h"
 #include "snell/shading/material.h"
+#include "snell/spectrum/color_space.h"
 
 namespace snell {
+
+Color Light::spectrum_rgb() const {
+    if (!spectrum_) return Color(1);
+    return xyz_to_rgb(ColorSpace::kSrgb) * spectrum_to_xyz(*spectrum_);
+}
+
+Color ShapeLight::spectral(const Color& value, const SampledWavelengths& lambda) const {
+    return material_->spectral_emission(value, lambda);
+}
 
 Color Light::spectral(const Color& value, const SampledWavelengths& lambda) const {
     if (!spectrum_) return lambda.illuminant(value);

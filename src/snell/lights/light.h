@@ -149,7 +149,7 @@ class Light {
     // The light's radiance at the wavelengths, from a value its methods above returned:
     // an RGB light's value as an illuminant spectrum (times D65); a light with a
     // spectrum (set_spectrum) gives that spectrum, tinted and scaled as the value is.
-    Color spectral(const Color& value, const SampledWavelengths& lambda) const;
+    virtual Color spectral(const Color& value, const SampledWavelengths& lambda) const;
     // Emits `s` (of luminance 1) tinted by `tint` (colour times intensity); `rgb` is the
     // value the light was made with (tint times the spectrum's sRGB), whose ratio to
     // what the light returns is its falloff.
@@ -157,6 +157,9 @@ class Light {
         spectrum_ = std::move(s), tint_ = tint, rgb_ = rgb;
     }
     bool has_spectrum() const { return spectrum_ != nullptr; }
+    const SpectrumPtr& spectrum() const { return spectrum_; }
+    // The sRGB the light's spectrum contributes (its colour at luminance 1).
+    Color spectrum_rgb() const;
 
     // Where the scene file set a key that only the chapter's model reads (attenuation),
     // as "file:line:column", for the error a physically based render reports.
@@ -315,6 +318,8 @@ class ShapeLight final : public Light {
     void pdf_le(const Point3& origin, const Vector3& w, const IsectPoint* on_light,
                 double* pdf_pos, double* pdf_dir) const override;
     std::optional<LightBounds> bounds() const override;
+    // As the surface's material emits (spectral_emission).
+    Color spectral(const Color& value, const SampledWavelengths& lambda) const override;
 
   private:
     // A point on the light, in world space, with its density in solid angle at ref.

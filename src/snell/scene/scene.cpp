@@ -116,6 +116,10 @@ void Scene::add_area_light_surfaces() {
         m->name = "area light";
         m->chapter.diffuse = 0;
         m->emission = constant_texture(area->radiance());
+        if (area->has_spectrum()) {
+            m->emission_spectrum = area->spectrum();
+            m->emission_spectrum_rgb = area->spectrum_rgb();
+        }
         m->two_sided = area->two_sided();
         materials.push_back(m);
         auto rect = std::make_unique<Rectangle>(Transform(), area->corner(), area->u(),

@@ -57,6 +57,19 @@ Color Material::emitted(const IsectPoint& isect, const Vector3& w) const {
     return emission->evaluate(isect);
 }
 
+Color Material::spectral_emission(const Color& value, const SampledWavelengths& l) const {
+    if (!emission_spectrum) return l.illuminant(value);
+    // The tint: the value over the spectrum's sRGB, channel by channel (by the largest
+    // where a channel of that sRGB is near zero).
+    const Color& u = emission_spectrum_rgb;
+    double m = u.max_component();
+    if (!(m > 0)) return {};
+    Color tint = u.r > 1e-6 * m && u.g > 1e-6 * m && u.b > 1e-6 * m
+                     ? Color(value.r / u.r, value.g / u.g, value.b / u.b)
+                     : Color(value.max_component() / m);
+    return l.unbounded(tint) * l.sample(*emission_spectrum);
+}
+
 void make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext& ctx,
                Bsdf* bsdf) {
     Normal3 n = isect.normal;

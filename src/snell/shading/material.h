@@ -78,6 +78,10 @@ class Material {
     }
 
     bool emissive() const { return emission != nullptr; }
+    // The emission at a spectral path's wavelengths, from a value emitted() returned:
+    // RGB as an illuminant spectrum (times D65), or, with an emission spectrum, that
+    // spectrum tinted by what the value holds beside its sRGB.
+    Color spectral_emission(const Color& value, const SampledWavelengths& lambda) const;
     // Radiance emitted at the hit toward w (one-sided along the normal unless
     // two_sided).
     Color emitted(const IsectPoint& isect, const Vector3& w) const;
@@ -85,6 +89,10 @@ class Material {
     std::string name;
     ChapterModel chapter;
     TexturePtr emission;  // radiance; null when the material does not emit
+    // A spectrum the emission has (a CIE illuminant or a blackbody at luminance 1), and
+    // its sRGB, which `emission` already includes (its tint times this); null: RGB.
+    SpectrumPtr emission_spectrum;
+    Color emission_spectrum_rgb{1};
     bool two_sided = false;
     TexturePtr normal_map;  // tangent-space normals, RGB in [0,1] -> [-1,1]
     FloatTexture bump;      // a height field over (u, v) in the scene's length unit
