@@ -108,27 +108,6 @@ void image(const uint8_t* data, size_t size) {
     }
 }
 
-// A glTF file (binary when it starts with the glb magic) as a whole scene: read, its
-// materials and images built, and a few pixels rendered.
-void gltf(const uint8_t* data, size_t size) {
-    SmallMemoryLimit limit;
-    bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
-    try {
-        auto s = load_scene_file(scratch_file(glb ? ".glb" : ".gltf", data, size));
-        RenderOptions& o = s->options;
-        o.width = 4;
-        o.height = 3;
-        o.samples = 1;
-        o.max_depth = 2;
-        o.threads = 1;
-        if (!s->prepare()) return;
-        RenderRequest req;
-        (void)render_film(*s, req, nullptr);
-    } catch (const InputError&) {
-    } catch (const MeshError&) {
-    }
-}
-
 // A whole-scene file of another renderer's format (`ext`), loaded and rendered small.
 void foreign_scene(const char* ext, const uint8_t* data, size_t size) {
     SmallMemoryLimit limit;
@@ -146,6 +125,13 @@ void foreign_scene(const char* ext, const uint8_t* data, size_t size) {
     } catch (const InputError&) {
     } catch (const MeshError&) {
     }
+}
+
+// A glTF file (binary when it starts with the glb magic) as a whole scene: read, its
+// materials and images built, and a few pixels rendered.
+void gltf(const uint8_t* data, size_t size) {
+    bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
+    foreign_scene(glb ? ".glb" : ".gltf", data, size);
 }
 
 void pbrt(const uint8_t* data, size_t size) { foreign_scene(".pbrt", data, size); }

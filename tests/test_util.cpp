@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
@@ -143,6 +144,30 @@ int run(const std::string& command, std::string* output) {
     int status = pclose(p);
     if (output) *output = out;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+void FileTest::SetUp() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("snell-" + std::string(info->test_suite_name()) + "-" + info->name() + "-" +
+            std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+}
+
+void FileTest::TearDown() { std::filesystem::remove_all(dir_); }
+
+std::string FileTest::write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+}
+
+std::string FileTest::load_error_of(const std::string& name, const std::string& text) {
+    try {
+        load_scene_file(write(name, text));
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return "";
 }
 
 }  // namespace snell::test

@@ -1,6 +1,9 @@
 // Helpers shared by the tests: scenes from text, renders, image comparison.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,5 +45,17 @@ double chi_square_p(const std::vector<double>& observed,
 int run(const std::string& command, std::string* output = nullptr);
 std::string source_dir();
 std::string temp_dir();
+
+// A fresh folder for each test (removed after it), for tests that write scene files.
+class FileTest : public ::testing::Test {
+  protected:
+    void SetUp() override;
+    void TearDown() override;
+    // Writes `text` to the folder's file `name`; its path.
+    std::string write(const std::string& name, const std::string& text);
+    // The message of the SceneError that loading `text` as the file `name` throws, or "".
+    std::string load_error_of(const std::string& name, const std::string& text);
+    std::filesystem::path dir_;
+};
 
 }  // namespace snell::test

@@ -154,10 +154,7 @@ int BdptIntegrator::random_walk(Ray ray, Sampler& sampler, RayCounts& counts, Co
     while (true) {
         ShapeHit hit;
         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
-        const Color& sigma = media.absorption();
-        if (!sigma.is_black())
-            beta *= beer_lambert(lambda ? lambda->unbounded(sigma) : sigma,
-                                 found ? hit.t : kInfinity);
+        media.absorb(found ? hit.t : kInfinity, &beta, lambda);
         if (beta.is_black()) break;
         PathVertex& v = path[bounces];
         PathVertex& prev = path[bounces - 1];

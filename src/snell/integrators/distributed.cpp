@@ -17,8 +17,7 @@ Color DistributedIntegrator::li(const Ray& camera_ray, Sampler& sampler,
     for (int depth = 0;; ++depth) {
         ShapeHit hit;
         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
-        const Color& sigma = media.absorption();
-        if (!sigma.is_black()) beta *= beer_lambert(sigma, found ? hit.t : kInfinity);
+        media.absorb(found ? hit.t : kInfinity, &beta);
         if (!found) {
             L += beta * emitted_escape(ray, specular, prev, bsdf_pdf);
             break;

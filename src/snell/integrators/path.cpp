@@ -16,10 +16,7 @@ Color PathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats& s
     for (int depth = 0;; ++depth) {
         ShapeHit hit;
         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
-        const Color& sigma = media.absorption();
-        if (!sigma.is_black())
-            beta *= beer_lambert(lambda ? lambda->unbounded(sigma) : sigma,
-                                 found ? hit.t : kInfinity);
+        media.absorb(found ? hit.t : kInfinity, &beta, lambda);
         if (!found) {
             L += beta * emitted_escape(ray, specular, prev, bsdf_pdf, lambda);
             break;

@@ -133,10 +133,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     for (int depth = 0; depth <= max_depth; ++depth) {
                         ShapeHit hit;
                         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
-                        const Color& sigma = media.absorption();
-                        if (!sigma.is_black())
-                            beta *= beer_lambert(lw ? lw->unbounded(sigma) : sigma,
-                                                 found ? hit.t : kInfinity);
+                        media.absorb(found ? hit.t : kInfinity, &beta, lw);
                         if (!found) {
                             if (specular)
                                 for (const Light* l : scene_.infinite_lights())
@@ -258,10 +255,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     for (int depth = 0; depth <= max_depth; ++depth) {
                         ShapeHit hit;
                         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
-                        const Color& sigma = media.absorption();
-                        if (!sigma.is_black())
-                            beta *= beer_lambert(lw ? lw->unbounded(sigma) : sigma,
-                                                 found ? hit.t : kInfinity);
+                        media.absorb(found ? hit.t : kInfinity, &beta, lw);
                         if (!found) break;
                         make_vertex(ray, hit, media, &v, lw);
                         Vector3 wi = -ray.direction;

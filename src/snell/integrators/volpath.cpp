@@ -37,9 +37,7 @@ Color VolPathIntegrator::transmittance(Ray r, const Point3& target, bool infinit
         if (const Medium* m = media.volume())
             tr *= m->transmittance_ray(
                 r, seg, [&] { return sampler.get_1d(); }, lambda);
-        const Color& sigma = media.absorption();
-        if (!sigma.is_black())
-            tr *= beer_lambert(lambda ? lambda->unbounded(sigma) : sigma, seg);
+        media.absorb(seg, &tr, lambda);
         if (!found) return tr;
         if (tr.is_black()) return {};
         IsectPoint isect;

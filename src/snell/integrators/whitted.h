@@ -28,6 +28,14 @@ class MediumStack {
         static const Color kNone{0};
         return size_ ? m_[size_ - 1].absorption : kNone;
     }
+    // Multiplies *w by the innermost medium's Beer-Lambert transmittance over distance
+    // d (at a spectral path's wavelengths, its coefficients uplifted); leaves it where
+    // the medium does not absorb.
+    void absorb(double d, Color* w, const SampledWavelengths* lambda = nullptr) const {
+        const Color& sigma = absorption();
+        if (!sigma.is_black())
+            *w *= beer_lambert(lambda ? lambda->unbounded(sigma) : sigma, d);
+    }
     // The participating medium where the ray is: the innermost object's, or the base
     // (the camera's medium) outside every object.
     const snell::Medium* volume() const { return size_ ? m_[size_ - 1].volume : base_; }

@@ -26,18 +26,6 @@ using namespace yaml_writer;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr int kMaxIncludeDepth = 32;
-
-struct Loc {
-    std::string file;
-    int line = 0, col = 0;
-};
-
-[[noreturn]] void fail(const Loc& l, const std::string& msg) {
-    throw SceneError(l.file, l.line, l.col, msg);
-}
-
 // One XML file: its document and the text, to turn node offsets into lines and columns.
 struct XmlFile {
     std::string path, text;
@@ -121,8 +109,7 @@ class Translator {
         return f.loc(n.offset_debug());
     }
     void warn(const Loc& l, const std::string& msg) {
-        out_.warnings.push_back(l.file + ":" + std::to_string(l.line) + ":" +
-                                std::to_string(l.col) + ": warning: " + msg);
+        out_.warnings.push_back(where(l) + ": warning: " + msg);
     }
 
     void defaults(const XmlFile& f, const pugi::xml_node& scene) {

@@ -18,32 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Mitsuba : public ::testing::Test {
+class Mitsuba : public test::FileTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("snell-mitsuba-" +
-                std::string(
-                    ::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    std::string write(const std::string& name, const std::string& text) {
-        std::ofstream(dir_ / name) << text;
-        return (dir_ / name).string();
-    }
     YAML::Node yaml(const std::string& text) {
         return YAML::Load(mitsuba_scene(write("s.xml", text)).yaml);
     }
-    std::string error(const std::string& text) {
-        try {
-            load_scene_file(write("bad.xml", text));
-        } catch (const SceneError& e) {
-            return e.what();
-        }
-        return "";
-    }
-    fs::path dir_;
+    std::string error(const std::string& text) { return load_error_of("bad.xml", text); }
 };
 
 const char* kSensor = R"(

@@ -27,22 +27,6 @@ using namespace yaml_writer;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr int kMaxIncludeDepth = 32;
-
-struct Loc {
-    std::string file;
-    int line = 0, col = 0;
-};
-
-[[noreturn]] void fail(const Loc& l, const std::string& msg) {
-    throw SceneError(l.file, l.line, l.col, msg);
-}
-
-std::string where(const Loc& l) {
-    return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.col);
-}
-
 struct Token {
     std::string text;
     Loc loc;

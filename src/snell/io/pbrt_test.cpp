@@ -18,32 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Pbrt : public ::testing::Test {
+class Pbrt : public test::FileTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("snell-pbrt-" +
-                std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    std::string write(const std::string& name, const std::string& text) {
-        std::ofstream(dir_ / name) << text;
-        return (dir_ / name).string();
-    }
     YAML::Node yaml(const std::string& text) {
         return YAML::Load(pbrt_scene(write("s.pbrt", text)).yaml);
     }
-    std::string error(const std::string& text) {
-        try {
-            load_scene_file(write("bad.pbrt", text));
-        } catch (const SceneError& e) {
-            return e.what();
-        }
-        return "";
-    }
-    fs::path dir_;
+    std::string error(const std::string& text) { return load_error_of("bad.pbrt", text); }
 };
 
 // A glowing ball at +x and a dark one at -x, seen from -z looking at the origin with +y

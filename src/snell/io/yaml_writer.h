@@ -9,10 +9,28 @@
 #include <initializer_list>
 #include <string>
 
+#include "snell/io/scene_error.h"
 #include "snell/math/color.h"
 #include "snell/math/transform.h"
 
 namespace snell::yaml_writer {
+
+// Where in the translated file something is (1-based; 0 leaves it out), and the located
+// error a front end throws there.
+struct Loc {
+    std::string file;
+    int line = 0, col = 0;
+};
+[[noreturn]] inline void fail(const Loc& l, const std::string& msg) {
+    throw SceneError(l.file, l.line, l.col, msg);
+}
+// "file:line:column", for warnings.
+inline std::string where(const Loc& l) {
+    return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.col);
+}
+
+// How deep a translated file's includes may nest.
+constexpr int kMaxIncludeDepth = 32;
 
 // A matrix from its 16 entries, row by row.
 inline Matrix4 rows(std::initializer_list<double> v) {
