@@ -151,7 +151,9 @@ TEST(Checkpoint, DamagedAndTruncatedFilesAreRefused) {
 }
 
 // Through the command line: SIGINT at a random moment, exit status 3 (or 0 if the render
-// was done), then --resume; the EXR is the uninterrupted render's, byte for byte.
+// was done), then --resume; the EXR is the uninterrupted render's, byte for byte. The
+// signal comes once the first checkpoint exists: before main() installs its handlers
+// (a slow start under a sanitizer on a loaded machine) SIGINT kills as it should.
 TEST(Checkpoint, RendersInterruptedBySignalsResumeBitForBit) {
     std::string dir = test::temp_dir();
     std::string scene = dir + "/interrupt.yaml";
@@ -171,13 +173,14 @@ TEST(Checkpoint, RendersInterruptedBySignalsResumeBitForBit) {
         std::string out = dir + "/part.exr", ck = dir + "/part.ckpt";
         std::remove(ck.c_str());
         char delay[32];
-        std::snprintf(delay, sizeof delay, "%.2f", 0.15 + 0.5 * rng.uniform());
+        std::snprintf(delay, sizeof delay, "%.2f", 0.5 * rng.uniform());
         std::string output;
-        int status = test::run("sh -c '" + snell + " render " + scene + " -o " + out +
-                                   " --checkpoint " + ck +
-                                   " --checkpoint-every 0.05 --quiet & p=$!; sleep " +
-                                   delay + "; kill -INT $p; wait $p; exit $?'",
-                               &output);
+        int status = test::run(
+            "sh -c '" + snell + " render " + scene + " -o " + out + " --checkpoint " +
+                ck + " --checkpoint-every 0.05 --quiet & p=$!; while [ ! -e " + ck +
+                " ] && kill -0 $p 2>/dev/null; do sleep 0.01; done; sleep " + delay +
+                "; kill -INT $p; wait $p; exit $?'",
+            &output);
         ASSERT_TRUE(status == 3 || status == 0) << status << " " << output;
         interrupted += status == 3;
         ASSERT_EQ(test::run(snell + " render " + scene + " -o " + out + " --resume " +

@@ -197,6 +197,18 @@ media: {s: {type: grid, min: [0, 0, 0], max: [1, 1, 1], resolution: [1, 1, 1], d
                   .find("expected densities >= 0"),
               std::string::npos);
     EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {s: {type: grid, min: [0, 0, 0], max: [1, 1, 1], resolution: [1, 1, 1], density: [1], majorant_cells: 0}}
+)")
+                  .find("majorant_cells"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {s: {sigma_s: 1, majorant_cells: 4}}
+)")
+                  .find("majorant_cells"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(R"(version: 1
 camera: {position: [0, 0, 5], look_at: [0, 0, 0], medium: smoke}
 )")
                   .find("camera.medium: no medium named 'smoke'"),

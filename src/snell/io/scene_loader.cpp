@@ -351,10 +351,15 @@ class Loader {
                 double g = p.number_in("g", 0, -0.999, 0.999);
                 Color le = p.color("Le", Color(0));  // colours are never negative
                 std::shared_ptr<DensityGrid> grid;
-                if (type == "grid") grid = read_density_grid(src, p);
+                int majorant_cells = 16;
+                if (type == "grid") {
+                    grid = read_density_grid(src, p);
+                    majorant_cells =
+                        static_cast<int>(p.integer("majorant_cells", 16, 1, 256));
+                }
                 p.finish();
-                auto m =
-                    std::make_unique<Medium>(name, sa * scale, ss * scale, g, le, grid);
+                auto m = std::make_unique<Medium>(name, sa * scale, ss * scale, g, le,
+                                                  grid, majorant_cells);
                 auto& media = scene_->media;
                 auto old = std::find_if(media.begin(), media.end(),
                                         [&](const auto& x) { return x->name() == name; });

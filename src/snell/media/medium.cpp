@@ -1,5 +1,6 @@
 #include "snell/media/medium.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "snell/math/frame.h"
@@ -35,7 +36,8 @@ Vector3 HenyeyGreenstein::sample(const Vector3& wo, const Point2& u, double* pdf
 }
 
 Medium::Medium(std::string name, const Color& sigma_a, const Color& sigma_s, double g,
-               const Color& Le, std::shared_ptr<const DensityGrid> grid)
+               const Color& Le, std::shared_ptr<const DensityGrid> grid,
+               int majorant_cells)
     : name_(std::move(name)),
       rgb_{sigma_a, sigma_s, sigma_a + sigma_s, Le},
       sigma_a_spectrum_(rgb_unbounded(sigma_a)),
@@ -43,7 +45,8 @@ Medium::Medium(std::string name, const Color& sigma_a, const Color& sigma_s, dou
       Le_spectrum_(rgb_unbounded(Le)),
       phase_{g},
       grid_(std::move(grid)) {
-    if (grid_) rgb_.majorant = rgb_.sigma_t.max_component() * grid_->max_value;
+    rgb_.sigma_t_max = rgb_.sigma_t.max_component();
+    if (grid_) majorants_ = MajorantGrid::build(*grid_, majorant_cells);
 }
 
 MediumCoefficients Medium::coefficients(const SampledWavelengths* lambda) const {
@@ -56,7 +59,7 @@ MediumCoefficients Medium::coefficients(const SampledWavelengths* lambda) const 
         c.Le[i] = Le_spectrum_(l[i]) * l.d65()[i];
     }
     c.sigma_t = c.sigma_a + c.sigma_s;
-    if (grid_) c.majorant = c.sigma_t.max_component() * grid_->max_value;
+    c.sigma_t_max = c.sigma_t.max_component();
     return c;
 }
 
@@ -84,6 +87,82 @@ double DensityGrid::at(const Point3& p) const {
         v(i[0], i[1] + 1, i[2] + 1) * (1 - f[0]) + v(i[0] + 1, i[1] + 1, i[2] + 1) * f[0];
     double c0 = c00 * (1 - f[1]) + c10 * f[1], c1 = c01 * (1 - f[1]) + c11 * f[1];
     return c0 * (1 - f[2]) + c1 * f[2];
+}
+
+MajorantGrid MajorantGrid::build(const DensityGrid& g, int max_res) {
+    MajorantGrid m;
+    m.box = g.box;
+    const int n[3] = {g.nx, g.ny, g.nz};
+    for (int a = 0; a < 3; ++a) m.res[a] = std::clamp(n[a] - 1, 1, max_res);
+    m.bound.assign(size_t(m.res[0]) * m.res[1] * m.res[2], 0.0f);
+    // Cell k of an axis spans grid coordinates [k (n-1) / res, (k+1) (n-1) / res]: the
+    // points from the floor of one end to the ceiling of the other weigh in there.
+    std::vector<int> lo[3], hi[3];
+    for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < m.res[a]; ++k) {
+            lo[a].resize(m.res[a]), hi[a].resize(m.res[a]);
+            lo[a][k] = k * (n[a] - 1) / m.res[a];
+            hi[a][k] =
+                std::min(n[a] - 1, ((k + 1) * (n[a] - 1) + m.res[a] - 1) / m.res[a]);
+        }
+    for (int z = 0; z < m.res[2]; ++z)
+        for (int y = 0; y < m.res[1]; ++y)
+            for (int x = 0; x < m.res[0]; ++x) {
+                float b = 0;
+                for (int k = lo[2][z]; k <= hi[2][z]; ++k)
+                    for (int j = lo[1][y]; j <= hi[1][y]; ++j)
+                        for (int i = lo[0][x]; i <= hi[0][x]; ++i)
+                            b = std::max(b, g.values[(size_t(k) * g.ny + j) * g.nx + i]);
+                m.bound[(size_t(z) * m.res[1] + y) * m.res[0] + x] = b;
+            }
+    return m;
+}
+
+MajorantSegments::MajorantSegments(const MajorantGrid& grid, const Ray& ray, double t0,
+                                   double t1)
+    : grid_(&grid), t_(t0), t1_(t1), done_(!(t0 < t1)) {
+    for (int a = 0; a < 3; ++a) {
+        const int res = grid.res[a];
+        double ext = grid.box.hi[a] - grid.box.lo[a];
+        // The ray in cell units along this axis: position at t0, cells per unit of t.
+        double o = 0, d = 0;
+        if (ext > 0) {
+            o = (ray.origin[a] + ray.direction[a] * t0 - grid.box.lo[a]) / ext * res;
+            d = ray.direction[a] / ext * res;
+        }
+        int cell = std::clamp(static_cast<int>(std::floor(o)), 0, res - 1);
+        if (!(o == o)) cell = 0;  // NaN: stay in the first cell
+        cell_[a] = cell;
+        if (d > 0) {
+            step_[a] = 1, stop_[a] = res;
+            next_[a] = t0 + (cell + 1 - o) / d, delta_[a] = 1 / d;
+        } else if (d < 0) {
+            step_[a] = -1, stop_[a] = -1;
+            next_[a] = t0 + (cell - o) / d, delta_[a] = -1 / d;
+        } else {
+            step_[a] = 0, stop_[a] = -2;
+            next_[a] = kInfinity, delta_[a] = kInfinity;
+        }
+    }
+}
+
+bool MajorantSegments::next(double* ta, double* tb, double* bound) {
+    if (done_) return false;
+    int a = next_[0] < next_[1] ? (next_[0] < next_[2] ? 0 : 2)
+                                : (next_[1] < next_[2] ? 1 : 2);
+    *ta = t_;
+    *bound = grid_->at(cell_[0], cell_[1], cell_[2]);
+    // The span's end where it comes first, or where the ray steps out of the grid (the
+    // same place but for rounding: the last cell reaches t1 exactly).
+    if (!(next_[a] < t1_) || cell_[a] + step_[a] == stop_[a]) {
+        *tb = t1_;
+        done_ = true;
+        return true;
+    }
+    *tb = t_ = next_[a];
+    cell_[a] += step_[a];
+    next_[a] += delta_[a];
+    return true;
 }
 
 bool Medium::grid_span(const Ray& ray, double tmax, double* t0, double* t1) const {

@@ -36,25 +36,60 @@ struct DensityGrid {
     double at(const Point3& p) const;
 };
 
+// Upper bounds of a DensityGrid's density over the cells of a coarse grid spanning the
+// same box (pbrt-v4's MajorantGrid; 16 cells per axis by default, fewer where the grid
+// has fewer points). A cell bounds every
+// grid point whose trilinear support reaches into it, so it bounds the density
+// everywhere inside it. Tracking samples each cell a ray crosses at that cell's own
+// bound: empty space costs no collisions, thin smoke beside dense smoke few.
+struct MajorantGrid {
+    int res[3] = {1, 1, 1};
+    std::vector<float> bound;  // per cell, x fastest
+    Bounds3 box;
+    static MajorantGrid build(const DensityGrid& grid, int max_res = 16);
+    float at(int x, int y, int z) const {
+        return bound[(size_t(z) * res[1] + y) * res[0] + x];
+    }
+};
+
+// The cells a ray crosses over [t0, t1] (inside the grid's box), in order, as segments
+// [ta, tb] with the cell's density bound: a 3D DDA (Amanatides and Woo 1987).
+class MajorantSegments {
+  public:
+    MajorantSegments(const MajorantGrid& grid, const Ray& ray, double t0, double t1);
+    bool next(double* ta, double* tb, double* bound);
+
+  private:
+    const MajorantGrid* grid_;
+    double t_, t1_;
+    int cell_[3], step_[3], stop_[3];
+    double next_[3], delta_[3];
+    bool done_;
+};
+
 // A participating medium: homogeneous (the same coefficients everywhere inside), or a
 // density grid scaling sigma_a, sigma_s and the emission point by point. Rays sample it
 // through sample_ray and transmittance_ray, which take their random numbers from u():
-// closed forms for a homogeneous medium; delta tracking and ratio tracking against the
-// grid's majorant (Woodcock et al. 1965; Novak et al. 2014; null collisions weighted
-// per channel as in Kutz et al. 2017) for a grid.
+// closed forms for a homogeneous medium; delta tracking and ratio tracking for a grid
+// (Woodcock et al. 1965; Novak et al. 2014; null collisions weighted per channel as in
+// Kutz et al. 2017), against sigma_t's largest channel times the majorant grid's bound
+// in each cell the ray crosses.
 // A medium's coefficients as a path sees them: RGB, or at a spectral path's wavelengths
 // (sigma_a and sigma_s uplifted as unbounded spectra, Le as an illuminant).
 struct MediumCoefficients {
     Color sigma_a, sigma_s, sigma_t, Le;
-    double majorant = 0;  // max of sigma_t times the grid's max density
+    double sigma_t_max =
+        0;  // sigma_t's largest channel: times a density bound, the majorant
 };
 
 class Medium {
   public:
     Medium(std::string name, const Color& sigma_a, const Color& sigma_s, double g,
-           const Color& Le, std::shared_ptr<const DensityGrid> grid = nullptr);
+           const Color& Le, std::shared_ptr<const DensityGrid> grid = nullptr,
+           int majorant_cells = 16);
     bool homogeneous() const { return grid_ == nullptr; }
     const DensityGrid* grid() const { return grid_.get(); }
+    const MajorantGrid& majorants() const { return majorants_; }
     const std::string& name() const { return name_; }
     const Color& sigma_a() const { return rgb_.sigma_a; }
     const Color& sigma_s() const { return rgb_.sigma_s; }
@@ -123,6 +158,7 @@ class Medium {
     RgbSpectrum sigma_a_spectrum_, sigma_s_spectrum_, Le_spectrum_;
     HenyeyGreenstein phase_;
     std::shared_ptr<const DensityGrid> grid_;
+    MajorantGrid majorants_;
 };
 
 template <class U>
@@ -134,40 +170,46 @@ Medium::Sample Medium::sample_ray(const Ray& ray, double tmax, U&& u, Color* emi
         double u1 = u(), u2 = u();
         return sample(c, tmax, u1, u2);
     }
-    const double majorant_ = c.majorant;
     Sample s;
     *emitted = Color(0);
     double t0, t1;
-    if (!grid_span(ray, tmax, &t0, &t1) || !(majorant_ > 0)) return s;
-    // Delta tracking with a scalar majorant: tentative collisions at rate majorant_;
-    // each is absorption, scattering or null with probabilities from the channels'
-    // mean coefficients, and the throughput carries each channel's ratio to them.
-    double t = t0;
-    for (int steps = 0; steps < 1 << 20; ++steps) {
-        t -= std::log1p(-u()) / majorant_;
-        if (!(t < t1)) return s;
-        double d = grid_->at(ray.origin + ray.direction * t);
-        Color sa = c.sigma_a * d, ss = c.sigma_s * d;
-        if (!c.Le.is_black()) *emitted += s.weight * sa * c.Le / majorant_;
-        double pa = sa.average() / majorant_, ps = ss.average() / majorant_;
-        double pn = std::max(0.0, 1 - pa - ps);
-        double x = u();
-        if (x < pa) {
-            s.weight = Color(0);  // absorbed: the path ends (its emission is counted)
-            s.scattered = true;
-            s.t = t;
-            return s;
+    if (!grid_span(ray, tmax, &t0, &t1) || !(c.sigma_t_max > 0)) return s;
+    // Delta tracking, cell by cell: tentative collisions at the cell's majorant rate
+    // (memoryless, so each cell starts afresh at its entry); each is absorption,
+    // scattering or null with probabilities from the channels' mean coefficients, and
+    // the throughput carries each channel's ratio to them.
+    MajorantSegments cells(majorants_, ray, t0, t1);
+    double ta, tb, bound;
+    int steps = 0;
+    while (cells.next(&ta, &tb, &bound)) {
+        const double maj = c.sigma_t_max * bound;
+        if (!(maj > 0)) continue;  // empty: nothing to collide with
+        for (double t = ta;;) {
+            if (++steps > 1 << 20) return Sample{false, 0, Color(0)};
+            t -= std::log1p(-u()) / maj;
+            if (!(t < tb)) break;
+            double d = grid_->at(ray.origin + ray.direction * t);
+            Color sa = c.sigma_a * d, ss = c.sigma_s * d;
+            if (!c.Le.is_black()) *emitted += s.weight * sa * c.Le / maj;
+            double pa = sa.average() / maj, ps = ss.average() / maj;
+            double pn = std::max(0.0, 1 - pa - ps);
+            double x = u();
+            if (x < pa) {
+                s.weight = Color(0);  // absorbed: the path ends (its emission is counted)
+                s.scattered = true;
+                s.t = t;
+                return s;
+            }
+            if (x < pa + ps) {
+                s.weight *= ss / (maj * ps);
+                s.scattered = true;
+                s.t = t;
+                return s;
+            }
+            Color sn = Color(maj) - sa - ss;
+            s.weight *= sn / (maj * pn);
         }
-        if (x < pa + ps) {
-            s.weight *= ss / (majorant_ * ps);
-            s.scattered = true;
-            s.t = t;
-            return s;
-        }
-        Color sn = Color(majorant_) - sa - ss;
-        s.weight *= sn / (majorant_ * pn);
     }
-    s.weight = Color(0);
     return s;
 }
 
@@ -176,19 +218,25 @@ Color Medium::transmittance_ray(const Ray& ray, double tmax, U&& u,
                                 const SampledWavelengths* lambda) const {
     const MediumCoefficients c = coeffs(lambda);
     if (!grid_) return transmittance(c, tmax);
-    const double majorant_ = c.majorant;
     Color tr(1);
     double t0, t1;
-    if (!grid_span(ray, tmax, &t0, &t1) || !(majorant_ > 0)) return tr;
-    double t = t0;
-    for (int steps = 0; steps < 1 << 20; ++steps) {
-        t -= std::log1p(-u()) / majorant_;
-        if (!(t < t1)) return tr;
-        double d = grid_->at(ray.origin + ray.direction * t);
-        tr *= Color(1) - c.sigma_t * (d / majorant_);
-        if (tr.max_component() < 1e-6) return Color(0);  // biased by at most 1e-6
+    if (!grid_span(ray, tmax, &t0, &t1) || !(c.sigma_t_max > 0)) return tr;
+    MajorantSegments cells(majorants_, ray, t0, t1);
+    double ta, tb, bound;
+    int steps = 0;
+    while (cells.next(&ta, &tb, &bound)) {
+        const double maj = c.sigma_t_max * bound;
+        if (!(maj > 0)) continue;
+        for (double t = ta;;) {
+            if (++steps > 1 << 20) return Color(0);
+            t -= std::log1p(-u()) / maj;
+            if (!(t < tb)) break;
+            double d = grid_->at(ray.origin + ray.direction * t);
+            tr *= Color(1) - c.sigma_t * (d / maj);
+            if (tr.max_component() < 1e-6) return Color(0);  // biased by at most 1e-6
+        }
     }
-    return Color(0);
+    return tr;
 }
 
 template <class U>
@@ -196,21 +244,27 @@ Color Medium::transmittance_delta(const Ray& ray, double tmax, U&& u,
                                   const SampledWavelengths* lambda) const {
     const MediumCoefficients c = coeffs(lambda);
     if (!grid_) return transmittance(c, tmax);
-    const double majorant_ = c.majorant;
     Color w(1);
     double t0, t1;
-    if (!grid_span(ray, tmax, &t0, &t1) || !(majorant_ > 0)) return w;
-    double t = t0;
-    for (int steps = 0; steps < 1 << 20; ++steps) {
-        t -= std::log1p(-u()) / majorant_;
-        if (!(t < t1)) return w;
-        double d = grid_->at(ray.origin + ray.direction * t);
-        Color st = c.sigma_t * d;
-        double pt = st.average() / majorant_;
-        if (u() < pt) return Color(0);  // a real collision: not transmitted
-        w *= (Color(majorant_) - st) / (majorant_ * (1 - pt));
+    if (!grid_span(ray, tmax, &t0, &t1) || !(c.sigma_t_max > 0)) return w;
+    MajorantSegments cells(majorants_, ray, t0, t1);
+    double ta, tb, bound;
+    int steps = 0;
+    while (cells.next(&ta, &tb, &bound)) {
+        const double maj = c.sigma_t_max * bound;
+        if (!(maj > 0)) continue;
+        for (double t = ta;;) {
+            if (++steps > 1 << 20) return Color(0);
+            t -= std::log1p(-u()) / maj;
+            if (!(t < tb)) break;
+            double d = grid_->at(ray.origin + ray.direction * t);
+            Color st = c.sigma_t * d;
+            double pt = st.average() / maj;
+            if (u() < pt) return Color(0);  // a real collision: not transmitted
+            w *= (Color(maj) - st) / (maj * (1 - pt));
+        }
     }
-    return Color(0);
+    return w;
 }
 
 }  // namespace snell

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -212,6 +213,121 @@ TEST(DensityGrid, DeltaTrackingScattersAsTheDensityDoes) {
             expect += m.sigma_s()[c] * x * std::exp(-m.sigma_t()[c] * x * x / 2) / k;
         }
         EXPECT_NEAR(scattered[c] / n, expect, 0.02 * expect) << "channel " << c;
+    }
+}
+
+// A puff of smoke in one corner of the box [0, 2]^3 (a Gaussian of density 1 at its
+// centre), zero elsewhere: most majorant cells are empty.
+std::shared_ptr<DensityGrid> puff(int n, uint64_t seed) {
+    auto g = std::make_shared<DensityGrid>();
+    g->nx = n, g->ny = n + 3, g->nz = n - 2;
+    g->box = Bounds3(Point3(0, 0, 0));
+    g->box.extend(Point3(2, 2, 2));
+    Rng rng(seed);
+    for (int z = 0; z < g->nz; ++z)
+        for (int y = 0; y < g->ny; ++y)
+            for (int x = 0; x < g->nx; ++x) {
+                Point3 p(2.0 * x / (g->nx - 1), 2.0 * y / (g->ny - 1),
+                         2.0 * z / (g->nz - 1));
+                double r2 = length_squared(p - Point3(1.4, 0.6, 1.3));
+                double v =
+                    r2 < 0.36 ? std::exp(-8 * r2) * (0.8 + 0.4 * rng.uniform()) : 0;
+                g->values.push_back(float(v));
+            }
+    g->max_value = *std::max_element(g->values.begin(), g->values.end());
+    return g;
+}
+
+// Every cell bounds the density everywhere inside it; a ray's segments tile its span in
+// the box in order, and each bounds the density along it.
+TEST(MajorantGrid, BoundsTheDensityInEveryCellAndAlongEveryRay) {
+    for (int n : {2, 5, 17, 40}) {
+        SCOPED_TRACE(n);
+        auto g = puff(n + 1, 3 + n);
+        MajorantGrid m = MajorantGrid::build(*g);
+        EXPECT_EQ(m.res[0], std::min(n, 16));
+        EXPECT_EQ(m.res[2], std::clamp(n - 2, 1, 16));  // one point across: one cell
+        Rng rng(90 + n);
+        for (int i = 0; i < 4000; ++i) {
+            Point3 p(2 * rng.uniform(), 2 * rng.uniform(), 2 * rng.uniform());
+            int c[3];
+            for (int a = 0; a < 3; ++a)
+                c[a] = std::min(int(p[a] / 2 * m.res[a]), m.res[a] - 1);
+            ASSERT_LE(g->at(p), m.at(c[0], c[1], c[2]) * (1 + 1e-6) + 1e-12);
+        }
+        float top = *std::max_element(m.bound.begin(), m.bound.end());
+        EXPECT_EQ(top, g->max_value);
+        for (int i = 0; i < 300; ++i) {
+            Point3 o(-1 + 4 * rng.uniform(), -1 + 4 * rng.uniform(),
+                     -1 + 4 * rng.uniform());
+            Vector3 d = normalize(Vector3(rng.uniform() - 0.5, rng.uniform() - 0.5,
+                                          i % 7 == 0 ? 0.0 : rng.uniform() - 0.5));
+            Ray r(o, d);
+            double t0 = 0, t1 = 10;
+            for (int a = 0; a < 3; ++a) {  // the ray's span in the box
+                double n0 = (0 - o[a]) / d[a], n1 = (2 - o[a]) / d[a];
+                if (n0 > n1) std::swap(n0, n1);
+                if (n0 > t0) t0 = n0;
+                if (n1 < t1) t1 = n1;
+            }
+            if (!(t0 < t1)) continue;
+            MajorantSegments cells(m, r, t0, t1);
+            double ta, tb, bound, at = t0;
+            int segments = 0;
+            while (cells.next(&ta, &tb, &bound)) {
+                ASSERT_DOUBLE_EQ(ta, at);
+                ASSERT_GE(tb, ta);
+                for (int k = 0; k < 8; ++k) {
+                    double t = ta + (tb - ta) * (k + 0.5) / 8;
+                    ASSERT_LE(g->at(o + d * t), bound * (1 + 1e-6) + 1e-9)
+                        << "ray " << i << " segment " << segments;
+                }
+                at = tb;
+                ++segments;
+            }
+            EXPECT_DOUBLE_EQ(at, t1) << "ray " << i;
+            EXPECT_LE(segments, m.res[0] + m.res[1] + m.res[2]);
+        }
+    }
+}
+
+// Through a sparse puff along oblique rays, ratio and delta tracking against the
+// majorant cells give exp(-sigma_t tau), tau the optical depth integrated numerically,
+// and delta tracking's scattering distances fall only where there is smoke.
+TEST(MajorantGrid, TrackingThroughSparseSmokeMatchesTheOpticalDepth) {
+    auto g = puff(33, 5);
+    Medium m("puff", Color(0.4, 1.1, 0.2), Color(2.6, 1.9, 3.8), 0, Color(0), g);
+    Rng rng(31);
+    auto u = [&] { return rng.uniform(); };
+    for (Vector3 d :
+         {Vector3(1, 0.1, 0.45), Vector3(0.3, 1, 0.5), Vector3(1, -0.2, 0.1)}) {
+        d = normalize(d);
+        // Aim through the puff's centre from outside the box.
+        Point3 centre(1.4, 0.6, 1.3);
+        Ray r(centre - d * 3, d);
+        double tau = 0;
+        const int k = 20000;
+        for (int i = 0; i < k; ++i)
+            tau += g->at(r.origin + d * (6.0 * (i + 0.5) / k)) * 6 / k;
+        ASSERT_GT(tau, 0.1);
+        Color ratio, delta;
+        const int n = 100000;
+        for (int i = 0; i < n; ++i) {
+            ratio += m.transmittance_ray(r, 6, u);
+            delta += m.transmittance_delta(r, 6, u);
+            Color e;
+            auto s = m.sample_ray(r, 6, u, &e);
+            if (s.scattered) {
+                ASSERT_GT(g->at(r.origin + d * s.t), 0);
+            }
+        }
+        for (int c = 0; c < 3; ++c) {
+            double expect = std::exp(-m.sigma_t()[c] * tau);
+            EXPECT_NEAR(ratio[c] / n, expect, 0.01 * expect + 1e-3)
+                << "ratio, channel " << c;
+            EXPECT_NEAR(delta[c] / n, expect, 0.03 * expect + 2e-3)
+                << "delta, channel " << c;
+        }
     }
 }
 
