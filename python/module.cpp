@@ -174,7 +174,7 @@ py::object render(PyScene& ps, std::optional<int> spp, std::optional<int> thread
         film = snell::render_film(scene, req);
     }
     if (callback_failed) throw py::error_already_set();
-    snell::Image pixels = film.image();
+    snell::Image pixels = snell::film_image(film, o);
     snell::convert_pixels(&pixels.pixels, o.color_space);  // render.color_space
     py::array_t<float> image = to_array(pixels);
     if (!bits) return image;

@@ -470,7 +470,7 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
             std::signal(SIGINT, on_terminating_signal);
             std::signal(SIGTERM, on_terminating_signal);
         }
-        snell::Image image = film.image();
+        snell::Image image = snell::film_image(film, o);
         snell::convert_pixels(&image.pixels, o.color_space);
         snell::write_image(image, out, film.aov_layers(), display);
         double total = static_cast<double>(stats.rays.total());

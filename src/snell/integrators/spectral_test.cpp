@@ -9,6 +9,7 @@
 #include "snell/shading/material.h"
 #include "snell/spectrum/color_space.h"
 #include "snell/spectrum/spectrum.h"
+#include "snell/spectrum/white_balance.h"
 #include "test_util.h"
 
 namespace snell {
@@ -231,6 +232,67 @@ objects: [{type: sphere, material: {type: diffuse, emission: 1, emission_spectru
 )");
     EXPECT_NE(e.find("test.yaml:3:"), std::string::npos) << e;
     EXPECT_NE(e.find("unknown spectrum"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+// render.white_balance: the daylight locus passes through D65 and D50 at their
+// temperatures; a balance maps its illuminant's colour to neutral at the same
+// luminance; and a white ball lit by illuminant A (or D50) renders orange (or warm)
+// unbalanced and grey when balanced for its light, in spectral and in RGB mode.
+TEST(WhiteBalance, MapsTheIlluminantsWhiteToGrey) {
+    double x, y;
+    daylight_xy(6504, &x, &y);
+    EXPECT_NEAR(x, 0.3127, 3e-4);
+    EXPECT_NEAR(y, 0.3290, 3e-4);
+    daylight_xy(5003, &x, &y);
+    EXPECT_NEAR(x, 0.3457, 3e-4);
+    EXPECT_NEAR(y, 0.3585, 3e-4);
+    daylight_xy(3000, &x, &y);
+    EXPECT_EQ(x, 0);
+    std::string error;
+    EXPECT_TRUE(white_balance_matrix("", &error)->is_identity());
+    Mat3 d65 = *white_balance_matrix("D65", &error);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) EXPECT_NEAR(d65.m[i][j], i == j, 2e-3);
+    for (const char* light : {"A", "F11", "blackbody 3200", "D50"}) {
+        SpectrumPtr s = named_light_spectrum(light, &error);
+        Color rgb = xyz_to_rgb(ColorSpace::kSrgb) * spectrum_to_xyz(*s);
+        Color grey = *white_balance_matrix(light, &error) * rgb;
+        EXPECT_NEAR(grey.r, 1, 1e-9) << light;
+        EXPECT_NEAR(grey.g, 1, 1e-9) << light;
+        EXPECT_NEAR(grey.b, 1, 1e-9) << light;
+    }
+    for (const char* mode : {"spectral: true", "spectral: false"}) {
+        for (const char* light : {"A", "D50"}) {
+            std::string lit = std::string("color: 1, spectrum: ") + light;
+            std::string balance = std::string(light) == "D50" ? "5003" : light;
+            Color plain = mean_of(test::render_text(
+                furnace(std::string(mode) + ", samples: 64", "0.5", lit)));
+            Color balanced = mean_of(test::render_text(
+                furnace(std::string(mode) + ", samples: 64, white_balance: " + balance,
+                        "0.5", lit)));
+            SCOPED_TRACE(std::string(mode) + " " + light);
+            EXPECT_GT(plain.r / plain.b, std::string(light) == "A" ? 2.5 : 1.2);
+            EXPECT_NEAR(balanced.r / balanced.g, 1, 0.01);
+            EXPECT_NEAR(balanced.b / balanced.g, 1, 0.01);
+            EXPECT_NEAR(balanced.g, 0.5, 0.01);
+        }
+    }
+    for (const auto& [value, message] :
+         {std::pair{"3000", "a daylight temperature must be in [4000, 25000] kelvin"},
+          std::pair{"Z9", "unknown spectrum 'Z9'"},
+          std::pair{"[1, 2]",
+                    "expected a temperature in kelvin or an illuminant's name"}}) {
+        std::string e =
+            test::load_error(furnace(std::string("white_balance: ") + value, "0.5"));
+        EXPECT_NE(e.find("test.yaml:4:"), std::string::npos) << e;
+        EXPECT_NE(e.find(message), std::string::npos) << e;
+    }
 }
 
 }  // namespace

@@ -1245,7 +1245,7 @@ class Translator {
         if (w < 1 || h < 1)
             fail(Loc{top_, 0, 0}, "Film: the resolution must be positive");
         film_params_.get("filename");
-        for (const char* k : {"iso", "exposuretime", "whitebalance", "sensor", "savefp16",
+        for (const char* k : {"iso", "exposuretime", "sensor", "savefp16",
                               "maxcomponentvalue", "diagonal"})
             film_params_.get(k);
         if (film_params_.has("cropwindow")) {
@@ -1311,6 +1311,15 @@ class Translator {
                 filter_params_.number("yradius", 0) != r["filter_radius"].as<double>())
                 warn(Loc{top_, 0, 0}, "PixelFilter: 'yradius' is read as 'xradius'");
             for (const char* k : {"sigma", "B", "C", "tau"}) filter_params_.get(k);
+        }
+        // pbrt-v4's whitebalance: the daylight illuminant at that temperature.
+        if (double wb = film_params_.number("whitebalance", 0); wb != 0) {
+            if (wb >= 4000 && wb <= 25000)
+                r["white_balance"] = wb;
+            else
+                warn(Loc{top_, 0, 0},
+                     "Film: 'whitebalance' outside the daylight locus (4000-25000 K) is "
+                     "not read");
         }
         unused(film_params_, "Film");
         unused(sampler_params_, "Sampler");

@@ -74,6 +74,7 @@ TEST_F(Pbrt, PlusXIsOnTheRightAsInPbrt) {
 TEST_F(Pbrt, CameraFilmSamplerAndIntegratorMap) {
     YAML::Node y = yaml(R"(
 Film "rgb" "integer xresolution" 200 "integer yresolution" 100 "string filename" "x.exr"
+  "float whitebalance" 5500
 Sampler "zsobol" "integer pixelsamples" 64
 Integrator "bdpt" "integer maxdepth" [7]
 PixelFilter "gaussian"
@@ -89,6 +90,7 @@ Shape "sphere"
     EXPECT_EQ(y["render"]["samples"].as<int>(), 64);
     EXPECT_EQ(y["render"]["sampler"].as<std::string>(), "sobol");
     EXPECT_EQ(y["render"]["filter"].as<std::string>(), "gaussian");
+    EXPECT_EQ(y["render"]["white_balance"].as<double>(), 5500);
     // fov spans the shorter side (the height here): snell's horizontal fov is wider.
     double want = 2 * std::atan(std::tan(15 * M_PI / 180) * 2) * 180 / M_PI;
     EXPECT_NEAR(y["camera"]["fov"].as<double>(), want, 1e-9);

@@ -26,6 +26,7 @@
 #include "snell/sampling/sampler.h"
 #include "snell/spectrum/color_space.h"
 #include "snell/spectrum/spectrum.h"
+#include "snell/spectrum/white_balance.h"
 #include "snell/util/memory_limit.h"
 
 namespace snell {
@@ -243,6 +244,16 @@ class Loader {
             }
             o.color_space =
                 p.choice("color_space", o.color_space, {"srgb", "rec2020", "acescg"});
+            if (YAML::Node wb = p.get("white_balance"); wb.IsDefined()) {
+                std::string error;
+                o.white_balance = wb.IsScalar() ? wb.Scalar() : "";
+                if (!wb.IsScalar() || !white_balance_matrix(o.white_balance, &error))
+                    p.fail("white_balance",
+                           wb.IsScalar() ? error
+                                         : "expected a temperature in kelvin or an "
+                                           "illuminant's name, found " +
+                                               describe(wb));
+            }
             p.finish();
         }
     }

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "snell/scene/input_error.h"
+#include "snell/spectrum/white_balance.h"
 
 namespace snell {
 
@@ -138,7 +139,17 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
 Image render(const Scene& scene, RenderStats* stats, const ProgressFn& progress) {
     RenderRequest req;
     req.progress = progress;
-    return render_film(scene, req, stats).image();
+    return film_image(render_film(scene, req, stats), scene.options);
+}
+
+Image film_image(const Film& film, const RenderOptions& options) {
+    Image image = film.image();
+    if (options.white_balance.empty()) return image;
+    std::string error;
+    std::optional<Mat3> m = white_balance_matrix(options.white_balance, &error);
+    if (!m) throw InputError("render.white_balance: " + error);
+    for (Color& c : image.pixels) c = *m * c;
+    return image;
 }
 
 }  // namespace snell

@@ -58,6 +58,9 @@ struct RenderRequest {
 // (an unknown name, a time limit with a sampler that cannot split its samples).
 Film render_film(const Scene& scene, const RenderRequest& request,
                  RenderStats* stats = nullptr);
+// The film's image with render.white_balance applied (linear sRGB; the colour space a
+// file is written in is its writer's business).
+Image film_image(const Film& film, const RenderOptions& options);
 // The whole image.
 Image render(const Scene& scene, RenderStats* stats = nullptr,
              const ProgressFn& progress = {});

@@ -59,6 +59,10 @@ struct RenderOptions {
     // The colour space written images are in: "srgb" (the renderer's own, linear Rec.
     // 709), "rec2020" or "acescg" (spectrum/color_space.h).
     std::string color_space = "srgb";
+    // render.white_balance (spectrum/white_balance.h): the illuminant the image is
+    // balanced for, as written ("" for none): kelvin on the daylight locus, or a light
+    // spectrum's name.
+    std::string white_balance;
 };
 
 // Largest image the renderer accepts (pixels), checked before anything is allocated.
