@@ -39,6 +39,9 @@ class ObjectBuilder {
     // Builds one top-level object (and its children) into the scene.
     void build(const Source& src, const YAML::Node& node);
 
+    // A `transform:` list (as objects take it; environment lights read one too).
+    Transform read_transform(const Source& src, const YAML::Node& node);
+
   private:
     struct Named {
         Source src;
@@ -74,7 +77,6 @@ class ObjectBuilder {
     double dielectric_ior(Params& p, double def, std::optional<Dispersion>* dispersion);
     std::shared_ptr<const Image> load_image(const Source& src, const YAML::Node& where,
                                             const std::string& file, bool srgb);
-    Transform read_transform(const Source& src, const YAML::Node& node);
     void build_moving(Params& q, const Transform& parent, const Material* inherited,
                       int depth);
     void build_mesh(Params& p, const Transform& xf, const Material* mat,

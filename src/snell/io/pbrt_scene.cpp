@@ -12,9 +12,11 @@
 #include <set>
 #include <sstream>
 
+#include "snell/image/image_io.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/yaml_writer.h"
 #include "snell/math/transform.h"
+#include "snell/sampling/warp.h"
 #include "snell/shading/dispersion.h"
 #include "snell/shading/metals.h"
 #include "snell/spectrum/color_space.h"
@@ -1184,19 +1186,21 @@ class Translator {
             radiance("L");
         } else if (type == "infinite") {
             l["type"] = "environment";
-            if (ps.has("filename")) {
-                ps.get("filename");
-                warn(loc,
-                     "infinite: pbrt-v4's equal-area environment images are not read; "
-                     "a constant sky of 'L' (or 1) instead");
-            }
-            if (ps.has("illuminance"))
-                ps.get("illuminance"), warn(loc, "infinite: 'illuminance' is not read");
             if (ps.has("portal"))
                 ps.get("portal"), warn(loc, "infinite: 'portal' is not read");
-            radiance("L");
-            if (!(m == Matrix4::identity()) && ps.has("filename"))
-                warn(loc, "infinite: its transform is not read");
+            double illuminance = ps.number("illuminance", -1);
+            std::string file = ps.string("filename", "");
+            if (file.empty()) {
+                radiance("L");
+                // pbrt-v4: a uniform sky of radiance L gives pi L on an upward patch;
+                // L's own luminance is not divided out for RGB (pbrt-v4 divides by its
+                // illuminant's, D65 at luminance 1 here), and other spectra are at
+                // luminance 1 already.
+                if (illuminance > 0) l["intensity"] = scale * illuminance / kPi;
+            } else {
+                if (ps.has("L")) fail(loc, "infinite: both 'L' and 'filename' are given");
+                infinite_image(file, illuminance, scale, m, loc, &l);
+            }
         } else {
             warn(loc, "the light '" + type + "' is not read");
             for (Param& p : ps.list) p.used = true;
@@ -1204,6 +1208,62 @@ class Translator {
         }
         unused(ps, type);
         lights_.push_back(l);
+    }
+
+    // An infinite light's image: pbrt-v4's equal-area square, oriented by the light's
+    // transform (its linear part, made orthonormal if it is not), at `scale`, and
+    // scaled to `illuminance` (if > 0) as pbrt-v4 measures it: the map's luminance
+    // times cos over its upper hemisphere (+z of the light), each texel weighted
+    // 2 pi / texels.
+    void infinite_image(const std::string& file, double illuminance, double scale,
+                        const Matrix4& m, const Loc& loc, YAML::Node* l) {
+        (*l)["file"] = file_name(file);
+        (*l)["mapping"] = "equal_area";
+        Vector3 a = apply_vector(m, {1, 0, 0}), b = apply_vector(m, {0, 1, 0}),
+                c = apply_vector(m, {0, 0, 1});
+        double s = length(a);
+        bool conformal =
+            s > 0 && std::abs(dot(a, b)) <= 1e-6 * s * s &&
+            std::abs(dot(b, c)) <= 1e-6 * s * s && std::abs(dot(a, c)) <= 1e-6 * s * s &&
+            std::abs(length(b) - s) <= 1e-6 * s && std::abs(length(c) - s) <= 1e-6 * s;
+        if (!conformal) {
+            // Gram-Schmidt, keeping the handedness.
+            double det = dot(cross(a, b), c);
+            if (!(length(a) > 0) || !(length(cross(a, b)) > 0) || det == 0)
+                fail(loc, "infinite: its transform is singular");
+            warn(loc,
+                 "infinite: its transform stretches directions; read as the nearest "
+                 "rotation");
+            a = normalize(a);
+            b = normalize(b - a * dot(a, b));
+            c = cross(a, b) * (det < 0 ? -1.0 : 1.0);
+        }
+        Matrix4 r = Matrix4::identity();
+        for (int i = 0; i < 3; ++i) r.m[i][0] = a[i], r.m[i][1] = b[i], r.m[i][2] = c[i];
+        if (!(r == Matrix4::identity())) (*l)["transform"] = matrix_node(r);
+        (*l)["intensity"] = scale;
+        if (illuminance <= 0) return;
+        fs::path path =
+            fs::path(file).is_absolute() ? fs::path(file) : fs::path(base_dir_) / file;
+        Image image;
+        try {
+            image = read_image(path.string());
+        } catch (const ImageError& e) {
+            fail(loc, std::string("infinite: ") + e.what());
+        }
+        double e = 0;
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x) {
+                Vector3 w = equal_area_square_to_sphere(
+                    {(x + 0.5) / image.width, (y + 0.5) / image.height});
+                if (w.z <= 0) continue;
+                const Color& v = image.at(x, y);
+                e += (0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b) * w.z;
+            }
+        e *= 2 * kPi / (double(image.width) * image.height);
+        if (!(e > 0))
+            fail(loc, "infinite: 'illuminance' of a map dark above its horizon");
+        (*l)["intensity"] = scale * illuminance / e;
     }
 
     void medium(const std::string& name, Params& ps, const Loc& loc) {

@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "snell/image/image_io.h"
 #include "snell/io/pbrt_scene.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
+#include "snell/sampling/warp.h"
 #include "test_util.h"
 
 namespace snell {
@@ -226,6 +228,64 @@ TEST(PbrtFiles, TheCornellBoxRendersAsItsYamlTwin) {
         img[k++] = test::render_scene(*scene);
     }
     EXPECT_LT(test::max_difference(img[0], img[1]), 1e-9);
+}
+
+// An infinite light's image is pbrt-v4's equal-area square in the light's frame: a map
+// bright over its +z hemisphere, turned to +y by the light's transform, is a sky over a
+// white floor; its "illuminance" scales it as pbrt-v4 measures a map (the luminance
+// times cos over the upper hemisphere, each texel counted as 2 pi / texels, which is
+// half the irradiance the map then gives: the floor sees 2 E_v). A uniform sky's
+// illuminance is pi L, as in pbrt-v4.
+TEST_F(Pbrt, InfiniteLightImagesAreEqualAreaMapsInTheLightsFrame) {
+    Image sky(32, 32);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x)
+            sky.at(x, y) = Color(
+                equal_area_square_to_sphere({(x + 0.5) / 32, (y + 0.5) / 32}).z > 0);
+    write_image(sky, (dir_ / "sky.exr").string());
+    std::string text = R"(Film "rgb" "integer xresolution" 8 "integer yresolution" 8
+Sampler "independent" "integer pixelsamples" 256
+Integrator "path" "integer maxdepth" 1
+LookAt 0 5 0  0 0 0  0 0 1
+Camera "perspective" "float fov" 10
+WorldBegin
+AttributeBegin
+  Rotate -90 1 0 0
+  LightSource "infinite" "string filename" "sky.exr" "float illuminance" 2
+AttributeEnd
+Material "diffuse" "rgb reflectance" [0.5 0.5 0.5]
+Shape "trianglemesh" "point3 P" [-50 0 -50  50 0 -50  50 0 50  -50 0 50]
+  "integer indices" [0 2 1  0 3 2]
+)";
+    YAML::Node y = yaml(text);
+    YAML::Node env = y["lights"][0];
+    EXPECT_EQ(env["mapping"].as<std::string>(), "equal_area");
+    EXPECT_EQ(env["file"].as<std::string>(), "sky.exr");
+    ASSERT_TRUE(env["transform"].IsDefined());
+    EXPECT_NEAR(env["intensity"].as<double>(), 4 / kPi, 0.02 * 4 / kPi);
+    auto scene = load_scene_file(write("sky.pbrt", text));
+    Image img = test::render_scene(*scene);
+    Color mean;
+    for (const Color& c : img.pixels) mean += c / double(img.pixels.size());
+    EXPECT_NEAR(mean.g, 0.5 * 4 / kPi, 0.02) << "the floor under the sky";
+    EXPECT_NEAR(mean.r, mean.b, 0.01);
+    // Uniform: L = E_v / pi whatever L's colour (pbrt-v4 divides out only its
+    // illuminant's luminance).
+    YAML::Node u = yaml(R"(WorldBegin
+LightSource "infinite" "rgb L" [0.2 0.4 0.6] "float illuminance" 3 "float scale" 2
+Shape "sphere"
+)");
+    EXPECT_NEAR(u["lights"][0]["intensity"].as<double>(), 6 / kPi, 1e-12);
+    EXPECT_NE(error(R"(WorldBegin
+LightSource "infinite" "string filename" "sky.exr" "rgb L" [1 1 1]
+)")
+                  .find("both 'L' and 'filename'"),
+              std::string::npos);
+    EXPECT_NE(error(R"(WorldBegin
+LightSource "infinite" "string filename" "nothere.exr" "float illuminance" 1
+)")
+                  .find("bad.pbrt:2:13: error: infinite: cannot read image"),
+              std::string::npos);
 }
 
 // A blackbody or CIE illuminant area light keeps its spectrum (snell's

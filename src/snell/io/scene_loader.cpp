@@ -594,7 +594,33 @@ class Loader {
                     fail_at(src, f, "environment.file: the image has no pixels");
             }
             double rot = q.number("rotate_y", 0);
-            light = std::make_unique<EnvironmentLight>(e, image, rot);
+            EnvMapping mapping = q.choice("mapping", "equirect",
+                                          {"equirect", "equal_area"}) == "equal_area"
+                                     ? EnvMapping::kEqualArea
+                                     : EnvMapping::kEquirect;
+            if (mapping == EnvMapping::kEqualArea && image &&
+                image->width != image->height)
+                q.fail("mapping", "an equal-area map is a square image, not " +
+                                      std::to_string(image->width) + "x" +
+                                      std::to_string(image->height));
+            // The map's orientation: rotate_y, then the transform (its linear part,
+            // which must keep angles: a rotation, a reflection, a uniform scale).
+            Transform xf = Transform::rotate(rot, Vector3(0, 1, 0));
+            if (YAML::Node t = q.get("transform"); t.IsDefined()) {
+                Transform m = objects_.read_transform(src, t);
+                Vector3 a = m(Vector3(1, 0, 0)), b = m(Vector3(0, 1, 0)),
+                        c = m(Vector3(0, 0, 1));
+                double s = length(a), tol = 1e-6 * s * s;
+                if (!(std::abs(dot(a, b)) <= tol && std::abs(dot(b, c)) <= tol &&
+                      std::abs(dot(a, c)) <= tol && std::abs(length(b) - s) <= 1e-6 * s &&
+                      std::abs(length(c) - s) <= 1e-6 * s))
+                    fail_at(src, t,
+                            "environment.transform: expected a rotation (with a "
+                            "reflection or a uniform scale at most): it must keep "
+                            "angles between directions");
+                xf = m * xf;
+            }
+            light = std::make_unique<EnvironmentLight>(e, image, xf, mapping);
         }
         light->local_model_only = attenuation_error;
         if (spectrum) light->set_spectrum(spectrum, tint, e);

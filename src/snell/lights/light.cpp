@@ -444,30 +444,39 @@ std::optional<LightBounds> ShapeLight::bounds() const {
 // --- environment ---
 
 EnvironmentLight::EnvironmentLight(const Color& scale, std::shared_ptr<const Image> image,
-                                   double rotate_y_deg)
+                                   const Transform& world_from_map, EnvMapping mapping)
     : Light(LightType::kInfinite),
       scale_(scale),
       image_(std::move(image)),
-      cos_r_(std::cos(radians(rotate_y_deg))),
-      sin_r_(std::sin(radians(rotate_y_deg))) {
+      world_from_map_(world_from_map),
+      mapping_(mapping) {
     if (!image_ || image_->width == 0 || image_->height == 0) {
         image_.reset();
         return;
     }
-    // Pixel weights: the largest channel mean over the pixel and its neighbours (so the
-    // bilinear lookup is never non-zero where the density is zero), times sin(theta).
     int w = image_->width, h = image_->height;
     std::vector<Real> f(size_t(w) * h);
-    for (int y = 0; y < h; ++y) {
-        double sin_t = std::sin(kPi * (y + 0.5) / h);
-        for (int x = 0; x < w; ++x) {
-            double m = 0;
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    int yy = std::clamp(y + dy, 0, h - 1), xx = ((x + dx) % w + w) % w;
-                    m = std::max(m, image_->at(xx, yy).average());
-                }
-            f[size_t(y) * w + x] = m * sin_t;
+    if (mapping_ == EnvMapping::kEqualArea) {
+        // Nearest-texel lookups over texels of equal solid angle: each texel's weight
+        // is its value.
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                f[size_t(y) * w + x] = std::max(0.0, image_->at(x, y).average());
+    } else {
+        // The largest channel mean over the pixel and its neighbours (so the bilinear
+        // lookup is never non-zero where the density is zero), times sin(theta).
+        for (int y = 0; y < h; ++y) {
+            double sin_t = std::sin(kPi * (y + 0.5) / h);
+            for (int x = 0; x < w; ++x) {
+                double m = 0;
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        int yy = std::clamp(y + dy, 0, h - 1),
+                            xx = ((x + dx) % w + w) % w;
+                        m = std::max(m, image_->at(xx, yy).average());
+                    }
+                f[size_t(y) * w + x] = m * sin_t;
+            }
         }
     }
     dist_ = std::make_unique<Distribution2D>(f, w, h);
@@ -476,32 +485,43 @@ EnvironmentLight::EnvironmentLight(const Color& scale, std::shared_ptr<const Ima
 EnvironmentLight::~EnvironmentLight() = default;
 
 Vector3 EnvironmentLight::to_local(const Vector3& w) const {
-    // The inverse of rotate_y: world directions into the map's frame.
-    return {w.x * cos_r_ - w.z * sin_r_, w.y, w.x * sin_r_ + w.z * cos_r_};
+    return normalize(world_from_map_.inverse()(w));
 }
 
 Vector3 EnvironmentLight::to_world(const Vector3& w) const {
-    return {w.x * cos_r_ + w.z * sin_r_, w.y, -w.x * sin_r_ + w.z * cos_r_};
+    return normalize(world_from_map_(w));
 }
 
-Color EnvironmentLight::radiance(const Vector3& dir) const {
-    if (!image_) return scale_;
-    Vector3 d = to_local(normalize(dir));
+Point2 EnvironmentLight::map_uv(const Vector3& d) const {
+    if (mapping_ == EnvMapping::kEqualArea) return equal_area_sphere_to_square(d);
     double theta = std::acos(std::clamp(d.y, -1.0, 1.0));
     double phi = std::atan2(d.x, -d.z);  // 0 toward -z, pi/2 toward +x
-    double u = 0.5 + phi / (2 * kPi), v = theta / kPi;
-    // Bilinear, wrapping in u, clamped in v; texel centres at (i + 0.5) / size.
+    return {0.5 + phi / (2 * kPi), theta / kPi};
+}
+
+Color EnvironmentLight::lookup(const Point2& uv) const {
     const Image& im = *image_;
-    double x = u * im.width - 0.5, y = v * im.height - 0.5;
+    if (mapping_ == EnvMapping::kEqualArea) {
+        int x = std::clamp(static_cast<int>(uv.x * im.width), 0, im.width - 1);
+        int y = std::clamp(static_cast<int>(uv.y * im.height), 0, im.height - 1);
+        const Color& c = im.at(x, y);  // negative texels emit nothing
+        return {std::max(0.0, c.r), std::max(0.0, c.g), std::max(0.0, c.b)};
+    }
+    // Bilinear, wrapping in u, clamped in v; texel centres at (i + 0.5) / size.
+    double x = uv.x * im.width - 0.5, y = uv.y * im.height - 0.5;
     double fx = std::floor(x), fy = std::floor(y);
     double ax = x - fx, ay = y - fy;
     int x0 = ((static_cast<int>(fx) % im.width) + im.width) % im.width;
     int x1 = (x0 + 1) % im.width;
     int y0 = std::clamp(static_cast<int>(fy), 0, im.height - 1);
     int y1 = std::clamp(static_cast<int>(fy) + 1, 0, im.height - 1);
-    Color c = (im.at(x0, y0) * (1 - ax) + im.at(x1, y0) * ax) * (1 - ay) +
-              (im.at(x0, y1) * (1 - ax) + im.at(x1, y1) * ax) * ay;
-    return c * scale_;
+    return (im.at(x0, y0) * (1 - ax) + im.at(x1, y0) * ax) * (1 - ay) +
+           (im.at(x0, y1) * (1 - ax) + im.at(x1, y1) * ax) * ay;
+}
+
+Color EnvironmentLight::radiance(const Vector3& dir) const {
+    if (!image_) return scale_;
+    return lookup(map_uv(to_local(dir))) * scale_;
 }
 
 Color EnvironmentLight::Le(const Ray& ray) const { return radiance(ray.direction); }
@@ -516,11 +536,17 @@ std::optional<LightLiSample> EnvironmentLight::sample_li(const LightSampleContex
     } else {
         double pdf_uv;
         Point2 uv = dist_->sample(u, &pdf_uv);
-        double theta = uv.y * kPi, phi = (uv.x - 0.5) * 2 * kPi;
-        double st = std::sin(theta);
-        if (!(st > 0) || !(pdf_uv > 0)) return std::nullopt;
-        wi = to_world({st * std::sin(phi), std::cos(theta), -st * std::cos(phi)});
-        pdf = pdf_uv / (2 * kPi * kPi * st);
+        if (!(pdf_uv > 0)) return std::nullopt;
+        if (mapping_ == EnvMapping::kEqualArea) {
+            wi = to_world(equal_area_square_to_sphere(uv));
+            pdf = pdf_uv * kInv4Pi;  // the map's Jacobian is 4 pi everywhere
+        } else {
+            double theta = uv.y * kPi, phi = (uv.x - 0.5) * 2 * kPi;
+            double st = std::sin(theta);
+            if (!(st > 0)) return std::nullopt;
+            wi = to_world({st * std::sin(phi), std::cos(theta), -st * std::cos(phi)});
+            pdf = pdf_uv / (2 * kPi * kPi * st);
+        }
     }
     return LightLiSample{radiance(wi), wi, pdf, ctx.p + wi * (2 * radius_), kInfinity};
 }
@@ -528,12 +554,11 @@ std::optional<LightLiSample> EnvironmentLight::sample_li(const LightSampleContex
 double EnvironmentLight::pdf_li(const LightSampleContext&, const Vector3& wi,
                                 const IsectPoint*) const {
     if (!dist_) return kInv4Pi;
-    Vector3 d = to_local(normalize(wi));
-    double theta = std::acos(std::clamp(d.y, -1.0, 1.0));
-    double st = std::sin(theta);
+    Vector3 d = to_local(wi);
+    Point2 uv = map_uv(d);
+    if (mapping_ == EnvMapping::kEqualArea) return dist_->pdf(uv) * kInv4Pi;
+    double st = std::sqrt(std::max(0.0, 1 - d.y * d.y));
     if (!(st > 0)) return 0;
-    double phi = std::atan2(d.x, -d.z);
-    Point2 uv{0.5 + phi / (2 * kPi), theta / kPi};
     return dist_->pdf(uv) / (2 * kPi * kPi * st);
 }
 
@@ -544,8 +569,15 @@ Color EnvironmentLight::power() const {
         Color sum;
         double wsum = 0;
         for (int y = 0; y < image_->height; ++y) {
-            double st = std::sin(kPi * (y + 0.5) / image_->height);
-            for (int x = 0; x < image_->width; ++x) sum += image_->at(x, y) * st;
+            double st = 1;
+            if (mapping_ == EnvMapping::kEquirect) {
+                st = std::sin(kPi * (y + 0.5) / image_->height);
+                for (int x = 0; x < image_->width; ++x) sum += image_->at(x, y) * st;
+            } else {
+                for (int x = 0; x < image_->width; ++x)
+                    sum +=
+                        lookup({(x + 0.5) / image_->width, (y + 0.5) / image_->height});
+            }
             wsum += st * image_->width;
         }
         mean = wsum > 0 ? sum / wsum * scale_ : Color(0);

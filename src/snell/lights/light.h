@@ -340,10 +340,23 @@ class ShapeLight final : public Light {
 // up, the image centre toward -z, u increasing to the right as seen from inside),
 // rotated about +y, times color * intensity. An image is importance-sampled by a
 // piecewise-constant density over its pixels.
+// How an environment image covers the sphere of directions (in the map's own frame):
+// equirectangular (latitude-longitude: +y up, the image's centre toward -z, u to the
+// right as seen from inside) or pbrt-v4's octahedral equal-area square (+z at the
+// centre, warp.h), looked up at the nearest texel as pbrt-v4 does.
+enum class EnvMapping { kEquirect, kEqualArea };
+
 class EnvironmentLight final : public Light {
   public:
+    // world_from_map orients the map: a rotation, possibly with a reflection and a
+    // uniform scale (directions are normalized after it).
     EnvironmentLight(const Color& scale, std::shared_ptr<const Image> image,
-                     double rotate_y_deg);
+                     const Transform& world_from_map,
+                     EnvMapping mapping = EnvMapping::kEquirect);
+    EnvironmentLight(const Color& scale, std::shared_ptr<const Image> image,
+                     double rotate_y_deg)
+        : EnvironmentLight(scale, std::move(image),
+                           Transform::rotate(rotate_y_deg, Vector3(0, 1, 0))) {}
     ~EnvironmentLight() override;
     std::optional<LightLiSample> sample_li(const LightSampleContext& ctx,
                                            Point2 u) const override;
@@ -365,10 +378,15 @@ class EnvironmentLight final : public Light {
   private:
     Vector3 to_local(const Vector3& w) const;
     Vector3 to_world(const Vector3& w) const;
+    // The map's (u, v) in [0, 1]^2 of a direction in its frame, and back; the density
+    // of directions per unit (u, v) area at a direction.
+    Point2 map_uv(const Vector3& local) const;
+    Color lookup(const Point2& uv) const;
     Color scale_;
     std::shared_ptr<const Image> image_;
     std::unique_ptr<Distribution2D> dist_;
-    double cos_r_, sin_r_;
+    Transform world_from_map_;
+    EnvMapping mapping_;
     Point3 center_;
     double radius_ = 1;
 };

@@ -156,6 +156,48 @@ TEST(Lights, AnEnvironmentMapIsSampledByItsDensity) {
     EXPECT_NEAR(c.r, centre.r, 1e-12);
 }
 
+// pbrt-v4's equal-area map: the square and the sphere are each other's inverse, equal
+// areas of the square cover equal solid angles (a cap holds its share of uniform
+// points), and an environment in that mapping, turned by a rotation with a reflection,
+// is sampled by its density and sees its texels where they point.
+TEST(Lights, EqualAreaMapsAndTheirEnvironments) {
+    Rng rng(8);
+    int in_cap = 0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+        Point2 p{rng.uniform(), rng.uniform()};
+        Vector3 d = equal_area_square_to_sphere(p);
+        ASSERT_NEAR(length(d), 1, 1e-12);
+        Point2 q = equal_area_sphere_to_square(d);
+        ASSERT_NEAR(q.x, p.x, 1e-9);
+        ASSERT_NEAR(q.y, p.y, 1e-9);
+        in_cap += d.z > 0.6 || (d.x > 0.8);
+    }
+    // The union of two caps: z > 0.6 (area 0.2 of the sphere) and x > 0.8 (0.1), whose
+    // overlap x > 0.8 and z > 0.6 is empty.
+    EXPECT_NEAR(double(in_cap) / n, 0.3, 0.005);
+    EXPECT_NEAR(equal_area_square_to_sphere({0.5, 0.5}).z, 1, 1e-12);
+    EXPECT_NEAR(equal_area_square_to_sphere({0, 0}).z, -1, 1e-12);
+    auto image = std::make_shared<Image>(16, 16);
+    for (Color& c : image->pixels) c = Color(rng.uniform() * 0.3);
+    image->at(11, 4) = Color(30, 20, 10);  // a sun
+    image->at(2, 13) = Color(-1);          // a negative texel: dark, never sampled
+    Transform xf =
+        Transform::rotate(35, normalize(Vector3(1, 2, 0.5))) * Transform::scale(-2, 2, 2);
+    EnvironmentLight env(Color(1), image, xf, EnvMapping::kEqualArea);
+    env.preprocess(Bounds3(Point3(-1, -1, -1), Point3(1, 1, 1)));
+    auto scene = emitter_scene("  - {type: sphere, center: [0, 50, 0], radius: 0.01}\n");
+    chi_square(*scene, env, {0, 0, 0}, 1e-3);
+    for (auto [x, y] : {std::pair{11, 4}, std::pair{0, 0}, std::pair{7, 9}}) {
+        Vector3 local = equal_area_square_to_sphere({(x + 0.5) / 16, (y + 0.5) / 16});
+        Color c = env.Le(Ray(Point3(0, 0, 0), normalize(xf(local))));
+        EXPECT_EQ(c, image->at(x, y)) << x << " " << y;
+    }
+    Vector3 dark = normalize(xf(equal_area_square_to_sphere({2.5 / 16, 13.5 / 16})));
+    EXPECT_EQ(env.Le(Ray(Point3(0, 0, 0), dark)), Color(0));
+    EXPECT_EQ(env.pdf_li(LightSampleContext{}, dark, nullptr), 0);
+}
+
 TEST(Lights, SampledRadianceIsWhatARayToThatPointSees) {
     auto scene = emitter_scene(
         "  - {type: sphere, radius: 0.5, material: {type: diffuse, reflectance: 0, "

@@ -24,6 +24,36 @@ Vector3 sample_cosine_hemisphere(Point2 u) {
     return {d.x, d.y, z};
 }
 
+Vector3 equal_area_square_to_sphere(Point2 p) {
+    // Fold the square onto the octahedron |x| + |y| + |z| = 1: in the quadrant of
+    // (u, v), r is the distance from the pole, phi the angle within the quadrant.
+    double u = 2 * p.x - 1, v = 2 * p.y - 1;
+    double au = std::abs(u), av = std::abs(v);
+    double signed_distance = 1 - (au + av);
+    double r = 1 - std::abs(signed_distance);
+    double phi = (r == 0 ? 1 : (av - au) / r + 1) * kPi / 4;
+    double z = std::copysign(1 - r * r, signed_distance);
+    double s = r * std::sqrt(std::max(0.0, 2 - r * r));
+    return {std::copysign(std::cos(phi), u) * s, std::copysign(std::sin(phi), v) * s, z};
+}
+
+Point2 equal_area_sphere_to_square(const Vector3& d) {
+    double x = std::abs(d.x), y = std::abs(d.y), z = std::abs(d.z);
+    double r = std::sqrt(std::max(0.0, 1 - z));
+    double a = std::max(x, y), b = std::min(x, y);
+    double phi = (a == 0 ? 0 : std::atan(b / a)) * 2 / kPi;
+    if (x < y) phi = 1 - phi;
+    double v = phi * r, u = r - v;
+    if (d.z < 0) {
+        std::swap(u, v);
+        u = 1 - u;
+        v = 1 - v;
+    }
+    u = std::copysign(u, d.x);
+    v = std::copysign(v, d.y);
+    return {(u + 1) / 2, (v + 1) / 2};
+}
+
 Vector3 sample_uniform_sphere(Point2 u) {
     Real z = 1 - 2 * u.x;
     Real r = safe_sqrt(1 - z * z), phi = 2 * kPi * u.y;

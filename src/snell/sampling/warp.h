@@ -28,6 +28,13 @@ Point2 sample_disk_concentric(Point2 u);
 Vector3 sample_cosine_hemisphere(Point2 u);
 inline Real cosine_hemisphere_pdf(Real cos_theta) { return cos_theta * kInvPi; }
 Vector3 sample_uniform_sphere(Point2 u);
+
+// Clarberg's (2008) octahedral equal-area map between the unit square and the unit
+// sphere, as pbrt-v4 stores environment images: the square's centre is +z, its corners
+// -z, its inner diamond the upper hemisphere. Every texel covers the same solid angle,
+// 4 pi / (width * height). The two are inverses of each other.
+Vector3 equal_area_square_to_sphere(Point2 p);
+Point2 equal_area_sphere_to_square(const Vector3& d);
 Vector3 sample_uniform_hemisphere(Point2 u);
 // Uniform over the cone of directions about +z within acos(cos_max): pdf = 1 / (2 pi (1 -
 // cos_max)).
