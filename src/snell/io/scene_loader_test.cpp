@@ -353,9 +353,9 @@ TEST(SceneLoader, PhysicallyBasedKeysAreChecked) {
                      "lights: [{type: environment, file: blue_white.png, mapping: "
                      "equal_area}]\n",
                  4, 61, {"an equal-area map is a square image, not 2x1"});
-    expect_error(path +
-                     "lights: [{type: environment, transform: [{scale: [1, 2, 1]}]}]\n",
-                 4, 41, {"environment.transform", "keep angles"});
+    expect_error(
+        path + "lights: [{type: environment, transform: [{scale: [1, 2, 1]}]}]\n", 4, 41,
+        {"environment.transform", "keep angles"});
     expect_error(kHead + "render: {integrator: path, filter: sinc}\n", 3, 36,
                  {"expected one of", "mitchell"});
     expect_error(kHead + "render: {sampler: halton}\n", 3, 19, {"sobol"});
