@@ -44,6 +44,7 @@ find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(GTest REQUIRED)
 find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
 # OpenVDB (optional): density grids from .vdb files. Found by hand: its CMake modules
@@ -84,7 +85,7 @@ if(SNELL_SANITIZE OR SNELL_FUZZ)
 endif()
 target_link_libraries(snell_lib PUBLIC yaml-cpp TBB::tbb
                       PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF pugixml::pugixml OpenEXR::OpenEXR PNG::PNG
-                              JPEG::JPEG)
+                              JPEG::JPEG ZLIB::ZLIB)
 if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY)
   target_include_directories(snell_lib SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
   target_link_libraries(snell_lib PRIVATE ${OPENVDB_LIBRARY})
@@ -109,7 +110,8 @@ enable_testing()
 file(GLOB SNELL_TESTS CONFIGURE_DEPENDS src/snell/*/*_test.cpp tests/*_test.cpp)
 add_executable(snell_tests ${SNELL_TESTS} tests/test_util.cpp fuzz/targets.cpp)
 target_include_directories(snell_tests PRIVATE tests fuzz)
-target_link_libraries(snell_tests PRIVATE snell_lib GTest::gtest GTest::gtest_main JPEG::JPEG)
+target_link_libraries(snell_tests PRIVATE snell_lib GTest::gtest GTest::gtest_main JPEG::JPEG
+                      ZLIB::ZLIB)
 target_compile_definitions(snell_tests PRIVATE
   SNELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SNELL_BINARY="$<TARGET_FILE:snell>")

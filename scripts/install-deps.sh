@@ -9,6 +9,7 @@ packages=(
   libtinygltf-dev        # glTF 2.0 meshes, materials, cameras and lights
   nlohmann-json3-dev     #   tinygltf's JSON parser
   libpugixml-dev         # Mitsuba 3 scenes (XML)
+  zlib1g-dev             # gzipped PLY meshes (.ply.gz) and Mitsuba .serialized meshes
   libstb-dev             # Radiance HDR reading, PNG writing
   libpng-dev             # PNG reading
   libjpeg-dev            # JPEG reading (libjpeg-turbo)

@@ -634,6 +634,11 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
             fs::path path = fs::path(src.dir) / file;
             std::string ext = path.extension().string();
             std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+            if (ext == ".gz") {  // mesh.ply.gz: a compressed PLY
+                std::string inner = path.stem().extension().string();
+                std::transform(inner.begin(), inner.end(), inner.begin(), ::tolower);
+                if (inner == ".ply") ext = inner;
+            }
             try {
                 if (ext == ".ply") {
                     mesh = read_ply(path.string(), path.string());
@@ -665,7 +670,7 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
                 } else {
                     fail_at(src, f,
                             "mesh.file: unsupported mesh format '" + ext +
-                                "' (expected .obj, .ply, .gltf or .glb)");
+                                "' (expected .obj, .ply, .ply.gz, .gltf or .glb)");
                 }
             } catch (const MeshError& e) {
                 fail_at(

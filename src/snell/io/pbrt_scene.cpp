@@ -665,10 +665,6 @@ class Translator {
         } else if (type == "plymesh") {
             std::string f = ps.string("filename", "");
             if (f.empty()) fail(loc, "plymesh: expected a \"string filename\"");
-            if (f.size() > 3 && f.substr(f.size() - 3) == ".gz")
-                fail(loc, "plymesh: '" + f +
-                              "' is compressed; snell reads uncompressed PLY "
-                              "(gunzip it first)");
             if (ps.has("displacement"))
                 ps.get("displacement"), warn(loc, "plymesh: displacement is not read");
             obj["type"] = "mesh";

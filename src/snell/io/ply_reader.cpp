@@ -1,14 +1,16 @@
 // PLY (Turk 1994): a text header of elements and properties, then the data in ASCII,
 // binary_little_endian or binary_big_endian. We read vertex x/y/z, nx/ny/nz and u/v
 // (or s/t, texture_u/texture_v) and face vertex_indices (or vertex_index) lists; other
-// elements and properties are skipped.
+// elements and properties are skipped. A gzip-compressed file is read the same.
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
+#include "snell/io/compressed.h"
 #include "snell/io/mesh_io.h"
 
 namespace snell {
@@ -163,7 +165,18 @@ class Reader {
 }  // namespace
 
 MeshData read_ply(const std::string& path, const std::string& name) {
-    std::ifstream in(path, std::ios::binary);
+    // A gzip-compressed file (.ply.gz) is read from its decompressed bytes.
+    std::unique_ptr<std::istream> stream;
+    if (is_gzip_file(path)) {
+        try {
+            stream = std::make_unique<std::istringstream>(read_gzip_file(path));
+        } catch (const CompressedError& e) {
+            throw MeshError(name + ": error: " + e.what());
+        }
+    } else {
+        stream = std::make_unique<std::ifstream>(path, std::ios::binary);
+    }
+    std::istream& in = *stream;
     if (!in)
         throw MeshError(name +
                         ": error: cannot open the mesh file: " + std::strerror(errno));

@@ -1,12 +1,15 @@
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 
 #include "snell/io/mesh_io.h"
 #include "snell/math/random.h"
+#include "snell/util/memory_limit.h"
 #include "test_util.h"
 
 namespace snell {
@@ -105,6 +108,61 @@ TEST_P(PlyFormats, ReadsWhatWasWritten) {
 INSTANTIATE_TEST_SUITE_P(All, PlyFormats,
                          ::testing::Values("ascii", "binary_little_endian",
                                            "binary_big_endian"));
+
+// A gzip-compressed PLY (pbrt-v4 scenes ship .ply.gz), here of two gzip members as
+// `cat a.gz b.gz` makes, reads as the PLY itself, in a scene too; a truncated or
+// damaged one, or one that would decompress past the memory limit, is an error that
+// names the file.
+TEST(Ply, GzippedFilesReadAsThePlyItself) {
+    Written w = random_mesh(42);
+    std::string plain = write_ply(w, "binary_little_endian");
+    std::ifstream in(plain, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)),
+                      std::istreambuf_iterator<char>());
+    std::string gz = test::temp_dir() + "/mesh.ply.gz";
+    for (int member = 0; member < 2; ++member) {
+        gzFile f = gzopen(gz.c_str(), member == 0 ? "wb" : "ab");
+        ASSERT_NE(f, nullptr);
+        size_t half = bytes.size() / 2, at = member == 0 ? 0 : half;
+        size_t len = member == 0 ? half : bytes.size() - half;
+        ASSERT_EQ(gzwrite(f, bytes.data() + at, unsigned(len)), int(len));
+        gzclose(f);
+    }
+    MeshData a = read_ply(plain, plain), b = read_ply(gz, gz);
+    EXPECT_EQ(a.positions, b.positions);
+    EXPECT_EQ(a.normals, b.normals);
+    EXPECT_EQ(a.indices, b.indices);
+    auto scene = test::scene_from(
+        "version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0]}\n"
+        "objects: [{type: mesh, file: " +
+        gz + "}]\n");
+    EXPECT_EQ(scene->triangle_count(), a.indices.size());
+    std::ifstream zin(gz, std::ios::binary);
+    std::string packed((std::istreambuf_iterator<char>(zin)),
+                       std::istreambuf_iterator<char>());
+    auto error_of = [&](const std::string& data) {
+        std::string bad = test::temp_dir() + "/bad.ply.gz";
+        std::ofstream(bad, std::ios::binary) << data;
+        try {
+            read_ply(bad, bad);
+        } catch (const MeshError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(error_of(packed.substr(0, packed.size() / 3))
+                  .find("bad.ply.gz: error: the compressed data ends early"),
+              std::string::npos);
+    std::string damaged = packed;
+    for (size_t i = 20; i < 60; ++i) damaged[i] = char(damaged[i] ^ 0x5a);
+    EXPECT_NE(error_of(damaged).find("bad.ply.gz: error: damaged compressed data"),
+              std::string::npos);
+    uint64_t limit = memory_limit();
+    set_memory_limit(1000);
+    std::string e = error_of(packed);
+    set_memory_limit(limit);
+    EXPECT_NE(e.find("more than the memory limit"), std::string::npos) << e;
+}
 
 TEST(Ply, MalformedFilesAreErrorsWithTheirPlace) {
     std::string dir = test::temp_dir();
