@@ -1247,6 +1247,19 @@ class Translator {
         } catch (const ImageError& e) {
             fail(loc, std::string("infinite: ") + e.what());
         }
+        // pbrt-v4 weighs the first three channels in the order the file stores them
+        // by R's, G's and B's luminance weights: an EXR lists its channels by name
+        // (B, G, R; or A, B, G with alpha), other formats R, G, B. Done the same here,
+        // so that a scene comes out as bright as pbrt-v4 renders it.
+        std::vector<std::string> order = {"R", "G", "B"};
+        try {
+            if (image_format_for(path.string()) == "exr")
+                order = exr_channels(path.string());
+        } catch (const ImageError& e) {
+            fail(loc, std::string("infinite: ") + e.what());
+        }
+        order.resize(3);
+        const double lum[3] = {0.2126, 0.7152, 0.0722};
         double e = 0;
         for (int y = 0; y < image.height; ++y)
             for (int x = 0; x < image.width; ++x) {
@@ -1254,7 +1267,15 @@ class Translator {
                     {(x + 0.5) / image.width, (y + 0.5) / image.height});
                 if (w.z <= 0) continue;
                 const Color& v = image.at(x, y);
-                e += (0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b) * w.z;
+                for (int c = 0; c < 3; ++c) {
+                    const std::string& n = order[c];
+                    double value = n == "R"   ? v.r
+                                   : n == "G" ? v.g
+                                   : n == "B" ? v.b
+                                   : n == "A" ? 1.0
+                                              : 0.0;
+                    e += value * lum[c] * w.z;
+                }
             }
         e *= 2 * kPi / (double(image.width) * image.height);
         if (!(e > 0))

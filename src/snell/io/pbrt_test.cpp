@@ -269,6 +269,17 @@ Shape "trianglemesh" "point3 P" [-50 0 -50  50 0 -50  50 0 50  -50 0 50]
     for (const Color& c : img.pixels) mean += c / double(img.pixels.size());
     EXPECT_NEAR(mean.g, 0.5 * 4 / kPi, 0.02) << "the floor under the sky";
     EXPECT_NEAR(mean.r, mean.b, 0.01);
+    // pbrt-v4 weighs an EXR's channels in the file's order (B, G, R) by R's, G's and
+    // B's luminance weights: a coloured map is scaled as it scales it.
+    Image tinted(32, 32);
+    for (Color& c : tinted.pixels) c = Color(1, 0.5, 0.25);
+    write_image(tinted, (dir_ / "tinted.exr").string());
+    YAML::Node t = yaml(R"(WorldBegin
+LightSource "infinite" "string filename" "tinted.exr" "float illuminance" 2
+Shape "sphere"
+)");
+    double k = (0.2126 * 0.25 + 0.7152 * 0.5 + 0.0722 * 1) * kPi / 2;
+    EXPECT_NEAR(t["lights"][0]["intensity"].as<double>(), 2 / k, 0.02 * 2 / k);
     // Uniform: L = E_v / pi whatever L's colour (pbrt-v4 divides out only its
     // illuminant's luminance).
     YAML::Node u = yaml(R"(WorldBegin
