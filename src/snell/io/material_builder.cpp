@@ -16,9 +16,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kMaterialTypes = {"phong",      "diffuse",  "conductor",
-                                                 "dielectric", "plastic",  "mix",
-                                                 "principled", "interface"};
+const std::vector<std::string> kMaterialTypes = {
+    "phong", "diffuse",    "conductor",      "dielectric",       "plastic",
+    "mix",   "principled", "coated_diffuse", "coated_conductor", "interface"};
 
 // The Phong exponent whose lobe is about as wide as a Trowbridge-Reitz lobe of alpha
 // (Walter et al. 2007's correspondence 2 / alpha^2 - 2), for the Whitted reading.
@@ -197,6 +197,71 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         } else {
             c.specular = f0_of(ior);
             c.shininess = phong_exponent(rough.average());
+        }
+    } else if (type == "coated_diffuse" || type == "coated_conductor") {
+        // pbrt-v4's coated materials: the coat's index, roughness and layer, then the
+        // base.
+        CoatedMaterial::Coat coat;
+        coat.ior = index_of_refraction(p, 1.5);
+        bool diffuse = type == "coated_diffuse";
+        const std::string rk = diffuse ? "roughness" : "coat_roughness";
+        coat.ru = float_texture(p, rk, 0);
+        coat.rv = coat.ru;
+        coat.thickness = p.non_negative("thickness", 0.01);
+        coat.max_depth = static_cast<int>(p.integer("max_depth", 10, 1, 1000));
+        coat.samples = static_cast<int>(p.integer("samples", 1, 1, 1000));
+        coat.pbrt_weights = p.boolean("pbrt_weights", false);
+        double coat_rough = coat.ru.average();
+        Color f0;
+        if (diffuse) {
+            TexturePtr r = color_texture(p, "reflectance", Color(0.5));
+            m = std::make_shared<CoatedMaterial>(coat, r);
+            c.color = r;
+            c.diffuse = 1;
+            f0 = Color(f0_of(coat.ior));
+        } else {
+            TexturePtr te, tk;
+            std::string metal_name;
+            bool schlick = false;
+            if (p.has("reflectance")) {
+                if (p.has("metal") || p.has("eta") || p.has("k"))
+                    p.fail("reflectance", "give 'reflectance' or the index, not both");
+                te = color_texture(p, "reflectance", Color(1));
+                tk = constant_texture(Color(0));
+                schlick = true;
+            } else if (p.has("eta") || p.has("k")) {
+                if (p.has("metal"))
+                    p.fail("metal", "give either 'metal' or 'eta' and 'k', not both");
+                te = color_texture(p, "eta", Color(1));
+                tk = color_texture(p, "k", Color(0));
+            } else {
+                metal_name = p.choice("metal", "Cu", metal_names());
+                auto rgb = metal_rgb(metal_name);
+                te = constant_texture(rgb->eta);
+                tk = constant_texture(rgb->k);
+            }
+            FloatTexture ru, rv;
+            roughness_pair(0, &ru, &rv);
+            m = std::make_shared<CoatedMaterial>(coat, te, tk, schlick, metal_name, ru,
+                                                 rv);
+            if (schlick) {
+                double r = std::clamp(te->average().average(), 0.0, 0.9999);
+                f0 = fresnel_complex(1.0, Color(1 / coat.ior),
+                                     Color(2 * std::sqrt(r / (1 - r)) / coat.ior));
+            } else {
+                f0 = fresnel_complex(1.0, te->average() / coat.ior,
+                                     tk->average() / coat.ior);
+            }
+            c.color = constant_texture(f0);
+            c.diffuse = 0;
+        }
+        c.ambient = 1;
+        if (coat_rough < 1e-3) {
+            c.reflect = diffuse ? f0 : Color(std::max(f0.average(), f0_of(coat.ior)));
+        } else {
+            c.specular = diffuse ? f0.average() : 1;
+            c.specular_color = diffuse ? Color(1) : f0;
+            c.shininess = phong_exponent(coat_rough);
         }
     } else if (type == "mix") {
         YAML::Node list = p.require("materials");

@@ -896,6 +896,43 @@ class Translator {
         }
     }
 
+    // The coat of pbrt-v4's coateddiffuse (keys bare) and coatedconductor (keys after
+    // "interface."): its index, roughness (snell's coated materials take one, the u
+    // one where two differ) and layer.
+    void coat(Params& ps, YAML::Node& m, const Loc& loc, const std::string& pre) {
+        Param* eta = ps.get(pre + "eta");
+        if (eta && eta->num.size() == 1 && eta->type != "spectrum")
+            m["ior"] = eta->num[0];
+        else if (eta)
+            warn(eta->loc, "a coat's index is read as a number only; 1.5 instead");
+        if (!m["ior"].IsDefined()) m["ior"] = 1.5;
+        bool remap = ps.boolean("remaproughness", true);
+        std::string rk =
+            ps.has(pre + "uroughness") ? pre + "uroughness" : pre + "roughness";
+        YAML::Node r = float_value(ps, rk, 0);
+        if (ps.has(pre + "vroughness")) {
+            Param* v = ps.get(pre + "vroughness");
+            if (!(r.IsScalar() && v->num.size() == 1 && v->num[0] == r.as<double>()))
+                warn(loc, "an anisotropic coat is read with its u roughness");
+        }
+        ps.get(pre + "roughness");
+        const char* key = pre.empty() ? "roughness" : "coat_roughness";
+        if (r.IsScalar()) {
+            m[key] = alpha_of(r.as<double>(), remap);
+        } else {
+            if (remap) warn(loc, "a roughness texture is used as alpha (not remapped)");
+            m[key] = r;
+        }
+        m["thickness"] = ps.number("thickness", 0.01);
+        m["max_depth"] = static_cast<int>(ps.number("maxdepth", 10));
+        m["samples"] = static_cast<int>(ps.number("nsamples", 1));
+        m["pbrt_weights"] = true;  // evaluated as pbrt-v4 evaluates it
+        Param* albedo = ps.get("albedo");
+        if (albedo && !(albedo->num.size() == 1 && albedo->num[0] == 0))
+            warn(albedo->loc, "the scattering albedo inside a coat is not read (0)");
+        ps.get("g");
+    }
+
     YAML::Node material(const std::string& type, Params& ps, const Loc& loc) {
         YAML::Node m;
         if (ps.has("normalmap"))
@@ -908,10 +945,10 @@ class Translator {
             m["reflectance"] =
                 color_value(ps, "reflectance", YAML::Node(0.5), Spd::kReflectance);
         } else if (type == "conductor" || type == "coatedconductor") {
-            m["type"] = "conductor";
-            std::string prefix = type == "coatedconductor" ? "conductor." : "";
-            if (type == "coatedconductor")
-                warn(loc, "coatedconductor: rendered as its conductor, without the coat");
+            const bool coated = type == "coatedconductor";
+            m["type"] = coated ? "coated_conductor" : "conductor";
+            std::string prefix = coated ? "conductor." : "";
+            if (coated) coat(ps, m, loc, "interface.");
             Param* eta = ps.get(prefix + "eta");
             Param* k = ps.get(prefix + "k");
             Param* refl = ps.get("reflectance");
@@ -929,16 +966,44 @@ class Translator {
                     if (m == n) return true;
                 return false;
             };
+            if (refl && coated) {
+                refl->used = false;
+                m["reflectance"] =
+                    color_value(ps, "reflectance", YAML::Node(1.0), Spd::kReflectance);
+                Param* r = ps.get("conductor.roughness");
+                double a = r && r->num.size() == 1 ? r->num[0] : 0;
+                m["roughness"] = alpha_of(a, ps.boolean("remaproughness", true));
+                return m;
+            }
             if (refl) {
+                // pbrt-v4: the conductor of index 1 + i 2 sqrt(r) / sqrt(1 - r), whose
+                // reflectance at normal incidence is r; a texture of r becomes a Schlick
+                // metal of that colour.
+                refl->used = false;
+                YAML::Node rv =
+                    color_value(ps, "reflectance", YAML::Node(1.0), Spd::kReflectance);
+                if (rv.IsScalar() || rv.IsSequence()) {
+                    Color r = rv.IsScalar()
+                                  ? Color(rv.as<double>())
+                                  : Color(rv[0].as<double>(), rv[1].as<double>(),
+                                          rv[2].as<double>());
+                    Color k;
+                    for (int i = 0; i < 3; ++i) {
+                        double v = std::clamp(r[i], 0.0, 0.9999);
+                        k[i] = 2 * std::sqrt(v) / std::sqrt(1 - v);
+                    }
+                    m["eta"] = 1;
+                    m["k"] = color_node(k);
+                    roughness(ps, m, loc);
+                    return m;
+                }
                 warn(loc,
-                     "conductor: 'reflectance' is read as a metal of that normal-"
-                     "incidence colour (Schlick)");
+                     "conductor: a 'reflectance' texture is read as a metal of that "
+                     "normal-incidence colour (Schlick)");
                 YAML::Node pm;
                 pm["type"] = "principled";
                 pm["metallic"] = 1;
-                refl->used = false;
-                pm["base_color"] =
-                    color_value(ps, "reflectance", YAML::Node(1.0), Spd::kReflectance);
+                pm["base_color"] = rv;
                 double r = ps.number("roughness", 0);
                 pm["roughness"] =
                     std::sqrt(alpha_of(r, ps.boolean("remaproughness", true)));
@@ -968,14 +1033,12 @@ class Translator {
                     m["k"] = *kk;
                 }
             }
-            if (type == "coatedconductor") {
-                for (const char* key :
-                     {"interface.roughness", "interface.uroughness",
-                      "interface.vroughness", "interface.eta", "thickness", "albedo", "g",
-                      "maxdepth", "nsamples"})
-                    ps.get(key);
+            if (coated) {
                 Param* r = ps.get("conductor.roughness");
                 double a = r && r->num.size() == 1 ? r->num[0] : 0;
+                if (ps.has("conductor.uroughness"))
+                    a = ps.number("conductor.uroughness", 0),
+                    ps.get("conductor.vroughness");
                 m["roughness"] = alpha_of(a, ps.boolean("remaproughness", true));
             } else {
                 roughness(ps, m, loc);
@@ -1019,21 +1082,11 @@ class Translator {
                 roughness(ps, m, loc);
             }
         } else if (type == "coateddiffuse") {
-            // A dielectric coat over a diffuse base: snell's plastic (the same structure,
-            // summed in closed form rather than by pbrt-v4's random walk).
-            m["type"] = "plastic";
+            // A dielectric coat over a diffuse base, by pbrt-v4's own random walk.
+            m["type"] = "coated_diffuse";
             m["reflectance"] =
                 color_value(ps, "reflectance", YAML::Node(0.5), Spd::kReflectance);
-            Param* eta = ps.get("eta");
-            m["ior"] = eta && eta->num.size() == 1 ? eta->num[0] : 1.5;
-            bool remap = ps.boolean("remaproughness", true);
-            Param* r = ps.get("roughness");
-            double a = r && r->num.size() == 1 ? r->num[0] : 0;
-            if (ps.has("uroughness"))
-                a = ps.number("uroughness", 0), ps.get("vroughness");
-            m["roughness"] = alpha_of(a, remap);
-            for (const char* key : {"thickness", "albedo", "g", "maxdepth", "nsamples"})
-                if (ps.has(key)) ps.get(key);
+            coat(ps, m, loc, "");
         } else if (type == "mix") {
             Param* list = ps.get("materials");
             if (!list || list->str.size() != 2)

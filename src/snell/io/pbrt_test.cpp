@@ -119,6 +119,9 @@ MakeNamedMaterial "coat" "string type" "coateddiffuse" "rgb reflectance" [0.2 0.
 MakeNamedMaterial "half" "string type" "mix" "string materials" ["gold" "coat"]
     "float amount" 0.25
 MakeNamedMaterial "pane" "string type" "thindielectric" "float eta" 1.33
+MakeNamedMaterial "lacquer" "string type" "coatedconductor" "float interface.roughness" 0.09
+    "rgb reflectance" [0.9 0.6 0.3] "float conductor.roughness" 0.16 "float thickness" 0.02
+MakeNamedMaterial "mirror" "string type" "conductor" "rgb reflectance" [0.5 0.5 0.5]
 Texture "check" "spectrum" "checkerboard" "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
     "float uscale" 4 "float vscale" 4
 Material "diffuse" "texture reflectance" "check"
@@ -129,8 +132,19 @@ Shape "sphere"
     EXPECT_EQ(m["gold"]["metal"].as<std::string>(), "Au");
     EXPECT_NEAR(m["gold"]["roughness"].as<double>(), 0.2, 1e-12);  // remapped: sqrt
     EXPECT_EQ(m["glass"]["ior"].as<std::string>(), "BK7");
-    EXPECT_EQ(m["coat"]["type"].as<std::string>(), "plastic");
+    EXPECT_EQ(m["coat"]["type"].as<std::string>(), "coated_diffuse");
     EXPECT_NEAR(m["coat"]["ior"].as<double>(), 1.4, 1e-12);
+    EXPECT_TRUE(m["coat"]["pbrt_weights"].as<bool>());
+    EXPECT_EQ(m["coat"]["max_depth"].as<int>(), 10);
+    EXPECT_EQ(m["lacquer"]["type"].as<std::string>(), "coated_conductor");
+    EXPECT_NEAR(m["lacquer"]["coat_roughness"].as<double>(), 0.3, 1e-12);
+    EXPECT_NEAR(m["lacquer"]["roughness"].as<double>(), 0.4, 1e-12);
+    EXPECT_NEAR(m["lacquer"]["thickness"].as<double>(), 0.02, 1e-12);
+    EXPECT_NEAR(m["lacquer"]["reflectance"][1].as<double>(), 0.6, 1e-12);
+    // A conductor of reflectance r: index 1 + i 2 sqrt(r) / sqrt(1 - r), which reflects
+    // r at normal incidence.
+    EXPECT_NEAR(m["mirror"]["k"][0].as<double>(), 2, 1e-12);
+    EXPECT_EQ(m["mirror"]["eta"].as<double>(), 1);
     EXPECT_EQ(m["half"]["type"].as<std::string>(), "mix");
     EXPECT_EQ(m["half"]["materials"][1].as<std::string>(), "coat");
     EXPECT_NEAR(m["half"]["amount"].as<double>(), 0.25, 1e-12);
@@ -139,7 +153,7 @@ Shape "sphere"
     EXPECT_EQ(obj["material"]["reflectance"]["type"].as<std::string>(), "checker");
     // And it builds: every material is one snell reads.
     auto scene = load_scene_file((dir_ / "s.pbrt").string());
-    EXPECT_GE(scene->materials.size(), 5u);
+    EXPECT_GE(scene->materials.size(), 7u);
 }
 
 TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {

@@ -347,6 +347,14 @@ TEST(SceneLoader, PhysicallyBasedKeysAreChecked) {
         59, {"two material names"});
     expect_error(path + "materials: {a: {type: mix, materials: [a, a]}}\n", 4, 40,
                  {"material loop"});
+    expect_error(path +
+                     "objects: [{type: sphere, material: {type: coated_conductor, metal: "
+                     "Au, reflectance: 0.5}}]\n",
+                 4, 85, {"give 'reflectance' or the index, not both"});
+    expect_error(
+        path +
+            "objects: [{type: sphere, material: {type: coated_diffuse, max_depth: 0}}]\n",
+        4, 70, {"max_depth", "[1, 1000]"});
     expect_error(path + "lights: [{type: environment, file: missing.exr}]\n", 4, 36,
                  {"environment.file", "missing.exr"});
     expect_error(path +

@@ -223,6 +223,121 @@ TEST(Bsdf, LosslessLobesConserveEnergyExactly) {
         }
 }
 
+// The directional albedo by evaluation: the integral of f(wo, wi) cos over the upper
+// hemisphere by cosine-weighted directions (pi E[f]).
+double eval_albedo(const Bsdf& b, const Vector3& wo, int n, double* se) {
+    Rng rng(29);
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+        Vector3 wi = sample_cosine_hemisphere({rng.uniform(), rng.uniform()});
+        double v = b.f(wo, wi).average() * kPi;
+        sum += v;
+        sum2 += v * v;
+    }
+    double m = sum / n;
+    *se = std::sqrt(std::max(0.0, sum2 / n - m * m) / n);
+    return m;
+}
+
+LayeredLobe coated_diffuse(const Color& kd, double alpha, double thickness, int depth) {
+    LayeredLobe l;
+    l.coat = DielectricLobe{1.5, {alpha, alpha}};
+    l.base = LambertLobe{kd};
+    l.thickness = thickness;
+    l.max_depth = depth;
+    return l;
+}
+
+// pbrt-v4's layered random walk, checked where an exact answer exists: a smooth coat
+// over a Lambertian base with no absorption and deep walks is the closed-form plastic
+// (Weidlich and Wilkie's sum over internal reflections), by sampling and by evaluation
+// alike; a white base then loses nothing. The layer's absorption and a shallower walk
+// only lose energy, and every value is a fixed function of its directions.
+TEST(Layered, ASmoothCoatOverLambertIsTheClosedFormPlastic) {
+    double fdr = fresnel_diffuse_reflectance(1 / 1.5);
+    for (Color kd : {Color(0.6, 0.5, 0.4), Color(1)}) {
+        Bsdf layered = make({{coated_diffuse(kd, 0, 0, 400), Color(1)}});
+        Bsdf plastic = make({{PlasticLobe{kd, 1.5, {}, fdr}, Color(1)}});
+        for (double theta : {20.0, 65.0}) {
+            SCOPED_TRACE(theta);
+            Vector3 wo = direction(theta, 40);
+            double se_a, se_b, se_c, se_d;
+            double want = albedo(plastic, wo, TransportMode::kRadiance, 200000, &se_a);
+            double sampled = albedo(layered, wo, TransportMode::kRadiance, 200000, &se_b);
+            EXPECT_NEAR(sampled, want, 4 * (se_a + se_b) + 1e-3);
+            // The diffuse part alone by evaluation (the coat's mirror is a delta).
+            double diffuse_want = eval_albedo(plastic, wo, 100000, &se_c);
+            double diffuse = eval_albedo(layered, wo, 100000, &se_d);
+            EXPECT_NEAR(diffuse, diffuse_want, 4 * (se_c + se_d) + 1e-3);
+            if (kd == Color(1)) {
+                EXPECT_NEAR(sampled, 1, 4 * se_b + 1e-3);
+            }
+        }
+    }
+    Vector3 wo = direction(40, 10);
+    double se;
+    double lossless = albedo(make({{coated_diffuse(Color(0.8), 0.3, 0, 400), Color(1)}}),
+                             wo, TransportMode::kRadiance, 100000, &se);
+    double absorbing =
+        albedo(make({{coated_diffuse(Color(0.8), 0.3, 0.05, 400), Color(1)}}), wo,
+               TransportMode::kRadiance, 100000, &se);
+    double shallow = albedo(make({{coated_diffuse(Color(0.8), 0.3, 0, 2), Color(1)}}), wo,
+                            TransportMode::kRadiance, 100000, &se);
+    EXPECT_LT(absorbing, lossless - 10 * se);
+    EXPECT_LT(shallow, lossless - 10 * se);
+    EXPECT_LE(lossless, 1 + 4 * se);
+    LayeredLobe l = coated_diffuse(Color(0.5), 0.3, 0.01, 10);
+    Vector3 a = direction(30, 0), b = direction(60, 120);
+    EXPECT_EQ(l.f(a, b, TransportMode::kRadiance), l.f(a, b, TransportMode::kRadiance));
+    EXPECT_EQ(l.pdf(a, b, TransportMode::kRadiance),
+              l.pdf(a, b, TransportMode::kRadiance));
+    EXPECT_GT(l.pdf(a, b, TransportMode::kRadiance), 0);
+    EXPECT_EQ(l.f(a, -b, TransportMode::kRadiance), Color(0));  // nothing passes through
+}
+
+// A rough coat, where no closed form exists: sampling and evaluation estimate the same
+// albedo (the walk's weights are unbiased for the value its evaluation estimates), for
+// a coat over Lambert and over a rough conductor, while pbrt-v4's weights evaluate 2% to
+// 15% brighter; and a smooth coat over a smooth conductor is a specular lobe whose
+// samples are all delta.
+TEST(Layered, SamplingAndEvaluationAgreeUnderARoughCoat) {
+    auto au = metal_rgb("Au");
+    LayeredLobe gold;
+    gold.coat = DielectricLobe{1.5, {0.2, 0.2}};
+    gold.base = ConductorLobe{au->eta / 1.5, au->k / 1.5, {0.35, 0.35}};
+    for (const LayeredLobe& l :
+         {coated_diffuse(Color(0.7, 0.4, 0.2), 0.4, 0.01, 10), gold}) {
+        Bsdf b = make({{l, Color(1)}});
+        for (double theta : {25.0, 60.0}) {
+            SCOPED_TRACE(theta);
+            Vector3 wo = direction(theta, 75);
+            double se_s, se_e;
+            double sampled = albedo(b, wo, TransportMode::kRadiance, 100000, &se_s);
+            double evaluated = eval_albedo(b, wo, 100000, &se_e);
+            EXPECT_NEAR(sampled, evaluated, 4 * (se_s + se_e) + 2e-3);
+            EXPECT_LE(sampled, 1 + 4 * se_s);
+            // pbrt-v4's weights evaluate brighter than its walks sample.
+            LayeredLobe p = l;
+            p.pbrt_weights = true;
+            double pbrt = eval_albedo(make({{p, Color(1)}}), wo, 100000, &se_e);
+            EXPECT_GT(pbrt, evaluated * 1.02);
+            EXPECT_LT(pbrt, evaluated * 1.15);
+        }
+    }
+    LayeredLobe mirror;
+    mirror.coat = DielectricLobe{1.5, {}};
+    mirror.base = ConductorLobe{au->eta / 1.5, au->k / 1.5, {}};
+    EXPECT_EQ(mirror.flags(), kBxdfReflection | kBxdfSpecular);
+    Rng rng(4);
+    for (int i = 0; i < 100; ++i) {
+        auto s = mirror.sample(direction(35, 0), rng.uniform(),
+                               {rng.uniform(), rng.uniform()}, TransportMode::kRadiance);
+        if (s) {
+            EXPECT_TRUE(s->specular());
+        }
+    }
+}
+
 TEST(Fresnel, DiffuseReflectanceMatchesPublishedValuesAndReciprocity) {
     // The hemispherical-cosine average for n = 1.5: about 0.092 from outside and 0.596
     // from inside (Egan and Hilgeman 1979's fit gives 0.0918 and 0.5965).

@@ -1,10 +1,14 @@
 #include "snell/shading/bxdf.h"
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <vector>
 
+#include "snell/math/random.h"
 #include "snell/sampling/warp.h"
 #include "snell/shading/fresnel.h"
 
@@ -446,6 +450,254 @@ double GltfDielectricLobe::pdf(const Vector3& wo, const Vector3& wi,
         }
     }
     return p;
+}
+
+}  // namespace snell
+
+namespace snell {
+
+// --- layered: a dielectric coat over a base (pbrt-v4's coated materials) ---
+
+namespace {
+
+TransportMode adjoint(TransportMode m) {
+    return m == TransportMode::kRadiance ? TransportMode::kImportance
+                                         : TransportMode::kRadiance;
+}
+
+// Transmittance across the layer along w (unit extinction).
+double layer_tr(double thickness, const Vector3& w) {
+    if (thickness <= 0 || w.z == 0) return 1;
+    return std::exp(-std::abs(thickness / w.z));
+}
+
+uint64_t bits(double x) { return std::bit_cast<uint64_t>(x); }
+uint64_t hash_dir(const Vector3& w) {
+    return hash_values({bits(w.x), bits(w.y), bits(w.z)});
+}
+
+// The coat restricted to one kind of event (sampling and pdf then choose only it, and
+// its value keeps the Fresnel factor), as pbrt-v4's BxDFReflTransFlags do.
+DielectricLobe only_transmission(const DielectricLobe& c) {
+    DielectricLobe d = c;
+    d.tint_r = Color(0);
+    return d;
+}
+DielectricLobe only_reflection(const DielectricLobe& c) {
+    DielectricLobe d = c;
+    d.tint_t = Color(0);
+    return d;
+}
+
+bool usable(const std::optional<BsdfSample>& s) {
+    return s && !s->f.is_black() && s->pdf > 0 && s->wi.z != 0;
+}
+
+bool is_specular(uint32_t flags) { return (flags & (kBxdfDiffuse | kBxdfGlossy)) == 0; }
+
+// A generator's numbers in [0, 1).
+struct WalkRng {
+    Rng rng;
+    double operator()() { return std::min(rng.uniform(), kOneMinusEpsilon); }
+    Point2 pair() {
+        double a = (*this)();
+        return {a, (*this)()};
+    }
+};
+
+}  // namespace
+
+uint32_t LayeredLobe::flags() const {
+    uint32_t top = coat.flags();
+    uint32_t bottom = std::visit([](const auto& b) { return b.flags(); }, base);
+    uint32_t f = kBxdfReflection;
+    if (top & kBxdfSpecular) f |= kBxdfSpecular;
+    if ((top | bottom) & kBxdfDiffuse)
+        f |= kBxdfDiffuse;
+    else if ((top | bottom) & kBxdfGlossy)
+        f |= kBxdfGlossy;
+    return f;
+}
+
+Color LayeredLobe::albedo() const {
+    return std::visit([](const auto& b) { return b.albedo(); }, base);
+}
+
+Color LayeredLobe::f(const Vector3& wo_in, const Vector3& wi_in,
+                     TransportMode mode) const {
+    Vector3 wo = wo_in, wi = wi_in;
+    if (wo.z < 0) wo = -wo, wi = -wi;         // two-sided
+    if (!same_hemisphere(wo, wi)) return {};  // the base lets nothing through
+    auto base_f = [&](const Vector3& a, const Vector3& b) {
+        return std::visit([&](const auto& l) { return l.f(a, b, mode); }, base);
+    };
+    auto base_pdf = [&](const Vector3& a, const Vector3& b) {
+        return std::visit([&](const auto& l) { return l.pdf(a, b, mode); }, base);
+    };
+    const bool coat_specular = is_specular(coat.flags());
+    const bool base_specular =
+        is_specular(std::visit([](const auto& l) { return l.flags(); }, base));
+    const DielectricLobe into = only_transmission(coat), back = only_reflection(coat);
+    // The coat's own reflection, then walks that enter, bounce between the base and the
+    // coat's underside, and leave toward wi.
+    Color sum = coat.f(wo, wi, mode) * double(samples);
+    WalkRng r{Rng(hash_dir(wo), hash_dir(wi))};
+    for (int s = 0; s < samples; ++s) {
+        auto wos = into.sample(wo, r(), r.pair(), mode);
+        if (!usable(wos)) continue;
+        // The way out toward wi, sampled from wi's side as light would come in.
+        auto wis = into.sample(wi, r(), r.pair(), adjoint(mode));
+        if (!usable(wis)) continue;
+        Color beta = wos->f * (std::abs(wos->wi.z) / wos->pdf);
+        bool at_top = true;
+        Vector3 w = wos->wi;
+        for (int depth = 0; depth < max_depth; ++depth) {
+            if (depth > 3 && beta.max_component() < 0.25) {
+                double q = std::max(0.0, 1 - beta.max_component());
+                if (r() < q) break;
+                beta = beta / (1 - q);
+            }
+            at_top = !at_top;  // across the layer to the other interface
+            beta *= layer_tr(thickness, w);
+            if (at_top) {
+                // Back down from the coat's underside.
+                auto bs = back.sample(-w, r(), r.pair(), mode);
+                if (!usable(bs)) break;
+                beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
+                w = bs->wi;
+                continue;
+            }
+            // At the base: light through the coat along the presampled way out...
+            if (!base_specular) {
+                double wt = 1;
+                if (!coat_specular)
+                    wt = power_heuristic(1, wis->pdf, 1, base_pdf(-w, -wis->wi));
+                sum +=
+                    beta * base_f(-w, -wis->wi) *
+                    (std::abs(wis->wi.z) * wt * layer_tr(thickness, wis->wi) / wis->pdf) *
+                    wis->f;
+            }
+            // ... and a bounce off the base, which may leave toward wi through the coat.
+            auto bs = std::visit(
+                [&](const auto& l) { return l.sample(-w, r(), r.pair(), mode); }, base);
+            if (!usable(bs)) break;
+            beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
+            w = bs->wi;
+            if (!coat_specular) {
+                Color exit = coat.f(-w, wi, mode);
+                if (!exit.is_black()) {
+                    double wt = 1;
+                    if (!base_specular) {
+                        // The density with which the other strategy (the way out
+                        // sampled from wi) makes this inside direction. pbrt-v4 takes
+                        // the density of wi given the inside direction instead, a
+                        // density over another measure, so that its weights do not sum
+                        // to one; pbrt_weights reproduces it.
+                        double other = pbrt_weights ? into.pdf(-w, wi, mode)
+                                                    : into.pdf(wi, -w, adjoint(mode));
+                        wt = power_heuristic(1, bs->pdf, 1, other);
+                    }
+                    sum += beta * exit * (layer_tr(thickness, bs->wi) * wt);
+                }
+            }
+        }
+    }
+    return sum / double(samples);
+}
+
+double LayeredLobe::pdf(const Vector3& wo_in, const Vector3& wi_in,
+                        TransportMode mode) const {
+    Vector3 wo = wo_in, wi = wi_in;
+    if (wo.z < 0) wo = -wo, wi = -wi;
+    if (!same_hemisphere(wo, wi)) return 0;
+    const bool coat_specular = is_specular(coat.flags());
+    const bool base_specular =
+        is_specular(std::visit([](const auto& l) { return l.flags(); }, base));
+    const DielectricLobe into = only_transmission(coat);
+    auto base_pdf = [&](const Vector3& a, const Vector3& b) {
+        return std::visit([&](const auto& l) { return l.pdf(a, b, mode); }, base);
+    };
+    // The coat's reflection, plus an estimate of the density of paths through the coat,
+    // off the base and out again (pbrt-v4's TRT term).
+    double sum = only_reflection(coat).pdf(wo, wi, mode) * samples;
+    WalkRng r{Rng(hash_dir(wi), hash_dir(wo))};
+    for (int s = 0; s < samples; ++s) {
+        auto wos = into.sample(wo, r(), r.pair(), mode);
+        auto wis = into.sample(wi, r(), r.pair(), adjoint(mode));
+        if (!usable(wos) || !usable(wis)) continue;
+        if (coat_specular) {
+            sum += base_pdf(-wos->wi, -wis->wi);
+            continue;
+        }
+        auto rs = std::visit(
+            [&](const auto& l) { return l.sample(-wos->wi, r(), r.pair(), mode); }, base);
+        if (!usable(rs)) continue;
+        if (base_specular) {
+            sum += coat.pdf(-rs->wi, wi, mode);
+            continue;
+        }
+        double rpdf = base_pdf(-wos->wi, -wis->wi);
+        sum += power_heuristic(1, wis->pdf, 1, rpdf) * rpdf;
+        double tpdf = coat.pdf(-rs->wi, wi, mode);
+        sum += power_heuristic(1, rs->pdf, 1, tpdf) * tpdf;
+    }
+    // Mixed with the uniform density, as pbrt-v4 does, so that no direction is missed.
+    return 0.9 * sum / samples + 0.1 * kInv4Pi;
+}
+
+std::optional<BsdfSample> LayeredLobe::sample(const Vector3& wo_in, double uc, Point2 u,
+                                              TransportMode mode) const {
+    const bool flip = wo_in.z < 0;
+    const Vector3 wo = flip ? -wo_in : wo_in;
+    auto out = [&](BsdfSample s) {
+        if (flip) s.wi = -s.wi;
+        if (!s.specular()) {
+            // The walk's weight f / pdf, carried with the pdf estimate MIS uses.
+            double p = pdf(wo_in, s.wi, mode);
+            if (!(p > 0)) return std::optional<BsdfSample>();
+            s.f = s.f * (p / s.pdf);
+            s.pdf = p;
+        }
+        return std::optional<BsdfSample>(s);
+    };
+    auto bs = coat.sample(wo, uc, u, mode);
+    if (!usable(bs)) return std::nullopt;
+    if (!bs->transmission()) return out(*bs);  // reflected by the coat
+    WalkRng r{Rng(hash_dir(wo), hash_values({bits(uc), bits(u.x), bits(u.y)}))};
+    Color f = bs->f * std::abs(bs->wi.z);
+    double p = bs->pdf;
+    bool specular_path = bs->specular(), at_top = true;
+    Vector3 w = bs->wi;
+    for (int depth = 0; depth < max_depth; ++depth) {
+        double rr = f.max_component() / p;
+        if (depth > 3 && rr < 0.25) {
+            double q = std::max(0.0, 1 - rr);
+            if (r() < q) return std::nullopt;
+            p *= 1 - q;
+        }
+        if (w.z == 0) return std::nullopt;
+        at_top = !at_top;
+        f *= layer_tr(thickness, w);
+        std::optional<BsdfSample> s;
+        double uc2 = r();
+        Point2 u2 = r.pair();
+        if (at_top)
+            s = coat.sample(-w, uc2, u2, mode);
+        else
+            s = std::visit([&](const auto& l) { return l.sample(-w, uc2, u2, mode); },
+                           base);
+        if (!usable(s)) return std::nullopt;
+        f *= s->f;
+        p *= s->pdf;
+        specular_path = specular_path && s->specular();
+        w = s->wi;
+        if (s->transmission()) {  // out through the coat
+            uint32_t fl = kBxdfReflection | (specular_path ? kBxdfSpecular : kBxdfGlossy);
+            return out(BsdfSample{f, w, p, fl});
+        }
+        f *= std::abs(s->wi.z);
+    }
+    return std::nullopt;
 }
 
 }  // namespace snell

@@ -170,9 +170,38 @@ struct GltfDielectricLobe {
     Color albedo() const { return base; }
 };
 
+// pbrt-v4's coated materials (its LayeredBxDF, after Guo et al. 2018): a dielectric coat
+// (smooth or rough) over a base (Lambertian: coated_diffuse; a conductor:
+// coated_conductor), with a layer of `thickness` between them that absorbs at unit
+// extinction (each crossing keeps exp(-thickness / |cos|)). f, pdf and sampling are
+// estimated by random walks between the two interfaces (at most max_depth events,
+// Russian roulette after the fourth), with next-event estimation through the coat; the
+// walks draw from a generator seeded by the directions, so each is a fixed function of
+// its arguments (deterministic, and one pdf for MIS). Reflection only, two-sided.
+// Samples carry the walk's weight f / pdf with the pdf estimate as their pdf (pbrt-v4's
+// "pdf is proportional" samples, for which its integrators ask the BSDF's PDF too).
+struct LayeredLobe {
+    DielectricLobe coat;  // eta: the coat's index over the outside's
+    std::variant<LambertLobe, ConductorLobe> base;
+    double thickness = 0.01;
+    int max_depth = 10;
+    int samples = 1;
+    // pbrt-v4's own evaluation: one of its MIS weights inside the layer compares
+    // densities over different measures, which makes f exceed what the walks sample by
+    // up to about 8% under rough coats. Off: weights that sum to one (f agrees with
+    // sampling). The pbrt importer turns it on, so that its scenes render as pbrt-v4's.
+    bool pbrt_weights = false;
+    uint32_t flags() const;
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode mode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+    Color albedo() const;
+};
+
 using Lobe =
     std::variant<LambertLobe, PhongLobe, MirrorLobe, ConductorLobe, DielectricLobe,
-                 ThinDielectricLobe, PlasticLobe, GltfDielectricLobe>;
+                 ThinDielectricLobe, PlasticLobe, GltfDielectricLobe, LayeredLobe>;
 
 // Directional albedo of a rough dielectric coat (reflection only), tabulated at
 // PlasticLobe::kCoatTable cosines by quadrature; shared by materials with equal

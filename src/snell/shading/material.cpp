@@ -161,6 +161,44 @@ void PlasticMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& 
     bsdf->add(l, w);
 }
 
+void CoatedMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
+                               const Color& w, Bsdf* bsdf) const {
+    LayeredLobe l;
+    l.coat = DielectricLobe{coat_.ior / ctx.exterior_ior,
+                            roughness(coat_.ru, coat_.rv, isect)};
+    l.thickness = coat_.thickness;
+    l.max_depth = coat_.max_depth;
+    l.samples = coat_.samples;
+    l.pbrt_weights = coat_.pbrt_weights;
+    if (reflectance_) {
+        l.base = LambertLobe{ctx.albedo(reflectance_->evaluate(isect))};
+    } else {
+        Color eta, k;
+        if (ctx.lambda && !metal_.empty()) {
+            for (int i = 0; i < kSpectrumSamples; ++i) {
+                MetalIndex m = *metal_spectral(metal_, (*ctx.lambda)[i]);
+                eta[i] = m.eta, k[i] = m.k;
+            }
+        } else if (from_reflectance_) {
+            // pbrt-v4's conductor of a given reflectance r at normal incidence in air:
+            // eta 1 and k = 2 sqrt(r) / sqrt(1 - r).
+            Color r = ctx.albedo(eta_->evaluate(isect));
+            for (int i = 0; i < 3; ++i) {
+                double v = std::clamp(r[i], 0.0, 0.9999);
+                eta[i] = 1;
+                k[i] = 2 * std::sqrt(v) / std::sqrt(1 - v);
+            }
+        } else {
+            eta = ctx.unbounded(eta_->evaluate(isect));
+            k = ctx.unbounded(k_->evaluate(isect));
+        }
+        // Under the coat the conductor meets the coat's medium.
+        l.base =
+            ConductorLobe{eta / coat_.ior, k / coat_.ior, roughness(ru_, rv_, isect)};
+    }
+    bsdf->add(l, w);
+}
+
 void MixMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
                             const Color& w, Bsdf* bsdf) const {
     double t = std::clamp(amount_.evaluate(isect), 0.0, 1.0);

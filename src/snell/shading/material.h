@@ -208,6 +208,48 @@ class PlasticMaterial final : public Material {
     const float* table_ = nullptr;  // coat albedo for a constant roughness
 };
 
+// pbrt-v4's coateddiffuse and coatedconductor (LayeredLobe, bxdf.h): a dielectric coat
+// over a Lambertian base of `reflectance`, or over a conductor whose index is taken
+// relative to the coat's.
+class CoatedMaterial final : public Material {
+  public:
+    struct Coat {
+        double ior = 1.5;
+        FloatTexture ru, rv;  // the coat's roughness (alpha)
+        double thickness = 0.01;
+        int max_depth = 10, samples = 1;
+        bool pbrt_weights = false;  // LayeredLobe::pbrt_weights
+    };
+    // coated_diffuse
+    CoatedMaterial(Coat coat, TexturePtr reflectance)
+        : coat_(std::move(coat)), reflectance_(std::move(reflectance)) {}
+    // coated_conductor: eta and k (or, with from_reflectance, the reflectance in air at
+    // normal incidence in eta), a named metal's for spectral renders, and the
+    // conductor's roughness.
+    CoatedMaterial(Coat coat, TexturePtr eta, TexturePtr k, bool from_reflectance,
+                   std::string metal, FloatTexture ru, FloatTexture rv)
+        : coat_(std::move(coat)),
+          eta_(std::move(eta)),
+          k_(std::move(k)),
+          from_reflectance_(from_reflectance),
+          metal_(std::move(metal)),
+          ru_(std::move(ru)),
+          rv_(std::move(rv)) {}
+    const char* type_name() const override {
+        return reflectance_ ? "coated_diffuse" : "coated_conductor";
+    }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+
+  private:
+    Coat coat_;
+    TexturePtr reflectance_;  // set for coated_diffuse
+    TexturePtr eta_, k_;
+    bool from_reflectance_ = false;
+    std::string metal_;
+    FloatTexture ru_, rv_;
+};
+
 // (1 - amount) * a + amount * b, lobe by lobe.
 class MixMaterial final : public Material {
   public:
