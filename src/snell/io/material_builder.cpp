@@ -419,10 +419,11 @@ FloatTexture ObjectBuilder::float_texture(Params& p, const std::string& key, dou
 
 std::shared_ptr<const Image> ObjectBuilder::load_image(const Source& src,
                                                        const YAML::Node& where,
-                                                       const std::string& file,
-                                                       bool srgb) {
+                                                       const std::string& file, bool srgb,
+                                                       double gamma) {
     fs::path path = fs::path(src.dir) / file;
     std::string key = path.string() + (srgb ? "" : "#linear");
+    if (gamma > 0) key = path.string() + "#gamma" + std::to_string(gamma);
     auto it = images_.find(key);
     if (it != images_.end()) return it->second;
     std::error_code ec;
@@ -430,7 +431,11 @@ std::shared_ptr<const Image> ObjectBuilder::load_image(const Source& src,
         fail_at(src, where,
                 "cannot read the image '" + path.string() + "': no such file");
     try {
-        auto im = std::make_shared<Image>(read_image(path.string(), srgb));
+        auto im = std::make_shared<Image>(read_image(path.string(), srgb && gamma <= 0));
+        std::string format = image_format_for(path.string());
+        if (gamma > 0 && (format == "png" || format == "jpg"))  // 8-bit values only
+            for (Color& c : im->pixels)
+                c = {std::pow(c.r, gamma), std::pow(c.g, gamma), std::pow(c.b, gamma)};
         images_.emplace(key, im);
         return im;
     } catch (const ImageError& e) {
@@ -446,7 +451,48 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
     TexturePtr t;
     if (type == "image") {
         YAML::Node f = p.require("file");
-        t = std::make_shared<ImageTexture>(load_image(src, f, p.string("file"), srgb));
+        // How 8-bit values decode: sRGB (colours), linear (numbers), or a power law.
+        std::string enc = p.string("encoding", srgb ? "srgb" : "linear");
+        double gamma = 0;
+        if (enc.rfind("gamma ", 0) == 0) {
+            try {
+                size_t used = 0;
+                gamma = std::stod(enc.substr(6), &used);
+                if (used != enc.size() - 6) gamma = 0;
+            } catch (const std::exception&) {
+                gamma = 0;
+            }
+            if (!(gamma > 0 && gamma < 100))
+                p.fail("encoding", "expected 'gamma G' with G a positive number");
+        } else if (enc != "srgb" && enc != "linear") {
+            p.fail("encoding", "expected srgb, linear or 'gamma G', found '" + enc + "'");
+        }
+        auto image = load_image(src, f, p.string("file"), enc == "srgb", gamma);
+        std::array<double, 2> scale = {1, 1}, offset = {0, 0};
+        for (auto [key, v] :
+             {std::pair{"uv_scale", &scale}, std::pair{"uv_offset", &offset}})
+            if (YAML::Node n = p.get(key); n.IsDefined()) {
+                if (!n.IsSequence() || n.size() != 2)
+                    p.fail(key, "expected two numbers [u, v], found " + describe(n));
+                for (int i = 0; i < 2; ++i) (*v)[i] = read_number(src, n[i], key);
+            }
+        if (scale == std::array<double, 2>{1, 1} &&
+            offset == std::array<double, 2>{0, 0}) {
+            t = std::make_shared<ImageTexture>(image);
+        } else {
+            // (u, v) -> (su u + du, sv v + dv), as pbrt-v4's uv mapping; in the (s, t)
+            // of MappedImageTexture (t = 1 - v): t' = sv t + 1 - sv - dv.
+            t = std::make_shared<MappedImageTexture>(
+                image,
+                std::array<double, 6>{scale[0], 0, offset[0], 0, scale[1],
+                                      1 - scale[1] - offset[1]},
+                TextureWrap::kRepeat, TextureWrap::kRepeat);
+        }
+        double k = p.number("scale", 1);
+        bool invert = p.boolean("invert", false);
+        if (k != 1 || invert)  // pbrt-v4's order: scaled, inverted, clamped at 0
+            t = std::make_shared<AffineTexture>(t, Color(invert ? -k : k),
+                                                Color(invert ? 1 : 0), true);
     } else {
         auto a = p.has("a") ? read_texture(src, p.get("a"), what + ".a", true, srgb)
                             : constant_texture(Color(1));

@@ -76,7 +76,8 @@ class ObjectBuilder {
     // {cauchy: [A, B]}; the index at the d line, and the dispersion if it has one.
     double dielectric_ior(Params& p, double def, std::optional<Dispersion>* dispersion);
     std::shared_ptr<const Image> load_image(const Source& src, const YAML::Node& where,
-                                            const std::string& file, bool srgb);
+                                            const std::string& file, bool srgb,
+                                            double gamma = 0);
     void build_moving(Params& q, const Transform& parent, const Material* inherited,
                       int depth);
     void build_mesh(Params& p, const Transform& xf, const Material* mat,

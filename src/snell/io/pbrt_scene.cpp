@@ -896,6 +896,13 @@ class Translator {
         }
     }
 
+    static YAML::Node vec2_node(double a, double b) {
+        YAML::Node n(YAML::NodeType::Sequence);
+        n.SetStyle(YAML::EmitterStyle::Flow);
+        n.push_back(a), n.push_back(b);
+        return n;
+    }
+
     // The coat of pbrt-v4's coateddiffuse (keys bare) and coatedconductor (keys after
     // "interface."): its index, roughness (snell's coated materials take one, the u
     // one where two differ) and layer.
@@ -1128,13 +1135,32 @@ class Translator {
             if (f.empty()) fail(loc, "imagemap: expected a \"string filename\"");
             t["type"] = "image";
             t["file"] = file_name(f);
-            for (const char* k : {"uscale", "vscale", "udelta", "vdelta"})
-                if (ps.has(k))
-                    ps.get(k),
-                        warn(loc, std::string("imagemap: '") + k + "' is not read");
-            for (const char* k :
-                 {"filter", "wrap", "encoding", "invert", "maxanisotropy", "scale"})
-                ps.get(k);
+            // pbrt-v4 decodes a PNG's 8-bit values by "encoding" (sRGB unless it says
+            // linear or "gamma G"), and a JPEG's (or any 8-bit format stb reads) as sRGB
+            // whatever it says; float formats are linear.
+            std::string ext = fs::path(f).extension().string();
+            std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+            std::string enc = ps.string("encoding", "sRGB");
+            if (ext != ".png") enc = "sRGB";
+            if (enc == "sRGB") enc = "srgb";
+            if (enc != "srgb" && enc != "linear" && enc.rfind("gamma ", 0) != 0) {
+                warn(loc, "imagemap: the encoding '" + enc + "' is read as sRGB");
+                enc = "srgb";
+            }
+            t["encoding"] = enc;
+            double su = ps.number("uscale", 1), sv = ps.number("vscale", 1);
+            double du = ps.number("udelta", 0), dv = ps.number("vdelta", 0);
+            if (su != 1 || sv != 1) t["uv_scale"] = vec2_node(su, sv);
+            if (du != 0 || dv != 0) t["uv_offset"] = vec2_node(du, dv);
+            if (double k = ps.number("scale", 1); k != 1) t["scale"] = k;
+            if (ps.boolean("invert", false)) t["invert"] = true;
+            std::string wrap = ps.string("wrap", "repeat");
+            if (wrap != "repeat")
+                warn(loc, "imagemap: wrap '" + wrap + "' is read as repeat");
+            std::string mapping = ps.string("mapping", "uv");
+            if (mapping != "uv")
+                warn(loc, "imagemap: the mapping '" + mapping + "' is read as uv");
+            for (const char* k : {"filter", "maxanisotropy", "v1", "v2"}) ps.get(k);
         } else if (cls == "checkerboard") {
             warn(loc,
                  "checkerboard: pbrt's checks are in (u, v); snell's checker is 3D in "

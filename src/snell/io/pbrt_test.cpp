@@ -124,10 +124,25 @@ MakeNamedMaterial "lacquer" "string type" "coatedconductor" "float interface.rou
 MakeNamedMaterial "mirror" "string type" "conductor" "rgb reflectance" [0.5 0.5 0.5]
 Texture "check" "spectrum" "checkerboard" "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
     "float uscale" 4 "float vscale" 4
+Texture "wood" "spectrum" "imagemap" "string filename" "wood.png" "float uscale" 4
+    "float vdelta" 0.5 "float scale" 0.8 "bool invert" true "string encoding" "linear"
+Texture "photo" "spectrum" "imagemap" "string filename" "photo.jpg" "string encoding" "linear"
+MakeNamedMaterial "floor" "string type" "diffuse" "texture reflectance" "wood"
+MakeNamedMaterial "print" "string type" "diffuse" "texture reflectance" "photo"
 Material "diffuse" "texture reflectance" "check"
 Shape "sphere"
 )");
     YAML::Node m = y["materials"];
+    YAML::Node wood = m["floor"]["reflectance"];
+    EXPECT_EQ(wood["type"].as<std::string>(), "image");
+    EXPECT_EQ(wood["encoding"].as<std::string>(), "linear");
+    EXPECT_EQ(wood["uv_scale"][0].as<double>(), 4);
+    EXPECT_EQ(wood["uv_scale"][1].as<double>(), 1);
+    EXPECT_EQ(wood["uv_offset"][1].as<double>(), 0.5);
+    EXPECT_EQ(wood["scale"].as<double>(), 0.8);
+    EXPECT_TRUE(wood["invert"].as<bool>());
+    // pbrt-v4 decodes a JPEG as sRGB whatever its "encoding" says.
+    EXPECT_EQ(m["print"]["reflectance"]["encoding"].as<std::string>(), "srgb");
     EXPECT_EQ(m["gold"]["type"].as<std::string>(), "conductor");
     EXPECT_EQ(m["gold"]["metal"].as<std::string>(), "Au");
     EXPECT_NEAR(m["gold"]["roughness"].as<double>(), 0.2, 1e-12);  // remapped: sqrt
@@ -151,9 +166,19 @@ Shape "sphere"
     EXPECT_TRUE(m["pane"]["thin"].as<bool>());
     YAML::Node obj = y["objects"][0];
     EXPECT_EQ(obj["material"]["reflectance"]["type"].as<std::string>(), "checker");
-    // And it builds: every material is one snell reads.
+    // And it builds: every material is one snell reads (with images to read).
+    Image texel(1, 1);
+    write_image(texel, (dir_ / "wood.png").string());
+    fs::copy_file(dir_ / "wood.png", dir_ / "photo.png");
+    {
+        std::ifstream in((dir_ / "s.pbrt").string());
+        std::string text((std::istreambuf_iterator<char>(in)),
+                         std::istreambuf_iterator<char>());
+        text.replace(text.find("photo.jpg"), 9, "photo.png");
+        std::ofstream((dir_ / "s.pbrt").string()) << text;
+    }
     auto scene = load_scene_file((dir_ / "s.pbrt").string());
-    EXPECT_GE(scene->materials.size(), 7u);
+    EXPECT_GE(scene->materials.size(), 9u);
 }
 
 TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {

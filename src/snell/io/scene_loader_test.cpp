@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 
+#include "snell/image/image_io.h"
 #include "snell/io/scene_error.h"
 #include "test_util.h"
 
@@ -493,6 +495,45 @@ TEST(SceneLoader, MtlImageMapsAreTextures) {
     // Texel centres of the 2x1 map: u = 0.25 blue, u = 0.75 white.
     EXPECT_EQ(surface_colour(*s, 0.25, 0.5), Color(0, 0, 1));
     EXPECT_EQ(surface_colour(*s, 0.75, 0.5), Color(1, 1, 1));
+}
+
+// An image texture's scale, inversion, uv scale and offset and encoding, as pbrt-v4's
+// imagemap has them: max(0, invert ? 1 - k c : k c), c read at (su u + du, sv v + dv);
+// 8-bit values decoded as sRGB, as plain numbers, or by a power law.
+TEST(SceneLoader, ImageTexturesScaleInvertAndMapTheirUv) {
+    std::string dir = test::temp_dir();
+    Image grey(2, 2);
+    for (Color& c : grey.pixels) c = Color(0.2);
+    write_image(grey, dir + "/grey.png");
+    auto colour = [&](const std::string& tex, double x, double y) {
+        auto s = test::scene_from(kHead +
+                                  "objects: [{type: mesh, file: textured_quad.obj, "
+                                  "material: {color: " +
+                                  tex + "}}]\n");
+        s->prepare();
+        return surface_colour(*s, x, y);
+    };
+    const std::string bw = "{type: image, file: blue_white.png";  // blue | white
+    EXPECT_EQ(colour(bw + ", scale: 0.5}", 0.25, 0.5), Color(0, 0, 0.5));
+    EXPECT_EQ(colour(bw + ", invert: true}", 0.25, 0.5), Color(1, 1, 0));
+    EXPECT_EQ(colour(bw + ", scale: 2, invert: true}", 0.75, 0.5), Color(0));  // clamped
+    EXPECT_EQ(colour(bw + ", uv_offset: [0.5, 0]}", 0.25, 0.5), Color(1));
+    EXPECT_EQ(colour(bw + ", uv_scale: [2, 1]}", 0.375, 0.5), Color(1));        // u 0.75
+    EXPECT_EQ(colour(bw + ", uv_scale: [2, 1]}", 0.625, 0.5), Color(0, 0, 1));  // u 1.25
+    std::string g = "{type: image, file: " + dir + "/grey.png";
+    double byte = std::round(255 * srgb_encode(0.2)) / 255;
+    EXPECT_NEAR(colour(g + "}", 0.5, 0.5).g, srgb_decode(byte), 1e-6);
+    EXPECT_NEAR(colour(g + ", encoding: linear}", 0.5, 0.5).g, byte, 1e-6);
+    EXPECT_NEAR(colour(g + ", encoding: gamma 2.2}", 0.5, 0.5).g, std::pow(byte, 2.2),
+                1e-6);
+    EXPECT_NE(test::load_error(kHead + "objects: [{type: sphere, material: {color: " + g +
+                               ", encoding: gamma x}}}]\n")
+                  .find("expected 'gamma G'"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(kHead + "objects: [{type: sphere, material: {color: " +
+                               bw + ", uv_scale: 2}}}]\n")
+                  .find("expected two numbers [u, v]"),
+              std::string::npos);
 }
 
 // The MTL illumination models as the chapter's terms: a highlight (illum 2), a mirror

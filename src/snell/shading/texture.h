@@ -3,6 +3,7 @@
 // material may be a texture; a scalar parameter reads one channel (or the mean).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <string>
@@ -118,19 +119,27 @@ class ProductTexture final : public Texture {
     TexturePtr a_, b_;
 };
 
-// inner * scale + offset channel by channel (a glTF normal map's scale on x and y).
+// inner * scale + offset channel by channel (a glTF normal map's scale on x and y; an
+// image's scale and inversion), optionally clamped at 0.
 class AffineTexture final : public Texture {
   public:
-    AffineTexture(TexturePtr inner, const Color& scale, const Color& offset)
-        : inner_(std::move(inner)), scale_(scale), offset_(offset) {}
+    AffineTexture(TexturePtr inner, const Color& scale, const Color& offset,
+                  bool clamp_zero = false)
+        : inner_(std::move(inner)), scale_(scale), offset_(offset), clamp_(clamp_zero) {}
     Color evaluate(const IsectPoint& isect) const override {
-        return inner_->evaluate(isect) * scale_ + offset_;
+        return adjust(inner_->evaluate(isect));
     }
-    Color average() const override { return inner_->average() * scale_ + offset_; }
+    Color average() const override { return adjust(inner_->average()); }
 
   private:
+    Color adjust(const Color& c) const {
+        Color r = c * scale_ + offset_;
+        if (clamp_) r = {std::max(0.0, r.r), std::max(0.0, r.g), std::max(0.0, r.b)};
+        return r;
+    }
     TexturePtr inner_;
     Color scale_, offset_;
+    bool clamp_;
 };
 
 // Per-vertex colours of a triangle mesh (glTF's COLOR_0): each face's three corner
