@@ -700,9 +700,17 @@ class Translator {
             if (file.empty()) fail(here(f, n), "envmap: expected a 'filename'");
             l["file"] = file_name(file);
             l["intensity"] = float_prop(f, n, "scale", 1);
-            warn(here(f, n),
-                 "envmap: read as snell's equirectangular map (centre toward -z); "
-                 "its to_world is not read");
+            // Mitsuba's column u looks along phi = 2 pi u from -z toward +x, snell's
+            // along 2 pi (u - 1/2): the map turned half a turn about y, then to_world.
+            bool stretched = false;
+            std::optional<Matrix4> r = map_orientation(m, &stretched);
+            if (!r) fail(here(f, n), "envmap: its to_world is singular");
+            if (stretched)
+                warn(here(f, n),
+                     "envmap: its to_world stretches directions; read as the nearest "
+                     "rotation");
+            l["transform"] = matrix_node(
+                *r * rows({-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1}));
         } else if (type == "area") {
             fail(here(f, n), "an area emitter belongs inside a <shape>");
         } else {

@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "snell/image/image_io.h"
 #include "snell/io/mitsuba_scene.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
+#include "snell/lights/light.h"
 #include "test_util.h"
 
 namespace snell {
@@ -227,6 +229,35 @@ TEST_F(Mitsuba, BadInputIsALocatedError) {
                     "filename=\"missing.xml\"/>\n</scene>\n")
                   .find("cannot read"),
               std::string::npos);
+}
+
+// An envmap faces where Mitsuba 3 faces it: its texel (u, v) is the direction
+// (sin 2pi u sin pi v, cos pi v, -cos 2pi u sin pi v) in the emitter's frame, then
+// to_world: a bright texel, seen along that direction turned by to_world.
+TEST_F(Mitsuba, EnvmapsFaceWhereMitsubaFacesThem) {
+    Image sky(8, 4);
+    for (Color& c : sky.pixels) c = Color(0.1);
+    sky.at(2, 1) = Color(5, 4, 3);
+    write_image(sky, (dir_ / "sky.exr").string());
+    auto scene = load_scene_file(write("env.xml", std::string(R"(<scene version="3.0.0">
+  <default name="spp" value="4"/>)") + kSensor + R"(
+  <emitter type="envmap"><string name="filename" value="sky.exr"/>
+    <transform name="to_world"><rotate y="1" angle="90"/></transform></emitter>
+  <shape type="sphere"><float name="radius" value="0.1"/></shape>
+</scene>)"));
+    scene->prepare();
+    const EnvironmentLight* env = nullptr;
+    for (const auto& l : scene->transport_lights())
+        if (auto* e = dynamic_cast<const EnvironmentLight*>(l)) env = e;
+    ASSERT_NE(env, nullptr);
+    double u = 2.5 / 8, v = 1.5 / 4, th = kPi * v, ph = 2 * kPi * u;
+    Vector3 local(std::sin(ph) * std::sin(th), std::cos(th),
+                  -std::cos(ph) * std::sin(th));
+    Vector3 world = Transform::rotate(90, Vector3(0, 1, 0))(local);
+    Color c = env->radiance(world);
+    EXPECT_NEAR(c.r, 5, 1e-6);
+    EXPECT_NEAR(c.b, 3, 1e-6);
+    EXPECT_NEAR(env->radiance(-world).r, 0.1, 1e-6);
 }
 
 }  // namespace

@@ -1294,28 +1294,14 @@ class Translator {
                         const Matrix4& m, const Loc& loc, YAML::Node* l) {
         (*l)["file"] = file_name(file);
         (*l)["mapping"] = "equal_area";
-        Vector3 a = apply_vector(m, {1, 0, 0}), b = apply_vector(m, {0, 1, 0}),
-                c = apply_vector(m, {0, 0, 1});
-        double s = length(a);
-        bool conformal =
-            s > 0 && std::abs(dot(a, b)) <= 1e-6 * s * s &&
-            std::abs(dot(b, c)) <= 1e-6 * s * s && std::abs(dot(a, c)) <= 1e-6 * s * s &&
-            std::abs(length(b) - s) <= 1e-6 * s && std::abs(length(c) - s) <= 1e-6 * s;
-        if (!conformal) {
-            // Gram-Schmidt, keeping the handedness.
-            double det = dot(cross(a, b), c);
-            if (!(length(a) > 0) || !(length(cross(a, b)) > 0) || det == 0)
-                fail(loc, "infinite: its transform is singular");
+        bool stretched = false;
+        std::optional<Matrix4> r = map_orientation(m, &stretched);
+        if (!r) fail(loc, "infinite: its transform is singular");
+        if (stretched)
             warn(loc,
                  "infinite: its transform stretches directions; read as the nearest "
                  "rotation");
-            a = normalize(a);
-            b = normalize(b - a * dot(a, b));
-            c = cross(a, b) * (det < 0 ? -1.0 : 1.0);
-        }
-        Matrix4 r = Matrix4::identity();
-        for (int i = 0; i < 3; ++i) r.m[i][0] = a[i], r.m[i][1] = b[i], r.m[i][2] = c[i];
-        if (!(r == Matrix4::identity())) (*l)["transform"] = matrix_node(r);
+        if (!(*r == Matrix4::identity())) (*l)["transform"] = matrix_node(*r);
         (*l)["intensity"] = scale;
         if (illuminance <= 0) return;
         fs::path path =

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <initializer_list>
+#include <optional>
 #include <string>
 
 #include "snell/io/scene_error.h"
@@ -71,6 +72,29 @@ inline Vector3 apply_vector(const Matrix4& a, const Vector3& v) {
 }
 
 // [x, y, z] in flow style.
+// The orientation part of `a` for an environment map: its linear part when that keeps
+// angles (a rotation, with a reflection or a uniform scale), else the nearest rotation
+// by Gram-Schmidt (keeping the handedness) and *stretched set; nullopt when singular.
+inline std::optional<Matrix4> map_orientation(const Matrix4& m, bool* stretched) {
+    Vector3 a = apply_vector(m, {1, 0, 0}), b = apply_vector(m, {0, 1, 0}),
+            c = apply_vector(m, {0, 0, 1});
+    double s = length(a), t = 1e-6 * s * s;
+    *stretched = !(s > 0 && std::abs(dot(a, b)) <= t && std::abs(dot(b, c)) <= t &&
+                   std::abs(dot(a, c)) <= t && std::abs(length(b) - s) <= 1e-6 * s &&
+                   std::abs(length(c) - s) <= 1e-6 * s);
+    if (*stretched) {
+        double det = dot(cross(a, b), c);
+        if (!(length(a) > 0) || !(length(cross(a, b)) > 0) || det == 0)
+            return std::nullopt;
+        a = normalize(a);
+        b = normalize(b - a * dot(a, b));
+        c = cross(a, b) * (det < 0 ? -1.0 : 1.0);
+    }
+    Matrix4 r = Matrix4::identity();
+    for (int i = 0; i < 3; ++i) r.m[i][0] = a[i], r.m[i][1] = b[i], r.m[i][2] = c[i];
+    return r;
+}
+
 inline YAML::Node vec_node(const Vector3& v) {
     YAML::Node n(YAML::NodeType::Sequence);
     n.SetStyle(YAML::EmitterStyle::Flow);
