@@ -147,13 +147,26 @@ void checkpoint(const uint8_t* data, size_t size) {
     }
 }
 
+// Mitsuba's serialized meshes: the first byte picks the mesh, the rest is the file.
+void serialized(const uint8_t* data, size_t size) {
+    SmallMemoryLimit limit;
+    if (size == 0) return;
+    try {
+        (void)read_serialized(scratch_file(".serialized", data + 1, size - 1),
+                              "fuzz.serialized", data[0] % 4, data[0] & 4);
+    } catch (const MeshError&) {
+    }
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
     static const std::vector<Target> t = {
-        {"scene", scene}, {"ply", ply},     {"obj", obj},
-        {"bpt", bpt},     {"image", image}, {"checkpoint", checkpoint},
-        {"gltf", gltf},   {"pbrt", pbrt},   {"mitsuba", mitsuba}};
+        {"scene", scene},     {"ply", ply},
+        {"obj", obj},         {"bpt", bpt},
+        {"image", image},     {"checkpoint", checkpoint},
+        {"gltf", gltf},       {"pbrt", pbrt},
+        {"mitsuba", mitsuba}, {"serialized", serialized}};
     return t;
 }
 

@@ -22,6 +22,14 @@ struct MeshError : std::runtime_error {
 // Polygons are fan-triangulated (v0, vi, vi+1). `display_name` is used in messages.
 MeshData read_ply(const std::string& path, const std::string& display_name);
 
+// Mitsuba's .serialized meshes (versions 3 and 4, as Mitsuba 0.5 to 3 write them): a
+// file of zlib-compressed meshes, each its positions, optional normals, uvs and colours
+// (float or double) and 32-bit triangle indices, found by a table of offsets at the
+// file's end; `index` picks one (Mitsuba's shape_index). Vertex normals are kept unless
+// `face_normals`.
+MeshData read_serialized(const std::string& path, const std::string& display_name,
+                         int index, bool face_normals);
+
 // What an MTL file says of one material (the parts snell reads).
 struct MtlMaterial {
     std::string name;

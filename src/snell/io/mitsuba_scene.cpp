@@ -772,6 +772,18 @@ class Translator {
             if (bool_prop(f, n, "flip_normals", false))
                 warn(here(f, n), type + ": 'flip_normals' is not read");
             closed = false;
+        } else if (type == "serialized") {
+            std::string file = string_prop(f, n, "filename", "");
+            if (file.empty()) fail(here(f, n), "serialized: expected a 'filename'");
+            obj["type"] = "mesh";
+            obj["file"] = file_name(file);
+            if (int index = static_cast<int>(float_prop(f, n, "shape_index", 0));
+                index != 0)
+                obj["shape_index"] = index;
+            if (bool_prop(f, n, "face_normals", false)) obj["smooth"] = false;
+            if (bool_prop(f, n, "flip_normals", false))
+                warn(here(f, n), "serialized: 'flip_normals' is not read");
+            closed = false;
         } else if (type == "sphere") {
             obj["type"] = "sphere";
             obj["radius"] = float_prop(f, n, "radius", 1);
@@ -937,7 +949,8 @@ class Translator {
             }
             if (!media_.count(id)) {
                 warn(here(f, c), "the medium '" + id + "' is not defined; ignored");
-            } else if (!closed && type != "obj" && type != "ply") {
+            } else if (!closed && type != "obj" && type != "ply" &&
+                       type != "serialized") {
                 warn(here(f, c), type + ": not closed, so it cannot hold a medium");
             } else {
                 obj["interior"] = id;

@@ -3,12 +3,15 @@
 // emitters, shapes and media, and located errors.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
+#include <zlib.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "snell/image/image_io.h"
+#include "snell/io/mesh_io.h"
 #include "snell/io/mitsuba_scene.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
@@ -258,6 +261,128 @@ TEST_F(Mitsuba, EnvmapsFaceWhereMitsubaFacesThem) {
     EXPECT_NEAR(c.r, 5, 1e-6);
     EXPECT_NEAR(c.b, 3, 1e-6);
     EXPECT_NEAR(env->radiance(-world).r, 0.1, 1e-6);
+}
+
+// A Mitsuba serialized file written here: meshes as Mitsuba's serializer lays them out
+// (the zlib stream after a 0x041C header), then the table of offsets and the count.
+struct SerializedMesh {
+    bool dbl = false, normals = false, uvs = false;
+    std::vector<std::array<double, 3>> p, n;
+    std::vector<std::array<double, 2>> uv;
+    std::vector<std::array<uint32_t, 3>> tri;
+};
+std::string serialized_file(const std::vector<SerializedMesh>& meshes, int version) {
+    std::string out;
+    std::vector<uint64_t> offsets;
+    auto put = [](std::string* s, const auto& v) {
+        s->append(reinterpret_cast<const char*>(&v), sizeof v);
+    };
+    for (const SerializedMesh& m : meshes) {
+        offsets.push_back(out.size());
+        put(&out, uint16_t(0x041C));
+        put(&out, uint16_t(version));
+        std::string raw;
+        uint32_t flags =
+            (m.normals ? 1 : 0) | (m.uvs ? 2 : 0) | (m.dbl ? 0x2000 : 0x1000);
+        put(&raw, flags);
+        if (version == 4) raw += std::string("mesh") + '\0';
+        put(&raw, uint64_t(m.p.size()));
+        put(&raw, uint64_t(m.tri.size()));
+        auto real = [&](double v) {
+            if (m.dbl)
+                put(&raw, v);
+            else
+                put(&raw, float(v));
+        };
+        for (const auto& v : m.p) real(v[0]), real(v[1]), real(v[2]);
+        if (m.normals)
+            for (const auto& v : m.n) real(v[0]), real(v[1]), real(v[2]);
+        if (m.uvs)
+            for (const auto& v : m.uv) real(v[0]), real(v[1]);
+        for (const auto& t : m.tri) put(&raw, t);
+        uLongf size = compressBound(raw.size());
+        std::string z(size, '\0');
+        compress(reinterpret_cast<Bytef*>(z.data()), &size,
+                 reinterpret_cast<const Bytef*>(raw.data()), raw.size());
+        out += z.substr(0, size);
+    }
+    for (uint64_t o : offsets) {
+        if (version == 4)
+            put(&out, o);
+        else
+            put(&out, uint32_t(o));
+    }
+    put(&out, uint32_t(meshes.size()));
+    return out;
+}
+
+// Mitsuba's serialized meshes: each of a file's meshes by its shape_index, in versions 3
+// and 4, in floats or doubles, with normals and uvs; through Mitsuba's <shape
+// type="serialized">; and damaged files as errors that name the file.
+TEST_F(Mitsuba, SerializedMeshesReadByTheirIndex) {
+    SerializedMesh tri;
+    tri.p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    tri.tri = {{0, 1, 2}};
+    SerializedMesh quad;
+    quad.dbl = quad.normals = quad.uvs = true;
+    quad.p = {{0, 0, 1}, {2, 0, 1}, {2, 2, 1}, {0, 2, 1}};
+    quad.n = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    quad.uv = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    quad.tri = {{0, 1, 2}, {0, 2, 3}};
+    for (int version : {3, 4}) {
+        SCOPED_TRACE(version);
+        std::string path = write("m.serialized", serialized_file({tri, quad}, version));
+        MeshData a = read_serialized(path, path, 0, false);
+        ASSERT_EQ(a.positions.size(), 3u);
+        EXPECT_EQ(a.positions[1], Point3(1, 0, 0));
+        EXPECT_TRUE(a.normals.empty());
+        MeshData b = read_serialized(path, path, 1, false);
+        ASSERT_EQ(b.indices.size(), 2u);
+        EXPECT_EQ(b.positions[2], Point3(2, 2, 1));
+        EXPECT_EQ(b.normals[3], Normal3(0, 0, 1));
+        EXPECT_EQ(b.uvs[2].x, 1);
+        EXPECT_EQ(b.indices[1][2], 3u);
+        EXPECT_TRUE(read_serialized(path, path, 1, true).normals.empty());
+        auto err = [&](int index) {
+            try {
+                read_serialized(path, path, index, false);
+            } catch (const MeshError& e) {
+                return std::string(e.what());
+            }
+            return std::string();
+        };
+        EXPECT_NE(err(2).find("shape_index 2 is out of range (the file has 2 meshes)"),
+                  std::string::npos);
+    }
+    YAML::Node y = yaml(std::string(R"(<scene version="3.0.0">
+  <default name="spp" value="4"/>)") +
+                        kSensor + R"(
+  <shape type="serialized"><string name="filename" value="m.serialized"/>
+    <integer name="shape_index" value="1"/><boolean name="face_normals" value="true"/></shape>
+</scene>)");
+    EXPECT_EQ(y["objects"][0]["shape_index"].as<int>(), 1);
+    EXPECT_FALSE(y["objects"][0]["smooth"].as<bool>());
+    auto scene = load_scene_file((dir_ / "s.xml").string());
+    EXPECT_EQ(scene->triangle_count(), 2u);
+    std::string good = serialized_file({quad}, 4);
+    auto bad = [&](const std::string& bytes) {
+        std::string p = write("bad.serialized", bytes);
+        try {
+            read_serialized(p, p, 0, false);
+        } catch (const MeshError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(bad("abcd").find("bad.serialized: error: not a Mitsuba serialized mesh"),
+              std::string::npos);
+    std::string v5 = good;
+    v5[2] = 5;
+    EXPECT_NE(bad(v5).find("version 5 is not read"), std::string::npos);
+    EXPECT_NE(bad(good.substr(0, 30)).find("error:"), std::string::npos);
+    std::string flipped = good;
+    for (size_t i = 10; i < 40; ++i) flipped[i] = char(flipped[i] ^ 0x33);
+    EXPECT_NE(bad(flipped).find("error:"), std::string::npos);
 }
 
 }  // namespace

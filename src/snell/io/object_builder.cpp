@@ -642,6 +642,10 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
             try {
                 if (ext == ".ply") {
                     mesh = read_ply(path.string(), path.string());
+                } else if (ext == ".serialized") {
+                    int index = static_cast<int>(q.integer("shape_index", 0, 0, 1 << 30));
+                    mesh = read_serialized(path.string(), path.string(), index,
+                                           smooth == "false");
                 } else if (ext == ".obj") {
                     std::vector<MtlMaterial> mtls;
                     mesh = read_obj(path.string(), path.string(), &mtls);
@@ -670,7 +674,8 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
                 } else {
                     fail_at(src, f,
                             "mesh.file: unsupported mesh format '" + ext +
-                                "' (expected .obj, .ply, .ply.gz, .gltf or .glb)");
+                                "' (expected .obj, .ply, .ply.gz, .serialized, .gltf or "
+                                ".glb)");
                 }
             } catch (const MeshError& e) {
                 fail_at(
