@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # snell against pbrt-v4 on pbrt-v4 files: renders each FILE with pbrt-v4 (PBRT: its
-# binary, built from its public source) and with snell (the file as it maps: RGB, or
-# spectral where it is; and its YAML made spectral), at SPP samples (default 128) on 2
+# binary, built from its public source) and with snell (spectral, as the file maps and
+# as pbrt-v4 renders; and in RGB, --spectral off), at SPP samples (default 128) on 2
 # threads, and prints each time and the
 # mean RGB differences against pbrt-v4's image (CROP: an optional "x0 y0 x1 y1").
 #   PBRT=/path/to/pbrt bench/pbrt.sh SPP FILE... [-- CROP]
@@ -24,23 +24,16 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 for f in "${files[@]}"; do
   name=$(basename "$f" .pbrt)
-  dir="$(cd "$(dirname "$f")" && pwd)"
   start=$(date +%s.%N)
   "$PBRT" --nthreads 2 --spp "$spp" --outfile "$work/$name-pbrt.exr" "$f" >/dev/null 2>&1
   t_pbrt=$(echo "$(date +%s.%N) - $start" | bc)
-  # snell: the file itself (RGB unless it is spectral), and its YAML with spectral on,
-  # written beside it so that its relative paths resolve.
-  yaml="$dir/.$name-spectral-$$.yaml"
-  trap 'rm -rf "$work" "$yaml"' EXIT
-  "$snell" convert "$f" "$yaml" 2>/dev/null
-  sed -i 's/^render:/render:\n  spectral: true/' "$yaml"
-  for mode in file spectral; do
-    src="$f"; [ $mode = spectral ] && src="$yaml"
+  # snell: the file as it maps (spectral, as pbrt-v4 renders), and in RGB.
+  for mode in spectral rgb; do
     start=$(date +%s.%N)
-    "$snell" render "$src" --samples "$spp" --threads 2 -o "$work/$name-$mode.exr" --quiet
+    "$snell" render "$f" --spectral $([ $mode = rgb ] && echo off || echo on) \
+      --samples "$spp" --threads 2 -o "$work/$name-$mode.exr" --quiet
     t=$(echo "$(date +%s.%N) - $start" | bc)
     echo "$name snell $mode: $t s (pbrt-v4 $t_pbrt s, wall times)"
     "$imgstat" "$work/$name-$mode.exr" "$work/$name-pbrt.exr" "${crop[@]}" | sed 's/^/  /'
   done
-  rm -f "$yaml"
 done

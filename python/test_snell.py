@@ -149,11 +149,21 @@ def test_a_gltf_file_loads_as_a_scene_with_its_cameras():
 
 def test_pbrt_and_mitsuba_files_load_as_their_yaml_twins():
     # scenes/cornell.pbrt and scenes/cornell.xml are scenes/cornell.yaml in pbrt-v4's
-    # and Mitsuba 3's formats: the same image.
-    images = [
-        snell.load(os.path.join(SOURCE, "scenes", name)).render(spp=2, width=16, height=16)
-        for name in ("cornell.yaml", "cornell.pbrt", "cornell.xml")
-    ]
-    assert images[0].mean() > 0
-    for other in images[1:]:
-        assert np.abs(other - images[0]).max() < 1e-5
+    # and Mitsuba 3's formats: the same image (the pbrt file spectral, as pbrt-v4
+    # renders, like the YAML made spectral).
+    scenes = os.path.join(SOURCE, "scenes")
+    with open(os.path.join(scenes, "cornell.yaml")) as f:
+        text = f.read()
+    assert "render: {" in text
+    spectral = text.replace("render: {", "render: {spectral: true, ", 1)
+
+    def render(scene):
+        return scene.render(spp=2, width=16, height=16)
+
+    rgb = render(snell.load(os.path.join(scenes, "cornell.yaml")))
+    assert rgb.mean() > 0
+    xml = render(snell.load(os.path.join(scenes, "cornell.xml")))
+    assert np.abs(xml - rgb).max() < 1e-5
+    pbrt = render(snell.load(os.path.join(scenes, "cornell.pbrt")))
+    twin = render(snell.load_string(spectral, name="cornell.yaml", dir=scenes))
+    assert np.abs(pbrt - twin).max() < 1e-5

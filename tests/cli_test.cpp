@@ -238,6 +238,35 @@ lights: [{type: environment, color: 0.5}]
 objects: [{type: sphere, material: {type: diffuse, reflectance: [0.2, 0.4, 0.6]}}]
 )";
 
+// --spectral on|off overrides render.spectral: the two transports give different images
+// of a coloured scene (a product of spectra is not the product of their RGB), on is the
+// scene's spectral: true, and an RGB-only integrator refuses on.
+TEST(Cli, SpectralOnOrOffOverridesTheScene) {
+    std::string scene = write_file("spec.yaml", kPathScene);
+    std::string dir = test::temp_dir(), log;
+    for (const char* mode : {"on", "off"})
+        ASSERT_EQ(test::run(snell_cmd("render " + scene + " -o " + dir + "/spec-" + mode +
+                                      ".exr --quiet --spectral " + mode),
+                            &log),
+                  0)
+            << log;
+    std::string text = kPathScene;
+    text.replace(text.find("samples: 4"), 10, "samples: 4, spectral: true");
+    std::string asked = write_file("spec2.yaml", text);
+    ASSERT_EQ(
+        test::run(snell_cmd("render " + asked + " -o " + dir + "/spec-yaml.exr --quiet"),
+                  &log),
+        0);
+    Image on = read_image(dir + "/spec-on.exr"), off = read_image(dir + "/spec-off.exr");
+    EXPECT_GT(test::max_difference(on, off), 1e-4);
+    EXPECT_EQ(test::max_difference(on, read_image(dir + "/spec-yaml.exr")), 0.0);
+    EXPECT_EQ(test::run(snell_cmd("render " + scene + " -o " + dir +
+                                  "/w.exr --integrator whitted --spectral on"),
+                        &log),
+              2);
+    EXPECT_NE(log.find("renders in RGB"), std::string::npos) << log;
+}
+
 TEST(Cli, ArbitraryOutputVariablesGoIntoTheExrOrBesideThePfm) {
     std::string scene = write_file("aov.yaml", kPathScene);
     std::string exr = test::temp_dir() + "/aov.exr", log;

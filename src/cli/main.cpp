@@ -63,7 +63,7 @@ constexpr int kExitInterrupted = 3;
 
 struct RenderArgs {
     std::vector<std::string> scenes;
-    std::string out, accel, integrator, sampler, aov, memory_limit, seed;
+    std::string out, accel, integrator, sampler, aov, memory_limit, seed, spectral;
     std::string checkpoint, resume, frames, camera;
     std::optional<double> frame_time;
     double checkpoint_every = 60;
@@ -284,6 +284,10 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     if (!a.accel.empty()) o.accelerator = a.accel;
     if (!a.integrator.empty()) o.integrator = a.integrator;
     if (!a.sampler.empty()) o.sampler = a.sampler;
+    if (!a.spectral.empty()) {  // as render.spectral in the scene
+        o.spectral = a.spectral == "on";
+        scene->spectral_asked = true;
+    }
     if (a.exposure) o.exposure = *a.exposure;
     if (!a.tonemap.empty()) o.tonemap = a.tonemap;
     if (int64_t(o.width) * o.height > snell::kMaxPixels)
@@ -680,6 +684,10 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember(integrator_names));
     render->add_option("--sampler", r.sampler, "sampler")
         ->check(CLI::IsMember(names_of(snell::sampler_names())));
+    render
+        ->add_option("--spectral", r.spectral,
+                     "on: spectral transport (render.spectral: true), off: RGB")
+        ->check(CLI::IsMember({"on", "off"}));
     render->add_option("--aov", r.aov,
                        "extra outputs, comma-separated: albedo, normal, depth, variance "
                        "(EXR layers, or PFM files beside the image)");

@@ -1414,6 +1414,7 @@ class Translator {
         bool media = !media_.empty();
         if (ours == "path" && media) ours = "volpath";
         r["integrator"] = ours;
+        r["spectral"] = true;  // pbrt-v4 renders spectra, always
         r["max_depth"] = static_cast<int>(integrator_params_.number("maxdepth", 5));
         for (const char* k :
              {"regularize", "lightsampler", "visualizestrategies", "visualizeweights",

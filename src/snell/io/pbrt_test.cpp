@@ -248,6 +248,7 @@ AttributeEnd
         std::string t = s;
         t.replace(t.find("SCALE"), 5, scale);
         auto scene = load_scene_file(write("tri.pbrt", t));
+        scene->options.spectral = false;  // exact white at one sample
         Image img = test::render_scene(*scene);
         EXPECT_NEAR(img.at(4, 4).g, 1.0, 1e-9) << scale;
     }
@@ -262,6 +263,8 @@ TEST(PbrtFiles, TheCornellBoxRendersAsItsYamlTwin) {
     int k = 0;
     for (const char* f : {"/scenes/cornell.yaml", "/scenes/cornell.pbrt"}) {
         auto scene = load_scene_file(test::source_dir() + f);
+        EXPECT_EQ(scene->options.spectral, std::string(f).ends_with(".pbrt"));
+        scene->options.spectral = true;  // the pbrt file's, as pbrt-v4's
         scene->options.width = scene->options.height = 32;
         scene->options.samples = 4;
         img[k++] = test::render_scene(*scene);
