@@ -447,7 +447,19 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
                                        const std::string& what, bool allow, bool srgb) {
     if (!node.IsMap() || !allow) return constant_texture(read_color(src, node, what));
     Params p(src, node, what + " texture");
-    std::string type = p.choice("type", "", {"checker", "stripes", "image"});
+    std::string type =
+        p.choice("type", "", {"checker", "stripes", "image", "mix", "product"});
+    auto uv_pair = [&](const char* key, std::array<double, 2>* v) {
+        if (YAML::Node n = p.get(key); n.IsDefined()) {
+            if (!n.IsSequence() || n.size() != 2)
+                p.fail(key, "expected two numbers [u, v], found " + describe(n));
+            for (int i = 0; i < 2; ++i) (*v)[i] = read_number(src, n[i], key);
+        }
+    };
+    auto sub_texture = [&](const char* key, const Color& def) {
+        return p.has(key) ? read_texture(src, p.get(key), what + "." + key, true, srgb)
+                          : constant_texture(def);
+    };
     TexturePtr t;
     if (type == "image") {
         YAML::Node f = p.require("file");
@@ -469,13 +481,8 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
         }
         auto image = load_image(src, f, p.string("file"), enc == "srgb", gamma);
         std::array<double, 2> scale = {1, 1}, offset = {0, 0};
-        for (auto [key, v] :
-             {std::pair{"uv_scale", &scale}, std::pair{"uv_offset", &offset}})
-            if (YAML::Node n = p.get(key); n.IsDefined()) {
-                if (!n.IsSequence() || n.size() != 2)
-                    p.fail(key, "expected two numbers [u, v], found " + describe(n));
-                for (int i = 0; i < 2; ++i) (*v)[i] = read_number(src, n[i], key);
-            }
+        uv_pair("uv_scale", &scale);
+        uv_pair("uv_offset", &offset);
         if (scale == std::array<double, 2>{1, 1} &&
             offset == std::array<double, 2>{0, 0}) {
             t = std::make_shared<ImageTexture>(image);
@@ -493,16 +500,26 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
         if (k != 1 || invert)  // pbrt-v4's order: scaled, inverted, clamped at 0
             t = std::make_shared<AffineTexture>(t, Color(invert ? -k : k),
                                                 Color(invert ? 1 : 0), true);
+    } else if (type == "mix") {
+        auto a = sub_texture("a", Color(0)), b = sub_texture("b", Color(1));
+        t = std::make_shared<MixTexture>(a, b, sub_texture("amount", Color(0.5)));
+    } else if (type == "product") {
+        t = std::make_shared<ProductTexture>(sub_texture("a", Color(1)),
+                                             sub_texture("b", Color(1)));
     } else {
-        auto a = p.has("a") ? read_texture(src, p.get("a"), what + ".a", true, srgb)
-                            : constant_texture(Color(1));
-        auto b = p.has("b") ? read_texture(src, p.get("b"), what + ".b", true, srgb)
-                            : constant_texture(Color(0));
-        double scale = p.positive("scale", 1);
-        if (type == "checker")
-            t = std::make_shared<CheckerTexture>(a, b, scale);
-        else
-            t = std::make_shared<StripesTexture>(a, b, scale);
+        auto a = sub_texture("a", Color(1)), b = sub_texture("b", Color(0));
+        std::string space =
+            type == "checker" ? p.choice("space", "object", {"object", "uv"}) : "object";
+        if (space == "uv") {
+            std::array<double, 2> scale = {1, 1}, offset = {0, 0};
+            uv_pair("uv_scale", &scale);
+            uv_pair("uv_offset", &offset);
+            t = std::make_shared<CheckerTexture>(a, b, scale, offset);
+        } else if (type == "checker") {
+            t = std::make_shared<CheckerTexture>(a, b, p.positive("scale", 1));
+        } else {
+            t = std::make_shared<StripesTexture>(a, b, p.positive("scale", 1));
+        }
     }
     p.finish();
     return t;

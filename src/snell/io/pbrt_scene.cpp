@@ -1162,15 +1162,32 @@ class Translator {
                 warn(loc, "imagemap: the mapping '" + mapping + "' is read as uv");
             for (const char* k : {"filter", "maxanisotropy", "v1", "v2"}) ps.get(k);
         } else if (cls == "checkerboard") {
-            warn(loc,
-                 "checkerboard: pbrt's checks are in (u, v); snell's checker is 3D in "
-                 "the object's frame");
             t["type"] = "checker";
             t["a"] = color_value(ps, "tex1", YAML::Node(1.0), Spd::kReflectance);
             t["b"] = color_value(ps, "tex2", YAML::Node(0.0), Spd::kReflectance);
-            double us = ps.number("uscale", 1);
-            ps.get("vscale"), ps.get("dimension");
-            t["scale"] = us != 0 ? 1 / std::abs(us) : 1;
+            double su = ps.number("uscale", 1), sv = ps.number("vscale", 1);
+            double du = ps.number("udelta", 0), dv = ps.number("vdelta", 0);
+            if (ps.number("dimension", 2) == 3) {
+                warn(loc,
+                     "checkerboard: a 3D checkerboard is read in the object's frame, "
+                     "with the u scale");
+                t["scale"] = su != 0 ? 1 / std::abs(su) : 1;
+            } else {
+                // pbrt-v4's 2D checks in (u, v) (unfiltered: snell has no ray
+                // differentials, so the pixel filter alone smooths their edges).
+                t["space"] = "uv";
+                if (su != 1 || sv != 1) t["uv_scale"] = vec2_node(su, sv);
+                if (du != 0 || dv != 0) t["uv_offset"] = vec2_node(du, dv);
+                std::string mapping = ps.string("mapping", "uv");
+                if (mapping != "uv")
+                    warn(loc,
+                         "checkerboard: the mapping '" + mapping + "' is read as uv");
+            }
+        } else if (cls == "mix") {
+            t["type"] = "mix";
+            t["a"] = color_value(ps, "tex1", YAML::Node(0.0), Spd::kReflectance);
+            t["b"] = color_value(ps, "tex2", YAML::Node(1.0), Spd::kReflectance);
+            t["amount"] = float_value(ps, "amount", 0.5);
         } else if (cls == "constant") {
             Param* v = ps.get("value");
             if (v) v->used = false;
@@ -1179,12 +1196,18 @@ class Translator {
             YAML::Node a = color_value(ps, "tex", YAML::Node(1.0), Spd::kReflectance);
             Param* s = ps.get("scale");
             double k = s && s->num.size() == 1 ? s->num[0] : 1;
-            if (a.IsScalar()) return YAML::Node(a.as<double>() * k);
-            if (a.IsSequence())
-                return color_node(
-                    Color(a[0].as<double>(), a[1].as<double>(), a[2].as<double>()) * k);
-            if (k != 1) warn(loc, "scale: a scaled texture is read unscaled");
-            return a;
+            if (!s || s->type != "texture") {
+                if (a.IsScalar()) return YAML::Node(a.as<double>() * k);
+                if (a.IsSequence())
+                    return color_node(
+                        Color(a[0].as<double>(), a[1].as<double>(), a[2].as<double>()) *
+                        k);
+            }
+            // A texture times a number or a texture.
+            if (s) s->used = false;
+            t["type"] = "product";
+            t["a"] = a;
+            t["b"] = float_value(ps, "scale", 1);
         } else {
             warn(loc, "the texture '" + cls + "' is not read; constant 0.5 instead");
             for (Param& p : ps.list) p.used = true;

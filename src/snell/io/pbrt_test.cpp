@@ -127,7 +127,11 @@ Texture "check" "spectrum" "checkerboard" "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
 Texture "wood" "spectrum" "imagemap" "string filename" "wood.png" "float uscale" 4
     "float vdelta" 0.5 "float scale" 0.8 "bool invert" true "string encoding" "linear"
 Texture "photo" "spectrum" "imagemap" "string filename" "photo.jpg" "string encoding" "linear"
+Texture "half" "spectrum" "scale" "texture tex" "wood" "float scale" 0.5
+Texture "blend" "spectrum" "mix" "texture tex1" "wood" "rgb tex2" [0 0 1] "float amount" 0.3
 MakeNamedMaterial "floor" "string type" "diffuse" "texture reflectance" "wood"
+MakeNamedMaterial "dim" "string type" "diffuse" "texture reflectance" "half"
+MakeNamedMaterial "blended" "string type" "diffuse" "texture reflectance" "blend"
 MakeNamedMaterial "print" "string type" "diffuse" "texture reflectance" "photo"
 Material "diffuse" "texture reflectance" "check"
 Shape "sphere"
@@ -141,6 +145,10 @@ Shape "sphere"
     EXPECT_EQ(wood["uv_offset"][1].as<double>(), 0.5);
     EXPECT_EQ(wood["scale"].as<double>(), 0.8);
     EXPECT_TRUE(wood["invert"].as<bool>());
+    EXPECT_EQ(m["dim"]["reflectance"]["type"].as<std::string>(), "product");
+    EXPECT_EQ(m["dim"]["reflectance"]["b"].as<double>(), 0.5);
+    EXPECT_EQ(m["blended"]["reflectance"]["type"].as<std::string>(), "mix");
+    EXPECT_EQ(m["blended"]["reflectance"]["amount"].as<double>(), 0.3);
     // pbrt-v4 decodes a JPEG as sRGB whatever its "encoding" says.
     EXPECT_EQ(m["print"]["reflectance"]["encoding"].as<std::string>(), "srgb");
     EXPECT_EQ(m["gold"]["type"].as<std::string>(), "conductor");
@@ -166,6 +174,8 @@ Shape "sphere"
     EXPECT_TRUE(m["pane"]["thin"].as<bool>());
     YAML::Node obj = y["objects"][0];
     EXPECT_EQ(obj["material"]["reflectance"]["type"].as<std::string>(), "checker");
+    EXPECT_EQ(obj["material"]["reflectance"]["space"].as<std::string>(), "uv");
+    EXPECT_EQ(obj["material"]["reflectance"]["uv_scale"][1].as<double>(), 4);
     // And it builds: every material is one snell reads (with images to read).
     Image texel(1, 1);
     write_image(texel, (dir_ / "wood.png").string());
@@ -178,7 +188,7 @@ Shape "sphere"
         std::ofstream((dir_ / "s.pbrt").string()) << text;
     }
     auto scene = load_scene_file((dir_ / "s.pbrt").string());
-    EXPECT_GE(scene->materials.size(), 9u);
+    EXPECT_GE(scene->materials.size(), 11u);
 }
 
 TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {

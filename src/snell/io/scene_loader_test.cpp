@@ -534,6 +534,19 @@ TEST(SceneLoader, ImageTexturesScaleInvertAndMapTheirUv) {
                                bw + ", uv_scale: 2}}}]\n")
                   .find("expected two numbers [u, v]"),
               std::string::npos);
+    // Checks in uv (pbrt-v4's 2D checkerboard), mixes and products of textures.
+    const std::string uv =
+        "{type: checker, space: uv, a: [1, 0, 0], b: [0, 0, 1], uv_scale: [2, 2], "
+        "uv_offset: [0, 0.5]";
+    EXPECT_EQ(colour(uv + "}", 0.25, 0.5), Color(0, 0, 1));  // floor(0.5) + floor(1.5)
+    EXPECT_EQ(colour(uv + "}", 0.75, 0.5), Color(1, 0, 0));
+    EXPECT_EQ(colour(uv + "}", 0.75, 0.1), Color(0, 0, 1));
+    EXPECT_EQ(colour("{type: mix, a: [1, 0, 0], b: [0, 0, 1], amount: 0.25}", 0.5, 0.5),
+              Color(0.75, 0, 0.25));
+    EXPECT_EQ(colour("{type: mix, a: 0, b: 1, amount: " + uv + "}}", 0.25, 0.5),
+              Color(1.0 / 3));  // the checker's blue, read as the mean of its channels
+    EXPECT_EQ(colour("{type: product, a: [1, 0.5, 0.25], b: " + bw + "}}", 0.25, 0.5),
+              Color(0, 0, 0.25));
 }
 
 // The MTL illumination models as the chapter's terms: a highlight (illum 2), a mirror

@@ -6,6 +6,14 @@
 namespace snell {
 
 Color CheckerTexture::evaluate(const IsectPoint& isect) const {
+    if (uv_) {
+        double s = uv_scale_[0] * isect.uv.x + uv_offset_[0],
+               t = uv_scale_[1] * isect.uv.y + uv_offset_[1];
+        if (!std::isfinite(s) || !std::isfinite(t)) return average();
+        long long k = static_cast<long long>(std::floor(std::clamp(s, -1e15, 1e15))) +
+                      static_cast<long long>(std::floor(std::clamp(t, -1e15, 1e15)));
+        return (k & 1) == 0 ? a_->evaluate(isect) : b_->evaluate(isect);
+    }
     const Point3& p = isect.object_point;
     auto f = [this](double x) { return static_cast<long long>(std::floor(x / scale_)); };
     long long s = f(p.x) + f(p.y) + f(p.z);

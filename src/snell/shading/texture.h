@@ -48,12 +48,42 @@ class CheckerTexture final : public Texture {
   public:
     CheckerTexture(TexturePtr a, TexturePtr b, double scale)
         : a_(std::move(a)), b_(std::move(b)), scale_(scale) {}
+    // Checks in the surface's uv instead (pbrt-v4's 2D checkerboard): `a` where
+    // floor(su u + du) + floor(sv v + dv) is even.
+    CheckerTexture(TexturePtr a, TexturePtr b, std::array<double, 2> uv_scale,
+                   std::array<double, 2> uv_offset)
+        : a_(std::move(a)),
+          b_(std::move(b)),
+          scale_(1),
+          uv_(true),
+          uv_scale_(uv_scale),
+          uv_offset_(uv_offset) {}
     Color evaluate(const IsectPoint& isect) const override;
     Color average() const override { return (a_->average() + b_->average()) * 0.5; }
 
   private:
     TexturePtr a_, b_;
     double scale_;
+    bool uv_ = false;
+    std::array<double, 2> uv_scale_{1, 1}, uv_offset_{0, 0};
+};
+
+// (1 - amount) a + amount b, amount read as the mean of its channels (pbrt-v4's mix).
+class MixTexture final : public Texture {
+  public:
+    MixTexture(TexturePtr a, TexturePtr b, TexturePtr amount)
+        : a_(std::move(a)), b_(std::move(b)), amount_(std::move(amount)) {}
+    Color evaluate(const IsectPoint& isect) const override {
+        double t = amount_->evaluate(isect).average();
+        return a_->evaluate(isect) * (1 - t) + b_->evaluate(isect) * t;
+    }
+    Color average() const override {
+        double t = amount_->average().average();
+        return a_->average() * (1 - t) + b_->average() * t;
+    }
+
+  private:
+    TexturePtr a_, b_, amount_;
 };
 
 // `a` where floor(x/s) is even.
