@@ -44,5 +44,38 @@ TEST(FuzzInputs, TargetsAreFoundByName) {
     EXPECT_EQ(fuzz::find_target("nothing"), nullptr);
 }
 
+// Every target is built (fuzz/CMakeLists.txt's list) and run by CI's fuzz step
+// (fuzz/run.sh's default list): a target missing from either would go unfuzzed, or
+// fail CI's build.
+TEST(FuzzInputs, EveryTargetIsBuiltAndRun) {
+    auto text = [](const char* file) {
+        std::ifstream f(fs::path(test::source_dir()) / "fuzz" / file);
+        return std::string(std::istreambuf_iterator<char>(f),
+                           std::istreambuf_iterator<char>());
+    };
+    std::string cmake = text("CMakeLists.txt"), run = text("run.sh");
+    auto line_with = [](const std::string& s, const std::string& start) {
+        size_t at = s.find(start);
+        return at == std::string::npos ? std::string()
+                                       : s.substr(at, s.find('\n', at) - at);
+    };
+    // The lists as words: parentheses become spaces.
+    auto words = [](std::string s) {
+        for (char& c : s)
+            if (c == '(' || c == ')') c = ' ';
+        return s + " ";
+    };
+    std::string built = words(line_with(cmake, "foreach(target ")),
+                ran = words(line_with(run, "|| targets=("));
+    ASSERT_GT(built.size(), 1u);
+    ASSERT_GT(ran.size(), 1u);
+    for (const auto& target : fuzz::targets()) {
+        std::string name = std::string(" ") + target.name + " ";
+        EXPECT_NE(built.find(name), std::string::npos)
+            << target.name << " not in " << built;
+        EXPECT_NE(ran.find(name), std::string::npos) << target.name << " not in " << ran;
+    }
+}
+
 }  // namespace
 }  // namespace snell

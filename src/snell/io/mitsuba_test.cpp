@@ -380,6 +380,21 @@ TEST_F(Mitsuba, SerializedMeshesReadByTheirIndex) {
     v5[2] = 5;
     EXPECT_NE(bad(v5).find("version 5 is not read"), std::string::npos);
     EXPECT_NE(bad(good.substr(0, 30)).find("error:"), std::string::npos);
+    // A table entry pointing anywhere (here 2^64 - 1) is refused, not followed.
+    std::string wild = serialized_file({tri, quad}, 4);
+    const uint64_t far = ~uint64_t(0);
+    wild.replace(wild.size() - 4 - 8, 8, reinterpret_cast<const char*>(&far), 8);
+    {
+        std::string p = write("wild.serialized", wild);
+        try {
+            read_serialized(p, p, 1, false);
+            ADD_FAILURE() << "followed an offset past the file";
+        } catch (const MeshError& e) {
+            EXPECT_NE(std::string(e.what()).find("has no 0x041C header at its offset"),
+                      std::string::npos)
+                << e.what();
+        }
+    }
     std::string flipped = good;
     for (size_t i = 10; i < 40; ++i) flipped[i] = char(flipped[i] ^ 0x33);
     EXPECT_NE(bad(flipped).find("error:"), std::string::npos);

@@ -85,7 +85,9 @@ MeshData read_serialized(const std::string& path, const std::string& name, int i
         size_t slot = file.size() - 4 - width * (count - index);
         offset = version == 4 ? size_t(load_le<uint64_t>(file.data() + slot))
                               : size_t(load_le<uint32_t>(file.data() + slot));
-        if (offset + 4 > file.size() || load_le<uint16_t>(file.data() + offset) != kMagic)
+        // (Compared without adding to the offset, which may be any 64-bit number.)
+        if (offset > file.size() || file.size() - offset < 4 ||
+            load_le<uint16_t>(file.data() + offset) != kMagic)
             fail("mesh " + std::to_string(index) + " has no 0x041C header at its offset");
     }
     std::string mesh;

@@ -465,10 +465,10 @@ TransportMode adjoint(TransportMode m) {
                                          : TransportMode::kRadiance;
 }
 
-// Transmittance across the layer along w (unit extinction).
+// Transmittance across the layer along w (unit extinction): none along the layer.
 double layer_tr(double thickness, const Vector3& w) {
-    if (thickness <= 0 || w.z == 0) return 1;
-    return std::exp(-std::abs(thickness / w.z));
+    if (thickness <= 0) return 1;
+    return w.z == 0 ? 0 : std::exp(-std::abs(thickness / w.z));
 }
 
 uint64_t bits(double x) { return std::bit_cast<uint64_t>(x); }
