@@ -192,10 +192,27 @@ TEST(Spectral, PrismDeviationFollowsSnellWithTheSellmeierIndex) {
 TEST(Spectral, NamedGlassesHaveTheirCataloguedIndex) {
     // n_d of the catalogues (Schott; Malitson; water at 20 C; diamond).
     const std::pair<const char*, double> want[] = {
-        {"BK7", 1.5168},          {"BaK1", 1.5725},  {"SF11", 1.78472},
-        {"fused silica", 1.4585}, {"water", 1.3330}, {"diamond", 2.4173}};
+        {"BK7", 1.5168},          {"BaK1", 1.5725},   {"SF11", 1.78472},
+        {"fused silica", 1.4585}, {"water", 1.3330},  {"diamond", 2.4173},
+        {"BAF10", 1.67003},       {"FK51A", 1.48656}, {"LASF9", 1.85025},
+        {"SF5", 1.67271},         {"SF10", 1.72828}};
     for (auto [name, nd] : want) EXPECT_NEAR(named_glass(name)->n_d(), nd, 2e-4) << name;
     EXPECT_GT(named_glass("SF11")->n(450), named_glass("SF11")->n(650));
+    EXPECT_GT(named_glass("LASF9")->n(450), named_glass("LASF9")->n(650));
+    // A table: exact at its points, linear between them, held beyond its ends.
+    Dispersion t;
+    t.law = Dispersion::Law::kTable;
+    t.table = {400, 1.6, 500, 1.55, 700, 1.5};
+    EXPECT_DOUBLE_EQ(t.n(500), 1.55);
+    EXPECT_DOUBLE_EQ(t.n(450), 1.575);
+    EXPECT_DOUBLE_EQ(t.n(600), 1.525);
+    EXPECT_DOUBLE_EQ(t.n(380), 1.6);
+    EXPECT_DOUBLE_EQ(t.n(800), 1.5);
+    auto scene = test::scene_from(R"(version: 1
+camera: {position: [0, 0, 4], look_at: [0, 0, 0]}
+objects: [{type: sphere, material: {type: dielectric, ior: {table: [400, 1.6, 500, 1.55, 700, 1.5]}}}]
+)");
+    EXPECT_TRUE(scene->spectral_used);  // a dispersive glass makes the render spectral
 }
 
 TEST(Spectral, BadInputIsALocatedError) {
@@ -211,6 +228,10 @@ objects:
     EXPECT_NE(err("{cauchy: [1.5]}").find("expected a list of 2 numbers"),
               std::string::npos);
     EXPECT_NE(err("{abbe: [1.5, 60]}").find("unknown dispersion law"), std::string::npos);
+    EXPECT_NE(err("{table: [400, 1.5, 300, 1.6]}").find("the wavelengths must increase"),
+              std::string::npos);
+    EXPECT_NE(err("{table: [400, 1.5, 500]}").find("expected pairs"), std::string::npos);
+    EXPECT_NE(err("{table: [400, 0.9, 700, 1.5]}").find("index of"), std::string::npos);
     EXPECT_NE(err("flint").find("a named glass"), std::string::npos);
     EXPECT_NE(err("{cauchy: [0.8, 0.001]}").find("test.yaml:4:"), std::string::npos);
     std::string e = test::load_error(R"(version: 1

@@ -376,10 +376,28 @@ double ObjectBuilder::dielectric_ior(Params& p, double def,
         d.law = Dispersion::Law::kSellmeier, count = 6;
     } else if (law == "cauchy") {
         d.law = Dispersion::Law::kCauchy, count = 2;
+    } else if (law == "table") {
+        // [nm, n, nm, n, ...], nm increasing.
+        if (!c.IsSequence() || c.size() < 4 || c.size() % 2 != 0)
+            fail_at(
+                src, c,
+                "ior.table: expected pairs [nm, n, nm, n, ...] (at least two), found " +
+                    describe(c));
+        d.law = Dispersion::Law::kTable;
+        for (size_t i = 0; i < c.size(); ++i) {
+            double v = read_number(src, c[i], "ior.table");
+            if (i % 2 == 0 && i > 0 && !(v > d.table[i - 2]))
+                fail_at(src, c[i], "ior.table: the wavelengths must increase");
+            d.table.push_back(v);
+        }
+        if (std::string why = dispersion_problem(d); !why.empty())
+            fail_at(src, c, "ior.table: " + why);
+        *dispersion = d;
+        return d.n_d();
     } else {
-        fail_at(
-            src, n.begin()->first,
-            "ior: unknown dispersion law '" + law + "' (expected sellmeier or cauchy)");
+        fail_at(src, n.begin()->first,
+                "ior: unknown dispersion law '" + law +
+                    "' (expected sellmeier, cauchy or table)");
     }
     if (!c.IsSequence() || c.size() != count)
         fail_at(src, c,

@@ -1057,10 +1057,10 @@ class Translator {
                 // pbrt-v4's named glasses that snell has.
                 std::string n = eta->str[0];
                 static const std::map<std::string, std::string> kGlass = {
-                    {"glass-BK7", "BK7"},
-                    {"glass-BAF10", ""},
-                    {"glass-SF11", "SF11"},
-                    {"glass-F11", "SF11"}};
+                    {"glass-BK7", "BK7"},     {"glass-BAF10", "BAF10"},
+                    {"glass-FK51A", "FK51A"}, {"glass-LASF9", "LASF9"},
+                    {"glass-F5", "SF5"},      {"glass-F10", "SF10"},
+                    {"glass-SF11", "SF11"},   {"glass-F11", "SF11"}};
                 auto it = kGlass.find(n);
                 if (it != kGlass.end() && !it->second.empty()) {
                     m["ior"] = it->second;
@@ -1068,13 +1068,13 @@ class Translator {
                     warn(eta->loc, "the glass '" + n + "' is not known here; ior 1.5");
                     m["ior"] = 1.5;
                 }
-            } else if (eta && eta->type == "spectrum") {
-                warn(eta->loc, "a tabulated index is read at 587.56 nm only");
-                double best = 1.5, dist = 1e9;
-                for (size_t i = 0; i + 1 < eta->num.size(); i += 2)
-                    if (std::abs(eta->num[i] - 587.56) < dist)
-                        dist = std::abs(eta->num[i] - 587.56), best = eta->num[i + 1];
-                m["ior"] = best;
+            } else if (eta && eta->type == "spectrum" && eta->num.size() >= 4 &&
+                       eta->num.size() % 2 == 0) {
+                // A tabulated index: snell's table law, interpolated as pbrt-v4 does.
+                YAML::Node pairs(YAML::NodeType::Sequence);
+                pairs.SetStyle(YAML::EmitterStyle::Flow);
+                for (double v : eta->num) pairs.push_back(v);
+                m["ior"]["table"] = pairs;
             } else {
                 double e = eta && eta->num.size() == 1 ? eta->num[0] : 1.5;
                 if (!(e >= 1)) {

@@ -114,6 +114,8 @@ WorldBegin
 MakeNamedMaterial "gold" "string type" "conductor"
     "spectrum eta" "metal-Au-eta" "spectrum k" "metal-Au-k" "float roughness" 0.04
 MakeNamedMaterial "glass" "string type" "dielectric" "spectrum eta" "glass-BK7"
+MakeNamedMaterial "flint" "string type" "dielectric" "spectrum eta" "glass-LASF9"
+MakeNamedMaterial "tab" "string type" "dielectric" "spectrum eta" [400 1.6 500 1.55 700 1.5]
 MakeNamedMaterial "coat" "string type" "coateddiffuse" "rgb reflectance" [0.2 0.3 0.4]
     "float roughness" 0 "float eta" 1.4
 MakeNamedMaterial "half" "string type" "mix" "string materials" ["gold" "coat"]
@@ -155,6 +157,9 @@ Shape "sphere"
     EXPECT_EQ(m["gold"]["metal"].as<std::string>(), "Au");
     EXPECT_NEAR(m["gold"]["roughness"].as<double>(), 0.2, 1e-12);  // remapped: sqrt
     EXPECT_EQ(m["glass"]["ior"].as<std::string>(), "BK7");
+    EXPECT_EQ(m["flint"]["ior"].as<std::string>(), "LASF9");
+    EXPECT_EQ(m["tab"]["ior"]["table"].size(), 6u);
+    EXPECT_EQ(m["tab"]["ior"]["table"][3].as<double>(), 1.55);
     EXPECT_EQ(m["coat"]["type"].as<std::string>(), "coated_diffuse");
     EXPECT_NEAR(m["coat"]["ior"].as<double>(), 1.4, 1e-12);
     EXPECT_TRUE(m["coat"]["pbrt_weights"].as<bool>());
@@ -188,7 +193,7 @@ Shape "sphere"
         std::ofstream((dir_ / "s.pbrt").string()) << text;
     }
     auto scene = load_scene_file((dir_ / "s.pbrt").string());
-    EXPECT_GE(scene->materials.size(), 11u);
+    EXPECT_GE(scene->materials.size(), 13u);
 }
 
 TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {

@@ -12,15 +12,19 @@
 namespace snell {
 
 struct Dispersion {
-    enum class Law { kSellmeier, kCauchy } law = Law::kSellmeier;
+    enum class Law { kSellmeier, kCauchy, kTable } law = Law::kSellmeier;
     double c[6] = {};  // Sellmeier: B1 B2 B3 C1 C2 C3 (C in um^2); Cauchy: A, B (um^2)
+    // kTable: (nm, n) pairs, nm increasing, interpolated linearly and held beyond the
+    // ends (as pbrt-v4's tabulated indices).
+    std::vector<double> table;
     double n(double nm) const;
     static constexpr double kLineD = 587.56;  // nm
     double n_d() const { return n(kLineD); }
 };
 
 // BK7, BaK1, SF11 (Schott's catalogue), fused silica (Malitson 1965), water (a Cauchy
-// fit at 20 C), diamond (Peter 1923): null for another name.
+// fit at 20 C), diamond (Peter 1923), and Schott's BAF10, FK51A, LASF9, SF5 and SF10 as
+// pbrt-v4 tabulates them (its glass-* spectra): null for another name.
 std::optional<Dispersion> named_glass(const std::string& name);
 std::vector<std::string> glass_names();
 
