@@ -608,12 +608,7 @@ class Loader {
             Transform xf = Transform::rotate(rot, Vector3(0, 1, 0));
             if (YAML::Node t = q.get("transform"); t.IsDefined()) {
                 Transform m = objects_.read_transform(src, t);
-                Vector3 a = m(Vector3(1, 0, 0)), b = m(Vector3(0, 1, 0)),
-                        c = m(Vector3(0, 0, 1));
-                double s = length(a), tol = 1e-6 * s * s;
-                if (!(std::abs(dot(a, b)) <= tol && std::abs(dot(b, c)) <= tol &&
-                      std::abs(dot(a, c)) <= tol && std::abs(length(b) - s) <= 1e-6 * s &&
-                      std::abs(length(c) - s) <= 1e-6 * s))
+                if (!keeps_angles(m.matrix()))
                     fail_at(src, t,
                             "environment.transform: expected a rotation (with a "
                             "reflection or a uniform scale at most): it must keep "

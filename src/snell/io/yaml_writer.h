@@ -78,10 +78,7 @@ inline Vector3 apply_vector(const Matrix4& a, const Vector3& v) {
 inline std::optional<Matrix4> map_orientation(const Matrix4& m, bool* stretched) {
     Vector3 a = apply_vector(m, {1, 0, 0}), b = apply_vector(m, {0, 1, 0}),
             c = apply_vector(m, {0, 0, 1});
-    double s = length(a), t = 1e-6 * s * s;
-    *stretched = !(s > 0 && std::abs(dot(a, b)) <= t && std::abs(dot(b, c)) <= t &&
-                   std::abs(dot(a, c)) <= t && std::abs(length(b) - s) <= 1e-6 * s &&
-                   std::abs(length(c) - s) <= 1e-6 * s);
+    *stretched = !keeps_angles(m);
     if (*stretched) {
         double det = dot(cross(a, b), c);
         if (!(length(a) > 0) || !(length(cross(a, b)) > 0) || det == 0)

@@ -107,4 +107,14 @@ Bounds3 Transform::operator()(const Bounds3& b) const {
     return r;
 }
 
+bool keeps_angles(const Matrix4& m) {
+    const auto& r = m.m;
+    Vector3 a(r[0][0], r[1][0], r[2][0]), b(r[0][1], r[1][1], r[2][1]),
+        c(r[0][2], r[1][2], r[2][2]);
+    double s = length(a), tol = 1e-6 * s * s;
+    return s > 0 && std::abs(dot(a, b)) <= tol && std::abs(dot(b, c)) <= tol &&
+           std::abs(dot(a, c)) <= tol && std::abs(length(b) - s) <= 1e-6 * s &&
+           std::abs(length(c) - s) <= 1e-6 * s;
+}
+
 }  // namespace snell

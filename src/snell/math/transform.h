@@ -74,4 +74,8 @@ class Transform {
     Matrix4 m_, inv_;
 };
 
+// Whether the linear part of m keeps angles between directions (a rotation, possibly
+// with a reflection and a uniform scale), to a relative 1e-6.
+bool keeps_angles(const Matrix4& m);
+
 }  // namespace snell

@@ -144,6 +144,13 @@ class Medium {
                               const SampledWavelengths* lambda = nullptr) const;
 
   private:
+    // The tentative collisions of null-collision tracking in the grid along ray over
+    // [0, tmax], against sigma_t_max times each majorant cell's bound: at(t, density,
+    // majorant) at each, returning false to stop. kLeft: the ray left the grid;
+    // kStopped: `at` stopped it; kRunaway: past 2^20 collisions (the estimate is 0).
+    enum class Track { kLeft, kStopped, kRunaway };
+    template <class U, class F>
+    Track track(const Ray& ray, double tmax, double sigma_t_max, U&& u, F&& at) const;
     // The part [t0, t1] of [0, tmax] inside the grid's box; false if none.
     bool grid_span(const Ray& ray, double tmax, double* t0, double* t1) const;
     static Color transmittance(const MediumCoefficients& c, double d);
@@ -161,6 +168,30 @@ class Medium {
     MajorantGrid majorants_;
 };
 
+template <class U, class F>
+Medium::Track Medium::track(const Ray& ray, double tmax, double sigma_t_max, U&& u,
+                            F&& at) const {
+    double t0, t1;
+    if (!grid_span(ray, tmax, &t0, &t1) || !(sigma_t_max > 0)) return Track::kLeft;
+    // Cell by cell: tentative collisions at the cell's majorant rate (memoryless, so
+    // each cell starts afresh at its entry); empty cells have none.
+    MajorantSegments cells(majorants_, ray, t0, t1);
+    double ta, tb, bound;
+    int steps = 0;
+    while (cells.next(&ta, &tb, &bound)) {
+        const double maj = sigma_t_max * bound;
+        if (!(maj > 0)) continue;
+        for (double t = ta;;) {
+            if (++steps > 1 << 20) return Track::kRunaway;
+            t -= std::log1p(-u()) / maj;
+            if (!(t < tb)) break;
+            if (!at(t, grid_->at(ray.origin + ray.direction * t), maj))
+                return Track::kStopped;
+        }
+    }
+    return Track::kLeft;
+}
+
 template <class U>
 Medium::Sample Medium::sample_ray(const Ray& ray, double tmax, U&& u, Color* emitted,
                                   const SampledWavelengths* lambda) const {
@@ -172,45 +203,26 @@ Medium::Sample Medium::sample_ray(const Ray& ray, double tmax, U&& u, Color* emi
     }
     Sample s;
     *emitted = Color(0);
-    double t0, t1;
-    if (!grid_span(ray, tmax, &t0, &t1) || !(c.sigma_t_max > 0)) return s;
-    // Delta tracking, cell by cell: tentative collisions at the cell's majorant rate
-    // (memoryless, so each cell starts afresh at its entry); each is absorption,
-    // scattering or null with probabilities from the channels' mean coefficients, and
-    // the throughput carries each channel's ratio to them.
-    MajorantSegments cells(majorants_, ray, t0, t1);
-    double ta, tb, bound;
-    int steps = 0;
-    while (cells.next(&ta, &tb, &bound)) {
-        const double maj = c.sigma_t_max * bound;
-        if (!(maj > 0)) continue;  // empty: nothing to collide with
-        for (double t = ta;;) {
-            if (++steps > 1 << 20) return Sample{false, 0, Color(0)};
-            t -= std::log1p(-u()) / maj;
-            if (!(t < tb)) break;
-            double d = grid_->at(ray.origin + ray.direction * t);
-            Color sa = c.sigma_a * d, ss = c.sigma_s * d;
-            if (!c.Le.is_black()) *emitted += s.weight * sa * c.Le / maj;
-            double pa = sa.average() / maj, ps = ss.average() / maj;
-            double pn = std::max(0.0, 1 - pa - ps);
-            double x = u();
-            if (x < pa) {
-                s.weight = Color(0);  // absorbed: the path ends (its emission is counted)
-                s.scattered = true;
-                s.t = t;
-                return s;
-            }
-            if (x < pa + ps) {
-                s.weight *= ss / (maj * ps);
-                s.scattered = true;
-                s.t = t;
-                return s;
-            }
-            Color sn = Color(maj) - sa - ss;
-            s.weight *= sn / (maj * pn);
+    // Delta tracking: each collision is absorption, scattering or null with
+    // probabilities from the channels' mean coefficients, and the throughput carries
+    // each channel's ratio to them.
+    Track end = track(ray, tmax, c.sigma_t_max, u, [&](double t, double d, double maj) {
+        Color sa = c.sigma_a * d, ss = c.sigma_s * d;
+        if (!c.Le.is_black()) *emitted += s.weight * sa * c.Le / maj;
+        double pa = sa.average() / maj, ps = ss.average() / maj;
+        double pn = std::max(0.0, 1 - pa - ps);
+        double x = u();
+        if (x < pa || x < pa + ps) {
+            // Absorbed (the path ends; its emission is counted) or scattered.
+            s.weight = x < pa ? Color(0) : s.weight * ss / (maj * ps);
+            s.scattered = true;
+            s.t = t;
+            return false;
         }
-    }
-    return s;
+        s.weight *= (Color(maj) - sa - ss) / (maj * pn);
+        return true;
+    });
+    return end == Track::kRunaway ? Sample{false, 0, Color(0)} : s;
 }
 
 template <class U>
@@ -219,24 +231,11 @@ Color Medium::transmittance_ray(const Ray& ray, double tmax, U&& u,
     const MediumCoefficients c = coeffs(lambda);
     if (!grid_) return transmittance(c, tmax);
     Color tr(1);
-    double t0, t1;
-    if (!grid_span(ray, tmax, &t0, &t1) || !(c.sigma_t_max > 0)) return tr;
-    MajorantSegments cells(majorants_, ray, t0, t1);
-    double ta, tb, bound;
-    int steps = 0;
-    while (cells.next(&ta, &tb, &bound)) {
-        const double maj = c.sigma_t_max * bound;
-        if (!(maj > 0)) continue;
-        for (double t = ta;;) {
-            if (++steps > 1 << 20) return Color(0);
-            t -= std::log1p(-u()) / maj;
-            if (!(t < tb)) break;
-            double d = grid_->at(ray.origin + ray.direction * t);
-            tr *= Color(1) - c.sigma_t * (d / maj);
-            if (tr.max_component() < 1e-6) return Color(0);  // biased by at most 1e-6
-        }
-    }
-    return tr;
+    Track end = track(ray, tmax, c.sigma_t_max, u, [&](double, double d, double maj) {
+        tr *= Color(1) - c.sigma_t * (d / maj);
+        return tr.max_component() >= 1e-6;  // below: 0, biased by at most 1e-6
+    });
+    return end == Track::kLeft ? tr : Color(0);
 }
 
 template <class U>
@@ -245,26 +244,14 @@ Color Medium::transmittance_delta(const Ray& ray, double tmax, U&& u,
     const MediumCoefficients c = coeffs(lambda);
     if (!grid_) return transmittance(c, tmax);
     Color w(1);
-    double t0, t1;
-    if (!grid_span(ray, tmax, &t0, &t1) || !(c.sigma_t_max > 0)) return w;
-    MajorantSegments cells(majorants_, ray, t0, t1);
-    double ta, tb, bound;
-    int steps = 0;
-    while (cells.next(&ta, &tb, &bound)) {
-        const double maj = c.sigma_t_max * bound;
-        if (!(maj > 0)) continue;
-        for (double t = ta;;) {
-            if (++steps > 1 << 20) return Color(0);
-            t -= std::log1p(-u()) / maj;
-            if (!(t < tb)) break;
-            double d = grid_->at(ray.origin + ray.direction * t);
-            Color st = c.sigma_t * d;
-            double pt = st.average() / maj;
-            if (u() < pt) return Color(0);  // a real collision: not transmitted
-            w *= (Color(maj) - st) / (maj * (1 - pt));
-        }
-    }
-    return w;
+    Track end = track(ray, tmax, c.sigma_t_max, u, [&](double, double d, double maj) {
+        Color st = c.sigma_t * d;
+        double pt = st.average() / maj;
+        if (u() < pt) return false;  // a real collision: not transmitted
+        w *= (Color(maj) - st) / (maj * (1 - pt));
+        return true;
+    });
+    return end == Track::kLeft ? w : Color(0);
 }
 
 }  // namespace snell
