@@ -470,9 +470,10 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
             snell::tonemap_from_name(o.tonemap).value_or(snell::ToneMap::kClamp);
         if (!checkpoint.empty()) {
             state.next_sample = stats.next_sample;
+            // The stop handler stays until the image is written: a first signal that
+            // comes now, when the render is done, lets the write finish (a second
+            // one ends it, removing the partial file).
             snell::write_checkpoint(checkpoint, state, film);
-            std::signal(SIGINT, on_terminating_signal);
-            std::signal(SIGTERM, on_terminating_signal);
         }
         snell::Image image = snell::film_image(film, o);
         snell::convert_pixels(&image.pixels, o.color_space);
