@@ -1,7 +1,7 @@
 // glTF 2.0 materials as snell's `principled` material (the metallic-roughness model of
 // glTF's Appendix B), with the factors times their textures, vertex colours, the normal
 // map with its scale, emission and KHR_materials_transmission / _ior /
-// _emissive_strength.
+// _emissive_strength / _specular / _clearcoat.
 #include <cmath>
 #include <map>
 
@@ -78,6 +78,26 @@ void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
                 0);
         auto m =
             std::make_shared<PrincipledMaterial>(base, metallic, rough, trans, g.ior);
+        // A texture's channel times its factor.
+        auto scaled = [&](const GltfTextureRef& t, double factor, int channel) {
+            return FloatTexture(std::make_shared<ProductTexture>(
+                                    texture(t, false), constant_texture(Color(factor))),
+                                channel);
+        };
+        m->specular = g.specular;
+        if (g.specular_color != Color(1) || g.specular_color_texture) {
+            m->specular_color = constant_texture(g.specular_color);
+            if (g.specular_color_texture)
+                m->specular_color = std::make_shared<ProductTexture>(
+                    texture(g.specular_color_texture, true), m->specular_color);
+        }
+        m->clearcoat = g.clearcoat;
+        if (g.clearcoat_texture && g.clearcoat > 0)
+            m->clearcoat = scaled(g.clearcoat_texture, g.clearcoat, 0);
+        m->clearcoat_roughness = g.clearcoat_roughness;
+        if (g.clearcoat_roughness_texture)
+            m->clearcoat_roughness =
+                scaled(g.clearcoat_roughness_texture, g.clearcoat_roughness, 1);
         m->chapter = principled_chapter_model(m->chapter, base, metallic.average(),
                                               trans.average(), rough.average(), g.ior);
         Color e = g.emissive * g.emissive_strength;

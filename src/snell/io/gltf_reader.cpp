@@ -83,7 +83,8 @@ class Reader {
         static const char* known[] = {
             "KHR_materials_transmission", "KHR_materials_ior",
             "KHR_materials_volume",       "KHR_materials_emissive_strength",
-            "KHR_texture_transform",      "KHR_lights_punctual"};
+            "KHR_texture_transform",      "KHR_lights_punctual",
+            "KHR_materials_specular",     "KHR_materials_clearcoat"};
         for (const char* k : known)
             if (ext == k) return true;
         return false;
@@ -144,6 +145,20 @@ class Reader {
         return t;
     }
 
+    // A textureInfo inside a material extension (a JSON value, not parsed by
+    // tinygltf): its index, texCoord and KHR_texture_transform.
+    GltfTextureRef extension_texture(const tg::Value& v, const char* key,
+                                     const std::string& what) {
+        if (!v.IsObject() || !v.Has(key) || !v.Get(key).IsObject()) return {};
+        const tg::Value& ti = v.Get(key);
+        tg::ExtensionMap ext;
+        if (ti.Has("extensions") && ti.Get("extensions").IsObject())
+            for (const std::string& k : ti.Get("extensions").Keys())
+                ext[k] = ti.Get("extensions").Get(k);
+        return texture(int(number(ti, "index", -1)), int(number(ti, "texCoord", 0)), ext,
+                       what);
+    }
+
     GltfMaterial material(const tg::Material& mat) {
         GltfMaterial g;
         g.name = mat.name;
@@ -180,12 +195,32 @@ class Reader {
                 g.ior = number(v, "ior", 1.5);
             } else if (name == "KHR_materials_transmission") {
                 g.transmission = number(v, "transmissionFactor", 0);
-                if (v.Has("transmissionTexture")) {
-                    const tg::Value& ti = v.Get("transmissionTexture");
-                    int idx = int(number(ti, "index", -1));
-                    g.transmission_texture =
-                        texture(idx, int(number(ti, "texCoord", 0)), {}, what);
-                }
+                g.transmission_texture =
+                    extension_texture(v, "transmissionTexture", what);
+            } else if (name == "KHR_materials_specular") {
+                g.specular = number(v, "specularFactor", 1);
+                if (v.Has("specularColorFactor") &&
+                    v.Get("specularColorFactor").IsArray() &&
+                    v.Get("specularColorFactor").ArrayLen() == 3)
+                    for (int c = 0; c < 3; ++c)
+                        g.specular_color[c] =
+                            v.Get("specularColorFactor").Get(c).GetNumberAsDouble();
+                g.specular_color_texture =
+                    extension_texture(v, "specularColorTexture", what);
+                if (v.Has("specularTexture"))
+                    warn(what +
+                         ": KHR_materials_specular's specularTexture (an alpha "
+                         "channel) is not read; specularFactor applies alone");
+            } else if (name == "KHR_materials_clearcoat") {
+                g.clearcoat = number(v, "clearcoatFactor", 0);
+                g.clearcoat_roughness = number(v, "clearcoatRoughnessFactor", 0);
+                g.clearcoat_texture = extension_texture(v, "clearcoatTexture", what);
+                g.clearcoat_roughness_texture =
+                    extension_texture(v, "clearcoatRoughnessTexture", what);
+                if (v.Has("clearcoatNormalTexture"))
+                    warn(what +
+                         ": KHR_materials_clearcoat's clearcoatNormalTexture is not "
+                         "used (the coat follows the surface's shading normal)");
             } else if (name == "KHR_materials_volume") {
                 double dist = number(v, "attenuationDistance", 0);
                 if (dist > 0 && std::isfinite(dist) && v.Has("attenuationColor") &&
@@ -214,6 +249,15 @@ class Reader {
         unit(&g.metallic, "metallicFactor");
         unit(&g.roughness, "roughnessFactor");
         unit(&g.transmission, "transmissionFactor");
+        unit(&g.specular, "specularFactor");
+        unit(&g.clearcoat, "clearcoatFactor");
+        unit(&g.clearcoat_roughness, "clearcoatRoughnessFactor");
+        for (int c = 0; c < 3; ++c)
+            if (!std::isfinite(g.specular_color[c]) || g.specular_color[c] < 0) {
+                warn(what +
+                     ": a negative or non-finite specularColorFactor is read as 1");
+                g.specular_color = Color(1);
+            }
         if (!std::isfinite(g.ior) || (g.ior != 0 && g.ior < 1)) {
             warn(what + ": an ior below 1 is read as 1.5");
             g.ior = 1.5;

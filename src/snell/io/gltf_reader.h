@@ -44,6 +44,15 @@ struct GltfMaterial {
     // KHR_materials_volume: absorption per unit length inside, -ln(attenuationColor) /
     // attenuationDistance (zero: none).
     Color absorption{0};
+    // KHR_materials_specular (its specularTexture's A channel is not read: snell's
+    // images are RGB).
+    double specular = 1;
+    Color specular_color{1};
+    GltfTextureRef specular_color_texture;  // sRGB
+    // KHR_materials_clearcoat.
+    double clearcoat = 0, clearcoat_roughness = 0;
+    GltfTextureRef clearcoat_texture;            // R channel
+    GltfTextureRef clearcoat_roughness_texture;  // G channel
     bool double_sided = false;
 };
 

@@ -130,7 +130,15 @@ GltfSceneText gltf_scene(const std::string& path, const std::string& camera_name
         e << YAML::Key << "intensity" << YAML::Value << l.intensity;
         e << YAML::EndMap;
     }
-    if (a.lights.empty()) {
+    // A file that lights itself (punctual lights or an emissive material a primitive
+    // uses) is rendered as it is; one with neither under a sky, as viewers show it.
+    bool emits = false;
+    for (const GltfAsset::Slot& slot : a.slots)
+        if (slot.material >= 0 && !(a.materials[slot.material].emissive *
+                                    a.materials[slot.material].emissive_strength)
+                                       .is_black())
+            emits = true;
+    if (a.lights.empty() && !emits) {
         e << YAML::Flow << YAML::BeginMap << YAML::Key << "type" << YAML::Value
           << "environment" << YAML::Key << "color" << YAML::Value << 1 << YAML::EndMap;
         out.warnings.push_back(path + ": warning: the file has no lights: lit by a " +

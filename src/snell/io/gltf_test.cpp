@@ -303,6 +303,79 @@ TEST(Gltf, TransmissionIorAndVolumeMakeAnAbsorbingDielectric) {
     EXPECT_NEAR(a.b, std::log(4.0) / 2, 1e-12);
 }
 
+// KHR_materials_specular and _clearcoat reach the BSDF: a specular factor of 0 leaves
+// the Lambertian base (the whole hemisphere reflects base_color / pi); a coloured F0
+// tints the highlight; a coat adds a reflection that is there over a black base.
+TEST(Gltf, SpecularAndClearcoatExtensionsShapeTheBsdf) {
+    auto bsdf_of = [&](const std::string& material) {
+        std::string path = write_temp(
+            "ext.gltf",
+            quad_gltf(", \"materials\": [" + material + "]", ", \"material\": 0"));
+        auto scene = test::scene_from(
+            "version: 1\ncamera: {position: [0,0,1], look_at: [0,0,0]}\n"
+            "objects: [{type: mesh, file: " +
+            path + "}]\n");
+        const auto* mesh = dynamic_cast<const TriangleMesh*>(scene->shapes().at(0));
+        IsectPoint isect;
+        isect.normal = isect.geometric_normal = Normal3(0, 0, 1);
+        return make_bsdf(*mesh->material_of(0), isect, MaterialContext{});
+    };
+    Vector3 wo = normalize(Vector3(0.3, 0.1, 1)), wi = normalize(Vector3(-0.3, -0.1, 1));
+    Bsdf diffuse =
+        bsdf_of(R"({"pbrMetallicRoughness": {"baseColorFactor": [0.6, 0.4, 0.2, 1],
+ "metallicFactor": 0, "roughnessFactor": 0.3},
+ "extensions": {"KHR_materials_specular": {"specularFactor": 0}}})");
+    Color f = diffuse.f(wo, wi);
+    EXPECT_NEAR(f.r, 0.6 / kPi, 1e-12);
+    EXPECT_NEAR(f.b, 0.2 / kPi, 1e-12);
+    // A black base with a red F0 and a strong index: the mirror-like pair reflects red.
+    Bsdf red = bsdf_of(R"({"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1],
+ "metallicFactor": 0, "roughnessFactor": 0.3},
+ "extensions": {"KHR_materials_specular": {"specularColorFactor": [1, 0.1, 0.1]},
+                "KHR_materials_ior": {"ior": 2}}})");
+    Color h = red.f(wo, wi);
+    EXPECT_NEAR(h.g / h.r, 0.1, 1e-4);  // F0 = 1/9 and 1/90, v.h = 0.95
+    Bsdf plain = bsdf_of(R"({"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1],
+ "metallicFactor": 0, "roughnessFactor": 1},
+ "extensions": {"KHR_materials_specular": {"specularFactor": 0}}})");
+    Bsdf coated = bsdf_of(R"({"pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1],
+ "metallicFactor": 0, "roughnessFactor": 1},
+ "extensions": {"KHR_materials_specular": {"specularFactor": 0},
+                "KHR_materials_clearcoat": {"clearcoatFactor": 1,
+                                            "clearcoatRoughnessFactor": 0.3}}})");
+    EXPECT_EQ(plain.f(wo, wi).g, 0);
+    EXPECT_GT(coated.f(wo, wi).g, 0.1);
+    EXPECT_TRUE(coated.has_non_specular());
+}
+
+// scenes/cornell.gltf is scenes/cornell.yaml as glTF (scripts/make-cornell-gltf.py):
+// its diffuse walls are metallic-roughness materials with KHR_materials_specular's
+// factor 0, its light an emissive material (so no sky is added), its camera a node
+// turned about +y. The positions are float32, so a few edge samples may land on the
+// other side of an edge; every other sample is the same.
+TEST(Gltf, TheCornellBoxRendersAsItsYamlTwin) {
+    Image img[2];
+    int k = 0;
+    for (const char* f : {"/scenes/cornell.yaml", "/scenes/cornell.gltf"}) {
+        auto scene = load_scene_file(test::source_dir() + f);
+        EXPECT_EQ(scene->lights.size(), 0u) << f;  // the luminaire is an emitting mesh
+        scene->options.width = scene->options.height = 32;
+        scene->options.samples = 4;
+        img[k++] = test::render_scene(*scene);
+    }
+    int differ = 0;
+    Color sum[2];
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            Color a = img[0].at(x, y), b = img[1].at(x, y);
+            sum[0] += a, sum[1] += b;
+            for (int c = 0; c < 3; ++c)
+                differ += std::abs(a[c] - b[c]) > 1e-6 * (1 + a[c]);
+        }
+    EXPECT_LT(differ, 3 * 32 * 32 / 50) << "more than 2% of the values differ";
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[1][c] / sum[0][c], 1, 2e-3);
+}
+
 TEST(Gltf, CamerasAndLightsBecomeTheScenes) {
     // Cameras.gltf: a perspective camera (yfov 0.7, aspect 1) at [0.5, 0.5, 3.0], and an
     // orthographic one (xmag = ymag = 1) at the same place.

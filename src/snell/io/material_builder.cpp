@@ -289,7 +289,26 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
                            .average();
             if (v < 0 || v > 1) p.fail(k, "expected a number in [0, 1]");
         }
-        m = std::make_shared<PrincipledMaterial>(base, metallic, rough, trans, ior);
+        auto pm = std::make_shared<PrincipledMaterial>(base, metallic, rough, trans, ior);
+        pm->specular = float_texture(p, "specular", 1);
+        if (p.has("specular_color"))
+            pm->specular_color = color_texture(p, "specular_color", Color(1));
+        pm->clearcoat = float_texture(p, "clearcoat", 0);
+        pm->clearcoat_roughness = float_texture(p, "clearcoat_roughness", 0);
+        for (const char* k : {"specular", "clearcoat", "clearcoat_roughness"}) {
+            const FloatTexture& f = std::string(k) == "specular" ? pm->specular
+                                    : std::string(k) == "clearcoat"
+                                        ? pm->clearcoat
+                                        : pm->clearcoat_roughness;
+            if (f.average() < 0 || f.average() > 1)
+                p.fail(k, "expected a number in [0, 1]");
+        }
+        if (pm->specular_color) {
+            Color a = pm->specular_color->average();
+            if (std::min({a.r, a.g, a.b}) < 0)
+                p.fail("specular_color", "expected a colour that is not negative");
+        }
+        m = pm;
         c = principled_chapter_model(c, base, metallic.average(), trans.average(),
                                      rough.average(), ior);
     }

@@ -37,6 +37,20 @@ struct Case {
     TransportMode mode = TransportMode::kRadiance;
 };
 
+// KHR_materials_clearcoat over glTF's model: metal and transmission in these weights
+// (the dielectric takes the rest), the coat of roughness `coat_alpha` (0: smooth).
+GltfClearcoatLobe clearcoat(double metal, double transmission, double coat_alpha) {
+    GltfClearcoatLobe l;
+    l.base = Color(0.7, 0.5, 0.3);
+    l.f0 = Color(0.04);
+    l.mf = TrowbridgeReitz(0.35, 0.35);
+    l.w_metal = metal, l.w_transmission = transmission;
+    l.w_dielectric = 1 - metal - transmission;
+    l.coat = 0.8;
+    l.coat_mf = TrowbridgeReitz(coat_alpha, coat_alpha);
+    return l;
+}
+
 std::vector<Case> cases() {
     auto au = metal_rgb("Au");
     double fdr = fresnel_diffuse_reflectance(1 / 1.5);
@@ -67,7 +81,19 @@ std::vector<Case> cases() {
                 Color(1)}}),
          up},
         {"glTF dielectric",
-         make({{GltfDielectricLobe{Color(0.5), 0.04, {0.3, 0.3}}, Color(1)}}), up},
+         make({{GltfDielectricLobe{Color(0.5), Color(0.04), {0.3, 0.3}}, Color(1)}}), up},
+        {"glTF dielectric, tinted and weaker specular",
+         make({{GltfDielectricLobe{Color(0.5), Color(0.08, 0.04, 0.01), {0.3, 0.3}, 0.6},
+                Color(1)}}),
+         up},
+        {"glTF clearcoat over a rough metal and dielectric",
+         make({{clearcoat(0.4, 0, 0.1), Color(1)}}), up},
+        {"glTF clearcoat, smooth, over a rough base",
+         make({{clearcoat(0.4, 0, 0), Color(1)}}), up},
+        {"glTF clearcoat over a transmission", make({{clearcoat(0, 0.7, 0.2), Color(1)}}),
+         both},
+        {"glTF clearcoat over a transmission, importance",
+         make({{clearcoat(0, 0.7, 0.2), Color(1)}}), both, TransportMode::kImportance},
         {"a mix of lobes",
          make({{LambertLobe{Color(0.8)}, Color(0.3)},
                {ConductorLobe{au->eta, au->k, {0.2, 0.2}}, Color(0.7)},
@@ -148,7 +174,10 @@ TEST(Bsdf, Reciprocity) {
     // f(wo, wi) n_i^2 = f(wi, wo) n_o^2 (Veach 1997, 5.2), n the index on each side.
     Rng rng(13);
     for (const Case& c : cases()) {
-        if (c.mode != TransportMode::kRadiance) continue;
+        // glTF's coat weights by the view's Fresnel (its fresnel_coat): not reciprocal
+        // by design (GltfClearcoatLobe swaps the directions for importance instead).
+        if (c.mode != TransportMode::kRadiance || c.name.find("clearcoat") != c.name.npos)
+            continue;
         SCOPED_TRACE(c.name);
         for (int i = 0; i < 500; ++i) {
             Vector3 a = sample_uniform_sphere({rng.uniform(), rng.uniform()});
@@ -195,6 +224,46 @@ TEST(Bsdf, NoLobeReflectsMoreThanItReceives) {
             double a = albedo(c.bsdf, wo, TransportMode::kImportance, 100000, &se);
             EXPECT_LE(a, 1 + 4 * se + 1e-3);
         }
+    }
+}
+
+// glTF's KHR_materials_specular and _clearcoat, term by term: a specular factor of 0
+// leaves the Lambertian base; F runs from the tinted F0 to 1; a coat of weight 0 is the
+// base's lobes in their weights; a coat over a black base is c Fc(N.V) times a
+// Fresnel-free microfacet reflection; importance mode is radiance mode with the view
+// swapped.
+TEST(Bsdf, GltfSpecularAndClearcoatFollowTheirSpecification) {
+    Rng rng(31);
+    auto random_up = [&] {
+        Vector3 w = sample_uniform_sphere({rng.uniform(), rng.uniform()});
+        return w.z < 0 ? -w : w;
+    };
+    GltfDielectricLobe none{Color(0.6, 0.4, 0.2), Color(0.04), {0.3, 0.3}, 0};
+    GltfDielectricLobe tinted{Color(0.6, 0.4, 0.2), Color(0.08, 0.04, 0.01), {0.3, 0.3}};
+    EXPECT_EQ(tinted.fresnel(1), tinted.f0);
+    EXPECT_NEAR(tinted.fresnel(0).r, 1, 1e-15);
+    GltfClearcoatLobe bare = clearcoat(0.3, 0, 0.2);
+    bare.coat = 0;
+    GltfClearcoatLobe black = clearcoat(0, 0, 0.2);
+    black.base = Color(0), black.specular = 0;
+    ConductorLobe coat_alone{Color(1), Color(0), black.coat_mf, true};
+    for (int i = 0; i < 200; ++i) {
+        Vector3 wo = random_up(), wi = random_up();
+        auto R = TransportMode::kRadiance;
+        Color f = none.f(wo, wi, R);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(f[c], none.base[c] / kPi, 1e-15);
+        Color split =
+            ConductorLobe{bare.base, Color(0), bare.mf, true}.f(wo, wi, R) * 0.3 +
+            GltfDielectricLobe{bare.base, bare.f0, bare.mf}.f(wo, wi, R) * 0.7;
+        Color joined = bare.f(wo, wi, R);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(joined[c], split[c], 1e-12 * (1 + split[c]));
+        double fc = 0.04 + 0.96 * std::pow(1 - wo.z, 5);
+        EXPECT_NEAR(black.f(wo, wi, R).g, 0.8 * fc * coat_alone.f(wo, wi, R).g,
+                    1e-12 * (1 + coat_alone.f(wo, wi, R).g));
+        GltfClearcoatLobe full = clearcoat(0.3, 0, 0.2);
+        Color a = full.f(wo, wi, TransportMode::kImportance), b = full.f(wi, wo, R);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], 1e-12 * (1 + b[c]));
     }
 }
 

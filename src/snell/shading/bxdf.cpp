@@ -394,8 +394,13 @@ const float* coat_albedo_table(double eta, double alpha) {
 
 // --- glTF metallic-roughness, dielectric part ---
 
+Color GltfDielectricLobe::fresnel(double cos_vh) const {
+    double p5 = std::pow(1 - std::clamp(std::abs(cos_vh), 0.0, 1.0), 5);
+    return f0 + (Color(1) - f0) * p5;
+}
+
 double GltfDielectricLobe::specular_probability(const Vector3& wo) const {
-    double F = f0 + (1 - f0) * std::pow(1 - std::clamp(std::abs(wo.z), 0.0, 1.0), 5);
+    double F = specular * fresnel(wo.z).max_component();
     double d = (1 - F) * base.average();
     return F + d > 0 ? F / (F + d) : 1;
 }
@@ -405,10 +410,10 @@ Color GltfDielectricLobe::f(const Vector3& wo, const Vector3& wi, TransportMode)
     Vector3 wm = wo + wi;
     if (length_squared(wm) == 0) return {};
     wm = normalize(wm);
-    double vh = std::clamp(std::abs(dot(wo, wm)), 0.0, 1.0);
-    double F = f0 + (1 - f0) * std::pow(1 - vh, 5);
-    Color r = base * ((1 - F) * kInvPi);
-    if (!mf.effectively_smooth()) r += Color(F * microfacet_reflection(mf, wo, wi, wm));
+    Color F = fresnel(dot(wo, wm));
+    Color r = base * ((1 - specular * F.max_component()) * kInvPi);
+    if (!mf.effectively_smooth())
+        r += F * (specular * microfacet_reflection(mf, wo, wi, wm));
     return r;
 }
 
@@ -420,8 +425,7 @@ std::optional<BsdfSample> GltfDielectricLobe::sample(const Vector3& wo, double u
     if (uc < ps) {
         if (mf.effectively_smooth()) {  // a perfectly smooth coat: a delta lobe
             wi = mirror_z(wo);
-            double F = f0 + (1 - f0) * std::pow(1 - std::min(1.0, std::abs(wo.z)), 5);
-            return BsdfSample{Color(F / std::abs(wi.z)), wi, ps,
+            return BsdfSample{fresnel(wo.z) * (specular / std::abs(wi.z)), wi, ps,
                               kBxdfReflection | kBxdfSpecular};
         }
         wi = reflect_about(wo, mf.sample_wm(wo, u));
@@ -450,6 +454,119 @@ double GltfDielectricLobe::pdf(const Vector3& wo, const Vector3& wi,
         }
     }
     return p;
+}
+
+// --- glTF clearcoat ---
+
+double GltfClearcoatLobe::coat_fresnel(double cos_nv) const {
+    return kCoatF0 +
+           (1 - kCoatF0) * std::pow(1 - std::clamp(std::abs(cos_nv), 0.0, 1.0), 5);
+}
+
+uint32_t GltfClearcoatLobe::flags() const {
+    uint32_t f =
+        kBxdfReflection | (coat_mf.effectively_smooth() ? kBxdfSpecular : kBxdfGlossy);
+    if (w_metal > 0) f |= metal().flags();
+    if (w_transmission > 0) f |= transmission().flags();
+    if (w_dielectric > 0) f |= dielectric().flags();
+    return f;
+}
+
+Color GltfClearcoatLobe::base_f(const Vector3& wo, const Vector3& wi,
+                                TransportMode mode) const {
+    Color r;
+    if (w_metal > 0) r += metal().f(wo, wi, mode) * w_metal;
+    if (w_transmission > 0) r += transmission().f(wo, wi, mode) * w_transmission;
+    if (w_dielectric > 0) r += dielectric().f(wo, wi, mode) * w_dielectric;
+    return r;
+}
+
+double GltfClearcoatLobe::base_pdf(const Vector3& wo, const Vector3& wi,
+                                   TransportMode mode) const {
+    double p = 0;
+    if (w_metal > 0) p += w_metal * metal().pdf(wo, wi, mode);
+    if (w_transmission > 0) p += w_transmission * transmission().pdf(wo, wi, mode);
+    if (w_dielectric > 0) p += w_dielectric * dielectric().pdf(wo, wi, mode);
+    return p;
+}
+
+Color GltfClearcoatLobe::f(const Vector3& wo, const Vector3& wi,
+                           TransportMode mode) const {
+    const Vector3& view = mode == TransportMode::kRadiance ? wo : wi;
+    double cf = coat * coat_fresnel(view.z);
+    Color r = base_f(wo, wi, mode) * (1 - cf);
+    if (!coat_mf.effectively_smooth() && same_hemisphere(wo, wi)) {
+        Vector3 wm = wo + wi;
+        if (wo.z != 0 && wi.z != 0 && length_squared(wm) > 0)
+            r += Color(cf * microfacet_reflection(coat_mf, wo, wi, normalize(wm)));
+    }
+    return r;
+}
+
+double GltfClearcoatLobe::pdf(const Vector3& wo, const Vector3& wi,
+                              TransportMode mode) const {
+    double pc = coat * coat_fresnel(wo.z);
+    double p = (1 - pc) * base_pdf(wo, wi, mode);
+    if (!coat_mf.effectively_smooth() && same_hemisphere(wo, wi)) {
+        Vector3 wm = wo + wi;
+        if (length_squared(wm) > 0) {
+            wm = normalize(wm);
+            if (wm.z < 0) wm = -wm;
+            p += pc * reflection_pdf(coat_mf, wo, wm);
+        }
+    }
+    return p;
+}
+
+std::optional<BsdfSample> GltfClearcoatLobe::sample(const Vector3& wo, double uc,
+                                                    Point2 u, TransportMode mode) const {
+    if (wo.z == 0) return std::nullopt;
+    double pc = coat * coat_fresnel(wo.z);
+    Vector3 wi;
+    uint32_t lobe = kBxdfReflection | kBxdfGlossy;
+    double eta = 1;
+    if (uc < pc) {
+        if (coat_mf.effectively_smooth()) {  // a mirror coat
+            wi = mirror_z(wo);
+            double cf = coat * coat_fresnel(wi.z);  // |wi.z| = |wo.z|: either view
+            return BsdfSample{Color(cf / std::abs(wi.z)), wi, pc,
+                              kBxdfReflection | kBxdfSpecular};
+        }
+        wi = reflect_about(wo, coat_mf.sample_wm(wo, u));
+        if (!same_hemisphere(wo, wi)) return std::nullopt;
+    } else {
+        // One of the base's parts by its weight, uc rescaled for its own choices.
+        double v = (uc - pc) / (1 - pc), w = 0, q = 0;
+        std::optional<BsdfSample> s;
+        if (v < (q = w_metal)) {
+            s = metal().sample(wo, v / q, u, mode), w = w_metal;
+        } else if (v < q + w_transmission) {
+            s = transmission().sample(wo, (v - q) / w_transmission, u, mode);
+            w = w_transmission;
+        } else {
+            q += w_transmission;
+            s = dielectric().sample(wo, std::min((v - q) / w_dielectric, 1.0), u, mode);
+            w = w_dielectric;
+        }
+        if (!s) return std::nullopt;
+        if (s->specular()) {
+            const Vector3& view = mode == TransportMode::kRadiance ? wo : s->wi;
+            s->f *= w * (1 - coat * coat_fresnel(view.z));
+            s->pdf *= (1 - pc) * w;
+            return s;
+        }
+        wi = s->wi;
+        lobe = s->flags, eta = s->eta;
+    }
+    double p = pdf(wo, wi, mode);
+    if (!(p > 0)) return std::nullopt;
+    return BsdfSample{f(wo, wi, mode), wi, p, lobe, eta};
+}
+
+Color GltfClearcoatLobe::albedo() const {
+    Color b = metal().albedo() * w_metal + transmission().albedo() * w_transmission +
+              dielectric().albedo() * w_dielectric;
+    return b * (1 - coat * kCoatF0) + Color(coat * kCoatF0);
 }
 
 }  // namespace snell

@@ -153,11 +153,15 @@ struct PlasticLobe {
 
 // The dielectric part of glTF 2.0's metallic-roughness model (its Appendix B): a
 // Trowbridge-Reitz specular layer weighted by Schlick's F(v.h) with F0 from the index,
-// over a Lambertian base weighted by 1 - F(v.h).
+// over a Lambertian base weighted by 1 - F(v.h). KHR_materials_specular tints F0
+// (`f0` is the index's F0 times its specularColor, at most 1) and scales the layer by
+// `specular`, the base then by 1 - specular * max(F): its fresnel_mix.
 struct GltfDielectricLobe {
     Color base;
-    double f0;
+    Color f0;
     TrowbridgeReitz mf;
+    double specular = 1;
+    Color fresnel(double cos_vh) const;
     uint32_t flags() const {
         return kBxdfReflection | kBxdfDiffuse |
                (mf.effectively_smooth() ? kBxdfSpecular : kBxdfGlossy);
@@ -199,9 +203,43 @@ struct LayeredLobe {
     Color albedo() const;
 };
 
-using Lobe =
-    std::variant<LambertLobe, PhongLobe, MirrorLobe, ConductorLobe, DielectricLobe,
-                 ThinDielectricLobe, PlasticLobe, GltfDielectricLobe, LayeredLobe>;
+// KHR_materials_clearcoat over glTF 2.0's model: f = (1 - c Fc) base + c Fc coat, the
+// spec's fresnel_coat. The base is the metal, the transmission and the dielectric part
+// in their weights (summing to 1); the coat a Trowbridge-Reitz reflection without a
+// Fresnel factor (perfectly smooth: a mirror); Fc Schlick's term of an index-1.5 coat
+// at the viewing direction against the normal (N.V). That weight follows the view, so
+// the lobe is not reciprocal: in importance mode, where the view is wi, it is
+// evaluated with wi as the view. Sampling picks the coat with probability c Fc(wo).
+// The parts share glTF's one roughness and colour, so the lobe stores those (128
+// bytes, not the 290 of three lobes: every BSDF's lobe slots are as large as this).
+struct GltfClearcoatLobe {
+    Color base, f0;  // the dielectric's F0 (specular colour included)
+    TrowbridgeReitz mf;
+    double specular = 1;  // KHR_materials_specular's factor
+    double eta = 1.5;     // the transmission's relative index
+    double w_metal = 0, w_transmission = 0, w_dielectric = 1;
+    double coat = 0;
+    TrowbridgeReitz coat_mf;
+    static constexpr double kCoatF0 = 0.04;  // ((1.5 - 1) / (1.5 + 1))^2
+    double coat_fresnel(double cos_nv) const;
+    uint32_t flags() const;
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode mode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+    Color albedo() const;
+
+  private:
+    ConductorLobe metal() const { return {base, Color(0), mf, true}; }
+    DielectricLobe transmission() const { return {eta, mf, Color(1), base}; }
+    GltfDielectricLobe dielectric() const { return {base, f0, mf, specular}; }
+    Color base_f(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+    double base_pdf(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+};
+
+using Lobe = std::variant<LambertLobe, PhongLobe, MirrorLobe, ConductorLobe,
+                          DielectricLobe, ThinDielectricLobe, PlasticLobe,
+                          GltfDielectricLobe, LayeredLobe, GltfClearcoatLobe>;
 
 // Directional albedo of a rough dielectric coat (reflection only), tabulated at
 // PlasticLobe::kCoatTable cosines by quadrature; shared by materials with equal

@@ -218,13 +218,32 @@ void PrincipledMaterial::add_lobes(const IsectPoint& isect, const MaterialContex
     double r = std::clamp(roughness_.evaluate(isect), 0.0, 1.0);
     double t = std::clamp(transmission_.evaluate(isect), 0.0, 1.0);
     TrowbridgeReitz mf(r * r, r * r);
+    double ks = std::clamp(specular.evaluate(isect), 0.0, 1.0);
+    Color f0(sqr((ior_ - 1) / (ior_ + 1)));
+    if (specular_color) {  // the colour may exceed 1 (F0 may not)
+        f0 = f0 * ctx.unbounded(specular_color->evaluate(isect));
+        for (int c = 0; c < 3; ++c) f0[c] = std::clamp(f0[c], 0.0, 1.0);
+    }
+    double cc = std::clamp(clearcoat.evaluate(isect), 0.0, 1.0);
+    if (cc > 0) {  // one lobe: the coat's weight follows the view
+        double rc = std::clamp(clearcoat_roughness.evaluate(isect), 0.0, 1.0);
+        GltfClearcoatLobe l;
+        l.base = base, l.f0 = f0, l.mf = mf, l.specular = ks;
+        l.eta = ior_ / ctx.exterior_ior;
+        l.w_metal = m, l.w_transmission = (1 - m) * t, l.w_dielectric = (1 - m) * (1 - t);
+        l.coat = cc, l.coat_mf = TrowbridgeReitz(rc * rc, rc * rc);
+        bsdf->add(l, w);
+        return;
+    }
     if (m > 0) bsdf->add(ConductorLobe{base, Color(0), mf, true}, w * m);
     if ((1 - m) * t > 0)
         bsdf->add(DielectricLobe{ior_ / ctx.exterior_ior, mf, Color(1), base},
                   w * ((1 - m) * t));
     if ((1 - m) * (1 - t) > 0) {
-        double f0 = sqr((ior_ - 1) / (ior_ + 1));
-        bsdf->add(GltfDielectricLobe{base, f0, mf}, w * ((1 - m) * (1 - t)));
+        if (ks == 0)  // KHR_materials_specular's 0: the Lambertian base alone
+            bsdf->add(LambertLobe{base}, w * ((1 - m) * (1 - t)));
+        else
+            bsdf->add(GltfDielectricLobe{base, f0, mf, ks}, w * ((1 - m) * (1 - t)));
     }
 }
 

@@ -286,6 +286,14 @@ class PrincipledMaterial final : public Material {
         return transmission_.average() > 0 ? ior_ : 0;
     }
 
+    // KHR_materials_specular: the dielectric's specular layer scaled by `specular` and
+    // its F0 tinted by `specular_color` (null: white).
+    FloatTexture specular{1.0};
+    TexturePtr specular_color;
+    // KHR_materials_clearcoat: a coat of this weight and perceptual roughness over
+    // everything (GltfClearcoatLobe).
+    FloatTexture clearcoat{0.0}, clearcoat_roughness{0.0};
+
   private:
     TexturePtr base_;
     FloatTexture metallic_, roughness_, transmission_;
