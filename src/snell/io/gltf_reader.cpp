@@ -72,6 +72,9 @@ class Reader {
                 if (!child[i]) roots.push_back(int(i));
         }
         visits_.assign(m_.nodes.size(), 0);
+        uses_left_.assign(m_.meshes.size(), 0);
+        for (const tg::Node& n : m_.nodes)
+            if (n.mesh >= 0 && n.mesh < int(m_.meshes.size())) ++uses_left_[n.mesh];
         for (int r : roots) node(r, Matrix4::identity(), 0);
         if (!m_.animations.empty())
             warn("animations are not played: nodes are placed as the file rests");
@@ -559,6 +562,79 @@ class Reader {
         return s;
     }
 
+    // A primitive's attributes and triangles, decoded once (a mesh placed by many
+    // nodes is decoded for the first and copied for the others).
+    struct Decoded {
+        std::vector<double> p, nrm, uv, col;
+        int ncol = 0;
+        std::vector<std::array<uint64_t, 3>> tris;
+    };
+
+    Decoded decode(const tg::Primitive& prim, int mode, const std::string& what) {
+        auto attr = [&](const char* k) {
+            auto it = prim.attributes.find(k);
+            return it == prim.attributes.end() ? -1 : it->second;
+        };
+        Decoded d;
+        int pos = attr("POSITION");
+        if (pos < 0) fail(what + ": no POSITION attribute");
+        int n = 0;
+        d.p = accessor(pos, {3}, &n, what + " POSITION");
+        size_t nv = d.p.size() / 3;
+        if (int k = attr("NORMAL"); k >= 0) {
+            d.nrm = accessor(k, {3}, &n, what + " NORMAL");
+            if (d.nrm.size() != d.p.size())
+                fail(what + ": NORMAL and POSITION counts differ");
+        }
+        if (int k = attr("TEXCOORD_0"); k >= 0) {
+            d.uv = accessor(k, {2}, &n, what + " TEXCOORD_0");
+            if (d.uv.size() / 2 != nv)
+                fail(what + ": TEXCOORD_0 and POSITION counts differ");
+        }
+        if (int k = attr("COLOR_0"); k >= 0) {
+            d.col = accessor(k, {3, 4}, &d.ncol, what + " COLOR_0");
+            if (d.col.size() / d.ncol != nv)
+                fail(what + ": COLOR_0 and POSITION counts differ");
+        }
+        std::vector<uint64_t> idx;
+        if (prim.indices >= 0) {
+            if (prim.indices >= int(m_.accessors.size()))
+                fail(what + ": index accessor " + std::to_string(prim.indices) +
+                     " does not exist");
+            const tg::Accessor& ia = m_.accessors[prim.indices];
+            if (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+                fail(what + ": indices must be unsigned integers");
+            std::vector<double> v = accessor(prim.indices, {1}, &n, what + " indices");
+            idx.reserve(v.size());
+            for (double x : v) {
+                if (!(x < double(nv)))
+                    fail(what + ": index " + std::to_string(uint64_t(x)) +
+                         " is out of range (" + std::to_string(nv) + " vertices)");
+                idx.push_back(uint64_t(x));
+            }
+        } else {
+            for (size_t i = 0; i < nv; ++i) idx.push_back(i);
+        }
+        // Triangles from the mode.
+        auto& tris = d.tris;
+        if (mode == TINYGLTF_MODE_TRIANGLES) {
+            tris.reserve(idx.size() / 3);
+            for (size_t i = 0; i + 2 < idx.size(); i += 3)
+                tris.push_back({idx[i], idx[i + 1], idx[i + 2]});
+        } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            for (size_t i = 0; i + 2 < idx.size(); ++i)
+                tris.push_back(
+                    i % 2 ? std::array<uint64_t, 3>{idx[i + 1], idx[i], idx[i + 2]}
+                          : std::array<uint64_t, 3>{idx[i], idx[i + 1], idx[i + 2]});
+        } else {
+            for (size_t i = 1; i + 1 < idx.size(); ++i)
+                tris.push_back({idx[0], idx[i], idx[i + 1]});
+        }
+        return d;
+    }
+
     void mesh(const tg::Mesh& mesh, int mesh_index, const Matrix4& world) {
         auto xf = Transform::from_matrix(world);
         if (!xf) {
@@ -570,6 +646,8 @@ class Reader {
                      a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
                      a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
         MeshData& out = out_->mesh;
+        // Decoded primitives are kept while other nodes will place the same mesh.
+        bool keep = --uses_left_[mesh_index] > 0;
         for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
             const tg::Primitive& prim = mesh.primitives[pi];
             std::string what =
@@ -581,110 +659,68 @@ class Reader {
                 continue;
             }
             if (!prim.targets.empty()) warn("morph targets are not applied");
-            auto attr = [&](const char* k) {
-                auto it = prim.attributes.find(k);
-                return it == prim.attributes.end() ? -1 : it->second;
-            };
-            int pos = attr("POSITION");
-            if (pos < 0) fail(what + ": no POSITION attribute");
-            int n = 0;
-            std::vector<double> p = accessor(pos, {3}, &n, what + " POSITION");
+            auto key = std::make_pair(mesh_index, pi);
+            auto it = decoded_.find(key);
+            if (it == decoded_.end())
+                it = decoded_.emplace(key, decode(prim, mode, what)).first;
+            const Decoded& d = it->second;
+            const std::vector<double>&p = d.p, &nrm = d.nrm, &uv = d.uv, &col = d.col;
+            const int ncol = d.ncol;
+            const auto& tris = d.tris;
             size_t nv = p.size() / 3;
-            std::vector<double> nrm, uv, col;
-            int ncol = 0;
-            if (int k = attr("NORMAL"); k >= 0) {
-                nrm = accessor(k, {3}, &n, what + " NORMAL");
-                if (nrm.size() != p.size())
-                    fail(what + ": NORMAL and POSITION counts differ");
-            }
-            if (int k = attr("TEXCOORD_0"); k >= 0) {
-                uv = accessor(k, {2}, &n, what + " TEXCOORD_0");
-                if (uv.size() / 2 != nv)
-                    fail(what + ": TEXCOORD_0 and POSITION counts differ");
-            }
-            if (int k = attr("COLOR_0"); k >= 0) {
-                col = accessor(k, {3, 4}, &ncol, what + " COLOR_0");
-                if (col.size() / ncol != nv)
-                    fail(what + ": COLOR_0 and POSITION counts differ");
-            }
-            std::vector<uint64_t> idx;
-            if (prim.indices >= 0) {
-                if (prim.indices >= int(m_.accessors.size()))
-                    fail(what + ": index accessor " + std::to_string(prim.indices) +
-                         " does not exist");
-                const tg::Accessor& ia = m_.accessors[prim.indices];
-                if (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-                    ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-                    ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-                    fail(what + ": indices must be unsigned integers");
-                std::vector<double> d =
-                    accessor(prim.indices, {1}, &n, what + " indices");
-                idx.reserve(d.size());
-                for (double v : d) {
-                    if (!(v < double(nv)))
-                        fail(what + ": index " + std::to_string(uint64_t(v)) +
-                             " is out of range (" + std::to_string(nv) + " vertices)");
-                    idx.push_back(uint64_t(v));
-                }
-            } else {
-                for (size_t i = 0; i < nv; ++i) idx.push_back(i);
-            }
-            // Triangles from the mode.
-            std::vector<std::array<uint64_t, 3>> tris;
-            if (mode == TINYGLTF_MODE_TRIANGLES) {
-                for (size_t i = 0; i + 2 < idx.size(); i += 3)
-                    tris.push_back({idx[i], idx[i + 1], idx[i + 2]});
-            } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-                for (size_t i = 0; i + 2 < idx.size(); ++i)
-                    tris.push_back(
-                        i % 2 ? std::array<uint64_t, 3>{idx[i + 1], idx[i], idx[i + 2]}
-                              : std::array<uint64_t, 3>{idx[i], idx[i + 1], idx[i + 2]});
-            } else {
-                for (size_t i = 1; i + 1 < idx.size(); ++i)
-                    tris.push_back({idx[0], idx[i], idx[i + 1]});
-            }
-            if (tris.empty()) continue;
-            uint64_t base = out.positions.size();
-            if (base + nv > kMaxElements)
-                fail("the file has more than 2^28 vertices in all");
-            for (size_t i = 0; i < nv; ++i)
-                out.positions.push_back(
-                    (*xf)(Point3(p[i * 3], p[i * 3 + 1], p[i * 3 + 2])));
-            // Normals for every vertex; zero (the face's own normal) where a primitive
-            // has none. Dropped at the end if no primitive had any.
-            any_normals_ = any_normals_ || !nrm.empty();
-            for (size_t i = 0; i < nv; ++i)
-                out.normals.push_back(
-                    nrm.empty()
-                        ? Normal3(0, 0, 0)
-                        : (*xf)(Normal3(nrm[i * 3], nrm[i * 3 + 1], nrm[i * 3 + 2])));
-            if (!uv.empty() || !out.uvs.empty()) {
-                out.uvs.resize(base, Point2{0, 0});
+            if (!tris.empty()) {
+                uint64_t base = out.positions.size();
+                if (base + nv > kMaxElements)
+                    fail("the file has more than 2^28 vertices in all");
                 for (size_t i = 0; i < nv; ++i)
-                    out.uvs.push_back(uv.empty() ? Point2{0, 0}
-                                                 : Point2{uv[i * 2], 1 - uv[i * 2 + 1]});
-            }
-            if (prim.material >= int(m_.materials.size()))
-                fail(what + ": material " + std::to_string(prim.material) +
-                     " does not exist");
-            int s = slot(std::max(prim.material, -1), !col.empty());
-            for (const auto& t : tris) {
-                std::array<uint32_t, 3> f = {uint32_t(base + t[0]), uint32_t(base + t[1]),
-                                             uint32_t(base + t[2])};
-                if (det < 0)
-                    std::swap(f[1], f[2]);  // a mirroring node keeps faces outward
-                out.indices.push_back(f);
-                out.face_material.push_back(uint32_t(s));
-                std::array<Color, 3> cc = {Color(1), Color(1), Color(1)};
-                if (!col.empty()) {
-                    const uint64_t ti[3] = {t[0], t[1], t[2]};
-                    for (int k = 0; k < 3; ++k) {
-                        uint64_t v = ti[det < 0 && k > 0 ? 3 - k : k];
-                        cc[k] = {col[v * ncol], col[v * ncol + 1], col[v * ncol + 2]};
-                    }
+                    out.positions.push_back(
+                        (*xf)(Point3(p[i * 3], p[i * 3 + 1], p[i * 3 + 2])));
+                // Normals for every vertex once a primitive has them: zero (the face's
+                // own normal) where a primitive has none.
+                if (!nrm.empty() && !any_normals_) out.normals.resize(base);
+                any_normals_ = any_normals_ || !nrm.empty();
+                if (any_normals_)
+                    for (size_t i = 0; i < nv; ++i)
+                        out.normals.push_back(
+                            nrm.empty() ? Normal3(0, 0, 0)
+                                        : (*xf)(Normal3(nrm[i * 3], nrm[i * 3 + 1],
+                                                        nrm[i * 3 + 2])));
+                if (!uv.empty() || !out.uvs.empty()) {
+                    out.uvs.resize(base, Point2{0, 0});
+                    for (size_t i = 0; i < nv; ++i)
+                        out.uvs.push_back(uv.empty()
+                                              ? Point2{0, 0}
+                                              : Point2{uv[i * 2], 1 - uv[i * 2 + 1]});
                 }
-                out_->corner_colors.push_back(cc);
+                if (prim.material >= int(m_.materials.size()))
+                    fail(what + ": material " + std::to_string(prim.material) +
+                         " does not exist");
+                int s = slot(std::max(prim.material, -1), !col.empty());
+                // Corner colours once a primitive has them (white before and without).
+                auto& corners = out_->corner_colors;
+                if (!col.empty() && corners.size() < out.indices.size())
+                    corners.resize(out.indices.size(), {Color(1), Color(1), Color(1)});
+                for (const auto& t : tris) {
+                    std::array<uint32_t, 3> f = {uint32_t(base + t[0]),
+                                                 uint32_t(base + t[1]),
+                                                 uint32_t(base + t[2])};
+                    if (det < 0)
+                        std::swap(f[1], f[2]);  // a mirroring node keeps faces outward
+                    out.indices.push_back(f);
+                    out.face_material.push_back(uint32_t(s));
+                    if (corners.empty()) continue;
+                    std::array<Color, 3> cc = {Color(1), Color(1), Color(1)};
+                    if (!col.empty()) {
+                        const uint64_t ti[3] = {t[0], t[1], t[2]};
+                        for (int k = 0; k < 3; ++k) {
+                            uint64_t v = ti[det < 0 && k > 0 ? 3 - k : k];
+                            cc[k] = {col[v * ncol], col[v * ncol + 1], col[v * ncol + 2]};
+                        }
+                    }
+                    corners.push_back(cc);
+                }
             }
+            if (!keep) decoded_.erase(key);
         }
     }
 
@@ -693,6 +729,8 @@ class Reader {
     GltfAsset* out_;
     std::vector<int> visits_;
     std::map<std::pair<int, bool>, int> slots_;
+    std::vector<int> uses_left_;  // per mesh: the nodes that name it and are still ahead
+    std::map<std::pair<int, size_t>, Decoded> decoded_;
 
   public:
     bool any_normals_ = false;
