@@ -144,6 +144,7 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         FloatTexture ru, rv;
         FloatTexture r = roughness_pair(0, &ru, &rv);
         auto cm = std::make_shared<ConductorMaterial>(te, tk, ru, rv);
+        cm->beckmann = p.choice("distribution", "ggx", {"ggx", "beckmann"}) == "beckmann";
         cm->set_metal(metal_name);
         m = cm;
         Color f0 = fresnel_complex(1.0, te->average(), tk->average());
@@ -165,6 +166,7 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         bool thin = p.boolean("thin", false);
         TexturePtr tint = p.has("tint") ? color_texture(p, "tint", Color(1)) : nullptr;
         auto dm = std::make_shared<DielectricMaterial>(ior, ru, rv, thin, tint);
+        dm->beckmann = p.choice("distribution", "ggx", {"ggx", "beckmann"}) == "beckmann";
         if (dispersion) {
             dm->set_dispersion(*dispersion);
             scene_->spectral_used = true;

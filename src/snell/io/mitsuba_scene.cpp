@@ -447,7 +447,9 @@ class Translator {
         YAML::Node m;
         auto alpha = [&](YAML::Node& out) {
             std::string dist = string_prop(f, n, "distribution", "beckmann");
-            if (dist != "ggx")
+            if (dist == "beckmann")
+                out["distribution"] = "beckmann";
+            else if (dist != "ggx")
                 warn(here(f, n),
                      "'" + type + "': the " + dist +
                          " distribution is rendered as GGX of the same alpha");

@@ -149,6 +149,7 @@ TEST_F(Mitsuba, BsdfsEmittersShapesAndMediaMap) {
   <bsdf type="blendbsdf" id="blend"><float name="weight" value="0.25"/>
     <ref id="gold"/><bsdf type="diffuse"/></bsdf>
   <bsdf type="conductor" id="mirror"/>
+  <bsdf type="roughdielectric" id="frosted"><float name="alpha" value="0.3"/></bsdf>
   <emitter type="point"><point name="position" value="1, 2, 3"/><rgb name="intensity" value="5"/></emitter>
   <emitter type="spot"><transform name="to_world"><lookat origin="0,5,0" target="0,0,0" up="1,0,0"/></transform>
     <float name="cutoff_angle" value="30"/><rgb name="intensity" value="2"/></emitter>
@@ -167,6 +168,9 @@ TEST_F(Mitsuba, BsdfsEmittersShapesAndMediaMap) {
     YAML::Node m = y["materials"];
     EXPECT_EQ(m["gold"]["metal"].as<std::string>(), "Au");
     EXPECT_NEAR(m["gold"]["roughness"].as<double>(), 0.2, 1e-12);
+    EXPECT_FALSE(m["gold"]["distribution"].IsDefined());  // GGX, snell's default
+    // Mitsuba's default distribution is Beckmann's.
+    EXPECT_EQ(m["frosted"]["distribution"].as<std::string>(), "beckmann");
     EXPECT_NEAR(m["water"]["ior"].as<double>(), 1.333, 1e-12);
     EXPECT_EQ(m["plastic"]["type"].as<std::string>(), "plastic");
     EXPECT_EQ(m["blend"]["type"].as<std::string>(), "mix");

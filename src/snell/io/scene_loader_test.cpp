@@ -350,6 +350,14 @@ TEST(SceneLoader, PhysicallyBasedKeysAreChecked) {
     expect_error(path + "materials: {a: {type: mix, materials: [a, a]}}\n", 4, 40,
                  {"material loop"});
     expect_error(path +
+                     "objects: [{type: sphere, material: {type: conductor, distribution: "
+                     "phong}}]\n",
+                 4, 68, {"expected one of", "beckmann"});
+    expect_error(path +
+                     "objects: [{type: sphere, material: {type: principled, clearcoat: "
+                     "2}}]\n",
+                 4, 66, {"clearcoat", "[0, 1]"});
+    expect_error(path +
                      "objects: [{type: sphere, material: {type: coated_conductor, metal: "
                      "Au, reflectance: 0.5}}]\n",
                  4, 85, {"give 'reflectance' or the index, not both"});

@@ -69,6 +69,17 @@ std::vector<Case> cases() {
         {"anisotropic conductor",
          make({{ConductorLobe{au->eta, au->k, {0.12, 0.45}}, Color(1)}}), up},
         {"rough dielectric", make({{DielectricLobe{1.5, {0.3, 0.3}}, Color(1)}}), both},
+        {"Beckmann conductor",
+         make({{ConductorLobe{au->eta, au->k, TrowbridgeReitz::beckmann(0.3, 0.3)},
+                Color(1)}}),
+         up},
+        {"anisotropic Beckmann conductor",
+         make({{ConductorLobe{au->eta, au->k, TrowbridgeReitz::beckmann(0.12, 0.45)},
+                Color(1)}}),
+         up},
+        {"Beckmann dielectric",
+         make({{DielectricLobe{1.5, TrowbridgeReitz::beckmann(0.3, 0.3)}, Color(1)}}),
+         both},
         {"rough dielectric, importance",
          make({{DielectricLobe{1.5, {0.3, 0.3}}, Color(1)}}), both,
          TransportMode::kImportance},
@@ -265,6 +276,35 @@ TEST(Bsdf, GltfSpecularAndClearcoatFollowTheirSpecification) {
         Color a = full.f(wo, wi, TransportMode::kImportance), b = full.f(wi, wo, R);
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], 1e-12 * (1 + b[c]));
     }
+}
+
+// Both distributions are normalized (the micro-normals' projected areas sum to the
+// macro-surface's: the integral of D(wm) cos(wm) is 1), and Smith's G1 makes the
+// visible normals project to the surface as seen from any w (the integral of
+// G1(w) max(0, w.wm) D(wm) is cos(w); Beckmann's Lambda is a fit, good to 0.5%).
+TEST(Microfacet, DistributionsAreNormalizedAndSmithsG1ConservesProjectedArea) {
+    for (bool beckmann : {false, true})
+        for (auto [ax, ay] : {std::pair{0.3, 0.3}, std::pair{0.15, 0.5}}) {
+            SCOPED_TRACE(std::string(beckmann ? "Beckmann " : "GGX ") +
+                         std::to_string(ax) + " x " + std::to_string(ay));
+            TrowbridgeReitz d =
+                beckmann ? TrowbridgeReitz::beckmann(ax, ay) : TrowbridgeReitz(ax, ay);
+            Vector3 w = direction(60, 30);
+            const int n = 1000;
+            double norm = 0, proj = 0;
+            // The hemisphere in (cos, phi) midpoints: d omega = d cos d phi.
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    double c = (i + 0.5) / n, phi = 2 * kPi * (j + 0.5) / n;
+                    double sn = safe_sqrt(1 - c * c);
+                    Vector3 wm(sn * std::cos(phi), sn * std::sin(phi), c);
+                    double da = (1.0 / n) * (2 * kPi / n);
+                    norm += d.D(wm) * c * da;
+                    proj += d.G1(w) * std::max(0.0, dot(w, wm)) * d.D(wm) * da;
+                }
+            EXPECT_NEAR(norm, 1, 2e-3);
+            EXPECT_NEAR(proj / w.z, 1, beckmann ? 5e-3 : 2e-3);
+        }
 }
 
 TEST(Bsdf, LosslessLobesConserveEnergyExactly) {

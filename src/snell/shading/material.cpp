@@ -44,9 +44,9 @@ Normal3 mapped_normal(const Texture& map, const IsectPoint& isect) {
 }
 
 TrowbridgeReitz roughness(const FloatTexture& u, const FloatTexture& v,
-                          const IsectPoint& isect) {
-    return TrowbridgeReitz(std::max(0.0, u.evaluate(isect)),
-                           std::max(0.0, v.evaluate(isect)));
+                          const IsectPoint& isect, bool beckmann = false) {
+    double au = std::max(0.0, u.evaluate(isect)), av = std::max(0.0, v.evaluate(isect));
+    return beckmann ? TrowbridgeReitz::beckmann(au, av) : TrowbridgeReitz(au, av);
 }
 
 }  // namespace
@@ -122,7 +122,7 @@ void ConductorMaterial::add_lobes(const IsectPoint& isect, const MaterialContext
         eta = ctx.unbounded(eta_->evaluate(isect));
         k = ctx.unbounded(k_->evaluate(isect));
     }
-    ConductorLobe l{eta / e, k / e, roughness(ru_, rv_, isect)};
+    ConductorLobe l{eta / e, k / e, roughness(ru_, rv_, isect, beckmann)};
     bsdf->add(l, w);
 }
 
@@ -139,8 +139,8 @@ void DielectricMaterial::add_lobes(const IsectPoint& isect, const MaterialContex
         bsdf->add(ThinDielectricLobe{ior}, w * tint);
         return;
     }
-    bsdf->add(DielectricLobe{ior / ctx.exterior_ior, roughness(ru_, rv_, isect), Color(1),
-                             tint},
+    bsdf->add(DielectricLobe{ior / ctx.exterior_ior, roughness(ru_, rv_, isect, beckmann),
+                             Color(1), tint},
               w);
 }
 

@@ -163,6 +163,9 @@ class ConductorMaterial final : public Material {
     // render, instead of the RGB reduction in the textures.
     void set_metal(std::string name) { metal_ = std::move(name); }
 
+    // Beckmann's microfacet distribution instead of GGX (Mitsuba's default).
+    bool beckmann = false;
+
   private:
     TexturePtr eta_, k_;
     std::string metal_;
@@ -185,6 +188,9 @@ class DielectricMaterial final : public Material {
     // An index that varies with wavelength (ior_ is then its n_d).
     void set_dispersion(const Dispersion& d) { dispersion_ = d; }
     const std::optional<Dispersion>& dispersion() const { return dispersion_; }
+
+    // Beckmann's microfacet distribution instead of GGX (Mitsuba's default).
+    bool beckmann = false;
 
   private:
     double ior_;

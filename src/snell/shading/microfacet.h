@@ -25,6 +25,12 @@ inline Real sin_phi(const Vector3& w) {
 }
 inline bool same_hemisphere(const Vector3& a, const Vector3& b) { return a.z * b.z > 0; }
 
+//
+// The same class holds Beckmann's distribution (Mitsuba's default for its rough BSDFs),
+// with Smith's height-correlated term from its Lambda (the rational fit of Walter et
+// al. 2007, as pbrt-v3 and Mitsuba compute it) and normals sampled from D(wm) cos(wm)
+// exactly (Walter et al. 2007), not from the visible ones: pdf() is then that density,
+// and every lobe that samples wm and asks pdf(w, wm) stays exact.
 class TrowbridgeReitz {
   public:
     TrowbridgeReitz() = default;
@@ -32,6 +38,12 @@ class TrowbridgeReitz {
         : ax_(std::max(ax, Real(1e-4))), ay_(std::max(ay, Real(1e-4))) {
         smooth_ = std::max(ax, ay) < 1e-3;
     }
+    static TrowbridgeReitz beckmann(Real ax, Real ay) {
+        TrowbridgeReitz d(ax, ay);
+        d.beckmann_ = true;
+        return d;
+    }
+    bool is_beckmann() const { return beckmann_; }
     // Below this roughness a surface is treated as perfectly smooth (a delta lobe).
     bool effectively_smooth() const { return smooth_; }
     Real alpha_x() const { return ax_; }
@@ -44,12 +56,18 @@ class TrowbridgeReitz {
         Real c4 = cos2_theta(wm) * cos2_theta(wm);
         if (c4 < 1e-16) return 0;
         Real e = t2 * (sqr(cos_phi(wm) / ax_) + sqr(sin_phi(wm) / ay_));
+        if (beckmann_) return std::exp(-e) / (kPi * ax_ * ay_ * c4);
         return 1 / (kPi * ax_ * ay_ * c4 * sqr(1 + e));
     }
     Real lambda(const Vector3& w) const {
         Real t2 = tan2_theta(w);
         if (std::isinf(t2)) return 0;
         Real a2 = sqr(cos_phi(w) * ax_) + sqr(sin_phi(w) * ay_);
+        if (beckmann_) {
+            Real a = 1 / std::sqrt(a2 * t2);
+            if (a >= 1.6) return 0;
+            return (1 - 1.259 * a + 0.396 * a * a) / (3.535 * a + 2.181 * a * a);
+        }
         return (std::sqrt(1 + a2 * t2) - 1) / 2;
     }
     Real G1(const Vector3& w) const { return 1 / (1 + lambda(w)); }
@@ -60,11 +78,26 @@ class TrowbridgeReitz {
     Real D(const Vector3& w, const Vector3& wm) const {
         return G1(w) / std::abs(w.z) * D(wm) * std::abs(dot(w, wm));
     }
-    Real pdf(const Vector3& w, const Vector3& wm) const { return D(w, wm); }
+    // The density of sample_wm's normals: the visible ones' (GGX), or D(wm) cos(wm)
+    // (Beckmann, which does not depend on w).
+    Real pdf(const Vector3& w, const Vector3& wm) const {
+        return beckmann_ ? D(wm) * std::abs(wm.z) : D(w, wm);
+    }
 
     // A visible normal for direction w (any hemisphere): Heitz 2018, with the spherical
     // cap sampling of Dupuy and Benyoub 2023 in the hemisphere-configuration space.
     Vector3 sample_wm(const Vector3& w, Point2 u) const {
+        if (beckmann_) {
+            // tan^2(theta) = -ln(1 - u) / (cos^2/ax^2 + sin^2/ay^2) at an azimuth drawn
+            // from the anisotropic ellipse (Walter et al. 2007, eq. 28 and 29).
+            Real phi = std::atan(ay_ / ax_ * std::tan(2 * kPi * u.y + kPi / 2));
+            if (u.y > 0.5) phi += kPi;
+            Real c = std::cos(phi), s = std::sin(phi);
+            Real t2 = -std::log1p(-std::min(u.x, Real(1) - Real(1e-12))) /
+                      (sqr(c / ax_) + sqr(s / ay_));
+            Real cos_t = 1 / std::sqrt(1 + t2), sin_t = safe_sqrt(1 - cos_t * cos_t);
+            return {sin_t * c, sin_t * s, cos_t};
+        }
         Vector3 wh = normalize(Vector3(ax_ * w.x, ay_ * w.y, w.z));
         if (wh.z < 0) wh = -wh;
         // A point on the unit hemisphere's cap seen from wh.
@@ -79,6 +112,7 @@ class TrowbridgeReitz {
   private:
     Real ax_ = 1e-4, ay_ = 1e-4;
     bool smooth_ = true;
+    bool beckmann_ = false;
 };
 
 }  // namespace snell
