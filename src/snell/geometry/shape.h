@@ -25,6 +25,16 @@ struct ShapeSample {
 // any feature a scene can show. Relative, so that a scene renders alike at any scale.
 constexpr Real kOffsetScale = 1e-9;
 
+// A surface that is not everywhere: a cut-out (pbrt-v4's shape alpha, glTF's
+// alphaMode, Mitsuba's mask). A mesh asks it at each hit it finds, before the hit
+// counts; a hit it cuts away lets the ray go on to what lies behind.
+class SurfaceMask {
+  public:
+    virtual ~SurfaceMask() = default;
+    // True where the surface is not there for this ray.
+    virtual bool cut_away(const IsectPoint& isect, const Ray& ray) const = 0;
+};
+
 class Shape {
   public:
     virtual ~Shape() = default;

@@ -83,10 +83,27 @@ bool TriangleMesh::intersect(const Ray& ray, uint32_t prim, Real tmin, Real tmax
     if (!intersect_triangle(TriangleRay(ray), positions_[f[0]], positions_[f[1]],
                             positions_[f[2]], tmin, tmax, &t, &b1, &b2))
         return false;
+    if (masked_) {
+        if (const SurfaceMask* m = mask_of(prim)) {
+            IsectPoint at;
+            at.t = t;
+            at.shape = id;
+            fill_at(prim, b1, b2, &at);
+            if (m->cut_away(at, ray)) return false;
+        }
+    }
     hit->t = t;
     hit->u = b1;
     hit->v = b2;
     return true;
+}
+
+void TriangleMesh::set_masks(std::vector<const SurfaceMask*> per_slot,
+                             const SurfaceMask* own) {
+    masks_ = std::move(per_slot);
+    own_mask_ = own;
+    masked_ = own != nullptr;
+    for (const SurfaceMask* m : masks_) masked_ = masked_ || m != nullptr;
 }
 
 void TriangleMesh::fill(const Ray&, const ShapeHit& hit, IsectPoint* isect) const {

@@ -40,9 +40,20 @@ class TriangleMesh final : public Shape {
     // Closed when every edge is shared by exactly two triangles (a CSG child then).
     bool closed() const override { return closed_; }
     uint64_t triangle_count() const override { return indices_.size(); }
+    // A cut-out triangle is no plain triangle: the accelerators then ask intersect(),
+    // which consults its mask.
     bool triangle(uint32_t prim, Point3* v) const override {
+        if (masked_ && mask_of(prim)) return false;
         for (int k = 0; k < 3; ++k) v[k] = positions_[indices_[prim][k]];
         return true;
+    }
+    // Cut-outs: a mask per material slot (null: solid) and one for the faces that take
+    // the mesh's own material.
+    void set_masks(std::vector<const SurfaceMask*> per_slot, const SurfaceMask* own);
+    const SurfaceMask* mask_of(uint32_t prim) const {
+        if (face_material_.empty() || face_material_[prim] >= masks_.size())
+            return own_mask_;
+        return masks_[face_material_[prim]];
     }
 
     Real area(uint32_t prim) const override;
@@ -77,6 +88,9 @@ class TriangleMesh final : public Shape {
     std::vector<std::array<uint32_t, 3>> indices_;
     std::vector<uint32_t> face_material_;
     std::vector<const Material*> materials_;
+    std::vector<const SurfaceMask*> masks_;
+    const SurfaceMask* own_mask_ = nullptr;
+    bool masked_ = false;
     Real extent_ = 0;
     bool closed_ = false;
     bool flip_ = false;  // a mirroring transform: the winding's normal is negated

@@ -375,7 +375,8 @@ namespace {
 std::vector<unsigned char> read_png_with(const std::string& path,
                                          const unsigned char* head, size_t head_size,
                                          const std::function<int(png_image*)>& begin,
-                                         int* width, int* height) {
+                                         int* width, int* height,
+                                         std::vector<unsigned char>* alpha = nullptr) {
     if (head_size >= 24 && std::memcmp(head + 12, "IHDR", 4) == 0) {
         auto be32 = [&](int at) {
             return (int64_t(head[at]) << 24) | (int64_t(head[at + 1]) << 16) |
@@ -403,6 +404,10 @@ std::vector<unsigned char> read_png_with(const std::string& path,
     std::vector<unsigned char> rgb(size_t(*width) * size_t(*height) * 3);
     for (size_t i = 0, n = rgb.size() / 3; i < n; ++i)
         for (int c = 0; c < 3; ++c) rgb[i * 3 + c] = rgba[i * 4 + c];
+    if (alpha) {
+        alpha->resize(rgb.size() / 3);
+        for (size_t i = 0; i < alpha->size(); ++i) (*alpha)[i] = rgba[i * 4 + 3];
+    }
     return rgb;
 }
 
@@ -529,6 +534,26 @@ Image read_image(const std::string& path, bool srgb) {
                                           ? read_png(path, &im.width, &im.height)
                                           : read_jpeg(path, &im.width, &im.height);
     return from_rgb8(std::move(im), data, srgb);
+}
+
+Image decode_alpha(const std::vector<unsigned char>& bytes, const std::string& name) {
+    static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (bytes.size() < 8 || std::memcmp(bytes.data(), kPng, 8) != 0) {
+        Image im = decode_image(bytes, name, false);  // JPEG: opaque everywhere
+        for (Color& c : im.pixels) c = Color(1);
+        return im;
+    }
+    Image im;
+    std::vector<unsigned char> alpha;
+    read_png_with(
+        name, bytes.data(), bytes.size(),
+        [&](png_image* png) {
+            return png_image_begin_read_from_memory(png, bytes.data(), bytes.size());
+        },
+        &im.width, &im.height, &alpha);
+    im.pixels.resize(alpha.size());
+    for (size_t i = 0; i < alpha.size(); ++i) im.pixels[i] = Color(alpha[i] / 255.0);
+    return im;
 }
 
 Image decode_image(const std::vector<unsigned char>& bytes, const std::string& name,

@@ -51,6 +51,10 @@ Image read_image(const std::string& path, bool srgb = true);
 Image decode_image(const std::vector<unsigned char>& bytes, const std::string& name,
                    bool srgb = true);
 
+// The alpha channel of an encoded PNG (opaque where it has none, and for a JPEG), as
+// plain numbers in every channel (alpha is linear). Throws ImageError.
+Image decode_alpha(const std::vector<unsigned char>& bytes, const std::string& name);
+
 // The channel names of an EXR file ("R", "G", "B", "albedo.R", ...). Throws ImageError.
 std::vector<std::string> exr_channels(const std::string& path);
 // One layer of an EXR (its channels "layer.X" in the order given, up to three; missing

@@ -31,7 +31,7 @@ std::array<double, 6> st_map(const GltfTextureRef& t) {
 
 void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
                                    const GltfAsset& asset, MeshData* mesh) {
-    std::map<std::pair<int, bool>, std::shared_ptr<const Image>> images;
+    std::map<std::pair<int, bool>, std::shared_ptr<const Image>> images, alphas;
     auto image = [&](int i, bool srgb) {
         auto& im = images[{i, srgb}];
         if (!im) {
@@ -47,6 +47,19 @@ void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
     auto texture = [&](const GltfTextureRef& t, bool srgb) -> TexturePtr {
         return std::make_shared<MappedImageTexture>(image(t.image, srgb), st_map(t),
                                                     wrap_of(t.wrap_s), wrap_of(t.wrap_t));
+    };
+    auto alpha_texture = [&](const GltfTextureRef& t) -> TexturePtr {
+        auto& im = alphas[{t.image, false}];
+        if (!im) {
+            try {
+                im = std::make_shared<const Image>(decode_alpha(
+                    asset.images[t.image].bytes, asset.images[t.image].name));
+            } catch (const ImageError& e) {
+                fail_at(src, where, std::string("mesh.file: ") + e.what());
+            }
+        }
+        return std::make_shared<MappedImageTexture>(im, st_map(t), wrap_of(t.wrap_s),
+                                                    wrap_of(t.wrap_t));
     };
     auto colors =
         std::make_shared<const std::vector<std::array<Color, 3>>>(asset.corner_colors);
@@ -112,6 +125,27 @@ void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
         // KHR_materials_volume: Beer-Lambert absorption inside a transmissive solid.
         if (g.transmission > 0) m->chapter.absorption = g.absorption;
         m->two_sided = g.double_sided;
+        bool solid = !g.base_color_texture &&
+                     (g.alpha_mode == "MASK" ? g.alpha >= g.alpha_cutoff : g.alpha >= 1);
+        if (g.alpha_mode != "OPAQUE" && !solid && m->emission) {
+            scene_->warnings.push_back(src.file + ":" +
+                                       std::to_string(where.Mark().line + 1) + ":" +
+                                       std::to_string(where.Mark().column + 1) +
+                                       ": warning: material '" + g.name +
+                                       "': an emitting material is not cut out; its "
+                                       "alphaMode is ignored");
+            solid = true;
+        }
+        if (g.alpha_mode != "OPAQUE" && !solid) {  // MASK: cut at the cutoff; BLEND: odds
+            FloatTexture a(g.alpha);
+            if (g.base_color_texture)
+                a = FloatTexture(
+                    std::make_shared<ProductTexture>(alpha_texture(g.base_color_texture),
+                                                     constant_texture(Color(g.alpha))),
+                    0);
+            m->alpha_mask = std::make_shared<AlphaMask>(
+                a, g.alpha_mode == "MASK" ? g.alpha_cutoff : -1.0);
+        }
         if (g.normal_texture) {
             double k = g.normal_scale;
             m->normal_map = std::make_shared<AffineTexture>(

@@ -189,8 +189,15 @@ class Reader {
                     mat.emissiveTexture.extensions, what);
         g.double_sided = mat.doubleSided;
         if (mat.alphaMode == "BLEND" || mat.alphaMode == "MASK")
-            warn(what + ": alphaMode " + mat.alphaMode +
-                 " is rendered opaque (snell has no alpha cut-outs yet)");
+            g.alpha_mode = mat.alphaMode;
+        g.alpha_cutoff = mat.alphaCutoff;
+        if (pbr.baseColorFactor.size() >= 4) g.alpha = pbr.baseColorFactor[3];
+        if (!std::isfinite(g.alpha)) g.alpha = 1;
+        g.alpha = std::clamp(g.alpha, 0.0, 1.0);
+        if (!std::isfinite(g.alpha_cutoff) || g.alpha_cutoff < 0) {
+            warn(what + ": a negative or non-finite alphaCutoff is read as 0.5");
+            g.alpha_cutoff = 0.5;
+        }
         for (const auto& [name, v] : mat.extensions) {
             if (name == "KHR_materials_emissive_strength") {
                 g.emissive_strength = number(v, "emissiveStrength", 1);

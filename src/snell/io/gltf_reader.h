@@ -54,6 +54,11 @@ struct GltfMaterial {
     GltfTextureRef clearcoat_texture;            // R channel
     GltfTextureRef clearcoat_roughness_texture;  // G channel
     bool double_sided = false;
+    // alphaMode: "OPAQUE", "MASK" (kept where alpha >= alpha_cutoff) or "BLEND" (kept
+    // with probability alpha); alpha is baseColorFactor's fourth component times the
+    // base colour texture's alpha channel.
+    std::string alpha_mode = "OPAQUE";
+    double alpha = 1, alpha_cutoff = 0.5;
 };
 
 struct GltfImage {

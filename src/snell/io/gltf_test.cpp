@@ -2,10 +2,12 @@
 // licences) and small files written here, byte by byte, for each feature and each
 // mistake a file can make.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include "snell/image/image_io.h"
 #include "snell/io/gltf_reader.h"
@@ -374,6 +376,71 @@ TEST(Gltf, TheCornellBoxRendersAsItsYamlTwin) {
         }
     EXPECT_LT(differ, 3 * 32 * 32 / 50) << "more than 2% of the values differ";
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[1][c] / sum[0][c], 1, 2e-3);
+}
+
+// A w x h RGBA PNG (8 bits, no filter) of white texels with the alphas given row by row.
+std::string rgba_png(int w, int h, const std::vector<unsigned char>& alpha) {
+    std::string raw;
+    for (int y = 0; y < h; ++y) {
+        raw += '\0';
+        for (int x = 0; x < w; ++x)
+            raw += std::string("\xff\xff\xff") + char(alpha[y * w + x]);
+    }
+    std::vector<unsigned char> z(compressBound(raw.size()));
+    uLongf zn = z.size();
+    compress(z.data(), &zn, reinterpret_cast<const Bytef*>(raw.data()), raw.size());
+    auto be32 = [](uint32_t v) {
+        return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+    };
+    auto chunk = [&](const std::string& type, const std::string& data) {
+        std::string td = type + data;
+        uint32_t crc = crc32(0, reinterpret_cast<const Bytef*>(td.data()), td.size());
+        return be32(uint32_t(data.size())) + td + be32(crc);
+    };
+    std::string ihdr = be32(w) + be32(h) + std::string("\x08\x06\x00\x00\x00", 5);
+    return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) +
+           chunk("IDAT", std::string(reinterpret_cast<char*>(z.data()), zn)) +
+           chunk("IEND", "");
+}
+
+// alphaMode MASK cuts the quad where the base colour texture's alpha (times the
+// factor's) is below alphaCutoff; BLEND keeps hits with probability alpha (a factor of
+// 0: none); OPAQUE ignores alpha.
+TEST(Gltf, AlphaModesCutTheSurface) {
+    std::ofstream(test::temp_dir() + "/alpha.png", std::ios::binary)
+        << rgba_png(2, 2, {255, 0, 0, 255});
+    auto scene_of = [&](const std::string& material) {
+        std::string path = write_temp(
+            "alpha.gltf",
+            quad_gltf(", \"materials\": [" + material +
+                          "], \"textures\": [{\"source\": 0}], \"images\": [{\"uri\": "
+                          "\"alpha.png\"}]",
+                      ", \"material\": 0"));
+        auto scene = test::scene_from(
+            "version: 1\ncamera: {position: [0.5,0.5,3], look_at: [0.5,0.5,0]}\n"
+            "objects: [{type: mesh, file: " +
+            path + "}]\n");
+        EXPECT_TRUE(scene->prepare());
+        return scene;
+    };
+    auto hits = [&](const Scene& s, double x, double y) {
+        ShapeHit h;
+        return s.intersect(Ray(Point3(x, y, 1), Vector3(0, 0, -1)), 0, kInfinity, &h);
+    };
+    auto mask = scene_of(R"({"alphaMode": "MASK", "alphaCutoff": 0.5,
+ "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}})");
+    // The image's top row (glTF's t = 0) is at the quad's y = 1: texel (0, 0) is
+    // opaque at (0.25, 0.75), texel (1, 0) clear at (0.75, 0.75).
+    EXPECT_TRUE(hits(*mask, 0.25, 0.75));
+    EXPECT_FALSE(hits(*mask, 0.75, 0.75));
+    EXPECT_FALSE(hits(*mask, 0.25, 0.25));
+    EXPECT_TRUE(hits(*mask, 0.75, 0.25));
+    auto opaque =
+        scene_of(R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}})");
+    EXPECT_TRUE(hits(*opaque, 0.75, 0.75));
+    auto clear = scene_of(R"({"alphaMode": "BLEND",
+ "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0]}})");
+    EXPECT_FALSE(hits(*clear, 0.25, 0.75));
 }
 
 TEST(Gltf, CamerasAndLightsBecomeTheScenes) {

@@ -323,6 +323,26 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         }
         m->chapter = c;
     }
+    if (p.has("alpha")) {  // a cut-out, on any type (meshes honour it)
+        FloatTexture a = float_texture(p, "alpha", 1);
+        double cutoff = p.number("alpha_cutoff", -1);
+        if (p.has("alpha_cutoff") && !(cutoff >= 0 && cutoff <= 1))
+            p.fail("alpha_cutoff", "expected a number in [0, 1]");
+        if (const Color* k = a.constant(); !k || a.pick(*k) < 1)
+            m->alpha_mask = std::make_shared<AlphaMask>(a, cutoff);
+    } else if (p.has("alpha_cutoff")) {
+        p.fail("alpha_cutoff", "needs an 'alpha' to cut");
+    }
+    if (m->alpha_mask && m->emission) {
+        // Lights sample the whole surface, holes included: a cut-out light would give
+        // next-event estimation more light than the hits that reach it see.
+        YAML::Mark at = p.get("alpha").Mark();
+        scene_->warnings.push_back(src.file + ":" + std::to_string(at.line + 1) + ":" +
+                                   std::to_string(at.column + 1) + ": warning: " + what +
+                                   ": an emitting material is not cut out; 'alpha' is "
+                                   "ignored");
+        m->alpha_mask = nullptr;
+    }
     if (YAML::Node sn = p.get("emission_spectrum"); sn.IsDefined()) {
         // The emission (a tint and scale, 1 when absent) times the spectrum's sRGB.
         std::string error;

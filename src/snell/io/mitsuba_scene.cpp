@@ -549,9 +549,10 @@ class Translator {
             } else {
                 fail(here(f, n), type + ": expected a nested <bsdf>");
             }
-            if (type == "mask") {
-                float_prop(f, n, "opacity", 1);
-                warn(here(f, n), "mask: opacity is not read");
+            if (type == "mask") {  // a stochastic cut-out of the inner BSDF
+                YAML::Node o = color_prop(f, n, "opacity", YAML::Node(0.5), false);
+                if (!base.IsMap()) base = YAML::Clone(materials_[base.Scalar()]);
+                if (!(o.IsScalar() && o.as<double>() >= 1)) base["alpha"] = o;
             }
             if (type == "bumpmap") warn(here(f, n), "bumpmap: the bump is not read");
             if (type == "normalmap") {

@@ -150,6 +150,7 @@ TEST_F(Mitsuba, BsdfsEmittersShapesAndMediaMap) {
     <ref id="gold"/><bsdf type="diffuse"/></bsdf>
   <bsdf type="conductor" id="mirror"/>
   <bsdf type="roughdielectric" id="frosted"><float name="alpha" value="0.3"/></bsdf>
+  <bsdf type="mask" id="leaf"><float name="opacity" value="0.3"/><bsdf type="diffuse"/></bsdf>
   <emitter type="point"><point name="position" value="1, 2, 3"/><rgb name="intensity" value="5"/></emitter>
   <emitter type="spot"><transform name="to_world"><lookat origin="0,5,0" target="0,0,0" up="1,0,0"/></transform>
     <float name="cutoff_angle" value="30"/><rgb name="intensity" value="2"/></emitter>
@@ -171,6 +172,8 @@ TEST_F(Mitsuba, BsdfsEmittersShapesAndMediaMap) {
     EXPECT_FALSE(m["gold"]["distribution"].IsDefined());  // GGX, snell's default
     // Mitsuba's default distribution is Beckmann's.
     EXPECT_EQ(m["frosted"]["distribution"].as<std::string>(), "beckmann");
+    EXPECT_EQ(m["leaf"]["type"].as<std::string>(), "diffuse");
+    EXPECT_NEAR(m["leaf"]["alpha"].as<double>(), 0.3, 1e-12);  // a stochastic cut-out
     EXPECT_NEAR(m["water"]["ior"].as<double>(), 1.333, 1e-12);
     EXPECT_EQ(m["plastic"]["type"].as<std::string>(), "plastic");
     EXPECT_EQ(m["blend"]["type"].as<std::string>(), "mix");

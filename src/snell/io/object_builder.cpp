@@ -748,7 +748,14 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
         mesh.normals = compute_vertex_normals(mesh);
     for (auto& m : mesh.materials)
         if (!m) m = mat;
+    // Cut-outs: each material slot's alpha mask, and the mesh's own material's.
+    auto mask = [](const Material* m) -> const SurfaceMask* {
+        return m ? m->alpha_mask.get() : nullptr;
+    };
+    std::vector<const SurfaceMask*> masks;
+    for (const Material* m : mesh.materials) masks.push_back(mask(m));
     auto shape = std::make_unique<TriangleMesh>(xf, std::move(mesh));
+    shape->set_masks(std::move(masks), mask(mat));
     shape->material = mat;
     shape->name = q.string("name", "");
     last_mesh_ = shape.get();

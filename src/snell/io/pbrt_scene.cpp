@@ -621,10 +621,9 @@ class Translator {
     void shape(const std::string& type, Params& ps, const Loc& loc) {
         if (!world_begun_) start_world();
         YAML::Node obj;
-        if (ps.has("alpha")) {
-            ps.get("alpha");
-            warn(loc, "Shape: 'alpha' (cut-outs) is not read");
-        }
+        // pbrt-v4's alpha: a float or a float texture; below 1 a stochastic cut-out.
+        bool has_alpha = ps.has("alpha");
+        YAML::Node alpha = has_alpha ? float_value(ps, "alpha", 1) : YAML::Node();
         bool closed = false;
         Matrix4 local = Matrix4::identity();
         if (type == "sphere") {
@@ -680,7 +679,22 @@ class Translator {
         }
         unused(ps, type);
         YAML::Node m = current_material();
-        obj["material"] = m;
+        if (has_alpha && !(alpha.IsScalar() && alpha.as<double>() >= 1)) {
+            if (gs_.area) {
+                warn(loc, type + ": an area light is not cut out; 'alpha' is ignored");
+            } else if (obj["type"].Scalar() == "mesh") {
+                // A copy with the cut-out (yaml-cpp's assignment would write through
+                // into the graphics state's material).
+                YAML::Node cut =
+                    m.IsScalar() ? YAML::Clone(materials_[m.Scalar()]) : YAML::Clone(m);
+                cut["alpha"] = alpha;
+                obj["material"] = cut;
+            } else {
+                warn(loc, type + ": 'alpha' cut-outs apply to meshes; the " + type +
+                              " is rendered solid");
+            }
+        }
+        if (!obj["material"]) obj["material"] = m;
         Matrix4 a = (in_object_ ? gs_.ctm[0] : mirror_ * gs_.ctm[0]) * local;
         Matrix4 b = (in_object_ ? gs_.ctm[1] : mirror_ * gs_.ctm[1]) * local;
         obj["transform"] = matrix_node(a);

@@ -196,6 +196,35 @@ Shape "sphere"
     EXPECT_GE(scene->materials.size(), 13u);
 }
 
+// pbrt-v4's shape "alpha" (a float or a float texture) becomes the mesh's material's
+// cut-out (stochastic, as pbrt-v4 tests it); on a sphere it is a warning.
+TEST_F(Pbrt, AlphaCutsMeshesOut) {
+    PbrtSceneText out = pbrt_scene(write("alpha.pbrt", R"(WorldBegin
+MakeNamedMaterial "red" "string type" "diffuse" "rgb reflectance" [0.8 0.1 0.1]
+NamedMaterial "red"
+Texture "holes" "float" "checkerboard" "float tex1" 1 "float tex2" 0
+Shape "trianglemesh" "point3 P" [0 0 0  1 0 0  0 1 0] "integer indices" [0 1 2]
+    "float alpha" 0.25
+Shape "trianglemesh" "point3 P" [0 0 1  1 0 1  0 1 1] "integer indices" [0 1 2]
+    "texture alpha" "holes"
+Shape "sphere" "float alpha" 0.5
+)"));
+    YAML::Node y = YAML::Load(out.yaml);
+    YAML::Node objs = y["objects"];
+    ASSERT_EQ(objs.size(), 3u);
+    EXPECT_NEAR(objs[0]["material"]["alpha"].as<double>(), 0.25, 1e-12);
+    EXPECT_NEAR(objs[0]["material"]["reflectance"][0].as<double>(), 0.8, 1e-12);
+    EXPECT_TRUE(objs[1]["material"]["alpha"].IsMap());
+    EXPECT_TRUE(objs[2]["material"].IsScalar());  // the sphere keeps the named material
+    bool warned = false;
+    for (const std::string& w : out.warnings)
+        warned =
+            warned || w.find("'alpha' cut-outs apply to meshes") != std::string::npos;
+    EXPECT_TRUE(warned);
+    // It renders: the loader accepts the cut-out materials.
+    EXPECT_NO_THROW(load_scene_file((dir_ / "alpha.pbrt").string()));
+}
+
 TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {
     write("inc.pbrt", R"(
 ObjectBegin "tri"

@@ -1,7 +1,9 @@
 #include "snell/shading/material.h"
 
+#include <bit>
 #include <cmath>
 
+#include "snell/math/random.h"
 #include "snell/shading/fresnel.h"
 #include "snell/shading/metals.h"
 
@@ -245,6 +247,18 @@ void PrincipledMaterial::add_lobes(const IsectPoint& isect, const MaterialContex
         else
             bsdf->add(GltfDielectricLobe{base, f0, mf, ks}, w * ((1 - m) * (1 - t)));
     }
+}
+
+bool AlphaMask::cut_away(const IsectPoint& isect, const Ray& ray) const {
+    double a = alpha.evaluate(isect);
+    if (cutoff >= 0) return !(a >= cutoff);
+    if (a >= 1) return false;
+    if (!(a > 0)) return true;
+    auto bits = [](double v) { return std::bit_cast<uint64_t>(v); };
+    uint64_t h = hash_values({bits(ray.origin.x), bits(ray.origin.y), bits(ray.origin.z),
+                              bits(ray.direction.x), bits(ray.direction.y),
+                              bits(ray.direction.z), isect.shape, isect.prim});
+    return double(h >> 11) * 0x1p-53 >= a;
 }
 
 InterfaceMaterial::InterfaceMaterial() {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "snell/geometry/interaction.h"
+#include "snell/geometry/shape.h"
 #include "snell/math/color.h"
 #include "snell/shading/bsdf.h"
 #include "snell/shading/dispersion.h"
@@ -56,6 +57,18 @@ struct MaterialContext {
     }
 };
 
+// A cut-out's alpha: a float texture. The surface is there where alpha >= cutoff
+// (glTF's MASK); with cutoff < 0, a hit is kept with probability alpha, by a hash of
+// the ray and the triangle (pbrt-v4's stochastic alpha test: a fixed function of the
+// ray, so renders stay determined by their seed, and independent between surfaces).
+class AlphaMask final : public SurfaceMask {
+  public:
+    AlphaMask(FloatTexture a, double c) : alpha(std::move(a)), cutoff(c) {}
+    bool cut_away(const IsectPoint& isect, const Ray& ray) const override;
+    FloatTexture alpha;
+    double cutoff = -1;
+};
+
 class Material {
   public:
     virtual ~Material() = default;
@@ -96,6 +109,7 @@ class Material {
     bool two_sided = false;
     TexturePtr normal_map;  // tangent-space normals, RGB in [0,1] -> [-1,1]
     FloatTexture bump;      // a height field over (u, v) in the scene's length unit
+    std::shared_ptr<const AlphaMask> alpha_mask;  // a cut-out (meshes); null: solid
 };
 
 // The BSDF at a hit: the shading frame (from the shading normal and dpdu, perturbed by
