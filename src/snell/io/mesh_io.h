@@ -31,10 +31,26 @@ MeshData read_serialized(const std::string& path, const std::string& display_nam
                          int index, bool face_normals);
 
 // What an MTL file says of one material (the parts snell reads).
+// An MTL texture map: its file (relative to the OBJ's folder; "" when none) and the
+// options snell reads (-s and -o on u and v, -clamp, -bm).
+struct MtlMap {
+    std::string file;
+    double scale[2] = {1, 1}, offset[2] = {0, 0};
+    bool clamp = false;
+    double bump_multiplier = 1;
+    explicit operator bool() const { return !file.empty(); }
+};
+
 struct MtlMaterial {
     std::string name;
     Color kd{0.8};
-    std::string map_kd;  // relative to the OBJ's folder; "" when none
+    MtlMap map_kd;  // diffuse colour (sRGB)
+    MtlMap map_ke;  // emission (sRGB), times Ke (1 when the file gives no Ke)
+    MtlMap map_d;   // dissolve as a cut-out (plain numbers)
+    MtlMap norm;    // a tangent-space normal map (plain numbers)
+    // map_Ks, map_Ns, bump (its heights have no unit snell could honour), ...: named in
+    // a warning.
+    std::vector<std::string> unread_maps;
     Color ke{0};
     Color ks{0};
     double ns = 0;   // Phong exponent

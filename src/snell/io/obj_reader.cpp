@@ -1,5 +1,5 @@
-// Wavefront OBJ through tinyobjloader; MTL materials (Kd and map_Kd, Ks and Ns, Ke,
-// d, Tf, Ni, illum) become per-face materials.
+// Wavefront OBJ through tinyobjloader; MTL materials (Kd and map_Kd, Ks and Ns, Ke and
+// map_Ke, d and map_d, Tf, Ni, illum, bump, norm) become per-face materials.
 #include <tiny_obj_loader.h>
 
 #include <filesystem>
@@ -36,7 +36,31 @@ MeshData read_obj(const std::string& path, const std::string& name,
         MtlMaterial m;
         m.name = mtls[i].name;
         m.kd = Color(mtls[i].diffuse[0], mtls[i].diffuse[1], mtls[i].diffuse[2]);
-        m.map_kd = mtls[i].diffuse_texname;
+        auto map = [](const std::string& file, const tinyobj::texture_option_t& o) {
+            MtlMap t;
+            t.file = file;
+            for (int k = 0; k < 2; ++k)
+                t.scale[k] = o.scale[k], t.offset[k] = o.origin_offset[k];
+            t.clamp = o.clamp;
+            t.bump_multiplier = o.bump_multiplier;
+            return t;
+        };
+        const tinyobj::material_t& t = mtls[i];
+        m.map_kd = map(t.diffuse_texname, t.diffuse_texopt);
+        m.map_ke = map(t.emissive_texname, t.emissive_texopt);
+        m.map_d = map(t.alpha_texname, t.alpha_texopt);
+        m.norm = map(t.normal_texname, t.normal_texopt);
+        for (const auto& [key, file] :
+             {std::pair<const char*, const std::string&>{"map_Ka", t.ambient_texname},
+              {"bump", t.bump_texname},
+              {"map_Ks", t.specular_texname},
+              {"map_Ns", t.specular_highlight_texname},
+              {"disp", t.displacement_texname},
+              {"refl", t.reflection_texname},
+              {"map_Pr", t.roughness_texname},
+              {"map_Pm", t.metallic_texname},
+              {"map_Ps", t.sheen_texname}})
+            if (!file.empty()) m.unread_maps.push_back(key);
         m.ke = Color(mtls[i].emission[0], mtls[i].emission[1], mtls[i].emission[2]);
         m.ks = Color(mtls[i].specular[0], mtls[i].specular[1], mtls[i].specular[2]);
         m.ns = mtls[i].shininess;

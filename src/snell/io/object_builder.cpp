@@ -553,17 +553,53 @@ void ObjectBuilder::mtl_materials(const Source& src, const YAML::Node& where,
         auto m = std::make_shared<PhongMaterial>();
         if (inherited) m->chapter = inherited->chapter;
         m->name = mtl.name;
-        if (!mtl.map_kd.empty()) {
-            fs::path tex = fs::path(dir) / mtl.map_kd;
-            m->chapter.color = std::make_shared<ImageTexture>(
-                load_image(src, where, tex.string(), /*srgb=*/true));
-        } else {
-            m->chapter.color = constant_texture(mtl.kd);
-        }
-        if (!mtl.ke.is_black()) {
+        // A map as a texture: its image with -s and -o on (u, v) (as a scene's
+        // uv_scale and uv_offset), repeating or, with -clamp, held at the edges.
+        auto map_texture = [&](const MtlMap& map, bool srgb) -> TexturePtr {
+            auto image =
+                load_image(src, where, (fs::path(dir) / map.file).string(), srgb);
+            if (map.scale[0] == 1 && map.scale[1] == 1 && map.offset[0] == 0 &&
+                map.offset[1] == 0 && !map.clamp)
+                return std::make_shared<ImageTexture>(image);
+            TextureWrap w = map.clamp ? TextureWrap::kClamp : TextureWrap::kRepeat;
+            return std::make_shared<MappedImageTexture>(
+                image,
+                std::array<double, 6>{map.scale[0], 0, map.offset[0], 0, map.scale[1],
+                                      1 - map.scale[1] - map.offset[1]},
+                w, w);
+        };
+        auto warn = [&](const std::string& w) {
+            std::string at = src.file + ":" + std::to_string(where.Mark().line + 1) +
+                             ":" + std::to_string(where.Mark().column + 1) +
+                             ": warning: ";
+            std::string msg = at + "material '" + mtl.name + "' of the MTL file: " + w;
+            if (std::find(scene_->warnings.begin(), scene_->warnings.end(), msg) ==
+                scene_->warnings.end())
+                scene_->warnings.push_back(msg);
+        };
+        m->chapter.color =
+            mtl.map_kd ? map_texture(mtl.map_kd, true) : constant_texture(mtl.kd);
+        if (mtl.map_ke) {
+            // The map times Ke, or the map alone where the file gives no Ke.
+            Color k = mtl.ke.is_black() ? Color(1) : mtl.ke;
+            m->emission = std::make_shared<ProductTexture>(map_texture(mtl.map_ke, true),
+                                                           constant_texture(k));
+            m->chapter.emission = m->emission->average();
+        } else if (!mtl.ke.is_black()) {
             m->chapter.emission = mtl.ke;
             m->emission = constant_texture(mtl.ke);
         }
+        if (mtl.norm) m->normal_map = map_texture(mtl.norm, false);
+        if (mtl.map_d) {
+            // A dissolve map cuts the surface (as pbrt-v4's alpha: kept with the map's
+            // probability), read as plain numbers, the mean of its channels.
+            if (m->emission)
+                warn("map_d: an emitting material is not cut out");
+            else
+                m->alpha_mask = std::make_shared<AlphaMask>(
+                    FloatTexture(map_texture(mtl.map_d, false)), -1.0);
+        }
+        for (const std::string& k : mtl.unread_maps) warn(k + " is not read");
         // The illumination models (illum 0-10 of the MTL specification) as the chapter's
         // terms: a highlight Ks^Ns from 2 on, a mirror of Ks for 3 and 5, refraction of
         // index Ni for 4, 6, 7 and 9; a dissolve d < 1 lets 1 - d through (tinted by Tf),

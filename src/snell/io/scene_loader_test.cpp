@@ -505,6 +505,40 @@ TEST(SceneLoader, MtlImageMapsAreTextures) {
     EXPECT_EQ(surface_colour(*s, 0.75, 0.5), Color(1, 1, 1));
 }
 
+// The other MTL maps: map_Kd's -o moves the lookup; map_Ke is the emission (the map
+// alone without a Ke); map_d cuts the surface (a hit kept with the map's mean: 1/3 on
+// blue texels, always on white ones); norm is the normal map; maps snell does not read
+// (map_Ks, bump) are named in a warning at the mesh's `file`.
+TEST(SceneLoader, MtlEmissionDissolveAndNormalMaps) {
+    auto s =
+        test::scene_from(kHead + "objects: [{type: mesh, file: mapped_quads.obj}]\n");
+    s->prepare();
+    auto hit = [&](double x, double y, IsectPoint* i) {
+        Ray r(Point3(x, y, 5), Vector3(0, 0, -1));
+        ShapeHit h;
+        if (!s->intersect(r, 0, kInfinity, &h)) return false;
+        s->fill(r, h, i);
+        return true;
+    };
+    IsectPoint i;
+    ASSERT_TRUE(hit(-0.25, 0.5, &i));  // decal, u = 0.75: white, opaque
+    EXPECT_EQ(i.material->chapter.color->evaluate(i), Color(0, 0, 1));  // -o 0.5: blue
+    EXPECT_TRUE(i.material->alpha_mask != nullptr);
+    int kept = 0;
+    for (int k = 0; k < 3000; ++k)
+        kept += hit(-0.75 + 1e-5 * k / 3000, 0.2 + 1e-4 * k, &i);
+    EXPECT_NEAR(kept / 3000.0, 1.0 / 3, 0.04);  // u = 0.25: blue texels, alpha 1/3
+    ASSERT_TRUE(hit(0.25, 0.5, &i));            // glow, u = 0.25: the blue texel
+    ASSERT_TRUE(i.material->emission != nullptr);
+    EXPECT_EQ(i.material->emission->evaluate(i), Color(0, 0, 1));
+    EXPECT_TRUE(i.material->normal_map != nullptr);
+    int warned = 0;
+    for (const std::string& w : s->warnings)
+        warned += w.find("test.yaml:") == 0 && (w.find("map_Ks is not read") != w.npos ||
+                                                w.find("bump is not read") != w.npos);
+    EXPECT_EQ(warned, 2);
+}
+
 // An image texture's scale, inversion, uv scale and offset and encoding, as pbrt-v4's
 // imagemap has them: max(0, invert ? 1 - k c : k c), c read at (su u + du, sv v + dv);
 // 8-bit values decoded as sRGB, as plain numbers, or by a power law.
