@@ -181,6 +181,10 @@ struct GraphicsState {
     bool area_two_sided = false;
     bool reverse = false;
     std::string interior, exterior;
+    // Attribute "shape" / "light" / "material" / "medium" / "texture": parameters every
+    // later directive of that kind takes unless it gives its own (pbrt-v4's
+    // shapeAttributes and the others), saved and restored with the rest.
+    std::map<std::string, std::vector<Param>> attributes;
 };
 
 class Translator {
@@ -260,6 +264,16 @@ class Translator {
         return v;
     }
     // The parameter list after a directive: "type name" value, ...
+    // A directive's parameters, then the shared ones of its Attribute target that it
+    // does not give itself.
+    Params params(const std::string& target) {
+        Params ps = params();
+        if (auto it = gs_.attributes.find(target); it != gs_.attributes.end())
+            for (const Param& p : it->second)
+                if (!ps.has(p.name)) ps.list.push_back(p);
+        return ps;
+    }
+
     Params params() {
         Params ps;
         Token t;
@@ -419,11 +433,20 @@ class Translator {
                 gs_ = saved;
             }
         } else if (d == "Attribute") {
-            expect_string(t, "a target");
+            Token target = expect_string(t, "a target");
+            if (target.text != "shape" && target.text != "light" &&
+                target.text != "material" && target.text != "medium" &&
+                target.text != "texture")
+                fail(target.loc, "Attribute: unknown target '" + target.text +
+                                     "' (shape, light, material, medium or texture)");
             Params ps = params();
-            for (const Param& p : ps.list)
-                warn(p.loc,
-                     "Attribute: shared parameters are not read ('" + p.name + "')");
+            auto& shared = gs_.attributes[target.text];
+            for (Param& p : ps.list) {
+                // A later Attribute replaces a parameter of the same name.
+                std::erase_if(shared, [&](const Param& q) { return q.name == p.name; });
+                p.used = true;  // a shared value need not fit every directive
+                shared.push_back(p);
+            }
         } else if (d == "Option") {
             Params ps = params();
             for (const Param& p : ps.list)
@@ -470,7 +493,7 @@ class Translator {
         } else if (d == "MakeNamedMaterial") {
             Token n = expect_string(t, "a material name");
             if (n.text.empty()) fail(n.loc, "MakeNamedMaterial: the name is empty");
-            Params ps = params();
+            Params ps = params("material");
             Param* type = ps.get("type");
             if (!type || type->str.size() != 1)
                 fail(n.loc, "MakeNamedMaterial: expected a \"string type\" parameter");
@@ -478,7 +501,7 @@ class Translator {
             material_names_.insert(n.text);
         } else if (d == "Material") {
             Token type = expect_string(t, "a material type");
-            Params ps = params();
+            Params ps = params("material");
             gs_.material = material(type.text, ps, type.loc);
         } else if (d == "NamedMaterial") {
             Token n = expect_string(t, "a material name");
@@ -489,15 +512,15 @@ class Translator {
             Token n = expect_string(t, "a texture name");
             Token kind = expect_string(t, "\"spectrum\" or \"float\"");
             Token cls = expect_string(t, "a texture class");
-            Params ps = params();
+            Params ps = params("texture");
             textures_[n.text] = texture(cls.text, ps, cls.loc);
         } else if (d == "LightSource") {
             Token type = expect_string(t, "a light type");
-            Params ps = params();
+            Params ps = params("light");
             light(type.text, ps, type.loc);
         } else if (d == "AreaLightSource") {
             Token type = expect_string(t, "an area light type");
-            Params ps = params();
+            Params ps = params("light");
             if (type.text != "diffuse")
                 fail(type.loc, "AreaLightSource: unknown type '" + type.text +
                                    "' (pbrt-v4 has 'diffuse')");
@@ -528,7 +551,7 @@ class Translator {
             unused(ps, "AreaLightSource");
         } else if (d == "Shape") {
             Token type = expect_string(t, "a shape type");
-            Params ps = params();
+            Params ps = params("shape");
             shape(type.text, ps, type.loc);
         } else if (d == "ObjectBegin") {
             Token n = expect_string(t, "an object name");
@@ -563,7 +586,7 @@ class Translator {
             objects_->push_back(inst);
         } else if (d == "MakeNamedMedium") {
             Token n = expect_string(t, "a medium name");
-            Params ps = params();
+            Params ps = params("medium");
             medium(n.text, ps, n.loc);
         } else if (d == "MediumInterface") {
             Token a = expect_string(t, "the interior medium's name");

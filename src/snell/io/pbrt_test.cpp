@@ -225,6 +225,35 @@ Shape "sphere" "float alpha" 0.5
     EXPECT_NO_THROW(load_scene_file((dir_ / "alpha.pbrt").string()));
 }
 
+// Attribute: shared parameters that later directives of its target take unless they
+// give their own, scoped by AttributeBegin/End like the rest of the graphics state.
+TEST_F(Pbrt, AttributesAreSharedParameters) {
+    YAML::Node y = yaml(R"(WorldBegin
+AttributeBegin
+  Attribute "shape" "float radius" 0.25
+  Attribute "light" "rgb I" [1 2 3]
+  Shape "sphere"
+  Shape "sphere" "float radius" 2
+  LightSource "point"
+  Attribute "shape" "float radius" 0.5
+  Shape "sphere"
+AttributeEnd
+Shape "sphere"
+)");
+    YAML::Node o = y["objects"];
+    ASSERT_EQ(o.size(), 4u);
+    EXPECT_EQ(o[0]["radius"].as<double>(), 0.25);
+    EXPECT_EQ(o[1]["radius"].as<double>(), 2);
+    EXPECT_EQ(o[2]["radius"].as<double>(), 0.5);  // replaced by the later Attribute
+    EXPECT_EQ(o[3]["radius"].as<double>(), 1);    // out of the block: pbrt's default
+    ASSERT_EQ(y["lights"].size(), 1u);
+    EXPECT_GT(y["lights"][0]["color"][2].as<double>(),
+              y["lights"][0]["color"][0].as<double>());
+    EXPECT_NE(error("WorldBegin\nAttribute \"camera\" \"float fov\" 30\n")
+                  .find("Attribute: unknown target 'camera'"),
+              std::string::npos);
+}
+
 TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {
     write("inc.pbrt", R"(
 ObjectBegin "tri"
