@@ -13,6 +13,7 @@
 #include "snell/geometry/plane.h"
 #include "snell/geometry/rectangle.h"
 #include "snell/geometry/sphere.h"
+#include "snell/geometry/subdivision.h"
 #include "snell/geometry/torus.h"
 #include "snell/geometry/triangle_mesh.h"
 #include "snell/image/image_io.h"
@@ -653,6 +654,7 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
                                bool explicit_material) {
     const Source& src = q.source();
     MeshData mesh;
+    bool from_gltf = false;
     bool is_triangle = q.node()["type"].Scalar() == "triangle";
     std::string smooth = "auto";
     if (is_triangle) {
@@ -694,6 +696,7 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
                     }
                 } else if (ext == ".gltf" || ext == ".glb") {
                     GltfAsset asset = read_gltf(path.string(), path.string());
+                    from_gltf = true;
                     std::vector<uint32_t> faces = std::move(asset.mesh.face_material);
                     mesh = std::move(asset.mesh);
                     mesh.face_material.clear();
@@ -778,6 +781,26 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
         const auto& p = mesh.positions;
         if (!(length(cross(p[1] - p[0], p[2] - p[0])) > 0))
             q.fail("vertices", "the triangle is degenerate (zero area)");
+    }
+    if (!is_triangle) {
+        // A Loop subdivision surface (pbrt-v4's loopsubdiv): `subdivide` levels, each
+        // four triangles per triangle, then the limit surface with smooth normals.
+        int levels = static_cast<int>(q.integer("subdivide", 0, 0, 10));
+        if (levels > 0) {
+            uint64_t faces = uint64_t(mesh.indices.size()) << (2 * levels);
+            if (faces > (uint64_t(1) << 28))
+                q.fail("subdivide", "the subdivided mesh would have " +
+                                        std::to_string(faces) +
+                                        " triangles (more than 2^28)");
+            if (std::string m = over_memory_limit(faces * 160, "the subdivided mesh");
+                !m.empty())
+                q.fail("subdivide", m);
+            if (from_gltf)
+                q.fail("subdivide",
+                       "a glTF mesh is not subdivided (its per-corner colours would not "
+                       "follow the new triangles)");
+            mesh = loop_subdivide(mesh, levels);
+        }
     }
     if (smooth == "false") mesh.normals.clear();
     if (smooth == "true" && mesh.normals.empty())

@@ -766,12 +766,14 @@ class Translator {
             for (size_t k = 0; k + 2 < idx.size(); k += 3)
                 tris.push_back({int(idx[k]), int(idx[k + 1]), int(idx[k + 2])});
         }
-        if (type == "loopsubdiv") {
-            ps.number("levels", 3);
-            warn(loc, "loopsubdiv: rendered as its control mesh, not subdivided");
-        }
         YAML::Node obj;
         obj["type"] = "mesh";
+        if (type == "loopsubdiv") {  // snell's Loop subdivision, pbrt-v4's 3 levels
+            double levels = ps.number("levels", 3);
+            if (!(levels >= 0 && levels <= 10) || levels != std::floor(levels))
+                fail(loc, "loopsubdiv: 'levels' must be a whole number in [0, 10]");
+            obj["subdivide"] = int(levels);
+        }
         YAML::Node pos(YAML::NodeType::Sequence);
         for (size_t i = 0; i < nv; ++i)
             pos.push_back(vec_node({P[3 * i], P[3 * i + 1], P[3 * i + 2]}));

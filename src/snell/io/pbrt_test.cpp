@@ -254,6 +254,29 @@ Shape "sphere"
               std::string::npos);
 }
 
+// loopsubdiv is snell's Loop subdivision of the control mesh, pbrt-v4's 3 levels by
+// default: a tetrahedron becomes 4 * 4^3 triangles on its limit surface.
+TEST_F(Pbrt, LoopSubdivisionSurfacesAreSubdivided) {
+    std::string text = R"(WorldBegin
+Shape "loopsubdiv" "point3 P" [0 0 0  1 0 0  0 1 0  0 0 1]
+    "integer indices" [0 2 1  0 1 3  0 3 2  1 2 3]
+Shape "loopsubdiv" "integer levels" 1 "point3 P" [0 0 0  1 0 0  0 1 0  0 0 1]
+    "integer indices" [0 2 1  0 1 3  0 3 2  1 2 3]
+)";
+    YAML::Node y = yaml(text);
+    EXPECT_EQ(y["objects"][0]["subdivide"].as<int>(), 3);
+    EXPECT_EQ(y["objects"][1]["subdivide"].as<int>(), 1);
+    auto scene = load_scene_file(write("loop.pbrt", text));
+    uint64_t tris = 0;
+    for (const Shape* s : scene->shapes()) tris += s->triangle_count();
+    EXPECT_EQ(tris, 4u * 64 + 4u * 4);
+    EXPECT_NE(
+        error("WorldBegin\nShape \"loopsubdiv\" \"integer levels\" 2.5 \"point3 P\" "
+              "[0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]\n")
+            .find("whole number"),
+        std::string::npos);
+}
+
 TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {
     write("inc.pbrt", R"(
 ObjectBegin "tri"
