@@ -4,7 +4,7 @@ namespace snell {
 
 Color DistributedIntegrator::li(const Ray& camera_ray, Sampler& sampler,
                                 ThreadStats& stats, AovSample* aov,
-                                SampledWavelengths*) const {
+                                SampledWavelengths* lambda) const {
     RayCounts& counts = stats.rays;
     ++counts.primary;
     Color L, beta(1);
@@ -17,19 +17,21 @@ Color DistributedIntegrator::li(const Ray& camera_ray, Sampler& sampler,
     for (int depth = 0;; ++depth) {
         ShapeHit hit;
         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
-        media.absorb(found ? hit.t : kInfinity, &beta);
+        media.absorb(found ? hit.t : kInfinity, &beta, lambda);
         if (!found) {
-            L += beta * emitted_escape(ray, specular, prev, bsdf_pdf);
+            L += beta * emitted_escape(ray, specular, prev, bsdf_pdf, lambda);
             break;
         }
-        make_vertex(ray, hit, media, &v);
+        make_vertex(ray, hit, media, &v, lambda);
         if (aov && depth == 0) record_aov(v, hit.t, aov);
-        L += beta * emitted_hit(ray, hit, v.isect, specular, prev, bsdf_pdf);
+        L += beta * emitted_hit(ray, hit, v.isect, specular, prev, bsdf_pdf, lambda);
         if (depth > opt_.max_depth || v.bsdf.empty()) break;
         const Material& m = *v.isect.material;
         Vector3 wo = -ray.direction;
-        // The chapter's ambient term stands in for diffuse interreflection.
-        L += beta * opt_.ambient * m.ambient_reflectance(v.isect, v.bsdf);
+        // The chapter's ambient term stands in for diffuse interreflection (its RGB
+        // light as an illuminant spectrum in a spectral render).
+        Color ambient = lambda ? lambda->illuminant(opt_.ambient) : opt_.ambient;
+        L += beta * ambient * m.ambient_reflectance(v.isect, v.bsdf, v.ctx);
         if (v.bsdf.has_non_specular())
             L += beta * sample_direct(v, wo, ray.time, sampler, counts,
                                       SampleLobes::kNonDiffuse);

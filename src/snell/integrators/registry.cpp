@@ -21,7 +21,7 @@ const IntegratorInfo kIntegrators[] = {
     {"whitted", "the chapter's recursive ray tracer (Whitted 1980)", false, "jittered",
      true, false, create<WhittedIntegrator>},
     {"distributed", "distributed ray tracing (Cook, Porter and Carpenter 1984)", true,
-     "stratified", true, false, create<DistributedIntegrator>},
+     "stratified", true, true, create<DistributedIntegrator>},
     {"path", "unidirectional path tracing with next-event estimation and MIS", true,
      "sobol", true, true, create<PathIntegrator>},
     {"volpath", "path tracing through participating media (homogeneous, spectral MIS)",

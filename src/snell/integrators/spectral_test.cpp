@@ -55,7 +55,7 @@ TEST(Spectral, DiffuseFurnaceReproducesRgbAlbedos) {
 // of a coloured medium that scatters without absorbing, which stays white at every
 // wavelength (energy conservation).
 TEST(Spectral, VolpathAndBdptRenderSpectraToo) {
-    for (const char* integrator : {"volpath", "bdpt", "sppm"}) {
+    for (const char* integrator : {"volpath", "bdpt", "sppm", "distributed"}) {
         std::string s = furnace("spectral: true, samples: 256", "[0.7, 0.4, 0.2]");
         s.replace(s.find("integrator: path"), 16,
                   std::string("integrator: ") + integrator);
@@ -76,6 +76,31 @@ objects:
     // Seeds 0-3 give 0.9977-1.0035 in every channel: the tolerance is their noise.
     Color m = mean_of(img);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(m[k], 1.0, 0.01);
+}
+
+// The distributed integrator's ambient term in a spectral render: the RGB ambient
+// light as an illuminant times the uplifted k_a C, the RGB render's value within 1% (a
+// grey light: a coloured one times a coloured surface differs, as any product of
+// spectra differs from the product of their RGB).
+TEST(Spectral, TheDistributedIntegratorsAmbientTermIsSpectralToo) {
+    for (const char* material : {"{type: phong, color: [0.7, 0.4, 0.2], ambient: 0.8}",
+                                 "{type: diffuse, reflectance: [0.1, 0.5, 0.9]}"}) {
+        Color m[2];
+        for (int spectral = 0; spectral < 2; ++spectral) {
+            std::string text = std::string(R"(version: 1
+image: {width: 8, height: 8}
+camera: {position: [0, 0, 4], look_at: [0, 0, 0], fov: 8}
+render: {integrator: distributed, samples: 64, ambient: 0.5, spectral: )") +
+                               (spectral ? "true" : "false") + R"(}
+objects:
+  - {type: sphere, radius: 1, material: )" +
+                               material + "}\n";
+            m[spectral] = mean_of(test::render_text(text));
+        }
+        for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(m[1][k], m[0][k], 0.01 * m[0][k] + 1e-3) << material << " " << k;
+        EXPECT_GT(m[0].average(), 0.05);
+    }
 }
 
 // The same, per pixel, deterministic: the same seed gives the same image on 1 and 2

@@ -86,7 +86,9 @@ class Material {
 
     // The reflectance the chapter's ambient term multiplies (the distributed
     // integrator's stand-in for diffuse interreflection): k_a times the diffuse albedo.
-    virtual Color ambient_reflectance(const IsectPoint&, const Bsdf& bsdf) const {
+    // In a spectral render (ctx.lambda), at its wavelengths.
+    virtual Color ambient_reflectance(const IsectPoint&, const Bsdf& bsdf,
+                                      const MaterialContext&) const {
         return bsdf.diffuse_albedo() * chapter.ambient;
     }
 
@@ -132,8 +134,9 @@ class PhongMaterial final : public Material {
     double interior_ior() const override {
         return chapter.transmissive() ? chapter.ior : 0;
     }
-    Color ambient_reflectance(const IsectPoint& isect, const Bsdf&) const override {
-        return chapter.color->evaluate(isect) * chapter.ambient;  // k_a C, as 15.x
+    Color ambient_reflectance(const IsectPoint& isect, const Bsdf&,
+                              const MaterialContext& ctx) const override {
+        return ctx.albedo(chapter.color->evaluate(isect)) * chapter.ambient;  // k_a C
     }
 };
 
