@@ -143,11 +143,13 @@ MeshData loop_subdivide(const MeshData& control, int levels) {
     m.indices = control.indices;
     m.face_material = control.face_material;
     m.materials = control.materials;
+    m.corner_uvs = control.corner_uvs;
     for (int level = 0; level < levels; ++level) {
         Topology t(m);
         const std::vector<Point3>& p = m.positions;
         MeshData next;
         next.materials = m.materials;
+        next.corner_uvs = m.corner_uvs;
         next.positions.resize(p.size());
         // Old vertices, moved: interior by Loop's mask, boundary by the curve's, and a
         // corner (a boundary vertex with other than two boundary edges) kept.

@@ -25,6 +25,7 @@ std::vector<Normal3> compute_vertex_normals(const MeshData& mesh) {
 TriangleMesh::TriangleMesh(const Transform& world_from_object, MeshData data)
     : object_from_world_(world_from_object.inverse()),
       uvs_(std::move(data.uvs)),
+      corner_uvs_(data.corner_uvs),
       indices_(std::move(data.indices)),
       face_material_(std::move(data.face_material)),
       materials_(std::move(data.materials)) {
@@ -145,8 +146,11 @@ void TriangleMesh::fill_at(uint32_t prim, Real b1, Real b2, IsectPoint* isect) c
         isect->normal = isect->geometric_normal;
     }
     Vector3 e1 = p1 - p0, e2 = p2 - p0;
-    if (!uvs_.empty()) {
-        const Point2 &u0 = uvs_[f[0]], &u1 = uvs_[f[1]], &u2 = uvs_[f[2]];
+    if (!uvs_.empty() || corner_uvs_) {
+        // The vertices' uvs, or the same corner uvs on every triangle.
+        const Point2 &u0 = uvs_.empty() ? (*corner_uvs_)[0] : uvs_[f[0]],
+                     &u1 = uvs_.empty() ? (*corner_uvs_)[1] : uvs_[f[1]],
+                     &u2 = uvs_.empty() ? (*corner_uvs_)[2] : uvs_[f[2]];
         isect->uv = {u0.x * b0 + u1.x * b1 + u2.x * b2,
                      u0.y * b0 + u1.y * b1 + u2.y * b2};
         // dp/du and dp/dv from the uv differences (pbrt's triangle): solve

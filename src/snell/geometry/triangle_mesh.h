@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "snell/geometry/shape.h"
@@ -12,6 +13,9 @@ struct MeshData {
     std::vector<Point3> positions;
     std::vector<Normal3> normals;  // empty, or one per position
     std::vector<Point2> uvs;       // empty, or one per position
+    // Without uvs: each triangle's corners take these (pbrt-v4's (0,0), (1,0), (1,1));
+    // unset: the barycentrics (b1, b2).
+    std::optional<std::array<Point2, 3>> corner_uvs;
     std::vector<std::array<uint32_t, 3>> indices;
     // Optional per-face materials (OBJ's usemtl): an index into `materials` per face.
     std::vector<uint32_t> face_material;
@@ -85,6 +89,7 @@ class TriangleMesh final : public Shape {
     std::vector<Point3> positions_;
     std::vector<Normal3> normals_;
     std::vector<Point2> uvs_;
+    std::optional<std::array<Point2, 3>> corner_uvs_;
     std::vector<std::array<uint32_t, 3>> indices_;
     std::vector<uint32_t> face_material_;
     std::vector<const Material*> materials_;

@@ -506,8 +506,8 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
                                        const std::string& what, bool allow, bool srgb) {
     if (!node.IsMap() || !allow) return constant_texture(read_color(src, node, what));
     Params p(src, node, what + " texture");
-    std::string type =
-        p.choice("type", "", {"checker", "stripes", "image", "mix", "product"});
+    std::string type = p.choice(
+        "type", "", {"checker", "stripes", "image", "mix", "product", "projected"});
     auto uv_pair = [&](const char* key, std::array<double, 2>* v) {
         if (YAML::Node n = p.get(key); n.IsDefined()) {
             if (!n.IsSequence() || n.size() != 2)
@@ -542,8 +542,14 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
         std::array<double, 2> scale = {1, 1}, offset = {0, 0};
         uv_pair("uv_scale", &scale);
         uv_pair("uv_offset", &offset);
+        std::string wrap =
+            p.choice("wrap", "repeat", {"repeat", "clamp", "mirror", "black"});
+        TextureWrap w = wrap == "clamp"    ? TextureWrap::kClamp
+                        : wrap == "mirror" ? TextureWrap::kMirror
+                        : wrap == "black"  ? TextureWrap::kBlack
+                                           : TextureWrap::kRepeat;
         if (scale == std::array<double, 2>{1, 1} &&
-            offset == std::array<double, 2>{0, 0}) {
+            offset == std::array<double, 2>{0, 0} && w == TextureWrap::kRepeat) {
             t = std::make_shared<ImageTexture>(image);
         } else {
             // (u, v) -> (su u + du, sv v + dv), as pbrt-v4's uv mapping; in the (s, t)
@@ -552,13 +558,35 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
                 image,
                 std::array<double, 6>{scale[0], 0, offset[0], 0, scale[1],
                                       1 - scale[1] - offset[1]},
-                TextureWrap::kRepeat, TextureWrap::kRepeat);
+                w, w);
         }
         double k = p.number("scale", 1);
         bool invert = p.boolean("invert", false);
         if (k != 1 || invert)  // pbrt-v4's order: scaled, inverted, clamped at 0
             t = std::make_shared<AffineTexture>(t, Color(invert ? -k : k),
                                                 Color(invert ? 1 : 0), true);
+    } else if (type == "projected") {
+        // Coordinates from the hit point: planar, spherical or cylindrical, in the
+        // frame `transform` places (pbrt-v4's texture mappings).
+        std::string kind =
+            p.choice("projection", "planar", {"planar", "spherical", "cylindrical"});
+        Transform world_from_texture;
+        if (YAML::Node tn = p.get("transform"); tn.IsDefined())
+            world_from_texture = read_transform(src, tn);
+        Vector3 v1 = p.vector("v1", {1, 0, 0}), v2 = p.vector("v2", {0, 1, 0});
+        std::array<double, 2> offset = {0, 0};
+        uv_pair("offset", &offset);
+        if (kind != "planar")
+            for (const char* k : {"v1", "v2", "offset"})
+                if (p.has(k))
+                    p.fail(k, "only a planar projection takes '" + std::string(k) + "'");
+        Projection pr = kind == "planar"      ? Projection::kPlanar
+                        : kind == "spherical" ? Projection::kSpherical
+                                              : Projection::kCylindrical;
+        YAML::Node inner = p.require("texture");
+        t = std::make_shared<ProjectedTexture>(
+            read_texture(src, inner, what + ".texture", true, srgb), pr,
+            world_from_texture.inverse(), v1, v2, offset[0], offset[1]);
     } else if (type == "mix") {
         auto a = sub_texture("a", Color(0)), b = sub_texture("b", Color(1));
         t = std::make_shared<MixTexture>(a, b, sub_texture("amount", Color(0.5)));

@@ -802,6 +802,21 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
             mesh = loop_subdivide(mesh, levels);
         }
     }
+    if (YAML::Node cu = q.get("corner_uvs"); cu.IsDefined()) {
+        // The uvs of every triangle's corners where the mesh has none.
+        if (!cu.IsSequence() || cu.size() != 3)
+            fail_at(src, cu,
+                    "mesh.corner_uvs: expected three [u, v], found " + describe(cu));
+        std::array<Point2, 3> c;
+        for (int k = 0; k < 3; ++k) {
+            if (!cu[k].IsSequence() || cu[k].size() != 2)
+                fail_at(src, cu[k],
+                        "mesh.corner_uvs: expected [u, v], found " + describe(cu[k]));
+            c[k] = {read_number(src, cu[k][0], "mesh.corner_uvs"),
+                    read_number(src, cu[k][1], "mesh.corner_uvs")};
+        }
+        mesh.corner_uvs = c;
+    }
     if (smooth == "false") mesh.normals.clear();
     if (smooth == "true" && mesh.normals.empty())
         mesh.normals = compute_vertex_normals(mesh);

@@ -691,6 +691,7 @@ class Translator {
                 ps.get("displacement"), warn(loc, "plymesh: displacement is not read");
             obj["type"] = "mesh";
             obj["file"] = file_name(f);
+            obj["corner_uvs"] = pbrt_corner_uvs();  // where the file has no uvs
             closed = true;  // snell checks; only closed meshes may hold media
             if (gs_.reverse)
                 warn(loc, "plymesh: ReverseOrientation is not applied to PLY files");
@@ -734,6 +735,14 @@ class Translator {
         objects_->push_back(obj);
     }
 
+    static YAML::Node pbrt_corner_uvs() {
+        YAML::Node c(YAML::NodeType::Sequence);
+        c.SetStyle(YAML::EmitterStyle::Flow);
+        c.push_back(vec2_node(0, 0)), c.push_back(vec2_node(1, 0)),
+            c.push_back(vec2_node(1, 1));
+        return c;
+    }
+
     YAML::Node inline_mesh(const std::string& type, Params& ps, const Loc& loc,
                            bool* closed) {
         std::vector<double> P = ps.numbers("P", 3);
@@ -752,6 +761,27 @@ class Translator {
             if (!(i >= 0 && i < static_cast<double>(nv)) || i != std::floor(i))
                 fail(loc, type + ": the index " + std::to_string(i) +
                               " is not a vertex (" + std::to_string(nv) + " vertices)");
+        // pbrt-v4's uvs where a mesh gives none: each bilinear patch its own (0,0),
+        // (1,0), (0,1), (1,1) (its vertices copied per patch), each triangle (0,0),
+        // (1,0), (1,1).
+        std::vector<double> uv = ps.numbers("uv", 2);
+        if (uv.empty()) uv = ps.numbers("st", 2);
+        std::vector<double> N = ps.numbers("N", 3);
+        if (type == "bilinearmesh" && uv.empty()) {
+            std::vector<double> P2, N2, idx2;
+            for (size_t q = 0; q + 3 < idx.size(); q += 4)
+                for (int k = 0; k < 4; ++k) {
+                    size_t v = size_t(idx[q + k]);
+                    for (int a = 0; a < 3; ++a) {
+                        P2.push_back(P[3 * v + a]);
+                        if (N.size() == P.size()) N2.push_back(N[3 * v + a]);
+                    }
+                    uv.push_back(k & 1), uv.push_back(k >> 1);
+                    idx2.push_back(double(idx2.size()));
+                }
+            P = std::move(P2), idx = std::move(idx2), nv = P.size() / 3;
+            if (!N2.empty()) N = std::move(N2);
+        }
         std::vector<std::array<int, 3>> tris;
         if (type == "bilinearmesh") {
             // pbrt's bilinear patch (p00, p10, p01, p11) split into two triangles: exact
@@ -788,7 +818,6 @@ class Translator {
             ind.push_back(tri);
         }
         obj["indices"] = ind;
-        std::vector<double> N = ps.numbers("N", 3);
         if (!N.empty()) {
             if (N.size() != P.size())
                 fail(loc, type + ": \"normal N\" has not one normal per vertex");
@@ -800,8 +829,7 @@ class Translator {
             }
             obj["normals"] = nn;
         }
-        std::vector<double> uv = ps.numbers("uv", 2);
-        if (uv.empty()) uv = ps.numbers("st", 2);
+        if (uv.empty()) obj["corner_uvs"] = pbrt_corner_uvs();
         if (!uv.empty()) {
             if (uv.size() / 2 != nv)
                 fail(loc, type + ": \"point2 uv\" has not one per vertex");
@@ -1167,6 +1195,42 @@ class Translator {
         return m;
     }
 
+    // pbrt-v4's 2D texture mappings: "uv" (with uscale, vscale, udelta, vdelta),
+    // "planar", "spherical", "cylindrical".
+    std::string mapping_of(Params& ps, const Loc& loc) {
+        std::string m = ps.string("mapping", "uv");
+        if (m != "uv" && m != "planar" && m != "spherical" && m != "cylindrical")
+            fail(loc, "unknown texture mapping '" + m +
+                          "' (uv, planar, spherical or cylindrical)");
+        return m;
+    }
+    void uv_transform(Params& ps, YAML::Node& t) {
+        double su = ps.number("uscale", 1), sv = ps.number("vscale", 1);
+        double du = ps.number("udelta", 0), dv = ps.number("vdelta", 0);
+        if (su != 1 || sv != 1) t["uv_scale"] = vec2_node(su, sv);
+        if (du != 0 || dv != 0) t["uv_offset"] = vec2_node(du, dv);
+    }
+    // The texture looked up at coordinates projected from the hit point in the frame
+    // the Texture directive's CTM places (pbrt-v4's textureFromRender), mirrored as the
+    // world is; planar takes v1, v2, udelta and vdelta.
+    YAML::Node projected(const YAML::Node& inner, const std::string& mapping,
+                         Params& ps) {
+        if (!world_begun_) start_world();
+        YAML::Node t;
+        t["type"] = "projected";
+        t["projection"] = mapping;
+        t["transform"] = matrix_node(mirror_ * gs_.ctm[0]);
+        if (mapping == "planar") {
+            std::vector<double> a = ps.numbers("v1", 3), b = ps.numbers("v2", 3);
+            if (a.size() == 3) t["v1"] = vec_node({a[0], a[1], a[2]});
+            if (b.size() == 3) t["v2"] = vec_node({b[0], b[1], b[2]});
+            double du = ps.number("udelta", 0), dv = ps.number("vdelta", 0);
+            if (du != 0 || dv != 0) t["offset"] = vec2_node(du, dv);
+        }
+        t["texture"] = inner;
+        return t;
+    }
+
     YAML::Node texture(const std::string& cls, Params& ps, const Loc& loc) {
         YAML::Node t;
         if (cls == "imagemap") {
@@ -1187,19 +1251,18 @@ class Translator {
                 enc = "srgb";
             }
             t["encoding"] = enc;
-            double su = ps.number("uscale", 1), sv = ps.number("vscale", 1);
-            double du = ps.number("udelta", 0), dv = ps.number("vdelta", 0);
-            if (su != 1 || sv != 1) t["uv_scale"] = vec2_node(su, sv);
-            if (du != 0 || dv != 0) t["uv_offset"] = vec2_node(du, dv);
+            std::string mapping = mapping_of(ps, loc);
+            if (mapping == "uv") uv_transform(ps, t);
             if (double k = ps.number("scale", 1); k != 1) t["scale"] = k;
             if (ps.boolean("invert", false)) t["invert"] = true;
             std::string wrap = ps.string("wrap", "repeat");
-            if (wrap != "repeat")
+            if (wrap == "black" || wrap == "clamp") {
+                t["wrap"] = wrap;
+            } else if (wrap != "repeat") {
                 warn(loc, "imagemap: wrap '" + wrap + "' is read as repeat");
-            std::string mapping = ps.string("mapping", "uv");
-            if (mapping != "uv")
-                warn(loc, "imagemap: the mapping '" + mapping + "' is read as uv");
-            for (const char* k : {"filter", "maxanisotropy", "v1", "v2"}) ps.get(k);
+            }
+            for (const char* k : {"filter", "maxanisotropy"}) ps.get(k);
+            if (mapping != "uv") t = projected(t, mapping, ps);
         } else if (cls == "checkerboard") {
             t["type"] = "checker";
             t["a"] = color_value(ps, "tex1", YAML::Node(1.0), Spd::kReflectance);
@@ -1215,12 +1278,13 @@ class Translator {
                 // pbrt-v4's 2D checks in (u, v) (unfiltered: snell has no ray
                 // differentials, so the pixel filter alone smooths their edges).
                 t["space"] = "uv";
-                if (su != 1 || sv != 1) t["uv_scale"] = vec2_node(su, sv);
-                if (du != 0 || dv != 0) t["uv_offset"] = vec2_node(du, dv);
-                std::string mapping = ps.string("mapping", "uv");
-                if (mapping != "uv")
-                    warn(loc,
-                         "checkerboard: the mapping '" + mapping + "' is read as uv");
+                std::string mapping = mapping_of(ps, loc);
+                if (mapping == "uv") {
+                    if (su != 1 || sv != 1) t["uv_scale"] = vec2_node(su, sv);
+                    if (du != 0 || dv != 0) t["uv_offset"] = vec2_node(du, dv);
+                } else {
+                    t = projected(t, mapping, ps);
+                }
             }
         } else if (cls == "mix") {
             t["type"] = "mix";

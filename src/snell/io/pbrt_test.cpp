@@ -277,6 +277,41 @@ Shape "loopsubdiv" "integer levels" 1 "point3 P" [0 0 0  1 0 0  0 1 0  0 0 1]
         std::string::npos);
 }
 
+// pbrt-v4's texture mappings become snell's projected textures in the frame of the
+// Texture directive's CTM (mirrored as the world is), planar with its v1, v2 and
+// deltas; "black" and "clamp" wraps are kept; an unknown mapping is an error.
+TEST_F(Pbrt, TextureMappingsAndWrapsMap) {
+    YAML::Node y = yaml(R"(WorldBegin
+AttributeBegin
+  Translate 0 0 5
+  Texture "p" "spectrum" "checkerboard" "string mapping" "planar" "vector3 v1" [0 0 1]
+      "float udelta" 0.5 "rgb tex1" [1 1 1] "rgb tex2" [0 0 0]
+AttributeEnd
+Texture "s" "spectrum" "imagemap" "string filename" "t.png" "string mapping" "spherical"
+    "string wrap" "black" "float uscale" 3
+Material "diffuse" "texture reflectance" "p"
+Shape "sphere"
+Material "diffuse" "texture reflectance" "s"
+Shape "sphere"
+)");
+    YAML::Node p = y["objects"][0]["material"]["reflectance"];
+    EXPECT_EQ(p["type"].as<std::string>(), "projected");
+    EXPECT_EQ(p["projection"].as<std::string>(), "planar");
+    EXPECT_EQ(p["v1"][2].as<double>(), 1);
+    EXPECT_EQ(p["offset"][0].as<double>(), 0.5);
+    EXPECT_EQ(p["transform"][0]["matrix"][11].as<double>(), 5);  // the Translate
+    EXPECT_EQ(p["texture"]["type"].as<std::string>(), "checker");
+    EXPECT_FALSE(p["texture"]["uv_offset"].IsDefined());  // planar takes the deltas
+    YAML::Node s = y["objects"][1]["material"]["reflectance"];
+    EXPECT_EQ(s["projection"].as<std::string>(), "spherical");
+    EXPECT_EQ(s["texture"]["wrap"].as<std::string>(), "black");
+    EXPECT_FALSE(s["texture"]["uv_scale"].IsDefined());  // uscale is the uv mapping's
+    EXPECT_NE(error("WorldBegin\nTexture \"x\" \"float\" \"checkerboard\" \"string "
+                    "mapping\" \"cubic\"\n")
+                  .find("unknown texture mapping 'cubic'"),
+              std::string::npos);
+}
+
 TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {
     write("inc.pbrt", R"(
 ObjectBegin "tri"

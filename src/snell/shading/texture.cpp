@@ -73,6 +73,8 @@ Color MappedImageTexture::lookup(double s, double t) const {
     if (std::abs(s) > 1e12 || std::abs(t) > 1e12) return average_;
     auto index = [](long long i, int n, TextureWrap w) {
         switch (w) {
+            case TextureWrap::kBlack:
+                return i < 0 || i >= n ? -1 : static_cast<int>(i);
             case TextureWrap::kClamp:
                 return static_cast<int>(std::clamp<long long>(i, 0, n - 1));
             case TextureWrap::kMirror: {
@@ -89,6 +91,11 @@ Color MappedImageTexture::lookup(double s, double t) const {
     long long ix = static_cast<long long>(fx), iy = static_cast<long long>(fy);
     int x0 = index(ix, im.width, wrap_s_), x1 = index(ix + 1, im.width, wrap_s_);
     int y0 = index(iy, im.height, wrap_t_), y1 = index(iy + 1, im.height, wrap_t_);
+    if (wrap_s_ == TextureWrap::kBlack || wrap_t_ == TextureWrap::kBlack) {
+        auto texel = [&](int x, int y) { return x < 0 || y < 0 ? Color() : im.at(x, y); };
+        return (texel(x0, y0) * (1 - ax) + texel(x1, y0) * ax) * (1 - ay) +
+               (texel(x0, y1) * (1 - ax) + texel(x1, y1) * ax) * ay;
+    }
     return (im.at(x0, y0) * (1 - ax) + im.at(x1, y0) * ax) * (1 - ay) +
            (im.at(x0, y1) * (1 - ax) + im.at(x1, y1) * ax) * ay;
 }
@@ -106,6 +113,31 @@ Color VertexColorTexture::evaluate(const IsectPoint& isect) const {
     const auto& f = (*corners_)[isect.prim];
     return f[0] * isect.barycentric[0] + f[1] * isect.barycentric[1] +
            f[2] * isect.barycentric[2];
+}
+
+Point2 ProjectedTexture::project(const Point3& world) const {
+    Point3 p = xf_(world);
+    Vector3 d(p.x, p.y, p.z);
+    switch (kind_) {
+        case Projection::kPlanar:
+            return {du_ + dot(d, v1_), dv_ + dot(d, v2_)};
+        case Projection::kSpherical: {
+            double len = length(d);
+            if (!(len > 0)) return {0, 0};
+            Vector3 w = d / len;
+            double phi = std::atan2(w.y, w.x);
+            if (phi < 0) phi += 2 * kPi;
+            return {std::acos(std::clamp(w.z, -1.0, 1.0)) / kPi, phi / (2 * kPi)};
+        }
+        default:
+            return {(kPi + std::atan2(p.y, p.x)) / (2 * kPi), p.z};
+    }
+}
+
+Color ProjectedTexture::evaluate(const IsectPoint& isect) const {
+    IsectPoint at = isect;
+    at.uv = project(isect.point);
+    return inner_->evaluate(at);
 }
 
 }  // namespace snell

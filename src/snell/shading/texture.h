@@ -12,6 +12,7 @@
 #include "snell/geometry/interaction.h"
 #include "snell/image/image.h"
 #include "snell/math/color.h"
+#include "snell/math/transform.h"
 
 namespace snell {
 
@@ -118,7 +119,8 @@ class ImageTexture final : public Texture {
 // normal maps), then an affine map of (s, t) (KHR_texture_transform: s' = m[0] s + m[1] t
 // + m[2], t' = m[3] s + m[4] t + m[5]), bilinear, each axis repeating, clamped to the
 // edge texels or mirrored.
-enum class TextureWrap { kRepeat, kClamp, kMirror };
+// kBlack: texels outside the image are black (pbrt-v4's "black" wrap).
+enum class TextureWrap { kRepeat, kClamp, kMirror, kBlack };
 class MappedImageTexture final : public Texture {
   public:
     MappedImageTexture(std::shared_ptr<const Image> image,
@@ -184,6 +186,36 @@ class VertexColorTexture final : public Texture {
   private:
     std::shared_ptr<const std::vector<std::array<Color, 3>>> corners_;
     Color average_{1};
+};
+
+// Another texture looked up at coordinates projected from the hit point (pbrt-v4's
+// TextureMapping2D): the point in the texture's frame (`texture_from_world`), then
+// planar: (du + p.v1, dv + p.v2); spherical: (theta / pi, phi / 2 pi) of the direction
+// to the point; cylindrical: ((pi + atan2(y, x)) / 2 pi, z). Those become the inner
+// texture's (u, v).
+enum class Projection { kPlanar, kSpherical, kCylindrical };
+class ProjectedTexture final : public Texture {
+  public:
+    ProjectedTexture(TexturePtr inner, Projection kind,
+                     const Transform& texture_from_world, const Vector3& v1 = {1, 0, 0},
+                     const Vector3& v2 = {0, 1, 0}, double du = 0, double dv = 0)
+        : inner_(std::move(inner)),
+          kind_(kind),
+          xf_(texture_from_world),
+          v1_(v1),
+          v2_(v2),
+          du_(du),
+          dv_(dv) {}
+    Color evaluate(const IsectPoint& isect) const override;
+    Color average() const override { return inner_->average(); }
+    Point2 project(const Point3& world) const;
+
+  private:
+    TexturePtr inner_;
+    Projection kind_;
+    Transform xf_;
+    Vector3 v1_, v2_;
+    double du_, dv_;
 };
 
 // A scalar parameter: one channel of a texture, or the mean of the three (channel -1).

@@ -54,5 +54,55 @@ TEST(Texture, ImageIsBilinearRepeatingWithVUp) {
     EXPECT_NEAR(t.lookup(0.5, 0.5).r, 1.5, 1e-12);   // centre: average of four
 }
 
+// pbrt-v4's texture mappings, at points whose coordinates are known: planar (the
+// point's dot products with v1 and v2, plus the deltas), spherical (theta / pi,
+// phi / 2 pi) and cylindrical ((pi + atan2(y, x)) / 2 pi, z), each in the frame the
+// transform places; the inner texture is read at those coordinates.
+TEST(Texture, ProjectionsGiveTheMappingsCoordinates) {
+    auto uv = std::make_shared<ImageTexture>(std::make_shared<const Image>(1, 1));
+    Transform shift = Transform::translate({1, 2, 3});  // texture from world
+    ProjectedTexture planar(uv, Projection::kPlanar, shift, {1, 0, 0}, {0, 0, 2}, 0.25,
+                            0.5);
+    Point2 a = planar.project({1, 1, 1});  // (2, 3, 4) in the texture's frame
+    EXPECT_NEAR(a.x, 0.25 + 2, 1e-12);
+    EXPECT_NEAR(a.y, 0.5 + 8, 1e-12);
+    ProjectedTexture sphere(uv, Projection::kSpherical, Transform());
+    Point2 b = sphere.project({0, 1, 1});  // theta = 45 degrees, phi = 90
+    EXPECT_NEAR(b.x, 0.25, 1e-12);
+    EXPECT_NEAR(b.y, 0.25, 1e-12);
+    Point2 c = sphere.project({0, -1, -1});  // theta = 135, phi = 270
+    EXPECT_NEAR(c.x, 0.75, 1e-12);
+    EXPECT_NEAR(c.y, 0.75, 1e-12);
+    ProjectedTexture cylinder(uv, Projection::kCylindrical, Transform());
+    Point2 d = cylinder.project({-1, 0, 0.3});  // atan2(0, -1) = pi
+    EXPECT_NEAR(d.x, 1, 1e-12);
+    EXPECT_NEAR(d.y, 0.3, 1e-12);
+    // The inner texture sees the projected coordinates: a checker in uv.
+    auto checks = std::make_shared<CheckerTexture>(
+        constant_texture(Color(1)), constant_texture(Color(0)),
+        std::array<double, 2>{1, 1}, std::array<double, 2>{0, 0});
+    ProjectedTexture on(checks, Projection::kPlanar, Transform());
+    IsectPoint i;
+    i.point = {0.5, 0.5, 7};
+    EXPECT_EQ(on.evaluate(i).r, 1);  // floor(0.5) + floor(0.5) even
+    i.point = {1.5, 0.5, 7};
+    EXPECT_EQ(on.evaluate(i).r, 0);
+}
+
+// pbrt-v4's "black" wrap: texels past the image's edge are black, so a lookup half a
+// texel outside blends the edge texel with black; inside it is the image.
+TEST(Texture, BlackWrapFadesToBlackPastTheEdge) {
+    auto im = std::make_shared<Image>(2, 1);
+    im->at(0, 0) = Color(1), im->at(1, 0) = Color(1);
+    MappedImageTexture t(im, {1, 0, 0, 0, 1, 0}, TextureWrap::kBlack,
+                         TextureWrap::kBlack);
+    EXPECT_NEAR(t.lookup(0.5, 0.5).r, 1, 1e-12);
+    EXPECT_NEAR(t.lookup(1.0, 0.5).r, 0.5, 1e-12);  // edge texel centre 0.75 and past
+    EXPECT_NEAR(t.lookup(1.5, 0.5).r, 0, 1e-12);
+    MappedImageTexture r(im, {1, 0, 0, 0, 1, 0}, TextureWrap::kRepeat,
+                         TextureWrap::kRepeat);
+    EXPECT_NEAR(r.lookup(1.5, 0.5).r, 1, 1e-12);
+}
+
 }  // namespace
 }  // namespace snell
