@@ -1541,7 +1541,16 @@ class Translator {
         if (ours == "path" && media) ours = "volpath";
         r["integrator"] = ours;
         r["spectral"] = true;  // pbrt-v4 renders spectra, always
-        r["max_depth"] = static_cast<int>(integrator_params_.number("maxdepth", 5));
+        // pbrt-v4's maxdepth counts bounces (direct light at the first maxdepth
+        // vertices, the camera hit included); snell's max_depth the bounces after the
+        // camera hit (direct light at max_depth + 1 vertices): one less.
+        int maxdepth = static_cast<int>(integrator_params_.number("maxdepth", 5));
+        if (maxdepth < 1)
+            warn(Loc{top_, 0, 0},
+                 "Integrator: maxdepth " + std::to_string(maxdepth) +
+                     " (emitters seen directly, no light reflected) is rendered with "
+                     "direct light (snell's max_depth 0)");
+        r["max_depth"] = std::max(maxdepth - 1, 0);
         for (const char* k :
              {"regularize", "lightsampler", "visualizestrategies", "visualizeweights",
               "photonsperiteration", "radius", "seed"})

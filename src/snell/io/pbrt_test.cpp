@@ -88,7 +88,7 @@ Shape "sphere"
     EXPECT_EQ(y["image"]["width"].as<int>(), 200);
     EXPECT_EQ(y["image"]["height"].as<int>(), 100);
     EXPECT_EQ(y["render"]["integrator"].as<std::string>(), "bdpt");
-    EXPECT_EQ(y["render"]["max_depth"].as<int>(), 7);
+    EXPECT_EQ(y["render"]["max_depth"].as<int>(), 6);  // pbrt counts the first bounce
     EXPECT_EQ(y["render"]["samples"].as<int>(), 64);
     EXPECT_EQ(y["render"]["sampler"].as<std::string>(), "sobol");
     EXPECT_EQ(y["render"]["filter"].as<std::string>(), "gaussian");
