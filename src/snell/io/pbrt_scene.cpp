@@ -658,6 +658,9 @@ class Translator {
                      "sphere: a partial sphere (zmin, zmax, phimax) is rendered whole");
             }
             closed = true;
+            // pbrt's (u, v) run about z (phi from +x toward +y, v from the -z pole);
+            // snell's about y: turned as the disk and cylinder are, they agree.
+            local = rows({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1});
         } else if (type == "disk") {
             // pbrt's disk: in the xy plane at z = height, facing +z; snell's faces +y.
             obj["type"] = "disk";

@@ -312,6 +312,29 @@ Shape "sphere"
               std::string::npos);
 }
 
+// A sphere's (u, v) are pbrt-v4's: about its z axis, phi from +x toward +y, v from the
+// -z pole (0) to the +z pole (1). snell's world is pbrt's mirrored in x.
+TEST_F(Pbrt, SpheresKeepPbrtsParameterization) {
+    auto scene = load_scene_file(write("ball.pbrt", "WorldBegin\nShape \"sphere\"\n"));
+    ASSERT_TRUE(scene->prepare());
+    auto uv_at = [&](const Point3& pbrt_point) {
+        Point3 p(-pbrt_point.x, pbrt_point.y, pbrt_point.z);  // the mirror
+        Vector3 out(p.x, p.y, p.z);
+        Ray r(p + out * 4, -out);
+        ShapeHit h;
+        EXPECT_TRUE(scene->intersect(r, 0, kInfinity, &h));
+        IsectPoint i;
+        scene->fill(r, h, &i);
+        return i.uv;
+    };
+    Point2 top = uv_at({0, 0.6, 0.8}), side = uv_at({0, 1, 0}), front = uv_at({1, 0, 0});
+    EXPECT_NEAR(top.y, 1 - std::acos(0.8) / kPi, 1e-9);
+    EXPECT_NEAR(top.x, 0.25, 1e-9);
+    EXPECT_NEAR(side.x, 0.25, 1e-9);
+    EXPECT_NEAR(side.y, 0.5, 1e-9);
+    EXPECT_NEAR(front.x, 0, 1e-9);
+}
+
 TEST_F(Pbrt, LightsShapesInstancesAndIncludes) {
     write("inc.pbrt", R"(
 ObjectBegin "tri"
