@@ -122,9 +122,20 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         c.diffuse = 1;
         c.ambient = 1;
     } else if (type == "conductor") {
-        TexturePtr te, tk;
+        TexturePtr te, tk, refl;
         std::string metal_name;
-        if (p.has("metal")) {
+        if (p.has("reflectance")) {
+            if (p.has("metal") || p.has("eta") || p.has("k"))
+                p.fail("reflectance", "give 'reflectance' or the index, not both");
+            refl = color_texture(p, "reflectance", Color(1));
+            Color k;
+            for (int i = 0; i < 3; ++i) {
+                double v = std::clamp(refl->average()[i], 0.0, 0.9999);
+                k[i] = 2 * std::sqrt(v) / std::sqrt(1 - v);
+            }
+            te = constant_texture(Color(1));
+            tk = constant_texture(k);  // the chapter's reading: the mean colour's metal
+        } else if (p.has("metal")) {
             std::string metal = p.choice("metal", "Cu", metal_names());
             if (p.has("eta") || p.has("k"))
                 p.fail("metal", "give either 'metal' or 'eta' and 'k', not both");
@@ -145,6 +156,7 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         FloatTexture r = roughness_pair(0, &ru, &rv);
         auto cm = std::make_shared<ConductorMaterial>(te, tk, ru, rv);
         cm->beckmann = p.choice("distribution", "ggx", {"ggx", "beckmann"}) == "beckmann";
+        cm->reflectance = refl;
         cm->set_metal(metal_name);
         m = cm;
         Color f0 = fresnel_complex(1.0, te->average(), tk->average());

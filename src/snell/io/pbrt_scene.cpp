@@ -1054,37 +1054,13 @@ class Translator {
             }
             if (refl) {
                 // pbrt-v4: the conductor of index 1 + i 2 sqrt(r) / sqrt(1 - r), whose
-                // reflectance at normal incidence is r; a texture of r becomes a Schlick
-                // metal of that colour.
+                // reflectance at normal incidence is r (snell's conductor reflectance,
+                // computed at each wavelength as pbrt-v4 does; a texture too).
                 refl->used = false;
-                YAML::Node rv =
+                m["reflectance"] =
                     color_value(ps, "reflectance", YAML::Node(1.0), Spd::kReflectance);
-                if (rv.IsScalar() || rv.IsSequence()) {
-                    Color r = rv.IsScalar()
-                                  ? Color(rv.as<double>())
-                                  : Color(rv[0].as<double>(), rv[1].as<double>(),
-                                          rv[2].as<double>());
-                    Color k;
-                    for (int i = 0; i < 3; ++i) {
-                        double v = std::clamp(r[i], 0.0, 0.9999);
-                        k[i] = 2 * std::sqrt(v) / std::sqrt(1 - v);
-                    }
-                    m["eta"] = 1;
-                    m["k"] = color_node(k);
-                    roughness(ps, m, loc);
-                    return m;
-                }
-                warn(loc,
-                     "conductor: a 'reflectance' texture is read as a metal of that "
-                     "normal-incidence colour (Schlick)");
-                YAML::Node pm;
-                pm["type"] = "principled";
-                pm["metallic"] = 1;
-                pm["base_color"] = rv;
-                double r = ps.number("roughness", 0);
-                pm["roughness"] =
-                    std::sqrt(alpha_of(r, ps.boolean("remaproughness", true)));
-                return pm;
+                roughness(ps, m, loc);
+                return m;
             }
             if (!eta && !k) {
                 m["metal"] = "Cu";  // pbrt-v4's default: metal-Cu-eta, metal-Cu-k

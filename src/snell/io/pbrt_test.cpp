@@ -169,10 +169,20 @@ Shape "sphere"
     EXPECT_NEAR(m["lacquer"]["roughness"].as<double>(), 0.4, 1e-12);
     EXPECT_NEAR(m["lacquer"]["thickness"].as<double>(), 0.02, 1e-12);
     EXPECT_NEAR(m["lacquer"]["reflectance"][1].as<double>(), 0.6, 1e-12);
-    // A conductor of reflectance r: index 1 + i 2 sqrt(r) / sqrt(1 - r), which reflects
-    // r at normal incidence.
-    EXPECT_NEAR(m["mirror"]["k"][0].as<double>(), 2, 1e-12);
-    EXPECT_EQ(m["mirror"]["eta"].as<double>(), 1);
+    // A conductor of reflectance r: snell's conductor reflectance, the index 1 + i 2
+    // sqrt(r) / sqrt(1 - r) (at each wavelength), which reflects r at normal incidence.
+    EXPECT_NEAR(m["mirror"]["reflectance"][0].as<double>(), 0.5, 1e-12);
+    auto metal = test::scene_from(
+        "version: 1\ncamera: {position: [0,0,1], look_at: [0,0,0]}\n"
+        "objects: [{type: sphere, material: {type: conductor, reflectance: [0.5, 0.2, "
+        "0.8], roughness: 0.1}}]\n");
+    IsectPoint at;
+    at.normal = at.geometric_normal = Normal3(0, 0, 1);
+    Color f0 =
+        make_bsdf(*metal->shapes().at(0)->material, at, MaterialContext{}).albedo();
+    EXPECT_NEAR(f0.r, 0.5, 1e-12);
+    EXPECT_NEAR(f0.g, 0.2, 1e-12);
+    EXPECT_NEAR(f0.b, 0.8, 1e-12);
     EXPECT_EQ(m["half"]["type"].as<std::string>(), "mix");
     EXPECT_EQ(m["half"]["materials"][1].as<std::string>(), "coat");
     EXPECT_NEAR(m["half"]["amount"].as<double>(), 0.25, 1e-12);

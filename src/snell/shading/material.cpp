@@ -115,7 +115,14 @@ void ConductorMaterial::add_lobes(const IsectPoint& isect, const MaterialContext
     // The index relative to the medium outside.
     double e = ctx.exterior_ior;
     Color eta, k;
-    if (ctx.lambda && !metal_.empty()) {
+    if (reflectance) {
+        Color r = ctx.albedo(reflectance->evaluate(isect));
+        eta = Color(1);
+        for (int c = 0; c < 3; ++c) {
+            double v = std::clamp(r[c], 0.0, 0.9999);
+            k[c] = 2 * std::sqrt(v) / std::sqrt(1 - v);
+        }
+    } else if (ctx.lambda && !metal_.empty()) {
         for (int i = 0; i < kSpectrumSamples; ++i) {
             MetalIndex m = *metal_spectral(metal_, (*ctx.lambda)[i]);
             eta[i] = m.eta, k[i] = m.k;

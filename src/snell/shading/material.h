@@ -182,6 +182,9 @@ class ConductorMaterial final : public Material {
 
     // Beckmann's microfacet distribution instead of GGX (Mitsuba's default).
     bool beckmann = false;
+    // pbrt-v4's conductor by its normal-incidence reflectance r (instead of eta and k):
+    // the index 1 + i 2 sqrt(r) / sqrt(1 - r), at each wavelength of a spectral render.
+    TexturePtr reflectance;
 
   private:
     TexturePtr eta_, k_;
