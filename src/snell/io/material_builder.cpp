@@ -16,9 +16,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kMaterialTypes = {
-    "phong", "diffuse",    "conductor",      "dielectric",       "plastic",
-    "mix",   "principled", "coated_diffuse", "coated_conductor", "interface"};
+const std::vector<std::string> kMaterialTypes = {"phong",
+                                                 "diffuse",
+                                                 "conductor",
+                                                 "dielectric",
+                                                 "plastic",
+                                                 "mix",
+                                                 "principled",
+                                                 "coated_diffuse",
+                                                 "coated_conductor",
+                                                 "interface",
+                                                 "diffuse_transmission"};
 
 // The Phong exponent whose lobe is about as wide as a Trowbridge-Reitz lobe of alpha
 // (Walter et al. 2007's correspondence 2 / alpha^2 - 2), for the Whitted reading.
@@ -119,6 +127,13 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         TexturePtr r = color_texture(p, "reflectance", Color(0.8));
         m = std::make_shared<DiffuseMaterial>(r);
         c.color = r;
+        c.diffuse = 1;
+        c.ambient = 1;
+    } else if (type == "diffuse_transmission") {
+        TexturePtr r = color_texture(p, "reflectance", Color(0.25));
+        TexturePtr t = color_texture(p, "transmittance", Color(0.25));
+        m = std::make_shared<DiffuseTransmissionMaterial>(r, t);
+        c.color = r;  // the chapter's reading: the reflection
         c.diffuse = 1;
         c.ambient = 1;
     } else if (type == "conductor") {

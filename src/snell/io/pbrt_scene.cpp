@@ -1157,11 +1157,29 @@ class Translator {
         } else if (type == "interface") {
             m["type"] = "interface";
         } else if (type == "diffusetransmission") {
-            warn(loc, "diffusetransmission: rendered as diffuse reflection alone");
-            m["type"] = "diffuse";
-            m["reflectance"] =
-                color_value(ps, "reflectance", YAML::Node(0.25), Spd::kReflectance);
-            ps.get("transmittance"), ps.get("scale");
+            // pbrt-v4's: Lambertian reflectance and transmittance (0.25 each), both
+            // times "scale".
+            m["type"] = "diffuse_transmission";
+            double k = ps.number("scale", 1);
+            for (const char* key : {"reflectance", "transmittance"}) {
+                YAML::Node v = color_value(ps, key, YAML::Node(0.25), Spd::kReflectance);
+                if (k != 1) {
+                    if (v.IsScalar()) {
+                        v = YAML::Node(v.as<double>() * k);
+                    } else if (v.IsSequence()) {
+                        v = color_node(Color(v[0].as<double>(), v[1].as<double>(),
+                                             v[2].as<double>()) *
+                                       k);
+                    } else {
+                        YAML::Node prod;
+                        prod["type"] = "product";
+                        prod["a"] = v;
+                        prod["b"] = k;
+                        v = prod;
+                    }
+                }
+                m[key] = v;
+            }
         } else if (type == "" || type == "none") {
             m["type"] = "interface";
         } else {

@@ -64,6 +64,10 @@ std::vector<Case> cases() {
          make({{LambertLobe{Color(0.7)}, Color(1)}}),
          {direction(150, 45)}},
         {"phong", make({{PhongLobe{Color(0.5), 20}, Color(1)}}), up},
+        {"diffuse transmission",
+         make({{LambertLobe{Color(0.3)}, Color(1)},
+               {LambertTransmissionLobe{Color(0.6, 0.5, 0.4)}, Color(1)}}),
+         both},
         {"rough conductor", make({{ConductorLobe{au->eta, au->k, {0.3, 0.3}}, Color(1)}}),
          up},
         {"anisotropic conductor",
@@ -314,6 +318,9 @@ TEST(Bsdf, LosslessLobesConserveEnergyExactly) {
         Bsdf bsdf;
     } lobes[] = {
         {"lambert", make({{LambertLobe{Color(1)}, Color(1)}})},
+        {"lambert reflection and transmission",
+         make({{LambertLobe{Color(0.4)}, Color(1)},
+               {LambertTransmissionLobe{Color(0.6)}, Color(1)}})},
         {"mirror", make({{MirrorLobe{Color(1)}, Color(1)}})},
         {"smooth dielectric", make({{DielectricLobe{1.5, {}}, Color(1)}})},
         {"thin dielectric", make({{ThinDielectricLobe{1.5}, Color(1)}})},

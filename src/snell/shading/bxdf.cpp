@@ -81,6 +81,25 @@ double LambertLobe::pdf(const Vector3& wo, const Vector3& wi, TransportMode) con
     return same_hemisphere(wo, wi) ? cosine_hemisphere_pdf(std::abs(wi.z)) : 0;
 }
 
+Color LambertTransmissionLobe::f(const Vector3& wo, const Vector3& wi,
+                                 TransportMode) const {
+    return wo.z * wi.z < 0 ? t * kInvPi : Color(0);
+}
+
+std::optional<BsdfSample> LambertTransmissionLobe::sample(const Vector3& wo, double,
+                                                          Point2 u, TransportMode) const {
+    Vector3 wi = sample_cosine_hemisphere(u);
+    if (wo.z > 0) wi.z = -wi.z;  // through, to the other side
+    double pdf = cosine_hemisphere_pdf(std::abs(wi.z));
+    if (pdf == 0 || wo.z == 0) return std::nullopt;
+    return BsdfSample{t * kInvPi, wi, pdf, flags()};
+}
+
+double LambertTransmissionLobe::pdf(const Vector3& wo, const Vector3& wi,
+                                    TransportMode) const {
+    return wo.z * wi.z < 0 ? cosine_hemisphere_pdf(std::abs(wi.z)) : 0;
+}
+
 // --- normalized Phong ---
 
 Color PhongLobe::f(const Vector3& wo, const Vector3& wi, TransportMode) const {

@@ -50,6 +50,18 @@ struct LambertLobe {
     Color albedo() const { return r; }
 };
 
+// Lambertian transmission: T / pi into the other hemisphere (pbrt-v4's
+// diffusetransmission, beside a LambertLobe for its reflection). Reciprocal.
+struct LambertTransmissionLobe {
+    Color t;
+    uint32_t flags() const { return kBxdfTransmission | kBxdfDiffuse; }
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    Color albedo() const { return t; }
+};
+
 // The chapter's highlight made a BRDF: the normalized modified Phong lobe of Lafortune
 // and Willems 1994, ks (n + 2) / (2 pi) cos^n(alpha), alpha between wi and wo mirrored.
 struct PhongLobe {
@@ -237,8 +249,8 @@ struct GltfClearcoatLobe {
     double base_pdf(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
 };
 
-using Lobe = std::variant<LambertLobe, PhongLobe, MirrorLobe, ConductorLobe,
-                          DielectricLobe, ThinDielectricLobe, PlasticLobe,
+using Lobe = std::variant<LambertLobe, LambertTransmissionLobe, PhongLobe, MirrorLobe,
+                          ConductorLobe, DielectricLobe, ThinDielectricLobe, PlasticLobe,
                           GltfDielectricLobe, LayeredLobe, GltfClearcoatLobe>;
 
 // Directional albedo of a rough dielectric coat (reflection only), tabulated at

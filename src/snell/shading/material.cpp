@@ -110,6 +110,19 @@ void DiffuseMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& 
     bsdf->add(LambertLobe{ctx.albedo(reflectance_->evaluate(isect))}, w);
 }
 
+void DiffuseTransmissionMaterial::add_lobes(const IsectPoint& isect,
+                                            const MaterialContext& ctx, const Color& w,
+                                            Bsdf* bsdf) const {
+    // Each clamped to [0, 1], as pbrt-v4 clamps them (their sum is not checked).
+    auto unit = [](Color c) {
+        for (int i = 0; i < 3; ++i) c[i] = std::clamp(c[i], 0.0, 1.0);
+        return c;
+    };
+    bsdf->add(LambertLobe{unit(ctx.albedo(reflectance_->evaluate(isect)))}, w);
+    bsdf->add(LambertTransmissionLobe{unit(ctx.albedo(transmittance_->evaluate(isect)))},
+              w);
+}
+
 void ConductorMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
                                   const Color& w, Bsdf* bsdf) const {
     // The index relative to the medium outside.

@@ -164,6 +164,20 @@ class DiffuseMaterial final : public Material {
     TexturePtr reflectance_;
 };
 
+// pbrt-v4's diffusetransmission: Lambertian reflection R and transmission T (a leaf, a
+// lampshade), a thin sheet with no inside.
+class DiffuseTransmissionMaterial final : public Material {
+  public:
+    DiffuseTransmissionMaterial(TexturePtr r, TexturePtr t)
+        : reflectance_(std::move(r)), transmittance_(std::move(t)) {}
+    const char* type_name() const override { return "diffuse_transmission"; }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+
+  private:
+    TexturePtr reflectance_, transmittance_;
+};
+
 // A conductor of complex index eta + i k (RGB), smooth or Trowbridge-Reitz rough with
 // anisotropic roughness (alpha along dpdu and dpdv).
 class ConductorMaterial final : public Material {

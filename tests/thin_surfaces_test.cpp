@@ -1,7 +1,8 @@
-// Cut-outs (pbrt-v4's shape alpha, glTF's alphaMode, Mitsuba's mask): a mesh whose
-// material has an `alpha` lets rays through where it is not there, the same way under
-// every accelerator and for shadow rays as for camera rays; a fractional alpha keeps a
-// hit with that probability, decided by a fixed hash of the ray.
+// Thin surfaces: leaves, fences, lampshades. Cut-outs (pbrt-v4's shape alpha, glTF's
+// alphaMode, Mitsuba's mask): a mesh whose material has an `alpha` lets rays through
+// where it is not there, the same way under every accelerator and for shadow rays as
+// for camera rays; a fractional alpha keeps a hit with that probability, decided by a
+// fixed hash of the ray. And sheets that transmit diffusely.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -111,6 +112,30 @@ TEST(CutOut, AnEmittingMaterialStaysSolidWithAWarning) {
     EXPECT_NE(scene->warnings[0].find("test.yaml:6:"), std::string::npos)
         << scene->warnings[0];
     EXPECT_NE(scene->warnings[0].find("not cut out"), std::string::npos);
+}
+
+// A diffuse_transmission sheet (pbrt-v4's diffusetransmission) under a uniform sky of
+// radiance 1 sends R from the sky in front and T from the sky behind: the camera sees
+// R + T, per channel, exactly (a thin sheet has no inside to interreflect).
+TEST(DiffuseTransmission, ASheetUnderASkySendsReflectanceAndTransmittance) {
+    Image img = test::render_text(R"(version: 1
+image: {width: 8, height: 8}
+camera: {position: [0, 0, 4], look_at: [0, 0, 0], fov: 10}
+render: {integrator: path, samples: 64, max_depth: 8}
+lights: [{type: environment, color: 1}]
+objects:
+  - type: mesh
+    positions: [[-2, -2, 0], [2, -2, 0], [2, 2, 0], [-2, 2, 0]]
+    indices: [[0, 1, 2, 3]]
+    material: {type: diffuse_transmission, reflectance: [0.4, 0.2, 0.1],
+               transmittance: [0.3, 0.5, 0.2]}
+)");
+    Color m;
+    for (const Color& c : img.pixels) m += c;
+    m = m / double(img.pixels.size());
+    EXPECT_NEAR(m.r, 0.7, 0.01);
+    EXPECT_NEAR(m.g, 0.7, 0.01);
+    EXPECT_NEAR(m.b, 0.3, 0.01);
 }
 
 }  // namespace
