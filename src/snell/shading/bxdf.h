@@ -222,8 +222,9 @@ struct LayeredLobe {
 // at the viewing direction against the normal (N.V). That weight follows the view, so
 // the lobe is not reciprocal: in importance mode, where the view is wi, it is
 // evaluated with wi as the view. Sampling picks the coat with probability c Fc(wo).
-// The parts share glTF's one roughness and colour, so the lobe stores those (128
-// bytes, not the 290 of three lobes: every BSDF's lobe slots are as large as this).
+// The parts share glTF's one roughness and colour, so the lobe stores those: 144
+// bytes, not the 240 of the three lobes, and under the layered lobe's 192, which sets
+// the size of every BSDF's lobe slots.
 struct GltfClearcoatLobe {
     Color base, f0;  // the dielectric's F0 (specular colour included)
     TrowbridgeReitz mf;
