@@ -16,6 +16,14 @@ namespace snell::test {
 
 std::string source_dir() { return SNELL_SOURCE_DIR; }
 
+MeshData octahedron() {
+    MeshData m;
+    m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    m.indices = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                 {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+    return m;
+}
+
 std::string temp_dir() {
     auto p = std::filesystem::temp_directory_path() /
              ("snell-test-" + std::to_string(::getpid()));

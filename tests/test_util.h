@@ -8,12 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "snell/geometry/triangle_mesh.h"
 #include "snell/image/film.h"
 #include "snell/math/random.h"
 #include "snell/math/transform.h"
 #include "snell/scene/scene.h"
 
 namespace snell::test {
+
+// An octahedron of unit radius: a closed mesh with shared vertices, outward winding.
+MeshData octahedron();
 
 // A scene from YAML text (relative paths from the source tree's tests/data).
 std::unique_ptr<Scene> scene_from(const std::string& yaml);

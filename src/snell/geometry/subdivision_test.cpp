@@ -10,17 +10,10 @@
 #include <map>
 
 #include "snell/math/random.h"
+#include "test_util.h"
 
 namespace snell {
 namespace {
-
-MeshData octahedron() {
-    MeshData m;
-    m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    m.indices = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-                 {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-    return m;
-}
 
 // A bumpy open 4x4-vertex sheet: a boundary with corners.
 MeshData sheet() {
@@ -39,7 +32,7 @@ MeshData sheet() {
 }
 
 TEST(LoopSubdivision, LimitPointsDoNotMoveUnderFurtherRefinement) {
-    for (const MeshData& control : {octahedron(), sheet()}) {
+    for (const MeshData& control : {test::octahedron(), sheet()}) {
         MeshData one = loop_subdivide(control, 1), three = loop_subdivide(control, 3);
         // Level-1 vertices keep their indices in every later level.
         for (size_t v = 0; v < one.positions.size(); ++v)
@@ -49,7 +42,7 @@ TEST(LoopSubdivision, LimitPointsDoNotMoveUnderFurtherRefinement) {
 }
 
 TEST(LoopSubdivision, TopologyMaterialsAndAffineInvariance) {
-    MeshData oct = octahedron();
+    MeshData oct = test::octahedron();
     oct.face_material = {0, 1, 0, 1, 0, 1, 0, 1};
     MeshData s = loop_subdivide(oct, 2);
     ASSERT_EQ(s.indices.size(), 8u * 16);

@@ -75,17 +75,8 @@ TEST(Triangle, DegenerateTrianglesAreNeverHit) {
                                     kInfinity, &t, &b1, &b2));
 }
 
-// An octahedron: a closed mesh with shared vertices.
-MeshData octahedron() {
-    MeshData m;
-    m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    m.indices = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-                 {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-    return m;
-}
-
 TEST(Triangle, ClosedMeshIsWatertightThroughEdgesAndVertices) {
-    TriangleMesh mesh(Transform::rotate(17, {1, 2, 3}), octahedron());
+    TriangleMesh mesh(Transform::rotate(17, {1, 2, 3}), test::octahedron());
     Rng rng(22);
     const auto& p = mesh.positions();
     int tested = 0;
@@ -137,7 +128,7 @@ TEST(TriangleMesh, InterpolatesNormalsAndUvs) {
 }
 
 TEST(TriangleMesh, AreaWeightedVertexNormals) {
-    MeshData m = octahedron();
+    MeshData m = test::octahedron();
     auto n = compute_vertex_normals(m);
     ASSERT_EQ(n.size(), 6u);
     // By symmetry each vertex normal points along its own position.

@@ -14,6 +14,8 @@ Color DistributedIntegrator::li(const Ray& camera_ray, Sampler& sampler,
     double bsdf_pdf = 0;
     LightSampleContext prev;
     Vertex v;
+    // The ambient light, RGB, or as an illuminant spectrum at the path's wavelengths.
+    const Color ambient = lambda ? lambda->illuminant(opt_.ambient) : opt_.ambient;
     for (int depth = 0;; ++depth) {
         ShapeHit hit;
         bool found = scene_.intersect(ray, 0, kInfinity, &hit);
@@ -28,9 +30,7 @@ Color DistributedIntegrator::li(const Ray& camera_ray, Sampler& sampler,
         if (depth > opt_.max_depth || v.bsdf.empty()) break;
         const Material& m = *v.isect.material;
         Vector3 wo = -ray.direction;
-        // The chapter's ambient term stands in for diffuse interreflection (its RGB
-        // light as an illuminant spectrum in a spectral render).
-        Color ambient = lambda ? lambda->illuminant(opt_.ambient) : opt_.ambient;
+        // The chapter's ambient term stands in for diffuse interreflection.
         L += beta * ambient * m.ambient_reflectance(v.isect, v.bsdf, v.ctx);
         if (v.bsdf.has_non_specular())
             L += beta * sample_direct(v, wo, ray.time, sampler, counts,

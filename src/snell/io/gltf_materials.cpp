@@ -128,12 +128,10 @@ void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
         bool solid = !g.base_color_texture &&
                      (g.alpha_mode == "MASK" ? g.alpha >= g.alpha_cutoff : g.alpha >= 1);
         if (g.alpha_mode != "OPAQUE" && !solid && m->emission) {
-            scene_->warnings.push_back(src.file + ":" +
-                                       std::to_string(where.Mark().line + 1) + ":" +
-                                       std::to_string(where.Mark().column + 1) +
-                                       ": warning: material '" + g.name +
-                                       "': an emitting material is not cut out; its "
-                                       "alphaMode is ignored");
+            warn_at(
+                src, where,
+                "material '" + g.name +
+                    "': an emitting material is not cut out; its alphaMode is ignored");
             solid = true;
         }
         if (g.alpha_mode != "OPAQUE" && !solid) {  // MASK: cut at the cutoff; BLEND: odds

@@ -363,11 +363,8 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
     if (m->alpha_mask && m->emission) {
         // Lights sample the whole surface, holes included: a cut-out light would give
         // next-event estimation more light than the hits that reach it see.
-        YAML::Mark at = p.get("alpha").Mark();
-        scene_->warnings.push_back(src.file + ":" + std::to_string(at.line + 1) + ":" +
-                                   std::to_string(at.column + 1) + ": warning: " + what +
-                                   ": an emitting material is not cut out; 'alpha' is "
-                                   "ignored");
+        warn_at(src, p.get("alpha"),
+                what + ": an emitting material is not cut out; 'alpha' is ignored");
         m->alpha_mask = nullptr;
     }
     if (YAML::Node sn = p.get("emission_spectrum"); sn.IsDefined()) {
@@ -575,18 +572,7 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
                         : wrap == "mirror" ? TextureWrap::kMirror
                         : wrap == "black"  ? TextureWrap::kBlack
                                            : TextureWrap::kRepeat;
-        if (scale == std::array<double, 2>{1, 1} &&
-            offset == std::array<double, 2>{0, 0} && w == TextureWrap::kRepeat) {
-            t = std::make_shared<ImageTexture>(image);
-        } else {
-            // (u, v) -> (su u + du, sv v + dv), as pbrt-v4's uv mapping; in the (s, t)
-            // of MappedImageTexture (t = 1 - v): t' = sv t + 1 - sv - dv.
-            t = std::make_shared<MappedImageTexture>(
-                image,
-                std::array<double, 6>{scale[0], 0, offset[0], 0, scale[1],
-                                      1 - scale[1] - offset[1]},
-                w, w);
-        }
+        t = uv_image_texture(image, scale, offset, w);
         double k = p.number("scale", 1);
         bool invert = p.boolean("invert", false);
         if (k != 1 || invert)  // pbrt-v4's order: scaled, inverted, clamped at 0

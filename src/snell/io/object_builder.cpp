@@ -544,6 +544,14 @@ void ObjectBuilder::add(std::unique_ptr<Shape> shape) {
         scene_->add_shape(std::move(shape));
 }
 
+void ObjectBuilder::warn_at(const Source& src, const YAML::Node& where,
+                            const std::string& msg) {
+    std::string w = warning_at(src, where, msg);
+    if (std::find(scene_->warnings.begin(), scene_->warnings.end(), w) ==
+        scene_->warnings.end())
+        scene_->warnings.push_back(w);
+}
+
 void ObjectBuilder::mtl_materials(const Source& src, const YAML::Node& where,
                                   const std::string& dir,
                                   const std::vector<MtlMaterial>& mtls,
@@ -556,27 +564,14 @@ void ObjectBuilder::mtl_materials(const Source& src, const YAML::Node& where,
         m->name = mtl.name;
         // A map as a texture: its image with -s and -o on (u, v) (as a scene's
         // uv_scale and uv_offset), repeating or, with -clamp, held at the edges.
-        auto map_texture = [&](const MtlMap& map, bool srgb) -> TexturePtr {
-            auto image =
-                load_image(src, where, (fs::path(dir) / map.file).string(), srgb);
-            if (map.scale[0] == 1 && map.scale[1] == 1 && map.offset[0] == 0 &&
-                map.offset[1] == 0 && !map.clamp)
-                return std::make_shared<ImageTexture>(image);
-            TextureWrap w = map.clamp ? TextureWrap::kClamp : TextureWrap::kRepeat;
-            return std::make_shared<MappedImageTexture>(
-                image,
-                std::array<double, 6>{map.scale[0], 0, map.offset[0], 0, map.scale[1],
-                                      1 - map.scale[1] - map.offset[1]},
-                w, w);
+        auto map_texture = [&](const MtlMap& map, bool srgb) {
+            return uv_image_texture(
+                load_image(src, where, (fs::path(dir) / map.file).string(), srgb),
+                {map.scale[0], map.scale[1]}, {map.offset[0], map.offset[1]},
+                map.clamp ? TextureWrap::kClamp : TextureWrap::kRepeat);
         };
         auto warn = [&](const std::string& w) {
-            std::string at = src.file + ":" + std::to_string(where.Mark().line + 1) +
-                             ":" + std::to_string(where.Mark().column + 1) +
-                             ": warning: ";
-            std::string msg = at + "material '" + mtl.name + "' of the MTL file: " + w;
-            if (std::find(scene_->warnings.begin(), scene_->warnings.end(), msg) ==
-                scene_->warnings.end())
-                scene_->warnings.push_back(msg);
+            warn_at(src, where, "material '" + mtl.name + "' of the MTL file: " + w);
         };
         m->chapter.color =
             mtl.map_kd ? map_texture(mtl.map_kd, true) : constant_texture(mtl.kd);
@@ -701,10 +696,7 @@ void ObjectBuilder::build_mesh(Params& q, const Transform& xf, const Material* m
                     mesh = std::move(asset.mesh);
                     mesh.face_material.clear();
                     for (const std::string& w : asset.warnings)
-                        scene_->warnings.push_back(
-                            src.file + ":" + std::to_string(f.Mark().line + 1) + ":" +
-                            std::to_string(f.Mark().column + 1) +
-                            ": warning: " + path.string() + ": " + w);
+                        warn_at(src, f, path.string() + ": " + w);
                     if (!explicit_material) {
                         // Faces keep their primitives' materials (one per slot).
                         mesh.face_material = std::move(faces);

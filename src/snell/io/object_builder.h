@@ -86,6 +86,8 @@ class ObjectBuilder {
     // names none: the object's own material); its warnings into the scene's.
     void gltf_materials(const Source& src, const YAML::Node& where,
                         const GltfAsset& asset, MeshData* mesh);
+    // Adds a located warning to the scene's, once.
+    void warn_at(const Source& src, const YAML::Node& where, const std::string& msg);
     void mtl_materials(const Source& src, const YAML::Node& where, const std::string& dir,
                        const std::vector<MtlMaterial>& mtls, const Material* inherited,
                        MeshData* mesh);

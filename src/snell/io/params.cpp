@@ -19,6 +19,16 @@ void fail_at(const Source& src, const YAML::Node& node, const std::string& msg) 
     fail_at(src, node.Mark(), msg);
 }
 
+std::string warning_at(const Source& src, const YAML::Node& node,
+                       const std::string& msg) {
+    YAML::Mark m = node.Mark();
+    std::ostringstream s;
+    s << src.file;
+    if (!m.is_null()) s << ':' << m.line + 1 << ':' << m.column + 1;
+    s << ": warning: " << msg;
+    return s.str();
+}
+
 std::string describe(const YAML::Node& node) {
     if (!node.IsDefined() || node.IsNull()) return "nothing";
     if (node.IsSequence()) return "a list of " + std::to_string(node.size());

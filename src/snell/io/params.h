@@ -27,6 +27,9 @@ struct Source {
 [[noreturn]] void fail_at(const Source& src, const YAML::Mark& mark,
                           const std::string& msg);
 
+// "file:line:column: warning: msg", the place of `node` (left out where it has none).
+std::string warning_at(const Source& src, const YAML::Node& node, const std::string& msg);
+
 // A short description of what a node holds, for "found ..." in messages.
 std::string describe(const YAML::Node& node);
 // The known name closest to `name` (edit distance), if it is close enough to suggest.

@@ -60,6 +60,17 @@ double reflection_pdf(const TrowbridgeReitz& mf, const Vector3& wo, const Vector
     return mf.pdf(wo, wm) / (4 * std::abs(dot(wo, wm)));
 }
 
+// The density of reflecting wo into wi by a sampled micro-normal: the pair's half
+// vector, facing +z; 0 for a pair with none (wi = -wo).
+double pair_reflection_pdf(const TrowbridgeReitz& mf, const Vector3& wo,
+                           const Vector3& wi) {
+    Vector3 wm = wo + wi;
+    if (length_squared(wm) == 0) return 0;
+    wm = normalize(wm);
+    if (wm.z < 0) wm = -wm;
+    return reflection_pdf(mf, wo, wm);
+}
+
 }  // namespace
 
 // --- Lambert ---
@@ -172,11 +183,7 @@ std::optional<BsdfSample> ConductorLobe::sample(const Vector3& wo, double, Point
 
 double ConductorLobe::pdf(const Vector3& wo, const Vector3& wi, TransportMode) const {
     if (!same_hemisphere(wo, wi) || mf.effectively_smooth()) return 0;
-    Vector3 wm = wo + wi;
-    if (length_squared(wm) == 0) return 0;
-    wm = normalize(wm);
-    if (wm.z < 0) wm = -wm;
-    return reflection_pdf(mf, wo, wm);
+    return pair_reflection_pdf(mf, wo, wi);
 }
 
 // --- dielectric ---
@@ -367,14 +374,7 @@ double PlasticLobe::pdf(const Vector3& wo, const Vector3& wi, TransportMode) con
     if (!same_hemisphere(wo, wi)) return 0;
     double ps = specular_probability(wo);
     double p = (1 - ps) * cosine_hemisphere_pdf(std::abs(wi.z));
-    if (!mf.effectively_smooth()) {
-        Vector3 wm = wo + wi;
-        if (length_squared(wm) > 0) {
-            wm = normalize(wm);
-            if (wm.z < 0) wm = -wm;
-            p += ps * reflection_pdf(mf, wo, wm);
-        }
-    }
+    if (!mf.effectively_smooth()) p += ps * pair_reflection_pdf(mf, wo, wi);
     return p;
 }
 
@@ -464,14 +464,7 @@ double GltfDielectricLobe::pdf(const Vector3& wo, const Vector3& wi,
     if (!same_hemisphere(wo, wi)) return 0;
     double ps = specular_probability(wo);
     double p = (1 - ps) * cosine_hemisphere_pdf(std::abs(wi.z));
-    if (!mf.effectively_smooth()) {
-        Vector3 wm = wo + wi;
-        if (length_squared(wm) > 0) {
-            wm = normalize(wm);
-            if (wm.z < 0) wm = -wm;
-            p += ps * reflection_pdf(mf, wo, wm);
-        }
-    }
+    if (!mf.effectively_smooth()) p += ps * pair_reflection_pdf(mf, wo, wi);
     return p;
 }
 
@@ -526,14 +519,8 @@ double GltfClearcoatLobe::pdf(const Vector3& wo, const Vector3& wi,
                               TransportMode mode) const {
     double pc = coat * coat_fresnel(wo.z);
     double p = (1 - pc) * base_pdf(wo, wi, mode);
-    if (!coat_mf.effectively_smooth() && same_hemisphere(wo, wi)) {
-        Vector3 wm = wo + wi;
-        if (length_squared(wm) > 0) {
-            wm = normalize(wm);
-            if (wm.z < 0) wm = -wm;
-            p += pc * reflection_pdf(coat_mf, wo, wm);
-        }
-    }
+    if (!coat_mf.effectively_smooth() && same_hemisphere(wo, wi))
+        p += pc * pair_reflection_pdf(coat_mf, wo, wi);
     return p;
 }
 

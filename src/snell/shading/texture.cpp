@@ -115,6 +115,20 @@ Color VertexColorTexture::evaluate(const IsectPoint& isect) const {
            f[2] * isect.barycentric[2];
 }
 
+TexturePtr uv_image_texture(std::shared_ptr<const Image> image,
+                            const std::array<double, 2>& scale,
+                            const std::array<double, 2>& offset, TextureWrap wrap) {
+    if (scale == std::array<double, 2>{1, 1} && offset == std::array<double, 2>{0, 0} &&
+        wrap == TextureWrap::kRepeat)
+        return std::make_shared<ImageTexture>(std::move(image));
+    // In the (s, t) of MappedImageTexture (t = 1 - v): t' = sv t + 1 - sv - dv.
+    return std::make_shared<MappedImageTexture>(
+        std::move(image),
+        std::array<double, 6>{scale[0], 0, offset[0], 0, scale[1],
+                              1 - scale[1] - offset[1]},
+        wrap, wrap);
+}
+
 Point2 ProjectedTexture::project(const Point3& world) const {
     Point3 p = xf_(world);
     Vector3 d(p.x, p.y, p.z);

@@ -188,6 +188,13 @@ class VertexColorTexture final : public Texture {
     Color average_{1};
 };
 
+// An image read at (su u + du, sv v + dv) of the surface's uv (pbrt-v4's uv mapping, an
+// MTL map's -s and -o), wrapping as `wrap` says: an ImageTexture when nothing moves it
+// and it repeats, else a MappedImageTexture.
+TexturePtr uv_image_texture(std::shared_ptr<const Image> image,
+                            const std::array<double, 2>& scale,
+                            const std::array<double, 2>& offset, TextureWrap wrap);
+
 // Another texture looked up at coordinates projected from the hit point (pbrt-v4's
 // TextureMapping2D): the point in the texture's frame (`texture_from_world`), then
 // planar: (du + p.v1, dv + p.v2); spherical: (theta / pi, phi / 2 pi) of the direction
