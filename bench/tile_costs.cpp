@@ -50,12 +50,14 @@ int main(int argc, char** argv) {
         snell::TileQueue queue;
         queue.next = [&] {
             std::lock_guard lock(mu);
-            if (next >= total) return -1;
+            if (next >= total) return snell::WorkItem{};
             start[next] = Clock::now();
-            return next++;
+            int t = next++;
+            return snell::WorkItem{t, 0, uint64_t(o.samples)};
         };
-        queue.finished = [&](int t, const snell::Film&) {
-            seconds[t] = std::chrono::duration<double>(Clock::now() - start[t]).count();
+        queue.finished = [&](const snell::WorkItem& w, snell::Film&) {
+            seconds[w.tile] =
+                std::chrono::duration<double>(Clock::now() - start[w.tile]).count();
         };
         snell::RenderRequest req;
         req.tiles = &queue;

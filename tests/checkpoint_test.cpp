@@ -6,11 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
+#include "snell/image/image_io.h"
 #include "snell/math/random.h"
 #include "snell/render/renderer.h"
 #include "snell/scene/input_error.h"
@@ -52,7 +55,8 @@ TEST(Checkpoint, ResumingAfterAnyPassGivesTheUninterruptedFilm) {
         int seen = 0;
         RenderRequest first = whole;
         first.stop = &stop;
-        first.on_pass = [&](const Film& film, uint64_t next) {
+        first.on_pass = [&](const Film& film, uint64_t next,
+                            const std::vector<uint64_t>&) {
             if (++seen == passes) {
                 CheckpointState st;
                 st.scene_hash = hash, st.next_sample = next, st.end_sample = 12;
@@ -83,6 +87,74 @@ TEST(Checkpoint, ResumingAfterAnyPassGivesTheUninterruptedFilm) {
         EXPECT_EQ(st2.next_sample, 12u);
         EXPECT_TRUE(resumed == reference) << "the resumed film differs";
     }
+}
+
+// A distributed render's rank 0 merges tiles as they come, so its periodic checkpoints
+// may hold more samples of some tiles than of others; resuming one (in one process,
+// with or without passes) brings the tiles behind up first and ends, bit for bit, at
+// the uninterrupted film.
+TEST(Checkpoint, ATileByTileCheckpointResumesToTheUninterruptedFilm) {
+    std::string text = kScene;
+    text.replace(text.find("width: 24, height: 16"), 21, "width: 40, height: 36");
+    auto scene = test::scene_from(text);
+    ASSERT_TRUE(scene->prepare());
+    RenderRequest whole;
+    whole.aovs = kAovDepth | kAovVariance;
+    Film reference = render_film(*scene, whole);
+    const int tiles = tile_count(40, 36);
+    ASSERT_EQ(tiles, 9);
+    std::vector<uint64_t> at(static_cast<size_t>(tiles));
+    Rng rng(5);
+    for (uint64_t& n : at) n = 2 + uint64_t(rng.uniform() * 9);  // 2 ... 10 of 12
+    std::atomic<int> next{0};
+    TileQueue queue;
+    queue.next = [&] {
+        int t = next.fetch_add(1);
+        return t < tiles ? WorkItem{t, 0, at[size_t(t)]} : WorkItem{};
+    };
+    queue.finished = [](const WorkItem&, Film&) {};
+    RenderRequest part = whole;
+    part.tiles = &queue;
+    Film partial = render_film(*scene, part);
+    CheckpointState st;
+    st.scene_hash = 1, st.end_sample = 12, st.sampler_samples = 12;
+    st.next_sample = *std::min_element(at.begin(), at.end());
+    st.tile_next = at;
+    std::string path = test::temp_dir() + "/tiles.ckpt";
+    write_checkpoint(path, st, partial);
+    Checkpoint c = read_checkpoint(path);
+    EXPECT_EQ(c.state.tile_next, at);
+    EXPECT_TRUE(c.film == partial);
+    for (bool passes : {false, true}) {
+        SCOPED_TRACE(passes ? "in passes" : "at once");
+        RenderRequest rest = whole;
+        rest.first_sample = c.state.next_sample;
+        rest.end_sample = 12;
+        rest.resume = &c.film;
+        rest.resume_tiles = &c.state.tile_next;
+        std::vector<uint64_t> nexts;
+        if (passes)
+            rest.on_pass = [&](const Film&, uint64_t n, const std::vector<uint64_t>&) {
+                nexts.push_back(n);
+            };
+        RenderStats rs;
+        Film resumed = render_film(*scene, rest, &rs);
+        EXPECT_EQ(rs.next_sample, 12u);
+        EXPECT_TRUE(resumed == reference) << "the resumed film differs";
+        if (passes) {  // the catch-up to the most any tile held, then passes from there
+            ASSERT_FALSE(nexts.empty());
+            EXPECT_EQ(nexts.front(), *std::max_element(at.begin(), at.end()));
+            EXPECT_EQ(nexts.back(), 12u);
+        }
+    }
+    // A tile table that does not match the image is refused, as is one ahead of its end.
+    st.tile_next.pop_back();
+    EXPECT_THROW(write_checkpoint(path, st, partial), ImageError);
+    RenderRequest ahead = whole;
+    std::vector<uint64_t> over(size_t(tiles), 13);
+    ahead.first_sample = 2, ahead.end_sample = 12;
+    ahead.resume = &partial, ahead.resume_tiles = &over;
+    EXPECT_THROW(render_film(*scene, ahead), InputError);
 }
 
 TEST(Checkpoint, TheHashSeesEverySettingThatChangesPixels) {

@@ -385,7 +385,9 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     const uint64_t hash = snell::checkpoint_hash(scene_text, o, aovs);
     snell::Checkpoint resumed;
     bool open_ended = a.time_limit && !a.samples;  // a time limit decides the count
-    if (!a.resume.empty()) {
+    // In an MPI job rank 0 reads the checkpoint and renders on from it; the other ranks
+    // render what it hands out and need only the sampler's sample count (below).
+    if (!a.resume.empty() && rank() == 0) {
         resumed = snell::read_checkpoint(a.resume);
         const snell::CheckpointState& st = resumed.state;
         if (st.scene_hash != hash)
@@ -398,19 +400,27 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
                        "' without --samples or --time-limit: it comes from a render "
                        "that --time-limit stopped, so it does not say how far to go");
         uint64_t end = a.samples ? uint64_t(*a.samples) : st.end_sample;
-        if (end < st.next_sample)
+        uint64_t most = st.next_sample;
+        for (uint64_t n : st.tile_next) most = std::max(most, n);
+        if (end < most)
             return bad("cannot resume from '" + a.resume + "': it holds " +
-                       std::to_string(st.next_sample) +
-                       " samples per pixel already, more than --samples " +
-                       std::to_string(end));
+                       std::to_string(most) +
+                       (most == st.next_sample ? " samples per pixel"
+                                               : " samples of some pixels") +
+                       " already, more than --samples " + std::to_string(end));
         // The sampler as it began (stratified samplers lay out strata by the count);
         // more samples extend the same sequence.
         o.samples = static_cast<int>(st.sampler_samples);
         req.first_sample = st.next_sample;
         req.end_sample = end;
         req.resume = &resumed.film;
+        if (!st.tile_next.empty()) req.resume_tiles = &st.tile_next;
         open_ended = st.open_ended && !a.samples;
     }
+#ifdef SNELL_HAVE_MPI
+    if (!a.resume.empty() && distributed())
+        o.samples = std::stoi(snell::distributed::broadcast(std::to_string(o.samples)));
+#endif
     const uint64_t end_sample =
         req.end_sample ? req.end_sample
                        : (a.time_limit ? uint64_t(1) << 22 : uint64_t(o.samples));
@@ -424,11 +434,13 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
         auto last = std::make_shared<std::chrono::steady_clock::time_point>(
             std::chrono::steady_clock::now());
         double every = a.checkpoint_every;
-        req.on_pass = [=](const snell::Film& film, uint64_t next) {
+        req.on_pass = [=](const snell::Film& film, uint64_t next,
+                          const std::vector<uint64_t>& tile_next) {
             auto now = std::chrono::steady_clock::now();
             if (std::chrono::duration<double>(now - *last).count() < every) return;
             snell::CheckpointState at = state;
             at.next_sample = next;
+            at.tile_next = tile_next;
             snell::write_checkpoint(checkpoint, at, film);
             *last = now;
         };
@@ -453,10 +465,6 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
         snell::Film film;
         if (distributed()) {
 #ifdef SNELL_HAVE_MPI
-            if (a.time_limit || !checkpoint.empty())
-                return bad(
-                    "--time-limit, --checkpoint and --resume do not work across MPI "
-                    "processes yet");
             film = snell::distributed::render(*scene, req, &stats);
 #endif
             if (rank() != 0) return 0;  // its tiles are in rank 0's film (for this frame)

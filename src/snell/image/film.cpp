@@ -224,6 +224,18 @@ std::vector<unsigned char> Film::pack(int x0, int y0, int x1, int y1) const {
     return out;
 }
 
+std::vector<unsigned char> Film::take(int x0, int y0, int x1, int y1) {
+    std::vector<unsigned char> out = pack(x0, y0, x1, y1);
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+            size_t i = index(x, y);
+            sums_[i] = Sums{};
+            count_[i] = 0;
+            if (aovs_) aov_sums_[i] = AovSums{};
+        }
+    return out;
+}
+
 bool Film::add_packed(int x0, int y0, int x1, int y1, const unsigned char* data,
                       size_t size) {
     size_t per = sizeof(Sums) + sizeof(uint32_t) + (aovs_ ? sizeof(AovSums) : 0);

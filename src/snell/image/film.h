@@ -90,6 +90,9 @@ class Film {
     std::vector<unsigned char> pack(int x0, int y0, int x1, int y1) const;
     bool add_packed(int x0, int y0, int x1, int y1, const unsigned char* data,
                     size_t size);
+    // pack(), leaving those pixels' sums zero: a process sends a piece of a tile and
+    // renders the tile's next piece into the same pixels.
+    std::vector<unsigned char> take(int x0, int y0, int x1, int y1);
     // Every pixel's splat sums as bytes (empty without splats), and those bytes added to
     // a film of the same size (exact; enables splats; false if the size is wrong): how
     // processes rendering light paths send what landed outside their tiles.

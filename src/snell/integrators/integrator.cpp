@@ -29,7 +29,9 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
     tbb::enumerable_thread_specific<std::unique_ptr<Sampler>> samplers(
         [this] { return sampler_->clone(); });
 
-    auto render_tile = [&](int tile) {
+    auto render_tile = [&](const WorkItem& item) {
+        const int tile = item.tile;
+        const uint64_t first = item.first, end = item.end;
         Sampler& sampler = *samplers.local();
         ThreadStats& ts = thread_stats.local();
         int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
@@ -72,26 +74,26 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
         done->fetch_add(uint64_t(x1 - x0) * (y1 - y0) * (end - first),
                         std::memory_order_relaxed);
     };
-    for_each_tile(width, height, render_tile, *film);
+    for_each_tile(first, end, render_tile, film);
     for (const ThreadStats& s : thread_stats) stats->push_back(s);
 }
 
-void Integrator::for_each_tile(int width, int height,
-                               const std::function<void(int)>& render_tile,
-                               const Film& film) const {
+void Integrator::for_each_tile(uint64_t first, uint64_t end,
+                               const std::function<void(const WorkItem&)>& render_item,
+                               Film* film) const {
     ForkJoin fj;
     if (!queue_) {
-        tbb::parallel_for(0, tile_count(width, height), [&](int t) {
+        tbb::parallel_for(0, tile_count(film->width(), film->height()), [&](int t) {
             ForkJoin::Task task;
-            render_tile(t);
+            render_item({t, first, end});
         });
     } else {
-        // One task per thread, each taking tiles from the queue until it is empty.
+        // One task per thread, each taking items from the queue until it is empty.
         tbb::parallel_for(0, tbb::this_task_arena::max_concurrency(), [&](int) {
             ForkJoin::Task task;
-            for (int t; (t = queue_->next()) >= 0;) {
-                render_tile(t);
-                queue_->finished(t, film);
+            for (WorkItem w; (w = queue_->next()).tile >= 0;) {
+                render_item(w);
+                queue_->finished(w, *film);
             }
         });
     }

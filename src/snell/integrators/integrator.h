@@ -45,13 +45,20 @@ struct alignas(64) ThreadStats {
     uint64_t clamped = 0;    // samples scaled down to render.clamp or the film's limit
 };
 
-// Tiles handed out one at a time, for renders shared between processes: next() is the
-// index of a tile to render or -1 when there are no more; finished(t, film) is called
-// once tile t's samples are all in the film. Both are called from render threads, at
-// once.
+// A piece of a render: samples [first, end) of every pixel of one tile.
+struct WorkItem {
+    int tile = -1;  // < 0: no more work
+    uint64_t first = 0, end = 0;
+};
+
+// Work handed out one item at a time, for renders shared between processes or resumed
+// tile by tile: next() is the next item (tile < 0 when there are no more);
+// finished(item, film) is called once the item's samples are all in the film, and may
+// take them out of it (Film::take). Both are called from render threads, at once. A
+// queue never hands out two items of one tile that could be in flight together.
 struct TileQueue {
-    std::function<int()> next;
-    std::function<void(int tile, const Film& film)> finished;
+    std::function<WorkItem()> next;
+    std::function<void(const WorkItem& item, Film& film)> finished;
 };
 
 // Pixels per side of the square tiles the image is rendered in, one task each.
@@ -87,14 +94,16 @@ class Integrator {
                "render.sampler: independent, stratified or sobol";
     }
 
-    // From now on render() renders the tiles `queue` hands out instead of all of them.
+    // From now on render() renders the items `queue` hands out (each with its own
+    // sample range) instead of [first, end) of every tile; nullptr: every tile again.
     void set_tile_queue(const TileQueue* queue) { queue_ = queue; }
 
   protected:
-    // Runs render_tile(t) for every tile of a width x height image, or for those the
-    // tile queue hands out, on every thread of the current arena.
-    void for_each_tile(int width, int height, const std::function<void(int)>& render_tile,
-                       const Film& film) const;
+    // Runs render_item on (t, first, end) for every tile t of the film, or on the items
+    // the tile queue hands out, on every thread of the current arena.
+    void for_each_tile(uint64_t first, uint64_t end,
+                       const std::function<void(const WorkItem&)>& render_item,
+                       Film* film) const;
 
     const Scene& scene_;
     const TileQueue* queue_ = nullptr;

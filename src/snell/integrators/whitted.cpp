@@ -94,8 +94,9 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
         [this] { return IndependentSampler(1, opt_.seed); });
 
     for_each_tile(
-        width, height,
-        [&](int tile) {
+        0, 1,  // one pass; the lattice decides the samples
+        [&](const WorkItem& item) {
+            const int tile = item.tile;
             IndependentSampler& sampler = samplers.local();
             ThreadStats& ts = thread_stats.local();
             const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
@@ -163,7 +164,7 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
                                      1);
             done->fetch_add(uint64_t(x1 - x0) * (y1 - y0), std::memory_order_relaxed);
         },
-        *film);
+        film);
     for (const ThreadStats& s : thread_stats) stats->push_back(s);
 }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "snell/image/image_io.h"
+#include "snell/integrators/integrator.h"
 #include "snell/scene/input_error.h"
 #include "snell/util/memory_limit.h"
 #include "snell/version.h"
@@ -20,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'S', 'N', 'E', 'L', 'L', 'C', 'K', 'P'};
-constexpr uint32_t kFormatVersion = 2;
+constexpr uint32_t kFormatVersion = 3;  // 3: per-tile progress
 constexpr uint32_t kByteOrder = 0x01020304;
 
 // FNV-1a, 64 bits, continued from `h`.
@@ -99,12 +100,18 @@ void write_checkpoint(const std::string& path, const CheckpointState& state,
     put(out, state.next_sample);
     put(out, state.end_sample);
     put(out, state.sampler_samples);
-    put(out, static_cast<uint32_t>(state.open_ended ? 1 : 0));
+    const bool tiled = !state.tile_next.empty();
+    if (tiled &&
+        state.tile_next.size() != size_t(tile_count(film.width(), film.height())))
+        throw ImageError("cannot write the checkpoint '" + path +
+                         "': its tile progress does not match the image");
+    put(out, static_cast<uint32_t>((state.open_ended ? 1 : 0) | (tiled ? 2 : 0)));
     put(out, static_cast<int32_t>(film.width()));
     put(out, static_cast<int32_t>(film.height()));
     put(out, film.aovs());
     put(out, film.stored_bytes());
     film.append_sums(&out);
+    for (uint64_t n : state.tile_next) put(out, n);
     put(out, fnv1a(out.data(), out.size()));
 
     fs::path target(path);
@@ -164,20 +171,23 @@ Checkpoint read_checkpoint(const std::string& path) {
     s.sampler_samples = in.get<uint64_t>();
     uint32_t flags = in.get<uint32_t>();
     s.open_ended = flags & 1;
+    const bool tiled = flags & 2;
     int32_t width = in.get<int32_t>(), height = in.get<int32_t>();
     uint32_t aovs = in.get<uint32_t>();
     uint64_t bytes = in.get<uint64_t>();
     if (width < 1 || height < 1 || int64_t(width) * height > kMaxPixels || aovs > 15 ||
-        flags > 1 || s.next_sample > s.end_sample || s.end_sample > (uint64_t(1) << 22) ||
+        flags > 3 || s.next_sample > s.end_sample || s.end_sample > (uint64_t(1) << 22) ||
         s.sampler_samples < 1 || s.sampler_samples > (uint64_t(1) << 22) ||
         (bytes != Film::sums_bytes(width, height, aovs) &&
          bytes !=
              Film::sums_bytes(width, height, aovs) + Film::splat_bytes(width, height)))
         in.fail("the file is damaged");
     const size_t header = in.at;
-    if (uint64_t(file_size) != header + bytes + 8)
+    const uint64_t tiles = tiled ? uint64_t(tile_count(width, height)) : 0;
+    const uint64_t expected = header + bytes + 8 * tiles + 8;
+    if (uint64_t(file_size) != expected)
         in.fail("the file is truncated or damaged (it has " + std::to_string(file_size) +
-                " bytes, its header says " + std::to_string(header + bytes + 8) + ")");
+                " bytes, its header says " + std::to_string(expected) + ")");
     // The file's bytes and the film they fill, both held at once.
     if (std::string m = over_memory_limit(bytes + Film::bytes_needed(width, height, aovs),
                                           "the checkpoint's film");
@@ -194,6 +204,13 @@ Checkpoint read_checkpoint(const std::string& path) {
     if (!c.film.read_sums(reinterpret_cast<const unsigned char*>(data.data()) + header,
                           size_t(bytes)))
         in.fail("the file is damaged (its film does not match its size)");
+    in.at = header + size_t(bytes);
+    s.tile_next.resize(size_t(tiles));
+    for (uint64_t& n : s.tile_next) {
+        n = in.get<uint64_t>();
+        if (n < s.next_sample || n > s.end_sample)
+            in.fail("the file is damaged (a tile's progress lies outside its samples)");
+    }
     return c;
 }
 

@@ -5,14 +5,16 @@
 // resuming anything else is refused.
 //
 // The file: "SNELLCKP", the format's version, a byte-order marker, snell's version,
-// the state below, the film's size and AOVs, the film's sums (native byte order), and an
-// FNV-1a hash of every byte before it, so that a truncated or damaged file is refused,
-// never half read; its size is checked against the film it declares before the rest is
-// read. Written to a temporary name and renamed when complete.
+// the state below, the film's size and AOVs, the film's sums (native byte order), the
+// per-tile progress when the state has one, and an FNV-1a hash of every byte before it,
+// so that a truncated or damaged file is refused, never half read; its size is checked
+// against the film it declares before the rest is read. Written to a temporary name and
+// renamed when complete.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "snell/image/film.h"
 #include "snell/scene/render_options.h"
@@ -28,6 +30,11 @@ struct CheckpointState {
                                    // lay out their strata by it)
     bool open_ended = false;       // a --time-limit render without --samples: end_sample
                                    // is only the cap
+    // Empty, or per tile (integrators/integrator.h's numbering) the end of the samples
+    // the film holds of it: a distributed render's rank 0 merges tiles as they come, so
+    // its periodic checkpoints may hold more samples of some tiles than of others.
+    // next_sample is then the least of them.
+    std::vector<uint64_t> tile_next;
 };
 
 struct Checkpoint {

@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -29,21 +30,137 @@ bool launched_by_mpi() {
     return false;
 }
 
-// Rank 0's side: hands tiles to the other ranks and adds what they send back to
-// `remote`, until every rank has been told there are no more and every tile handed out
-// has come back.
-// `report` is called about five times a second with the tiles finished so far.
-// `failed`: rank 0's own render thread failed, so the job ends now.
-void serve(std::atomic<int>& next, int total, Film& remote, std::atomic<int>& finished,
-           const std::function<void(int)>& report, const std::atomic<bool>& failed) {
+// Rank 0's plan: which samples of which tile go out next. A render without passes
+// hands out each tile once, whole; a render in passes (a time limit, checkpoints, a
+// stop on request) hands out pass after pass of every tile, as render_film's passes
+// (1, 2, 4 ... 16 samples), and lets a free thread start a tile's next pass while the
+// current one's last tiles are out. No tile is out twice at once, so a tile's pieces
+// come back in order and each rank may render a tile's next piece into the same
+// pixels; every tile's progress is therefore a whole range [0, n), as a checkpoint
+// records it. Once it must stop, it brings every tile to the same end and hands out
+// nothing more: the film is then uniform, as a single process's would be.
+class Schedule {
+  public:
+    static constexpr int kWait = -2;  // no item now, but there may be later
+
+    Schedule(std::vector<uint64_t> start, uint64_t last, bool passes)
+        : merged_(std::move(start)),
+          handed_(merged_),
+          busy_(merged_.size(), 0),
+          last_(last),
+          passes_(passes) {
+        uint64_t least = *std::min_element(merged_.begin(), merged_.end());
+        goal_ = passes_ ? std::min(last_, least + 1) : last_;
+        size_ = 1;
+    }
+
+    // The next item; tile -1 when nothing more will come, kWait when something may.
+    // `stop`: the render must end after the pass in flight.
+    WorkItem next(bool stop) {
+        if (stop && !stopping_) {
+            stopping_ = true;
+            for (uint64_t h : handed_) goal_ = std::max(goal_, h);
+        }
+        for (;;) {
+            if (WorkItem w = find(goal_); w.tile >= 0) return w;
+            bool complete = true, all_out = true;
+            for (size_t t = 0; t < merged_.size(); ++t) {
+                complete = complete && merged_[t] >= goal_;
+                all_out = all_out && handed_[t] >= goal_;
+            }
+            bool more = !stopping_ && goal_ < last_;
+            if (complete && more) {
+                size_ = std::min<uint64_t>(size_ * 2, 16);
+                goal_ = next_goal();
+                continue;
+            }
+            if (!more) return WorkItem{all_out ? -1 : kWait};
+            // The pass's last tiles are out: start the next pass of a finished tile.
+            if (WorkItem w = find(next_goal()); w.tile >= 0) return w;
+            return WorkItem{kWait};
+        }
+    }
+
+    // `w` came back and is in the film.
+    void done(const WorkItem& w) {
+        merged_[size_t(w.tile)] = w.end;
+        busy_[size_t(w.tile)] = 0;
+    }
+
+    const std::vector<uint64_t>& progress() const { return merged_; }
+    uint64_t least() const { return *std::min_element(merged_.begin(), merged_.end()); }
+    uint64_t goal() const { return goal_; }
+
+  private:
+    uint64_t next_goal() const {
+        return std::min(last_, goal_ + std::min<uint64_t>(size_ * 2, 16));
+    }
+    // A free tile short of `goal`, round robin from the last one handed out.
+    WorkItem find(uint64_t goal) {
+        const size_t n = merged_.size();
+        for (size_t k = 0; k < n; ++k) {
+            size_t t = (cursor_ + k) % n;
+            if (busy_[t] || handed_[t] >= goal) continue;
+            cursor_ = (t + 1) % n;
+            busy_[t] = 1;
+            WorkItem w{int(t), handed_[t], goal};
+            handed_[t] = goal;
+            return w;
+        }
+        return WorkItem{};
+    }
+
+    std::vector<uint64_t> merged_, handed_;  // per tile: ends of what is in, what is out
+    std::vector<char> busy_;
+    uint64_t last_, goal_ = 0, size_ = 1;
+    size_t cursor_ = 0;
+    bool passes_, stopping_ = false;
+};
+
+// What rank 0 shares between its serving loop and its own render thread.
+struct Rank0 {
+    std::mutex mu;
+    Schedule schedule;
+    Film film;  // every tile's sums as they come back, from every rank
+    uint64_t merged_samples = 0;
+    std::function<bool()> should_stop;
+
+    WorkItem next() {
+        std::lock_guard lock(mu);
+        return schedule.next(should_stop());
+    }
+    // Adds the packed sums of `w`; false if they do not fit the image.
+    bool add(const WorkItem& w, const unsigned char* data, size_t size) {
+        std::lock_guard lock(mu);
+        TileRect r = tile_rect(w.tile, film.width(), film.height());
+        if (!film.add_packed(r.x0, r.y0, r.x1, r.y1, data, size)) return false;
+        schedule.done(w);
+        merged_samples += uint64_t(r.x1 - r.x0) * (r.y1 - r.y0) * (w.end - w.first);
+        return true;
+    }
+};
+
+// A work item on the wire: the tile and its sample range.
+struct WireItem {
+    int32_t tile;
+    uint32_t pad;
+    uint64_t first, end;
+};
+
+// Rank 0's side: answers the other ranks' requests from the schedule and adds what
+// they send back, until every rank has been told there is no more and every item
+// handed out has come back. `tick` is called about five times a second (progress,
+// checkpoints). `failed`: rank 0's own render thread failed, so the job ends now.
+void serve(Rank0& r0, int total, const std::function<void()>& tick,
+           const std::atomic<bool>& failed) {
     int finished_ranks = 0, outstanding = 0;
     std::vector<unsigned char> buf;
     auto last = std::chrono::steady_clock::now();
     while (finished_ranks < g_size - 1 || outstanding > 0) {
         if (failed.load()) return;
-        if (report &&
+        if (tick &&
             std::chrono::steady_clock::now() - last > std::chrono::milliseconds(200)) {
-            report(finished.load());
+            tick();
             last = std::chrono::steady_clock::now();
         }
         MPI_Status st;
@@ -56,35 +173,30 @@ void serve(std::atomic<int>& next, int total, Film& remote, std::atomic<int>& fi
         if (st.MPI_TAG == kRequest) {
             MPI_Recv(nullptr, 0, MPI_BYTE, st.MPI_SOURCE, kRequest, MPI_COMM_WORLD,
                      MPI_STATUS_IGNORE);
-            int t = next.fetch_add(1);
-            if (t >= total) {
-                t = -1;
+            WorkItem w = r0.next();
+            if (w.tile == -1)
                 ++finished_ranks;
-            } else {
+            else if (w.tile >= 0)
                 ++outstanding;
-            }
-            MPI_Send(&t, 1, MPI_INT, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
+            WireItem msg{w.tile, 0, w.first, w.end};
+            MPI_Send(&msg, sizeof msg, MPI_BYTE, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
         } else if (st.MPI_TAG == kResult) {
             int n = 0;
             MPI_Get_count(&st, MPI_BYTE, &n);
             buf.resize(size_t(n));
             MPI_Recv(buf.data(), n, MPI_BYTE, st.MPI_SOURCE, kResult, MPI_COMM_WORLD,
                      MPI_STATUS_IGNORE);
-            int t = -1;
-            if (n >= int(sizeof t)) std::memcpy(&t, buf.data(), sizeof t);
-            bool fits = t >= 0 && t < total;
-            if (fits) {
-                TileRect r = tile_rect(t, remote.width(), remote.height());
-                fits = remote.add_packed(r.x0, r.y0, r.x1, r.y1, buf.data() + sizeof t,
-                                         buf.size() - sizeof t);
-            }
+            WireItem w{-1, 0, 0, 0};
+            if (n >= int(sizeof w)) std::memcpy(&w, buf.data(), sizeof w);
+            bool fits = w.tile >= 0 && w.tile < total && w.first < w.end &&
+                        r0.add({w.tile, w.first, w.end}, buf.data() + sizeof w,
+                               buf.size() - sizeof w);
             if (!fits) {
                 std::cerr << "snell: error: rank " << st.MPI_SOURCE
                           << " sent a tile that does not fit the image\n";
                 MPI_Abort(MPI_COMM_WORLD, 1);
             }
             --outstanding;
-            ++finished;
         } else {
             std::cerr << "snell: error: an unexpected message (tag " << st.MPI_TAG
                       << ") from rank " << st.MPI_SOURCE << "\n";
@@ -141,40 +253,105 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
     const RenderOptions& o = scene.options;
     const int total = tile_count(o.width, o.height);
     auto start = std::chrono::steady_clock::now();
-    RenderRequest req = request;
-    req.progress = {};  // each rank's own share would mislead: rank 0 reports the job's
+    auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    };
+    // Every rank renders what rank 0 hands out; only rank 0 knows the request's time
+    // limit, checkpoints and film to resume.
+    RenderRequest req;
+    req.aovs = request.aovs;
     RenderStats mine;
     Film film;
     try {
         if (g_rank == 0) {
-            std::atomic<int> next{0};
+            const bool timed = request.time_limit > 0;
+            const bool passes = timed || request.on_pass || request.stop;
+            const uint64_t first = request.first_sample;
+            const uint64_t end = request.end_sample
+                                     ? request.end_sample
+                                     : (timed ? uint64_t(1) << 22 : uint64_t(o.samples));
+            if (first > end)
+                throw InputError("snell: error: the first sample is past the last");
+            if (passes || first != 0) {
+                const IntegratorInfo* info = find_integrator(o.integrator);
+                if (info && info->available) {
+                    std::unique_ptr<Integrator> probe = info->create(scene);
+                    if (!probe->splittable())
+                        throw InputError("snell: error: " + probe->unsplittable_reason());
+                }
+                if (o.integrator == "bdpt")
+                    throw InputError(
+                        "snell: error: a distributed 'bdpt' render takes neither "
+                        "--time-limit, --checkpoint nor --resume: each process keeps its "
+                        "light paths' splats until the end");
+            }
+            std::vector<uint64_t> from(size_t(total), first);
+            if (request.resume_tiles) {
+                if (request.resume_tiles->size() != from.size())
+                    throw InputError(
+                        "snell: error: the tiles to resume do not match the "
+                        "image");
+                from = *request.resume_tiles;
+                for (uint64_t& n : from) n = std::max(n, first);
+            }
+            Rank0 r0{{},
+                     Schedule(from, end, passes),
+                     Film(o.width, o.height, req.aovs),
+                     0,
+                     {}};
+            if (request.resume) {
+                if (request.resume->width() != o.width ||
+                    request.resume->height() != o.height ||
+                    request.resume->aovs() != req.aovs)
+                    throw InputError(
+                        "snell: error: the film to resume has another size or AOVs");
+                r0.film = *request.resume;
+            }
+            r0.should_stop = [&] {
+                return (request.stop && request.stop->load()) ||
+                       (timed && elapsed() >= request.time_limit);
+            };
             TileQueue local;
             local.next = [&] {
-                int t = next.fetch_add(1);
-                return t < total ? t : -1;
+                for (;;) {
+                    WorkItem w = r0.next();
+                    if (w.tile != Schedule::kWait) return w;
+                    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                }
             };
-            std::atomic<int> finished{0};
-            local.finished = [&](int, const Film&) { ++finished; };
+            local.finished = [&](const WorkItem& w, Film& f) {
+                TileRect r = tile_rect(w.tile, f.width(), f.height());
+                std::vector<unsigned char> sums = f.take(r.x0, r.y0, r.x1, r.y1);
+                r0.add(w, sums.data(), sums.size());
+            };
             req.tiles = &local;
-            Film remote(o.width, o.height, req.aovs);
-            std::function<void(int)> report;
-            if (request.progress) {
-                const uint64_t first = req.first_sample, end = req.end_sample
-                                                                   ? req.end_sample
-                                                                   : uint64_t(o.samples);
-                report = [&, first, end](int tiles) {
+            const uint64_t pixels = uint64_t(o.width) * o.height;
+            uint64_t ticked = r0.merged_samples;
+            auto tick = [&] {
+                std::lock_guard lock(r0.mu);
+                if (request.progress) {
                     Progress p;
-                    p.elapsed = std::chrono::duration<double>(
-                                    std::chrono::steady_clock::now() - start)
-                                    .count();
-                    p.fraction = double(tiles) / total;
-                    double pixels = double(o.width) * o.height * p.fraction;
+                    p.elapsed = elapsed();
                     p.samples_per_second =
-                        p.elapsed > 0 ? pixels * double(end - first) / p.elapsed : 0;
-                    p.samples_per_pixel = end;
+                        p.elapsed > 0 ? double(r0.merged_samples) / p.elapsed : 0;
+                    p.samples_per_pixel = r0.schedule.least();
+                    p.fraction = timed ? std::min(1.0, p.elapsed / request.time_limit)
+                                       : double(r0.merged_samples + pixels * first) /
+                                             double(std::max<uint64_t>(1, pixels * end));
                     request.progress(p);
-                };
-            }
+                }
+                // Checkpoints: rank 0's film and how far each tile has got.
+                if (request.on_pass && r0.merged_samples != ticked) {
+                    ticked = r0.merged_samples;
+                    const std::vector<uint64_t>& at = r0.schedule.progress();
+                    uint64_t least = r0.schedule.least();
+                    bool uniform = std::all_of(at.begin(), at.end(),
+                                               [&](uint64_t n) { return n == least; });
+                    request.on_pass(r0.film, least,
+                                    uniform ? std::vector<uint64_t>{} : at);
+                }
+            };
             std::exception_ptr error;
             std::atomic<bool> failed{false};
             std::thread renderer([&] {
@@ -186,7 +363,7 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                 }
             });
             try {
-                serve(next, total, remote, finished, report, failed);
+                serve(r0, total, tick, failed);
             } catch (...) {
                 // The render thread cannot be joined in time: end the job from here.
                 std::cerr << "snell: error: rank 0 failed while serving tiles\n";
@@ -194,7 +371,13 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
             }
             renderer.join();
             if (error) std::rethrow_exception(error);
-            film.merge(remote);
+            // Rank 0's own tiles went into r0.film as they finished; its splats did not.
+            Film own = std::move(film);
+            film = std::move(r0.film);
+            if (own.has_splats()) {
+                std::vector<unsigned char> splats = own.pack_splats();
+                film.add_packed_splats(splats.data(), splats.size());
+            }
             // Light paths (bdpt) splat anywhere: every other rank's splats come last.
             if (film.has_splats()) {
                 std::vector<unsigned char> splats;
@@ -213,26 +396,38 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                     }
                 }
             }
-            if (report) report(total);
+            tick();
+            const uint64_t reached = r0.schedule.least();
+            mine.samples_per_pixel = reached - first;
+            mine.next_sample = reached;
+            mine.interrupted = request.stop && request.stop->load() && reached < end;
         } else {
             std::mutex mpi;        // SERIALIZED: one thread in MPI at a time
             bool no_more = false;  // rank 0 said so: the other threads must not ask again
             TileQueue queue;
             queue.next = [&] {
-                std::lock_guard lock(mpi);
-                if (no_more) return -1;
-                int t = -1;
-                MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
-                MPI_Recv(&t, 1, MPI_INT, 0, kWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-                no_more = t < 0;
-                return t;
+                for (;;) {
+                    WireItem w{-1, 0, 0, 0};
+                    {
+                        std::lock_guard lock(mpi);
+                        if (no_more) return WorkItem{};
+                        MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
+                        MPI_Recv(&w, sizeof w, MPI_BYTE, 0, kWork, MPI_COMM_WORLD,
+                                 MPI_STATUS_IGNORE);
+                        no_more = w.tile == -1;
+                    }
+                    if (w.tile != Schedule::kWait)
+                        return WorkItem{w.tile, w.first, w.end};
+                    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                }
             };
-            queue.finished = [&](int t, const Film& f) {
-                TileRect r = tile_rect(t, f.width(), f.height());
-                std::vector<unsigned char> sums = f.pack(r.x0, r.y0, r.x1, r.y1);
-                std::vector<unsigned char> msg(sizeof t + sums.size());
-                std::memcpy(msg.data(), &t, sizeof t);
-                std::memcpy(msg.data() + sizeof t, sums.data(), sums.size());
+            queue.finished = [&](const WorkItem& w, Film& f) {
+                TileRect r = tile_rect(w.tile, f.width(), f.height());
+                std::vector<unsigned char> sums = f.take(r.x0, r.y0, r.x1, r.y1);
+                WireItem head{w.tile, 0, w.first, w.end};
+                std::vector<unsigned char> msg(sizeof head + sums.size());
+                std::memcpy(msg.data(), &head, sizeof head);
+                std::memcpy(msg.data() + sizeof head, sums.data(), sums.size());
                 std::lock_guard lock(mpi);
                 MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, kResult,
                          MPI_COMM_WORLD);
@@ -265,6 +460,7 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
     MPI_Reduce(local, sum, 6, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
     if (stats && g_rank == 0) {
         *stats = mine;
+        stats->build_seconds = scene.build_seconds();
         stats->rays.primary = sum[0], stats->rays.reflection = sum[1];
         stats->rays.refraction = sum[2], stats->rays.shadow = sum[3];
         stats->nonfinite = sum[4], stats->clamped = sum[5];

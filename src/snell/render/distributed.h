@@ -1,11 +1,11 @@
 // One image rendered by the processes of an MPI job (`mpirun -np N snell render ...`),
 // each with its threads. Every process loads the scene (or receives its text from rank
-// 0); rank 0 hands out tiles one at a time, in scanline order, to whichever process
-// asks (itself included, from a thread of its own), so a slow process or an expensive
-// region only takes fewer tiles; each tile's sums come back to rank 0 and are added to
-// its film. A tile is rendered once, whole, into zeroed sums, and the film's sums are
-// exact, so the result is bit for bit the single-process film for any number of
-// processes and any schedule.
+// 0); rank 0 hands out work one item at a time (a tile, or in passes a sample range of
+// a tile) to whichever process asks (itself included, from a thread of its own), so a
+// slow process or an expensive region only takes fewer items; each item's sums come
+// back to rank 0 and are added to its film, which it checkpoints when asked. Items are
+// rendered into zeroed sums and the film's sums are exact, so the result is bit for
+// bit the single-process film for any number of processes and any schedule.
 //
 // Built when CMake finds MPI (Debian's Open MPI: libopenmpi-dev); without it
 // `active()` is always false and nothing here is called.
@@ -35,8 +35,10 @@ int size();
 // Rank 0's `text` on every rank.
 std::string broadcast(const std::string& text);
 
-// Called by every rank with the same prepared scene and request: rank 0 gets the whole
-// film (and the job's statistics summed), the others an empty film.
+// Called by every rank with the same prepared scene: rank 0 gets the whole film (and
+// the job's statistics summed), the others an empty film. Only rank 0's request counts
+// beyond its AOVs: its samples, time limit, stop flag, checkpoints (on_pass, with the
+// per-tile progress when tiles differ) and film to resume.
 Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats);
 
 // Ends every process of the job with `status` (MPI_Abort): for a rank that failed

@@ -43,6 +43,22 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
             throw InputError("snell: error: the film to resume has another size or AOVs");
         film = *req.resume;
     }
+    // Tiles a per-tile resume left behind the others catch up first, to the most any
+    // tile holds; the passes go on from there.
+    uint64_t catch_up = first;
+    if (req.resume_tiles) {
+        if (!req.resume ||
+            req.resume_tiles->size() != size_t(tile_count(opt.width, opt.height)))
+            throw InputError("snell: error: the tiles to resume do not match the image");
+        for (uint64_t n : *req.resume_tiles) {
+            if (n < first) throw InputError("snell: error: a tile to resume is behind");
+            catch_up = std::max(catch_up, n);
+        }
+        if (catch_up > end)
+            throw InputError(
+                "snell: error: the film to resume holds more samples of "
+                "some tiles than the render asks for");
+    }
     int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
     std::vector<ThreadStats> per_thread;
     std::atomic<uint64_t> done{0};
@@ -59,21 +75,40 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
     tbb::task_arena arena(threads);
     auto work = [&] {
         arena.execute([&] {
+            uint64_t from = first;
+            if (catch_up > first) {
+                std::atomic<int> next_tile{0};
+                const std::vector<uint64_t>& at = *req.resume_tiles;
+                TileQueue behind;
+                behind.next = [&] {
+                    for (int t; (t = next_tile.fetch_add(1)) < int(at.size());)
+                        if (at[size_t(t)] < catch_up)
+                            return WorkItem{t, at[size_t(t)], catch_up};
+                    return WorkItem{};
+                };
+                behind.finished = [](const WorkItem&, Film&) {};
+                integrator->set_tile_queue(&behind);
+                integrator->render(first, catch_up, &film, &done, &per_thread);
+                integrator->set_tile_queue(nullptr);
+                from = catch_up;
+                passes_done = from;
+                if (req.on_pass) req.on_pass(film, from, {});
+            }
             if (!in_passes) {
-                integrator->render(first, end, &film, &done, &per_thread);
+                integrator->render(from, end, &film, &done, &per_thread);
                 passes_done = end;
                 return;
             }
             // Passes of growing size (1, 2, 4 ... 16 samples), stopping at the first
             // that ends past the time limit or after `stop` was set, or at end_sample
             // (without one, a time limit renders up to 2^22).
-            uint64_t s = first, size = 1;
+            uint64_t s = from, size = 1;
             while (s < last) {
                 uint64_t e = std::min(last, s + size);
                 integrator->render(s, e, &film, &done, &per_thread);
                 s = e;
                 passes_done = s;
-                if (req.on_pass) req.on_pass(film, s);
+                if (req.on_pass) req.on_pass(film, s, {});
                 if (timed && elapsed() >= req.time_limit) break;
                 if (req.stop && req.stop->load()) break;
                 size = std::min<uint64_t>(size * 2, 16);

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <functional>
+#include <vector>
 
 #include "snell/image/film.h"
 #include "snell/integrators/integrator.h"
@@ -43,14 +44,22 @@ struct RenderRequest {
     // A film holding samples [0, first_sample) to continue (a checkpoint's): the
     // result is bit for bit the film of one render of [0, end_sample).
     const Film* resume = nullptr;
+    // With `resume`, optionally: per tile, the end of the samples it holds (at least
+    // first_sample; a distributed render's checkpoint). The tiles behind the others
+    // catch up first.
+    const std::vector<uint64_t>* resume_tiles = nullptr;
     // With either of these the samples go in passes (of 1, 2, 4 ... 16 per pixel):
     // on_pass is called after each with the film and its next sample (from the
     // rendering thread, while no sample is in flight), and once `stop` is set the
-    // render ends after the pass in flight.
-    std::function<void(const Film&, uint64_t next_sample)> on_pass;
+    // render ends after the pass in flight. A distributed render's rank 0 calls it
+    // as work comes back, with the film's per-tile progress when the tiles differ
+    // (tile_next, empty otherwise; next_sample is then the least).
+    std::function<void(const Film&, uint64_t next_sample,
+                       const std::vector<uint64_t>& tile_next)>
+        on_pass;
     const std::atomic<bool>* stop = nullptr;
-    // Render only the tiles this queue hands out, all samples of each (the processes of
-    // a distributed render, render/distributed.h); not with passes.
+    // Render only the work this queue hands out (the processes of a distributed render,
+    // render/distributed.h); not with passes.
     const TileQueue* tiles = nullptr;
 };
 
