@@ -11,6 +11,7 @@
 
 #include "snell/geometry/shape.h"
 #include "snell/geometry/triangle.h"
+#include "snell/util/huge_pages.h"
 
 namespace snell {
 
@@ -73,8 +74,8 @@ struct RayContext {
 struct PrimitiveSet {
     explicit PrimitiveSet(const std::vector<const Shape*>& shapes);
     std::vector<const Shape*> shapes;
-    std::vector<FlatPrim> bounded, unbounded;
-    std::vector<Bounds3> bounds;  // of `bounded`, same order
+    HugeVector<FlatPrim> bounded, unbounded;
+    HugeVector<Bounds3> bounds;  // of `bounded`, same order
 };
 
 // The primitive test every accelerator shares: skips the shape a query excludes and the
@@ -110,10 +111,10 @@ struct PrimitiveSet {
 // the primitives one cell or leaf tests lie together in memory (grids and octrees list a
 // primitive by index in every cell it overlaps).
 inline void reorder_by_first_use(std::vector<uint32_t>* refs,
-                                 std::vector<FlatPrim>* prims) {
+                                 HugeVector<FlatPrim>* prims) {
     constexpr uint32_t kUnset = 0xFFFFFFFFu;
     std::vector<uint32_t> new_index(prims->size(), kUnset);
-    std::vector<FlatPrim> out;
+    HugeVector<FlatPrim> out;
     out.reserve(prims->size());
     for (uint32_t& r : *refs) {
         if (new_index[r] == kUnset) {

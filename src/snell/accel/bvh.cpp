@@ -71,14 +71,14 @@ T reduce_range(uint32_t begin, uint32_t end, T init, Add add, Join join) {
 // The layout is thus fixed by the input alone; `used` marks the interior nodes written,
 // and the collapse reaches them from the root, so unused indices are never read.
 struct Builder {
-    const std::vector<Bounds3>& bounds;
-    const std::vector<FlatPrim>& prims;
-    std::vector<Point3> centroids;
-    std::vector<uint32_t> order;
-    std::vector<Bvh::Node> nodes;
-    std::vector<uint8_t> used;
+    const HugeVector<Bounds3>& bounds;
+    const HugeVector<FlatPrim>& prims;
+    HugeVector<Point3> centroids;
+    HugeVector<uint32_t> order;
+    HugeVector<Bvh::Node> nodes;
+    HugeVector<uint8_t> used;
 
-    Builder(const std::vector<Bounds3>& b, const std::vector<FlatPrim>& p)
+    Builder(const HugeVector<Bounds3>& b, const HugeVector<FlatPrim>& p)
         : bounds(b), prims(p) {
         centroids.resize(b.size());
         for (size_t i = 0; i < b.size(); ++i) centroids[i] = b[i].centroid();
@@ -437,7 +437,7 @@ Bvh::Child Bvh::make_leaf(const Child& c, const LeafPrims& leaf_prims) {
 
 // Gathers up to kWidth children for the node standing for binary child c: starting from
 // c's two children, repeatedly opens the interior one with the largest surface area.
-uint32_t Bvh::collapse(const std::vector<Node>& bin, const Child& c,
+uint32_t Bvh::collapse(const HugeVector<Node>& bin, const Child& c,
                        const LeafPrims& leaf_prims) {
     struct Slot {
         Child child;

@@ -46,16 +46,16 @@ class Bvh final : public Aggregate {
     bool avx2_ = false;  // whether the CPU runs the AVX2 traversal
 
     std::vector<const Shape*> shapes_;
-    std::vector<FlatPrim> unbounded_;
+    HugeVector<FlatPrim> unbounded_;
     struct LeafPrims {  // the build's primitives and the order its leaves list them in
-        const std::vector<FlatPrim>& prims;
-        const std::vector<uint32_t>& order;
+        const HugeVector<FlatPrim>& prims;
+        const HugeVector<uint32_t>& order;
     };
-    uint32_t collapse(const std::vector<Node>& bin, const Child& c,
+    uint32_t collapse(const HugeVector<Node>& bin, const Child& c,
                       const LeafPrims& leaf_prims);
     Child make_leaf(const Child& c, const LeafPrims& leaf_prims);
-    std::vector<Batch> batches_;  // leaf batches, in the order traversal meets them
-    std::vector<WideNode> nodes_;
+    HugeVector<Batch> batches_;  // leaf batches, in the order traversal meets them
+    HugeVector<WideNode> nodes_;
     Child root_{0, 0};
     Bounds3 root_bounds_;
     Real extent_ = 0;  // the largest coordinate magnitude of root_bounds_

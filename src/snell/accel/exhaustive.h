@@ -15,7 +15,7 @@ class Exhaustive final : public Aggregate {
 
   private:
     std::vector<const Shape*> shapes_;
-    std::vector<FlatPrim> prims_;
+    HugeVector<FlatPrim> prims_;
 };
 
 }  // namespace snell

@@ -29,7 +29,7 @@ class Grid final : public Aggregate {
 
     std::vector<const Shape*> shapes_;
     bool avx2_;  // candidates of a cell tested four at a time in AVX2
-    std::vector<FlatPrim> prims_, unbounded_;
+    HugeVector<FlatPrim> prims_, unbounded_;
     Bounds3 bounds_;
     int res_[3] = {1, 1, 1};
     Vector3 cell_size_, inv_cell_size_;

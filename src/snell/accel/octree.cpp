@@ -33,7 +33,7 @@ Octree::Octree(const std::vector<const Shape*>& shapes, int max_prims, int max_d
 }
 
 void Octree::build(uint32_t node, const Bounds3& box, std::vector<uint32_t> prims,
-                   const std::vector<Bounds3>& bounds, int depth, int max_prims,
+                   const HugeVector<Bounds3>& bounds, int depth, int max_prims,
                    int max_depth) {
     auto make_leaf = [&] {
         nodes_[node].first = static_cast<uint32_t>(leaf_prims_.size());

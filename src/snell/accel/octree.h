@@ -32,12 +32,12 @@ class Octree final : public Aggregate {
     template <bool kAnyHit>
     bool traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) const;
     void build(uint32_t node, const Bounds3& box, std::vector<uint32_t> prims,
-               const std::vector<Bounds3>& bounds, int depth, int max_prims,
+               const HugeVector<Bounds3>& bounds, int depth, int max_prims,
                int max_depth);
 
     std::vector<const Shape*> shapes_;
     bool avx2_;  // a leaf's candidates tested four at a time in AVX2
-    std::vector<FlatPrim> prims_, unbounded_;
+    HugeVector<FlatPrim> prims_, unbounded_;
     Bounds3 root_box_;  // a cube
     std::vector<Node> nodes_;
     std::vector<Point3> mids_;  // centre of each interior node, by first child / 8

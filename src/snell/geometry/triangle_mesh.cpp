@@ -51,22 +51,39 @@ TriangleMesh::TriangleMesh(const Transform& world_from_object, MeshData data)
     // The faces' order of corners stays (per-corner data and barycentrics refer to it);
     // the geometric normal is negated instead.
     flip_ = det < 0;
-    // Watertight: every undirected edge used by exactly two triangles.
-    std::vector<uint64_t> edges;
-    edges.reserve(indices_.size() * 3);
-    for (const auto& f : indices_)
+    closed_ = is_closed(indices_, positions_.size());
+}
+
+// Watertight: every undirected edge used by exactly two triangles. The edges are
+// bucketed by their lower vertex (a counting sort: linear, where sorting the 3F edges
+// took a twentieth of a large mesh's load), and each vertex's few upper vertices must
+// come in pairs.
+bool TriangleMesh::is_closed(const std::vector<std::array<uint32_t, 3>>& faces,
+                             size_t vertices) {
+    if (faces.empty()) return false;
+    std::vector<uint32_t> start(vertices + 1, 0);
+    for (const auto& f : faces)
         for (int k = 0; k < 3; ++k) {
-            uint64_t a = f[k], c = f[(k + 1) % 3];
-            edges.push_back(std::min(a, c) << 32 | std::max(a, c));
+            uint32_t a = f[k], c = f[(k + 1) % 3];
+            if (std::min(a, c) >= vertices) return false;
+            ++start[std::min(a, c) + 1];
         }
-    std::sort(edges.begin(), edges.end());
-    closed_ = !edges.empty();
-    for (size_t i = 0; i < edges.size() && closed_;) {
-        size_t j = i;
-        while (j < edges.size() && edges[j] == edges[i]) ++j;
-        closed_ = j - i == 2;
-        i = j;
+    for (size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
+    std::vector<uint32_t> upper(start[vertices]), fill(start.begin(), start.end() - 1);
+    for (const auto& f : faces)
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = f[k], c = f[(k + 1) % 3];
+            upper[fill[std::min(a, c)]++] = std::max(a, c);
+        }
+    for (size_t v = 0; v < vertices; ++v) {
+        uint32_t* b = upper.data() + start[v];
+        uint32_t* e = upper.data() + start[v + 1];
+        if ((e - b) % 2 != 0) return false;
+        std::sort(b, e);  // a vertex has a handful of edges
+        for (uint32_t* p = b; p != e; p += 2)
+            if (p[0] != p[1] || (p + 2 != e && p[2] == p[0])) return false;
     }
+    return true;
 }
 
 Bounds3 TriangleMesh::bounds(uint32_t prim) const {

@@ -85,6 +85,9 @@ class TriangleMesh final : public Shape {
   private:
     // The record at barycentrics (b1, b2) of a triangle.
     void fill_at(uint32_t prim, Real b1, Real b2, IsectPoint* isect) const;
+    // Whether every undirected edge of `faces` belongs to exactly two of them.
+    static bool is_closed(const std::vector<std::array<uint32_t, 3>>& faces,
+                          size_t vertices);
     Transform object_from_world_;
     std::vector<Point3> positions_;
     std::vector<Normal3> normals_;

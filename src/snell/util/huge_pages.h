@@ -1,4 +1,5 @@
-// An allocator for large, long-lived arrays (the film's sums): blocks of 4 MiB and more
+// An allocator for large arrays (the film's sums, the accelerators' primitives, nodes
+// and build records): blocks of 4 MiB and more
 // are aligned to 2 MiB and advised to the kernel as transparent huge pages, so that
 // filling a 1920x1440 film takes a few hundred page faults instead of 46,000 (on this
 // machine the faults cost more than the render of a simple scene). Smaller blocks, and
@@ -8,6 +9,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -35,7 +37,13 @@ struct HugePageAllocator {
             }
             throw std::bad_alloc();
         }
-        if (void* p = std::malloc(bytes > 0 ? bytes : 1)) return static_cast<T*>(p);
+        // Over-aligned types (the BVH's 64-byte nodes, read by aligned vector loads)
+        // keep their alignment in small blocks too.
+        constexpr size_t align = alignof(T) > alignof(std::max_align_t)
+                                     ? alignof(T)
+                                     : alignof(std::max_align_t);
+        size_t rounded = bytes > 0 ? (bytes + align - 1) / align * align : align;
+        if (void* p = std::aligned_alloc(align, rounded)) return static_cast<T*>(p);
         throw std::bad_alloc();
     }
     void deallocate(T* p, size_t) { std::free(p); }
@@ -44,5 +52,10 @@ struct HugePageAllocator {
         return true;
     }
 };
+
+// A vector whose large blocks are huge pages: for arrays of many megabytes that are
+// written once through (a 10-million-triangle BVH's build touches 2.5 GB of them).
+template <class T>
+using HugeVector = std::vector<T, HugePageAllocator<T>>;
 
 }  // namespace snell
