@@ -55,8 +55,9 @@ TEST(Checkpoint, ResumingAfterAnyPassGivesTheUninterruptedFilm) {
         int seen = 0;
         RenderRequest first = whole;
         first.stop = &stop;
-        first.on_pass = [&](const Film& film, uint64_t next,
-                            const std::vector<uint64_t>&) {
+        first.on_pass = [&](const PassInfo& pass) {
+            const Film& film = pass.film;
+            uint64_t next = pass.next_sample;
             if (++seen == passes) {
                 CheckpointState st;
                 st.scene_hash = hash, st.next_sample = next, st.end_sample = 12;
@@ -134,8 +135,8 @@ TEST(Checkpoint, ATileByTileCheckpointResumesToTheUninterruptedFilm) {
         rest.resume_tiles = &c.state.tile_next;
         std::vector<uint64_t> nexts;
         if (passes)
-            rest.on_pass = [&](const Film&, uint64_t n, const std::vector<uint64_t>&) {
-                nexts.push_back(n);
+            rest.on_pass = [&](const PassInfo& pass) {
+                nexts.push_back(pass.next_sample);
             };
         RenderStats rs;
         Film resumed = render_film(*scene, rest, &rs);

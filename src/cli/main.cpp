@@ -415,6 +415,7 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
         req.end_sample = end;
         req.resume = &resumed.film;
         if (!st.tile_next.empty()) req.resume_tiles = &st.tile_next;
+        req.resume_state = &st.integrator_state;
         open_ended = st.open_ended && !a.samples;
     }
 #ifdef SNELL_HAVE_MPI
@@ -434,14 +435,14 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
         auto last = std::make_shared<std::chrono::steady_clock::time_point>(
             std::chrono::steady_clock::now());
         double every = a.checkpoint_every;
-        req.on_pass = [=](const snell::Film& film, uint64_t next,
-                          const std::vector<uint64_t>& tile_next) {
+        req.on_pass = [=](const snell::PassInfo& pass) {
             auto now = std::chrono::steady_clock::now();
             if (std::chrono::duration<double>(now - *last).count() < every) return;
             snell::CheckpointState at = state;
-            at.next_sample = next;
-            at.tile_next = tile_next;
-            snell::write_checkpoint(checkpoint, at, film);
+            at.next_sample = pass.next_sample;
+            at.tile_next = pass.tile_next;
+            at.integrator_state = pass.integrator_state();
+            snell::write_checkpoint(checkpoint, at, pass.film);
             *last = now;
         };
     }
@@ -478,6 +479,7 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
             snell::tonemap_from_name(o.tonemap).value_or(snell::ToneMap::kClamp);
         if (!checkpoint.empty()) {
             state.next_sample = stats.next_sample;
+            state.integrator_state = stats.integrator_state;
             // The stop handler stays until the image is written: a first signal that
             // comes now, when the render is done, lets the write finish (a second
             // one ends it, removing the partial file).

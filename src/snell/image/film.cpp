@@ -224,6 +224,12 @@ std::vector<unsigned char> Film::pack(int x0, int y0, int x1, int y1) const {
     return out;
 }
 
+void Film::clear() {
+    std::fill(sums_.begin(), sums_.end(), Sums{});
+    std::fill(count_.begin(), count_.end(), 0u);
+    std::fill(aov_sums_.begin(), aov_sums_.end(), AovSums{});
+}
+
 std::vector<unsigned char> Film::take(int x0, int y0, int x1, int y1) {
     std::vector<unsigned char> out = pack(x0, y0, x1, y1);
     for (int y = y0; y < y1; ++y)

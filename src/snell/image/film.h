@@ -93,6 +93,9 @@ class Film {
     // pack(), leaving those pixels' sums zero: a process sends a piece of a tile and
     // renders the tile's next piece into the same pixels.
     std::vector<unsigned char> take(int x0, int y0, int x1, int y1);
+    // Every pixel's sums and count back to zero (not the splats): for an estimate that
+    // replaces the film's content instead of adding to it (sppm's).
+    void clear();
     // Every pixel's splat sums as bytes (empty without splats), and those bytes added to
     // a film of the same size (exact; enables splats; false if the size is wrong): how
     // processes rendering light paths send what landed outside their tiles.

@@ -94,6 +94,17 @@ class Integrator {
                "render.sampler: independent, stratified or sobol";
     }
 
+    // What an integrator whose passes build on each other (sppm's radii and flux) holds
+    // beyond the film after its last render(), as bytes for a checkpoint, and such
+    // bytes restored before render() continues at sample `next_sample`; false if they
+    // are not this integrator's state at that sample. An integrator without such state
+    // has none to give and accepts only none.
+    virtual std::string state() const { return {}; }
+    virtual bool restore(const std::string& bytes, uint64_t next_sample) {
+        (void)next_sample;
+        return bytes.empty();
+    }
+
     // From now on render() renders the items `queue` hands out (each with its own
     // sample range) instead of [first, end) of every tile; nullptr: every tile again.
     void set_tile_queue(const TileQueue* queue) { queue_ = queue; }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <vector>
 
@@ -20,24 +21,6 @@ namespace snell {
 namespace {
 
 constexpr double kAlpha = 2.0 / 3.0;  // the share of new photons a pixel keeps
-
-// A pixel's state between iterations (pbrt-v3's SPPMPixel).
-struct PixelState {
-    double radius = 0;
-    Color ld;   // emission and direct light the camera paths gathered, summed
-    Color tau;  // the flux estimate's numerator, rescaled as the radius shrinks
-    double n = 0;
-    // This iteration's visible point: where the camera path met a non-specular surface.
-    bool valid = false;
-    IsectPoint isect;
-    MaterialContext ctx;
-    Vector3 wo;
-    Color beta;              // in a spectral render, at the iteration's wavelengths
-    bool hero_only = false;  // the camera path kept its hero wavelength alone
-    // This iteration's photons within the radius: their flux and their number.
-    __int128 phi[3] = {0, 0, 0};
-    uint64_t m = 0;
-};
 
 // The grid cell of a point.
 struct Grid {
@@ -58,6 +41,114 @@ struct Grid {
 };
 
 }  // namespace
+
+// Every pixel's state between iterations, and the AOVs of the first.
+struct SppmIntegrator::State {
+    // A pixel's state (pbrt-v3's SPPMPixel).
+    struct Pixel {
+        double radius = 0;
+        Color ld;   // emission and direct light the camera paths gathered, summed
+        Color tau;  // the flux estimate's numerator, rescaled as the radius shrinks
+        double n = 0;
+        // This iteration's visible point: where the camera path met a non-specular
+        // surface.
+        bool valid = false;
+        IsectPoint isect;
+        MaterialContext ctx;
+        Vector3 wo;
+        Color beta;              // in a spectral render, at the iteration's wavelengths
+        bool hero_only = false;  // the camera path kept its hero wavelength alone
+        // This iteration's photons within the radius: their flux and their number.
+        __int128 phi[3] = {0, 0, 0};
+        uint64_t m = 0;
+    };
+    std::vector<Pixel> px;
+    std::vector<AovSample> aov;
+    uint64_t iterations = 0;
+};
+
+namespace {
+
+// The state's bytes: "SPPM", a version, the pixel count, the iterations, whether AOVs
+// follow, then per pixel its radius, the two sums and n (and the AOVs): native doubles,
+// so that a resumed render continues from exactly these numbers.
+constexpr uint32_t kStateMagic = 0x4d505053, kStateVersion = 1;
+constexpr size_t kPixelDoubles = 8, kAovDoubles = 7;
+
+template <class T>
+void put(std::string& out, const T& v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+}  // namespace
+
+SppmIntegrator::~SppmIntegrator() = default;
+
+std::string SppmIntegrator::state() const {
+    std::string out;
+    if (!state_) return out;
+    const State& st = *state_;
+    put(out, kStateMagic);
+    put(out, kStateVersion);
+    put(out, uint64_t(st.px.size()));
+    put(out, st.iterations);
+    put(out, uint32_t(st.aov.empty() ? 0 : 1));
+    out.reserve(out.size() + st.px.size() * 8 * (kPixelDoubles + kAovDoubles));
+    for (const State::Pixel& p : st.px) {
+        for (double v :
+             {p.radius, p.ld.r, p.ld.g, p.ld.b, p.tau.r, p.tau.g, p.tau.b, p.n})
+            put(out, v);
+    }
+    for (const AovSample& a : st.aov)
+        for (double v : {a.albedo.r, a.albedo.g, a.albedo.b, a.normal.x, a.normal.y,
+                         a.normal.z, a.depth})
+            put(out, v);
+    return out;
+}
+
+bool SppmIntegrator::restore(const std::string& bytes, uint64_t next_sample) {
+    if (bytes.empty()) {  // a fresh start only
+        state_.reset();
+        return next_sample == 0;
+    }
+    const size_t pixels = size_t(scene_.options.width) * size_t(scene_.options.height);
+    const size_t head = 4 + 4 + 8 + 8 + 4;
+    if (bytes.size() < head) return false;
+    uint32_t magic, version, has_aov;
+    uint64_t count, iterations;
+    const char* at = bytes.data();
+    auto get = [&](auto* v) {
+        std::memcpy(v, at, sizeof *v);
+        at += sizeof *v;
+    };
+    get(&magic), get(&version), get(&count), get(&iterations), get(&has_aov);
+    if (magic != kStateMagic || version != kStateVersion || count != pixels ||
+        iterations != next_sample || has_aov > 1 ||
+        bytes.size() != head + pixels * 8 * (kPixelDoubles + (has_aov ? kAovDoubles : 0)))
+        return false;
+    auto st = std::make_unique<State>();
+    st->iterations = iterations;
+    st->px.resize(pixels);
+    for (State::Pixel& p : st->px) {
+        double v[kPixelDoubles];
+        for (double& x : v) get(&x);
+        p.radius = v[0], p.ld = Color(v[1], v[2], v[3]), p.tau = Color(v[4], v[5], v[6]);
+        p.n = v[7];
+        if (!(p.radius > 0) || !std::isfinite(p.radius)) return false;
+    }
+    if (has_aov) {
+        st->aov.resize(pixels);
+        for (AovSample& a : st->aov) {
+            double v[kAovDoubles];
+            for (double& x : v) get(&x);
+            a.albedo = Color(v[0], v[1], v[2]);
+            a.normal = Vector3(v[3], v[4], v[5]);
+            a.depth = v[6];
+        }
+    }
+    state_ = std::move(st);
+    return true;
+}
 
 SppmIntegrator::SppmIntegrator(const Scene& scene, std::unique_ptr<Sampler> sampler,
                                std::unique_ptr<Filter> filter)
@@ -81,23 +172,36 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
         throw InputError(
             "snell: error: the sppm integrator's photons reach every pixel, so its tiles "
             "cannot be shared between processes yet; render it on one machine");
-    if (first != 0) throw InputError("snell: error: " + unsplittable_reason());
     const Camera& camera = scene_.camera();
     const int width = film->width(), height = film->height();
     const size_t pixels = size_t(width) * size_t(height);
-    check_memory(uint64_t(pixels) * sizeof(PixelState), "the sppm integrator's pixels");
-    std::vector<PixelState> px(pixels);
-    for (PixelState& p : px) p.radius = radius0_;
-    const bool lens = camera.has_lens(), moving = camera.has_shutter();
     const bool aovs = film->aovs() != 0;
-    std::vector<AovSample> aov(aovs ? pixels : 0);
+    // The iterations run in order: a pass continues the state the last one left (or a
+    // checkpoint's), and only the first starts afresh.
+    if (first == 0) {
+        check_memory(uint64_t(pixels) * sizeof(State::Pixel),
+                     "the sppm integrator's pixels");
+        state_ = std::make_unique<State>();
+        state_->px.resize(pixels);
+        for (State::Pixel& p : state_->px) p.radius = radius0_;
+        state_->aov.resize(aovs ? pixels : 0);
+    } else if (!state_ || state_->iterations != first || state_->px.size() != pixels ||
+               state_->aov.size() != (aovs ? pixels : 0)) {
+        throw InputError(
+            "snell: error: the sppm integrator continues its iterations in order; it "
+            "cannot start at iteration " +
+            std::to_string(first));
+    }
+    std::vector<State::Pixel>& px = state_->px;
+    std::vector<AovSample>& aov = state_->aov;
+    const bool lens = camera.has_lens(), moving = camera.has_shutter();
     tbb::enumerable_thread_specific<ThreadStats> thread_stats;
     tbb::enumerable_thread_specific<std::unique_ptr<Sampler>> samplers(
         [this] { return sampler_->clone(); });
     const int max_depth = opt_.max_depth;
     const bool spectral = opt_.spectral;
 
-    for (uint64_t iter = 0; iter < end; ++iter) {
+    for (uint64_t iter = first; iter < end; ++iter) {
         // A spectral render gives every camera path and photon of an iteration the same
         // hero wavelengths, so that a photon's flux and a visible point's throughput are
         // at the same wavelengths where they meet; the iterations stratify the spectrum
@@ -114,7 +218,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                 Sampler& sampler = *samplers.local();
                 RayCounts& counts = thread_stats.local().rays;
                 for (int x = 0; x < width; ++x) {
-                    PixelState& p = px[y * width + x];
+                    State::Pixel& p = px[y * width + x];
                     p.valid = false;
                     sampler.start_pixel_sample({x, int(y)}, iter);
                     FilterSample fs = filter_->sample(sampler.get_pixel_2d());
@@ -190,7 +294,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
         {
             Bounds3 b;
             double rmax = 0;
-            for (const PixelState& p : px)
+            for (const State::Pixel& p : px)
                 if (p.valid) {
                     b.extend(p.isect.point);
                     rmax = std::max(rmax, p.radius);
@@ -205,7 +309,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                 }
                 grid.buckets.resize(std::max<size_t>(pixels, 1));
                 for (size_t i = 0; i < pixels; ++i) {
-                    const PixelState& p = px[i];
+                    const State::Pixel& p = px[i];
                     if (!p.valid) continue;
                     Vector3 r(p.radius, p.radius, p.radius);
                     int c0[3], c1[3];
@@ -264,7 +368,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                             int c[3];
                             grid.cell_of(v.isect.point, c);
                             for (uint32_t i : grid.buckets[grid.hash(c[0], c[1], c[2])]) {
-                                PixelState& p = px[i];
+                                State::Pixel& p = px[i];
                                 double r2 = p.radius * p.radius;
                                 if (length_squared(p.isect.point - v.isect.point) > r2)
                                     continue;
@@ -320,7 +424,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
             fj.joined();
         }
         // 4. Each pixel keeps alpha of its new photons and narrows its radius to match.
-        for (PixelState& p : px) {
+        for (State::Pixel& p : px) {
             if (p.m > 0) {
                 double n_new = p.n + kAlpha * double(p.m);
                 double r_new = p.radius * std::sqrt(n_new / (p.n + double(p.m)));
@@ -337,12 +441,15 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
         }
         done->fetch_add(pixels, std::memory_order_relaxed);
     }
+    state_->iterations = end;
     // The estimate: the camera paths' light over the iterations, and the photons' flux
-    // over the disk of each pixel's final radius.
+    // over the disk of each pixel's final radius. It replaces what the film held (the
+    // last pass's estimate, or a checkpoint's).
+    film->clear();
     const double iterations = double(end), np = iterations * double(photons_);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
-            const PixelState& p = px[size_t(y) * width + x];
+            const State::Pixel& p = px[size_t(y) * width + x];
             Color L = p.ld / iterations + p.tau / (np * kPi * p.radius * p.radius);
             double m = L.max_component();
             if (!std::isfinite(m)) continue;

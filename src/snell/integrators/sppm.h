@@ -10,8 +10,12 @@
 //
 // Deterministic: photon j of iteration i draws its numbers from (seed, i, j), and the
 // flux lands in fixed-point sums, so the image is the same on any thread count. The
-// iterations depend on each other (the radii), so a render is one run of them all: no
-// --time-limit, --checkpoint or MPI tiles yet.
+// iterations depend on each other (the radii), so they run in order: a render in
+// passes (a time limit, checkpoints) continues the same state pass after pass, and a
+// checkpoint holds it (state(): per pixel the radius, the photon count and the two
+// sums), so a resumed render ends bit for bit where an uninterrupted one does. Each
+// pass replaces the film with the estimate so far. Not under MPI: every photon may
+// land in any pixel.
 #pragma once
 
 #include <memory>
@@ -27,12 +31,9 @@ class SppmIntegrator final : public TransportIntegrator {
                    std::unique_ptr<Filter> filter);
     void render(uint64_t first, uint64_t end, Film* film, std::atomic<uint64_t>* done,
                 std::vector<ThreadStats>* stats) override;
-    bool splittable() const override { return false; }
-    std::string unsplittable_reason() const override {
-        return "the sppm integrator's iterations depend on each other (each narrows the "
-               "photon radii), so it renders all of render.samples in one run: it takes "
-               "no --time-limit, --checkpoint or --resume yet";
-    }
+    ~SppmIntegrator() override;
+    std::string state() const override;
+    bool restore(const std::string& bytes, uint64_t next_sample) override;
     // Not used: render() runs its own passes.
     Color li(const Ray&, Sampler&, ThreadStats&, AovSample*,
              SampledWavelengths*) const override {
@@ -46,6 +47,8 @@ class SppmIntegrator final : public TransportIntegrator {
     std::unique_ptr<LightSampler> lights_;
     double radius0_;
     uint64_t photons_;
+    struct State;                   // every pixel's state between iterations
+    std::unique_ptr<State> state_;  // after the last render() or restore()
 };
 
 }  // namespace snell

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "snell/render/renderer.h"
 #include "snell/scene/input_error.h"
 #include "test_util.h"
@@ -85,6 +87,54 @@ TEST(Sppm, TheSameImageOnAnyThreadCount) {
     RenderRequest later;
     later.first_sample = 2;
     EXPECT_THROW(render_film(*scene, later), InputError);
+}
+
+// Progressive: a render in passes that stops after any pass, resumed from the film and
+// the integrator's state it left, ends bit for bit at the film of one uninterrupted
+// render (the radii, photon counts and sums continue exactly); a state that is not the
+// one for where the render resumes is refused.
+TEST(Sppm, ResumingAfterAnyPassGivesTheUninterruptedFilm) {
+    auto scene = test::scene_from(room("sppm", 10));
+    ASSERT_TRUE(scene->prepare());
+    RenderRequest whole;
+    whole.aovs = kAovDepth;
+    Film reference = render_film(*scene, whole);
+    for (int passes = 1; passes <= 3; ++passes) {
+        SCOPED_TRACE(passes);
+        std::atomic<bool> stop{false};
+        int seen = 0;
+        Film kept;
+        uint64_t next = 0;
+        std::string state;
+        RenderRequest first = whole;
+        first.stop = &stop;
+        first.on_pass = [&](const PassInfo& pass) {
+            if (++seen < passes) return;
+            kept = pass.film, next = pass.next_sample, state = pass.integrator_state();
+            stop = true;
+        };
+        RenderStats st;
+        render_film(*scene, first, &st);
+        ASSERT_EQ(next, (uint64_t(1) << passes) - 1);
+        EXPECT_EQ(st.integrator_state, state);
+        EXPECT_FALSE(state.empty());
+        RenderRequest rest = whole;
+        rest.first_sample = next;
+        rest.resume = &kept;
+        rest.resume_state = &state;
+        EXPECT_TRUE(render_film(*scene, rest) == reference) << "the resumed film differs";
+        // The state of another iteration, or none, cannot continue it.
+        std::string none;
+        rest.resume_state = &none;
+        EXPECT_THROW(render_film(*scene, rest), InputError);
+        rest.first_sample = next + 1;
+        rest.resume_state = &state;
+        EXPECT_THROW(render_film(*scene, rest), InputError);
+        std::string cut = state.substr(0, state.size() - 8);
+        rest.first_sample = next;
+        rest.resume_state = &cut;
+        EXPECT_THROW(render_film(*scene, rest), InputError);
+    }
 }
 
 }  // namespace

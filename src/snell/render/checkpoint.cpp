@@ -110,8 +110,10 @@ void write_checkpoint(const std::string& path, const CheckpointState& state,
     put(out, static_cast<int32_t>(film.height()));
     put(out, film.aovs());
     put(out, film.stored_bytes());
+    put(out, static_cast<uint64_t>(state.integrator_state.size()));
     film.append_sums(&out);
     for (uint64_t n : state.tile_next) put(out, n);
+    out += state.integrator_state;
     put(out, fnv1a(out.data(), out.size()));
 
     fs::path target(path);
@@ -175,6 +177,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     int32_t width = in.get<int32_t>(), height = in.get<int32_t>();
     uint32_t aovs = in.get<uint32_t>();
     uint64_t bytes = in.get<uint64_t>();
+    uint64_t state_bytes = in.get<uint64_t>();
     if (width < 1 || height < 1 || int64_t(width) * height > kMaxPixels || aovs > 15 ||
         flags > 3 || s.next_sample > s.end_sample || s.end_sample > (uint64_t(1) << 22) ||
         s.sampler_samples < 1 || s.sampler_samples > (uint64_t(1) << 22) ||
@@ -182,15 +185,19 @@ Checkpoint read_checkpoint(const std::string& path) {
          bytes !=
              Film::sums_bytes(width, height, aovs) + Film::splat_bytes(width, height)))
         in.fail("the file is damaged");
+    // An integrator's state is at most a few hundred bytes a pixel (sppm's is 64).
+    if (state_bytes > uint64_t(width) * uint64_t(height) * 512 + 4096)
+        in.fail("the file is damaged (its integrator state is too large)");
     const size_t header = in.at;
     const uint64_t tiles = tiled ? uint64_t(tile_count(width, height)) : 0;
-    const uint64_t expected = header + bytes + 8 * tiles + 8;
+    const uint64_t expected = header + bytes + 8 * tiles + state_bytes + 8;
     if (uint64_t(file_size) != expected)
         in.fail("the file is truncated or damaged (it has " + std::to_string(file_size) +
                 " bytes, its header says " + std::to_string(expected) + ")");
     // The file's bytes and the film they fill, both held at once.
-    if (std::string m = over_memory_limit(bytes + Film::bytes_needed(width, height, aovs),
-                                          "the checkpoint's film");
+    if (std::string m = over_memory_limit(
+            bytes + state_bytes + Film::bytes_needed(width, height, aovs),
+            "the checkpoint's film");
         !m.empty())
         in.fail(m);
     data.resize(size_t(file_size));
@@ -211,6 +218,7 @@ Checkpoint read_checkpoint(const std::string& path) {
         if (n < s.next_sample || n > s.end_sample)
             in.fail("the file is damaged (a tile's progress lies outside its samples)");
     }
+    s.integrator_state = data.substr(in.at, size_t(state_bytes));
     return c;
 }
 

@@ -6,10 +6,10 @@
 //
 // The file: "SNELLCKP", the format's version, a byte-order marker, snell's version,
 // the state below, the film's size and AOVs, the film's sums (native byte order), the
-// per-tile progress when the state has one, and an FNV-1a hash of every byte before it,
-// so that a truncated or damaged file is refused, never half read; its size is checked
-// against the film it declares before the rest is read. Written to a temporary name and
-// renamed when complete.
+// per-tile progress when the state has one, the integrator's state, and an FNV-1a hash of
+// every byte before it, so that a truncated or damaged file is refused, never half read;
+// its size is checked against the film it declares before the rest is read. Written to a
+// temporary name and renamed when complete.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +35,9 @@ struct CheckpointState {
     // its periodic checkpoints may hold more samples of some tiles than of others.
     // next_sample is then the least of them.
     std::vector<uint64_t> tile_next;
+    // What the integrator holds beyond the film (Integrator::state: sppm's radii and
+    // flux); empty for most.
+    std::string integrator_state;
 };
 
 struct Checkpoint {

@@ -348,8 +348,9 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                     uint64_t least = r0.schedule.least();
                     bool uniform = std::all_of(at.begin(), at.end(),
                                                [&](uint64_t n) { return n == least; });
-                    request.on_pass(r0.film, least,
-                                    uniform ? std::vector<uint64_t>{} : at);
+                    const std::vector<uint64_t> none;
+                    request.on_pass(PassInfo{r0.film, least, uniform ? none : at,
+                                             [] { return std::string(); }});
                 }
             };
             std::exception_ptr error;

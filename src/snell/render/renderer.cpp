@@ -36,6 +36,11 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
             "snell: error: a distributed render takes neither --time-limit nor "
             "--checkpoint yet");
     if (req.tiles) integrator->set_tile_queue(req.tiles);
+    if ((req.resume || first != 0) &&
+        !integrator->restore(req.resume_state ? *req.resume_state : std::string(), first))
+        throw InputError("snell: error: the render to resume does not hold the '" +
+                         opt.integrator + "' integrator's state at sample " +
+                         std::to_string(first));
     Film film(opt.width, opt.height, req.aovs);
     if (req.resume) {
         if (req.resume->width() != opt.width || req.resume->height() != opt.height ||
@@ -59,6 +64,12 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
                 "snell: error: the film to resume holds more samples of "
                 "some tiles than the render asks for");
     }
+    const std::vector<uint64_t> uniform;
+    auto pass_done = [&](uint64_t next) {
+        if (req.on_pass)
+            req.on_pass(
+                PassInfo{film, next, uniform, [&] { return integrator->state(); }});
+    };
     int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
     std::vector<ThreadStats> per_thread;
     std::atomic<uint64_t> done{0};
@@ -92,7 +103,7 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
                 integrator->set_tile_queue(nullptr);
                 from = catch_up;
                 passes_done = from;
-                if (req.on_pass) req.on_pass(film, from, {});
+                pass_done(from);
             }
             if (!in_passes) {
                 integrator->render(from, end, &film, &done, &per_thread);
@@ -108,7 +119,7 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
                 integrator->render(s, e, &film, &done, &per_thread);
                 s = e;
                 passes_done = s;
-                if (req.on_pass) req.on_pass(film, s, {});
+                pass_done(s);
                 if (timed && elapsed() >= req.time_limit) break;
                 if (req.stop && req.stop->load()) break;
                 size = std::min<uint64_t>(size * 2, 16);
@@ -162,6 +173,7 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
         stats->samples_per_pixel = passes_done.load() - first;
         stats->next_sample = passes_done.load();
         stats->interrupted = req.stop && req.stop->load() && passes_done.load() < last;
+        if (req.on_pass) stats->integrator_state = integrator->state();
         for (const ThreadStats& t : per_thread) {
             stats->rays += t.rays;
             stats->nonfinite += t.nonfinite;

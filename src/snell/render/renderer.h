@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "snell/image/film.h"
@@ -24,6 +25,15 @@ struct RenderStats {
     uint64_t clamped = 0;            // samples scaled down
     uint64_t next_sample = 0;        // the film holds samples [0, next_sample)
     bool interrupted = false;        // `stop` ended the render before its last sample
+    std::string integrator_state;    // with on_pass: Integrator::state() at the end
+};
+
+// What a render in passes reports after each pass (for checkpoints).
+struct PassInfo {
+    const Film& film;
+    uint64_t next_sample;  // the film holds samples [0, next_sample) of every pixel...
+    const std::vector<uint64_t>& tile_next;         // ... or, when not empty, per tile
+    std::function<std::string()> integrator_state;  // Integrator::state(), on demand
 };
 
 struct Progress {
@@ -48,15 +58,15 @@ struct RenderRequest {
     // first_sample; a distributed render's checkpoint). The tiles behind the others
     // catch up first.
     const std::vector<uint64_t>* resume_tiles = nullptr;
+    // With `resume`: the integrator's state at first_sample (Integrator::restore), for
+    // integrators that keep one (sppm).
+    const std::string* resume_state = nullptr;
     // With either of these the samples go in passes (of 1, 2, 4 ... 16 per pixel):
-    // on_pass is called after each with the film and its next sample (from the
-    // rendering thread, while no sample is in flight), and once `stop` is set the
-    // render ends after the pass in flight. A distributed render's rank 0 calls it
-    // as work comes back, with the film's per-tile progress when the tiles differ
-    // (tile_next, empty otherwise; next_sample is then the least).
-    std::function<void(const Film&, uint64_t next_sample,
-                       const std::vector<uint64_t>& tile_next)>
-        on_pass;
+    // on_pass is called after each (from the rendering thread, while no sample is in
+    // flight), and once `stop` is set the render ends after the pass in flight. A
+    // distributed render's rank 0 calls it as work comes back, with the film's per-tile
+    // progress when the tiles differ (next_sample is then the least).
+    std::function<void(const PassInfo&)> on_pass;
     const std::atomic<bool>* stop = nullptr;
     // Render only the work this queue hands out (the processes of a distributed render,
     // render/distributed.h); not with passes.
