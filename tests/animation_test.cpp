@@ -208,6 +208,32 @@ TEST(Animation, FramesUnderMpiAreTheSingleProcessFrames) {
         ASSERT_FALSE(one.empty());
         EXPECT_TRUE(bytes_of(dir + "/two." + f + ".exr") == one) << "frame " << f;
     }
+    // Frames from one queue: three ranks, five frames of a moving camera and ball,
+    // path traced; every frame is its single-process self.
+    std::string path = R"(  keyframes:
+    - {time: 0, position: [0, 1, 4]}
+    - {time: 2, position: [2, 1.5, 4], fov: 40})";
+    std::string text = scene_text("[0, 0.25]", path);
+    text.replace(text.find("integrator: distributed"), 23, "integrator: path");
+    std::string moving = write_file("anim_mpi_path.yaml", text);
+    ASSERT_EQ(test::run(kSnell + " render " + moving + " --frames 0..4 --quiet -o " +
+                        dir + "/p1.exr"),
+              0);
+    ASSERT_EQ(test::run("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                        "OMPI_MCA_rmaps_base_oversubscribe=1 "
+                        "OMPI_MCA_btl_vader_single_copy_mechanism=none "
+                        "ASAN_OPTIONS=detect_leaks=0 mpirun --bind-to none -np 3 " +
+                            kSnell + " render " + moving + " --frames 0..4 --quiet -o " +
+                            dir + "/p3.exr",
+                        &log),
+              0)
+        << log;
+    for (const char* f : {"0000", "0001", "0002", "0003", "0004"}) {
+        std::string one = bytes_of(dir + "/p1." + f + ".exr");
+        ASSERT_FALSE(one.empty());
+        EXPECT_TRUE(bytes_of(dir + "/p3." + f + ".exr") == one) << "frame " << f;
+    }
+    EXPECT_FALSE(bytes_of(dir + "/p1.0000.exr") == bytes_of(dir + "/p1.0004.exr"));
 #endif
 }
 

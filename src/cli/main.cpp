@@ -460,19 +460,9 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
         };
     }
     // One image: the whole render, or one frame of an animation.
-    auto render_to = [&](const std::string& out) -> int {
-        snell::RenderStats stats;
-        snell::bounds_stats_reset();
-        snell::Film film;
-        if (distributed()) {
-#ifdef SNELL_HAVE_MPI
-            film = snell::distributed::render(*scene, req, &stats);
-#endif
-            if (rank() != 0) return 0;  // its tiles are in rank 0's film (for this frame)
-        } else {
-            film = snell::render_film(*scene, req, &stats);
-        }
-        if (tty) std::fprintf(stderr, "\n");
+    // A film to its file, with the messages (and, with --stats, the statistics).
+    auto write_out = [&](const snell::Film& film, const snell::RenderStats& stats,
+                         const std::string& out, bool print_stats) -> int {
         snell::DisplayTransform display;
         display.exposure = o.exposure;
         display.tonemap =
@@ -495,7 +485,7 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
                 out.c_str(), o.width, o.height,
                 (unsigned long long)stats.samples_per_pixel, o.integrator.c_str(),
                 stats.render_seconds, stats.threads);
-        if (a.stats) {
+        if (a.stats && print_stats) {
             auto rate = [&](uint64_t n) {
                 return stats.render_seconds > 0 ? double(n) / stats.render_seconds : 0.0;
             };
@@ -559,10 +549,64 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
         }
         return 0;
     };
+    auto render_to = [&](const std::string& out) -> int {
+        snell::RenderStats stats;
+        snell::bounds_stats_reset();
+        snell::Film film;
+        if (distributed()) {
+#ifdef SNELL_HAVE_MPI
+            film = snell::distributed::render(*scene, req, &stats);
+#endif
+            if (rank() != 0) return 0;  // its tiles are in rank 0's film (for this frame)
+        } else {
+            film = snell::render_film(*scene, req, &stats);
+        }
+        if (tty) std::fprintf(stderr, "\n");
+        return write_out(film, stats, out, true);
+    };
     if (!frames) return render_to(out);
     // Frame f is the scene at time f * frame_time: the shutter, and the moments of every
     // keyframed motion and of the camera path it spans, move on by that much.
     const snell::CameraDesc base = scene->camera_desc;
+#ifdef SNELL_HAVE_MPI
+    if (distributed() && snell::distributed::renders_frames_together(o.integrator)) {
+        // Every frame's camera first; then all frames' tiles from one queue.
+        std::vector<snell::Camera> cameras;
+        for (long f = frames->first; f <= frames->second; ++f) {
+            double t = double(f) * o.frame_time;
+            snell::CameraDesc d = base;
+            d.shutter_open += t;
+            d.shutter_close += t;
+            snell::CameraDesc placed = snell::camera_at(d, d.shutter_open);
+            if (std::string why = snell::camera_problem(placed); !why.empty())
+                return bad("frame " + std::to_string(f) + " (time " + std::to_string(t) +
+                           "): the camera path gives a camera that cannot make an "
+                           "image: " +
+                           why);
+            cameras.emplace_back(placed, o.width, o.height);
+        }
+        snell::bounds_stats_reset();
+        int status = 0;
+        snell::RenderStats job;
+        snell::distributed::render_frames(
+            *scene, cameras, req,
+            [&](int k, const snell::Film& film, const snell::RenderStats& st) {
+                if (status == 0)
+                    status =
+                        write_out(film, st, frame_path(out, frames->first + k), false);
+            },
+            &job);
+        if (rank() != 0 || status != 0 || !a.stats) return status;
+        std::fprintf(
+            stderr,
+            "rays (all frames): primary %llu, reflection %llu, refraction %llu, "
+            "shadow %llu, total %llu in %.3f s\n",
+            (unsigned long long)job.rays.primary, (unsigned long long)job.rays.reflection,
+            (unsigned long long)job.rays.refraction, (unsigned long long)job.rays.shadow,
+            (unsigned long long)job.rays.total(), job.render_seconds);
+        return 0;
+    }
+#endif
     for (long f = frames->first; f <= frames->second; ++f) {
         double t = double(f) * o.frame_time;
         snell::CameraDesc d = base;

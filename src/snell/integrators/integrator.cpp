@@ -17,11 +17,9 @@ TileIntegrator::TileIntegrator(const Scene& scene, std::unique_ptr<Sampler> samp
 void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
                             std::atomic<uint64_t>* done,
                             std::vector<ThreadStats>* stats) {
-    const Camera& camera = scene_.camera();
     const RenderOptions& opt = scene_.options;
     int width = film->width(), height = film->height();
     int tiles_x = (width + kTile - 1) / kTile;
-    bool lens = camera.has_lens(), moving = camera.has_shutter();
     bool aovs = film->aovs() != 0;
     bool spectral = opt.spectral;
     double clamp = opt.clamp > 0 ? std::min(opt.clamp, kMaxSampleValue) : kMaxSampleValue;
@@ -32,6 +30,8 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
     auto render_tile = [&](const WorkItem& item) {
         const int tile = item.tile;
         const uint64_t first = item.first, end = item.end;
+        const Camera& camera = item.camera ? *item.camera : scene_.camera();
+        const bool lens = camera.has_lens(), moving = camera.has_shutter();
         Sampler& sampler = *samplers.local();
         ThreadStats& ts = thread_stats.local();
         int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;

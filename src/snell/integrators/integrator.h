@@ -24,6 +24,8 @@
 
 namespace snell {
 
+class Camera;
+
 // Rays traced, by kind.
 struct RayCounts {
     uint64_t primary = 0;     // camera rays
@@ -45,10 +47,13 @@ struct alignas(64) ThreadStats {
     uint64_t clamped = 0;    // samples scaled down to render.clamp or the film's limit
 };
 
-// A piece of a render: samples [first, end) of every pixel of one tile.
+// A piece of a render: samples [first, end) of every pixel of one tile, through the
+// scene's camera or (an animation's frame) another.
 struct WorkItem {
     int tile = -1;  // < 0: no more work
     uint64_t first = 0, end = 0;
+    const Camera* camera = nullptr;  // nullptr: the scene's
+    int frame = 0;                   // the queue's own bookkeeping
 };
 
 // Work handed out one item at a time, for renders shared between processes or resumed

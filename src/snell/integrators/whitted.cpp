@@ -76,12 +76,10 @@ std::string WhittedIntegrator::unsplittable_reason() const {
 // the same on any number of threads.
 void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
                                         std::vector<ThreadStats>* stats) {
-    const Camera& camera = scene_.camera();
     const int n = 1 << opt_.antialias_depth;
     const double threshold = opt_.antialias_threshold;
     const int width = film->width(), height = film->height();
     const int tiles_x = (width + kTile - 1) / kTile;
-    const bool lens = camera.has_lens(), moving = camera.has_shutter();
     const double clamp =
         opt_.clamp > 0 ? std::min(opt_.clamp, kMaxSampleValue) : kMaxSampleValue;
     tbb::enumerable_thread_specific<ThreadStats> thread_stats;
@@ -97,6 +95,8 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
         0, 1,  // one pass; the lattice decides the samples
         [&](const WorkItem& item) {
             const int tile = item.tile;
+            const Camera& camera = item.camera ? *item.camera : scene_.camera();
+            const bool lens = camera.has_lens(), moving = camera.has_shutter();
             IndependentSampler& sampler = samplers.local();
             ThreadStats& ts = thread_stats.local();
             const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;

@@ -1,6 +1,7 @@
 #include "snell/render/distributed.h"
 
 #include <mpi.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -143,7 +145,7 @@ struct Rank0 {
 // A work item on the wire: the tile and its sample range.
 struct WireItem {
     int32_t tile;
-    uint32_t pad;
+    int32_t frame;
     uint64_t first, end;
 };
 
@@ -151,8 +153,10 @@ struct WireItem {
 // they send back, until every rank has been told there is no more and every item
 // handed out has come back. `tick` is called about five times a second (progress,
 // checkpoints). `failed`: rank 0's own render thread failed, so the job ends now.
-void serve(Rank0& r0, int total, const std::function<void()>& tick,
-           const std::atomic<bool>& failed) {
+using NextFn = std::function<WorkItem()>;
+using AddFn = std::function<bool(const WorkItem&, const unsigned char*, size_t)>;
+void serve(const NextFn& next, const AddFn& add, int total, int frames,
+           const std::function<void()>& tick, const std::atomic<bool>& failed) {
     int finished_ranks = 0, outstanding = 0;
     std::vector<unsigned char> buf;
     auto last = std::chrono::steady_clock::now();
@@ -173,12 +177,12 @@ void serve(Rank0& r0, int total, const std::function<void()>& tick,
         if (st.MPI_TAG == kRequest) {
             MPI_Recv(nullptr, 0, MPI_BYTE, st.MPI_SOURCE, kRequest, MPI_COMM_WORLD,
                      MPI_STATUS_IGNORE);
-            WorkItem w = r0.next();
+            WorkItem w = next();
             if (w.tile == -1)
                 ++finished_ranks;
             else if (w.tile >= 0)
                 ++outstanding;
-            WireItem msg{w.tile, 0, w.first, w.end};
+            WireItem msg{w.tile, w.frame, w.first, w.end};
             MPI_Send(&msg, sizeof msg, MPI_BYTE, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
         } else if (st.MPI_TAG == kResult) {
             int n = 0;
@@ -188,9 +192,10 @@ void serve(Rank0& r0, int total, const std::function<void()>& tick,
                      MPI_STATUS_IGNORE);
             WireItem w{-1, 0, 0, 0};
             if (n >= int(sizeof w)) std::memcpy(&w, buf.data(), sizeof w);
-            bool fits = w.tile >= 0 && w.tile < total && w.first < w.end &&
-                        r0.add({w.tile, w.first, w.end}, buf.data() + sizeof w,
-                               buf.size() - sizeof w);
+            bool fits = w.tile >= 0 && w.tile < total && w.frame >= 0 &&
+                        w.frame < frames && w.first < w.end &&
+                        add(WorkItem{w.tile, w.first, w.end, nullptr, w.frame},
+                            buf.data() + sizeof w, buf.size() - sizeof w);
             if (!fits) {
                 std::cerr << "snell: error: rank " << st.MPI_SOURCE
                           << " sent a tile that does not fit the image\n";
@@ -203,6 +208,147 @@ void serve(Rank0& r0, int total, const std::function<void()>& tick,
             MPI_Abort(MPI_COMM_WORLD, 1);
         }
     }
+}
+
+// An animation's whole tiles, frame after frame, at most two frames out at once, and,
+// as in Schedule, no tile index out twice at once (a rank renders every item into the
+// same pixels of one film, whatever its frame).
+class FrameSchedule {
+  public:
+    FrameSchedule(int frames, int tiles, uint64_t end)
+        : frames_(frames),
+          tiles_(tiles),
+          end_(end),
+          busy_(size_t(tiles), 0),
+          state_(size_t(frames)) {}
+
+    // The next item; tile -1 when every frame's tiles are out, Schedule::kWait when
+    // more will come.
+    WorkItem next() {
+        for (int f = lo_; f < std::min(frames_, lo_ + 2); ++f) {
+            Frame& fr = frame(f);
+            if (fr.handed == tiles_) continue;
+            for (int k = 0; k < tiles_; ++k) {
+                int t = (fr.cursor + k) % tiles_;
+                if (fr.out[size_t(t)] || busy_[size_t(t)]) continue;
+                fr.out[size_t(t)] = 1;
+                busy_[size_t(t)] = 1;
+                ++fr.handed;
+                fr.cursor = (t + 1) % tiles_;
+                WorkItem w{t, 0, end_};
+                w.frame = f;
+                return w;
+            }
+        }
+        for (int f = lo_; f < frames_; ++f)
+            if (f >= lo_ + 2 || frame(f).handed < tiles_)
+                return WorkItem{Schedule::kWait};
+        return WorkItem{};
+    }
+
+    // `w` came back; true when it completed its frame.
+    bool done(const WorkItem& w) {
+        busy_[size_t(w.tile)] = 0;
+        Frame& fr = frame(w.frame);
+        bool complete = ++fr.merged == tiles_;
+        if (complete) fr.out = {};
+        while (lo_ < frames_ && state_[size_t(lo_)].merged == tiles_) ++lo_;
+        return complete;
+    }
+
+  private:
+    struct Frame {
+        std::vector<char> out;  // per tile: handed out (while the frame is in flight)
+        int handed = 0, merged = 0, cursor = 0;
+    };
+    Frame& frame(int f) {
+        Frame& fr = state_[size_t(f)];
+        if (fr.out.empty() && fr.merged < tiles_) fr.out.assign(size_t(tiles_), 0);
+        return fr;
+    }
+    int frames_, tiles_;
+    uint64_t end_;
+    std::vector<char> busy_;
+    std::vector<Frame> state_;
+    int lo_ = 0;  // the first frame not yet complete
+};
+
+// A rank other than 0: renders what rank 0 hands out until it says there is no more,
+// sending each item's sums back as it finishes, then its splats (bdpt) at once.
+// `cameras` (an animation's) give each item its frame's camera.
+void work_for_rank0(const Scene& scene, RenderRequest req,
+                    const std::vector<Camera>* cameras, RenderStats* mine) {
+    std::mutex mpi;        // SERIALIZED: one thread in MPI at a time
+    bool no_more = false;  // rank 0 said so: the other threads must not ask again
+    TileQueue queue;
+    queue.next = [&] {
+        for (;;) {
+            WireItem w{-1, 0, 0, 0};
+            {
+                std::lock_guard lock(mpi);
+                if (no_more) return WorkItem{};
+                MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
+                MPI_Recv(&w, sizeof w, MPI_BYTE, 0, kWork, MPI_COMM_WORLD,
+                         MPI_STATUS_IGNORE);
+                no_more = w.tile == -1;
+            }
+            if (w.tile == Schedule::kWait) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                continue;
+            }
+            WorkItem item{w.tile, w.first, w.end, nullptr, w.frame};
+            if (cameras && w.tile >= 0) {
+                if (w.frame < 0 || size_t(w.frame) >= cameras->size())
+                    throw InputError("rank 0 handed out a frame this rank does not have");
+                item.camera = &(*cameras)[size_t(w.frame)];
+            }
+            return item;
+        }
+    };
+    queue.finished = [&](const WorkItem& w, Film& f) {
+        TileRect r = tile_rect(w.tile, f.width(), f.height());
+        std::vector<unsigned char> sums = f.take(r.x0, r.y0, r.x1, r.y1);
+        WireItem head{w.tile, w.frame, w.first, w.end};
+        std::vector<unsigned char> msg(sizeof head + sums.size());
+        std::memcpy(msg.data(), &head, sizeof head);
+        std::memcpy(msg.data() + sizeof head, sums.data(), sums.size());
+        std::lock_guard lock(mpi);
+        MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, kResult, MPI_COMM_WORLD);
+    };
+    req.tiles = &queue;
+    Film own = render_film(scene, req, mine);
+    if (own.has_splats()) {
+        std::vector<unsigned char> splats = own.pack_splats();
+        if (splats.size() > size_t(std::numeric_limits<int>::max()))
+            throw InputError("the image is too large to send its splats in one message");
+        MPI_Send(splats.data(), int(splats.size()), MPI_BYTE, 0, kSplats, MPI_COMM_WORLD);
+    }
+}
+
+// The job's statistics, summed on rank 0 (every rank calls it).
+void sum_stats(const Scene& scene, const RenderStats& mine, double seconds,
+               RenderStats* stats) {
+    unsigned long long local[6] = {mine.rays.primary,    mine.rays.reflection,
+                                   mine.rays.refraction, mine.rays.shadow,
+                                   mine.nonfinite,       mine.clamped},
+                       sum[6] = {};
+    MPI_Reduce(local, sum, 6, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
+    if (stats && g_rank == 0) {
+        *stats = mine;
+        stats->build_seconds = scene.build_seconds();
+        stats->rays.primary = sum[0], stats->rays.reflection = sum[1];
+        stats->rays.refraction = sum[2], stats->rays.shadow = sum[3];
+        stats->nonfinite = sum[4], stats->clamped = sum[5];
+        stats->render_seconds = seconds;
+    }
+}
+
+// Ends the job from a rank that failed: the others would wait for it for ever.
+[[noreturn]] void fail_job(const std::exception& e) {
+    std::cerr << (std::string(e.what()).rfind("snell: ", 0) == 0 ? "" : "snell: error: ")
+              << e.what() << " (rank " << g_rank << ")\n";
+    MPI_Abort(MPI_COMM_WORLD, 2);
+    std::_Exit(2);
 }
 
 }  // namespace
@@ -364,7 +510,11 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                 }
             });
             try {
-                serve(r0, total, tick, failed);
+                serve([&] { return r0.next(); },
+                      [&](const WorkItem& w, const unsigned char* d, size_t n) {
+                          return r0.add(w, d, n);
+                      },
+                      total, 1, tick, failed);
             } catch (...) {
                 // The render thread cannot be joined in time: end the job from here.
                 std::cerr << "snell: error: rank 0 failed while serving tiles\n";
@@ -403,73 +553,137 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
             mine.next_sample = reached;
             mine.interrupted = request.stop && request.stop->load() && reached < end;
         } else {
-            std::mutex mpi;        // SERIALIZED: one thread in MPI at a time
-            bool no_more = false;  // rank 0 said so: the other threads must not ask again
-            TileQueue queue;
-            queue.next = [&] {
+            work_for_rank0(scene, req, nullptr, &mine);
+        }
+    } catch (const std::exception& e) {
+        fail_job(e);
+    }
+    sum_stats(scene, mine, elapsed(), stats);
+    return film;
+}
+
+bool renders_frames_together(const std::string& integrator) {
+    // Their paths use no camera but the one each starts from (bdpt's connect to it,
+    // sppm's photons reach every pixel).
+    return integrator == "whitted" || integrator == "distributed" ||
+           integrator == "path" || integrator == "volpath";
+}
+
+void render_frames(const Scene& scene, const std::vector<Camera>& cameras,
+                   const RenderRequest& request, const FrameFn& on_frame,
+                   RenderStats* stats) {
+    const RenderOptions& o = scene.options;
+    const int total = tile_count(o.width, o.height), frames = int(cameras.size());
+    auto start = std::chrono::steady_clock::now();
+    auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    };
+    RenderRequest req;
+    req.aovs = request.aovs;
+    RenderStats mine;
+    try {
+        if (!renders_frames_together(o.integrator))
+            throw InputError("snell: error: the '" + o.integrator +
+                             "' integrator renders an animation frame by frame");
+        if (g_rank != 0) {
+            work_for_rank0(scene, req, &cameras, &mine);
+        } else {
+            const uint64_t end =
+                request.end_sample ? request.end_sample : uint64_t(o.samples);
+            std::mutex mu;
+            FrameSchedule schedule(frames, total, end);
+            std::map<int, Film> films;                // frames in flight
+            std::vector<std::pair<int, Film>> ready;  // complete, not yet handed over
+            auto next = [&] {
+                std::lock_guard lock(mu);
+                WorkItem w = schedule.next();
+                if (w.tile >= 0) w.camera = &cameras[size_t(w.frame)];
+                return w;
+            };
+            auto add = [&](const WorkItem& w, const unsigned char* d, size_t n) {
+                std::lock_guard lock(mu);
+                auto it = films.try_emplace(w.frame, o.width, o.height, req.aovs).first;
+                TileRect r = tile_rect(w.tile, o.width, o.height);
+                if (!it->second.add_packed(r.x0, r.y0, r.x1, r.y1, d, n)) return false;
+                if (schedule.done(w)) {
+                    ready.emplace_back(w.frame, std::move(it->second));
+                    films.erase(it);
+                }
+                return true;
+            };
+            const int threads =
+                o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency();
+            // Complete frames go to on_frame from this (the main) thread.
+            int handed = 0;
+            auto flush = [&] {
+                std::vector<std::pair<int, Film>> now;
+                {
+                    std::lock_guard lock(mu);
+                    now.swap(ready);
+                }
+                for (auto& [f, film] : now) {
+                    RenderStats st;
+                    st.threads = threads;
+                    st.samples_per_pixel = st.next_sample = end;
+                    st.render_seconds = elapsed();
+                    st.build_seconds = scene.build_seconds();
+                    on_frame(f, film, st);
+                    ++handed;
+                }
+                if (request.progress) {
+                    Progress p;
+                    p.elapsed = elapsed();
+                    p.fraction = double(handed) / std::max(1, frames);
+                    p.samples_per_pixel = end;
+                    p.samples_per_second = p.elapsed > 0 ? double(handed) * o.width *
+                                                               o.height * end / p.elapsed
+                                                         : 0;
+                    request.progress(p);
+                }
+            };
+            TileQueue local;
+            local.next = [&] {
                 for (;;) {
-                    WireItem w{-1, 0, 0, 0};
-                    {
-                        std::lock_guard lock(mpi);
-                        if (no_more) return WorkItem{};
-                        MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
-                        MPI_Recv(&w, sizeof w, MPI_BYTE, 0, kWork, MPI_COMM_WORLD,
-                                 MPI_STATUS_IGNORE);
-                        no_more = w.tile == -1;
-                    }
-                    if (w.tile != Schedule::kWait)
-                        return WorkItem{w.tile, w.first, w.end};
+                    WorkItem w = next();
+                    if (w.tile != Schedule::kWait) return w;
                     std::this_thread::sleep_for(std::chrono::milliseconds(1));
                 }
             };
-            queue.finished = [&](const WorkItem& w, Film& f) {
+            local.finished = [&](const WorkItem& w, Film& f) {
                 TileRect r = tile_rect(w.tile, f.width(), f.height());
                 std::vector<unsigned char> sums = f.take(r.x0, r.y0, r.x1, r.y1);
-                WireItem head{w.tile, 0, w.first, w.end};
-                std::vector<unsigned char> msg(sizeof head + sums.size());
-                std::memcpy(msg.data(), &head, sizeof head);
-                std::memcpy(msg.data() + sizeof head, sums.data(), sums.size());
-                std::lock_guard lock(mpi);
-                MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, kResult,
-                         MPI_COMM_WORLD);
+                add(w, sums.data(), sums.size());
             };
-            req.tiles = &queue;
-            // Its tiles went to rank 0 as they finished; its splats go now, at once.
-            Film own = render_film(scene, req, &mine);
-            if (own.has_splats()) {
-                std::vector<unsigned char> splats = own.pack_splats();
-                if (splats.size() > size_t(std::numeric_limits<int>::max()))
-                    throw InputError(
-                        "the image is too large to send its splats in one "
-                        "message");
-                MPI_Send(splats.data(), int(splats.size()), MPI_BYTE, 0, kSplats,
-                         MPI_COMM_WORLD);
+            req.tiles = &local;
+            std::exception_ptr error;
+            std::atomic<bool> failed{false};
+            std::thread renderer([&] {
+                try {
+                    render_film(scene, req, &mine);
+                } catch (...) {
+                    error = std::current_exception();
+                    failed = true;
+                }
+            });
+            try {
+                serve(next, add, total, frames, flush, failed);
+            } catch (...) {
+                std::cerr << "snell: error: rank 0 failed while serving tiles\n";
+                abort_job(1);
             }
+            renderer.join();
+            if (error) std::rethrow_exception(error);
+            flush();
+            if (handed != frames)
+                throw InputError("snell: error: " + std::to_string(frames - handed) +
+                                 " frames did not complete");
+            mine.samples_per_pixel = mine.next_sample = end;
         }
     } catch (const std::exception& e) {
-        // The other ranks would wait for this one for ever: end the job.
-        std::cerr << (std::string(e.what()).rfind("snell: ", 0) == 0 ? ""
-                                                                     : "snell: error: ")
-                  << e.what() << " (rank " << g_rank << ")\n";
-        MPI_Abort(MPI_COMM_WORLD, 2);
+        fail_job(e);
     }
-    // The job's statistics, summed on rank 0.
-    unsigned long long local[6] = {mine.rays.primary,    mine.rays.reflection,
-                                   mine.rays.refraction, mine.rays.shadow,
-                                   mine.nonfinite,       mine.clamped},
-                       sum[6] = {};
-    MPI_Reduce(local, sum, 6, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
-    if (stats && g_rank == 0) {
-        *stats = mine;
-        stats->build_seconds = scene.build_seconds();
-        stats->rays.primary = sum[0], stats->rays.reflection = sum[1];
-        stats->rays.refraction = sum[2], stats->rays.shadow = sum[3];
-        stats->nonfinite = sum[4], stats->clamped = sum[5];
-        stats->render_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                .count();
-    }
-    return film;
+    sum_stats(scene, mine, elapsed(), stats);
 }
 
 }  // namespace snell::distributed

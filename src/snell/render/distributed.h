@@ -11,8 +11,11 @@
 // `active()` is always false and nothing here is called.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <vector>
 
+#include "snell/camera/camera.h"
 #include "snell/render/renderer.h"
 
 namespace snell::distributed {
@@ -40,6 +43,20 @@ std::string broadcast(const std::string& text);
 // beyond its AOVs: its samples, time limit, stop flag, checkpoints (on_pass, with the
 // per-tile progress when tiles differ) and film to resume.
 Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats);
+
+// An animation's frames, one frame through each camera (the scene as it stands
+// otherwise: its motion is by time), rendered by every rank from one queue of whole
+// tiles, frame after frame, so that no rank waits at the end of a frame for its last
+// tiles. Rank 0 calls on_frame(k, film, stats) from its main thread as frame k
+// completes (frames complete nearly in order; at most two are in flight), and gets the
+// job's statistics summed. Only for the integrators renders_frames_together() names:
+// their paths use no camera but the one they start from.
+using FrameFn =
+    std::function<void(int frame, const Film& film, const RenderStats& stats)>;
+bool renders_frames_together(const std::string& integrator);
+void render_frames(const Scene& scene, const std::vector<Camera>& cameras,
+                   const RenderRequest& request, const FrameFn& on_frame,
+                   RenderStats* stats);
 
 // Ends every process of the job with `status` (MPI_Abort): for a rank that failed
 // while the others wait for it.
