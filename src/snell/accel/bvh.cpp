@@ -28,16 +28,14 @@ constexpr Real kTraversalCost = 1.0;       // relative to testing one batch of p
 constexpr uint32_t kParallelGrain = 4096;  // subtrees smaller than this build serially
 constexpr int kMaxSahDepth = 48;
 
-// v rounded to float toward +inf or -inf (the next float by its bits, without the
-// library call: the traversal rounds every ray's origin both ways).
+float round_down(double v) {
+    float f = static_cast<float>(v);
+    return f > v ? std::nextafter(f, -INFINITY) : f;
+}
 float round_up(double v) {
     float f = static_cast<float>(v);
-    if (!(f < v)) return f;  // exact, rounded up already, or NaN
-    if (f == 0) return std::numeric_limits<float>::denorm_min();
-    uint32_t b = std::bit_cast<uint32_t>(f);
-    return std::bit_cast<float>(f > 0 ? b + 1 : b - 1);
+    return f < v ? std::nextafter(f, INFINITY) : f;
 }
-float round_down(double v) { return -round_up(-v); }
 
 // Folds add(i, acc) over [begin, end), in parallel for long ranges (merging partial
 // results with join; `init` is the identity); for the builder's unions and counts the
@@ -223,102 +221,39 @@ struct Builder {
     }
 };
 
-// The per-ray part of the node test, in float: the reciprocal direction, for each axis
-// the byte offsets in a node of the bound met first (near) and last (far), and the
-// origin rounded twice to float, toward the side that can only make a slab's entry
-// earlier (o_near) and its exit later (o_far). With the boxes rounded outward at the
-// build, the exact slab distances from these float origins bracket the exact ones from
-// the double origin, so only the rounding of the float operations is left (see boxes).
-//
-// Distances are measured in units of `scale` (a power of two, 1 for every ordinary ray):
-// a ray whose reciprocal direction times the distances involved would overflow a float
-// (a direction component of 1e-100, say) has its box distances scaled down, exactly, so
-// that every entry and exit stays finite; the traversal scales the clip interval and the
-// pushed entries alike.
+// The per-ray part of the node test: origin, reciprocal direction, and for each axis
+// which of a node's two bounds is met first.
 struct BoxRay {
-    float o_near[3], o_far[3], inv[3];
-    uint32_t near_off[3], far_off[3];
-    Real scale = 1;              // box distances are t * scale
-    float slack_abs = 0x1p-80f;  // the absolute widening of entries and exits
-    // `extent`: the largest coordinate magnitude of the tree's boxes.
-    BoxRay(const Point3& origin, const Vector3& inv_dir, const int* neg, Real extent) {
-        // (Largest finite |inv|) * (the largest |box - origin|) must stay below 2^120.
-        Real inv_max = 0, o_max = 0;
-        for (int a = 0; a < 3; ++a) {
-            if (std::fabs(inv_dir[a]) < kInfinity)
-                inv_max = std::max(inv_max, std::fabs(inv_dir[a]));
-            o_max = std::max(o_max, std::fabs(origin[a]));
-        }
-        const Real reach = o_max + extent;  // bounds every |box - origin|
-        const Real product = inv_max * reach;
-        if (!(product <= 0x1p120) && reach > 0 && reach < kInfinity) {
-            // The exponents add up (the product itself may overflow): 2^e > product.
-            int e = std::ilogb(inv_max) + std::ilogb(reach) + 2;
-            scale = std::ldexp(1.0, 120 - std::min(e, 2000));
-        }
-        // A reciprocal scaled into the subnormal floats is off by up to 2^-150 (not
-        // by a relative bound), so a distance by up to reach * 2^-150: that much (with a
-        // margin) is added to the absolute widening.
-        slack_abs =
-            std::max(0x1p-80f, static_cast<float>(std::min(reach * 0x1p-148, 1e30)));
-        for (int a = 0; a < 3; ++a) {
-            inv[a] = static_cast<float>(inv_dir[a] * scale);
-            // inv >= 0: a larger origin gives an earlier entry (lo - o) * inv.
-            o_near[a] = neg[a] ? round_down(origin[a]) : round_up(origin[a]);
-            o_far[a] = neg[a] ? round_up(origin[a]) : round_down(origin[a]);
-            uint32_t lo = static_cast<uint32_t>(offsetof(Bvh::WideNode, lo)) +
-                          static_cast<uint32_t>(a * Bvh::kWidth * sizeof(float));
-            uint32_t hi = static_cast<uint32_t>(offsetof(Bvh::WideNode, hi)) +
-                          static_cast<uint32_t>(a * Bvh::kWidth * sizeof(float));
-            near_off[a] = neg[a] ? hi : lo;
-            far_off[a] = neg[a] ? lo : hi;
-        }
-    }
-    const float* near(const Bvh::WideNode& nd, int a) const {
-        return reinterpret_cast<const float*>(reinterpret_cast<const char*>(&nd) +
-                                              near_off[a]);
-    }
-    const float* far(const Bvh::WideNode& nd, int a) const {
-        return reinterpret_cast<const float*>(reinterpret_cast<const char*>(&nd) +
-                                              far_off[a]);
+    Real o[3], inv[3];
+    int near[3];  // 0: lo is near, 1: hi is near
+    BoxRay(const Point3& origin, const Vector3& inv_dir, const int* neg) {
+        for (int a = 0; a < 3; ++a)
+            o[a] = origin[a], inv[a] = inv_dir[a], near[a] = neg[a];
     }
 };
 
-// Slab tests of a node's children in float, eight children per AVX2 instruction (Ize,
-// "Robust BVH ray traversal", JCGT 2013, adapted to a double-precision ray). Per axis
-// the entry is (near - o_near) * inv and the exit (far - o_far) * inv: three roundings
-// each (the reciprocal's, the difference's, the product's), so each lies within
-// gamma(3) = 3u / (1 - 3u) (u = 2^-24) of its exact value relative to itself, or within
-// 2^-150 times the difference where the reciprocal is subnormal. Entries and exits are
-// clipped to [tmin, tmax] by max and min, and then the running entry a becomes
-// a - (|a| g + e) and the exit b becomes b + (|b| g + e), with g = 2^-21 (covering
-// gamma(3) and the correction's own roundings) and e = BoxRay::slack_abs, at least
-// 2^-80 and at least reach * 2^-148, where reach bounds every |box - origin| (covering a
-// reciprocal rounded in the subnormal range; box distances are below 2^120 by BoxRay's
-// scale). Both corrections are
-// increasing in a and b, so applying them after the max and min is the same as applying
-// them per axis: a child the exact ray reaches within [tmin, tmax] is never rejected. A
-// NaN (an axis-parallel ray on a slab plane, 0 * inf) keeps the running bound (maxps and
-// minps return their second operand then), and an infinite a or b becomes NaN and
-// fails the test, as the exact slab test would. Returns the entered children as a bit
-// mask and their (lowered) entry distances in t0; every version computes the same
-// figures (no FMA).
-constexpr float kBoxSlack = 0x1p-21f;
+// Slab tests of a node's children, in double from the float boxes: entry and exit
+// distances clipped to [tmin, tmax]; a child is entered when t0 <= t1. The exit is
+// widened by a few ulps so that rounding never rejects a box the ray touches, and a NaN
+// (an axis-parallel ray on a slab plane) keeps the running bound. Returns the entered
+// children as a bit mask and their entry distances in t0. Every version computes the
+// same figures with the same operations.
+constexpr Real kWiden = 1 + 4 * std::numeric_limits<Real>::epsilon();
 
 struct IsaScalar : BaselineTriangles {
-    static unsigned boxes(const Bvh::WideNode& nd, const BoxRay& r, float tmin,
-                          float tmax, float t0[Bvh::kWidth]) {
+    static unsigned boxes(const Bvh::WideNode& nd, const BoxRay& r, Real tmin, Real tmax,
+                          Real t0[Bvh::kWidth]) {
         unsigned mask = 0;
         for (int c = 0; c < Bvh::kWidth; ++c) {
-            float a = tmin, b = tmax;
+            Real a = tmin, b = tmax;
             for (int ax = 0; ax < 3; ++ax) {
-                float tn = (r.near(nd, ax)[c] - r.o_near[ax]) * r.inv[ax];
-                float tf = (r.far(nd, ax)[c] - r.o_far[ax]) * r.inv[ax];
+                Real lo = r.near[ax] ? nd.hi[ax][c] : nd.lo[ax][c];
+                Real hi = r.near[ax] ? nd.lo[ax][c] : nd.hi[ax][c];
+                Real tn = (lo - r.o[ax]) * r.inv[ax],
+                     tf = (hi - r.o[ax]) * r.inv[ax] * kWiden;
                 a = tn > a ? tn : a;
                 b = tf < b ? tf : b;
             }
-            a = a - (std::fabs(a) * kBoxSlack + r.slack_abs);
-            b = b + (std::fabs(b) * kBoxSlack + r.slack_abs);
             t0[c] = a;
             mask |= unsigned(a <= b) << c;
         }
@@ -329,28 +264,33 @@ struct IsaScalar : BaselineTriangles {
 #ifdef __SSE2__
 struct IsaSse2 : BaselineTriangles {
     [[gnu::always_inline]] static unsigned boxes(const Bvh::WideNode& nd, const BoxRay& r,
-                                                 float tmin, float tmax,
-                                                 float t0[Bvh::kWidth]) {
+                                                 Real tmin, Real tmax,
+                                                 Real t0[Bvh::kWidth]) {
         unsigned mask = 0;
-        const __m128 slack = _mm_set1_ps(kBoxSlack), abs = _mm_set1_ps(r.slack_abs);
-        const __m128 sign = _mm_set1_ps(-0.0f);
+        const __m128d widen = _mm_set1_pd(kWiden);
         for (int g = 0; g < Bvh::kWidth; g += 4) {
-            __m128 a = _mm_set1_ps(tmin), b = _mm_set1_ps(tmax);
+            __m128d a01 = _mm_set1_pd(tmin), a23 = a01, b01 = _mm_set1_pd(tmax),
+                    b23 = b01;
             for (int ax = 0; ax < 3; ++ax) {
-                __m128 inv = _mm_set1_ps(r.inv[ax]);
-                __m128 n = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(r.near(nd, ax) + g),
-                                                 _mm_set1_ps(r.o_near[ax])),
-                                      inv);
-                __m128 f = _mm_mul_ps(
-                    _mm_sub_ps(_mm_load_ps(r.far(nd, ax) + g), _mm_set1_ps(r.o_far[ax])),
-                    inv);
-                a = _mm_max_ps(n, a);
-                b = _mm_min_ps(f, b);
+                const float* nearp = (r.near[ax] ? nd.hi[ax] : nd.lo[ax]) + g;
+                const float* farp = (r.near[ax] ? nd.lo[ax] : nd.hi[ax]) + g;
+                __m128 n4 = _mm_load_ps(nearp), f4 = _mm_load_ps(farp);
+                __m128d o = _mm_set1_pd(r.o[ax]), inv = _mm_set1_pd(r.inv[ax]);
+                __m128d n01 = _mm_cvtps_pd(n4), n23 = _mm_cvtps_pd(_mm_movehl_ps(n4, n4));
+                __m128d f01 = _mm_cvtps_pd(f4), f23 = _mm_cvtps_pd(_mm_movehl_ps(f4, f4));
+                // maxpd / minpd return their second operand when either is NaN.
+                a01 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(n01, o), inv), a01);
+                a23 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(n23, o), inv), a23);
+                b01 = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f01, o), inv), widen),
+                                 b01);
+                b23 = _mm_min_pd(_mm_mul_pd(_mm_mul_pd(_mm_sub_pd(f23, o), inv), widen),
+                                 b23);
             }
-            a = _mm_sub_ps(a, _mm_add_ps(_mm_mul_ps(_mm_andnot_ps(sign, a), slack), abs));
-            b = _mm_add_ps(b, _mm_add_ps(_mm_mul_ps(_mm_andnot_ps(sign, b), slack), abs));
-            _mm_store_ps(t0 + g, a);
-            mask |= unsigned(_mm_movemask_ps(_mm_cmple_ps(a, b))) << g;
+            _mm_storeu_pd(t0 + g, a01);
+            _mm_storeu_pd(t0 + g + 2, a23);
+            mask |= (unsigned(_mm_movemask_pd(_mm_cmple_pd(a01, b01))) |
+                     unsigned(_mm_movemask_pd(_mm_cmple_pd(a23, b23))) << 2)
+                    << g;
         }
         return mask;
     }
@@ -358,32 +298,30 @@ struct IsaSse2 : BaselineTriangles {
 #endif
 
 #if SNELL_X86_DISPATCH
-// The same, all eight children in one AVX2 register per figure.
+// The same, four children in one AVX2 register per figure. No FMA: the figures stay
+// those of the SSE2 version.
 struct IsaAvx2 : Avx2Triangles {
     [[gnu::target("avx2")]] static unsigned boxes(const Bvh::WideNode& nd,
-                                                  const BoxRay& r, float tmin, float tmax,
-                                                  float t0[Bvh::kWidth]) {
-        static_assert(Bvh::kWidth == 8);
-        const __m256 slack = _mm256_set1_ps(kBoxSlack), abs = _mm256_set1_ps(r.slack_abs);
-        const __m256 sign = _mm256_set1_ps(-0.0f);
-        __m256 a = _mm256_set1_ps(tmin), b = _mm256_set1_ps(tmax);
-        for (int ax = 0; ax < 3; ++ax) {
-            __m256 inv = _mm256_set1_ps(r.inv[ax]);
-            __m256 n = _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(r.near(nd, ax)),
-                                                   _mm256_set1_ps(r.o_near[ax])),
-                                     inv);
-            __m256 f = _mm256_mul_ps(
-                _mm256_sub_ps(_mm256_load_ps(r.far(nd, ax)), _mm256_set1_ps(r.o_far[ax])),
-                inv);
-            a = _mm256_max_ps(n, a);
-            b = _mm256_min_ps(f, b);
+                                                  const BoxRay& r, Real tmin, Real tmax,
+                                                  Real t0[Bvh::kWidth]) {
+        unsigned mask = 0;
+        const __m256d widen = _mm256_set1_pd(kWiden);
+        for (int g = 0; g < Bvh::kWidth; g += 4) {
+            __m256d a = _mm256_set1_pd(tmin), b = _mm256_set1_pd(tmax);
+            for (int ax = 0; ax < 3; ++ax) {
+                const float* nearp = (r.near[ax] ? nd.hi[ax] : nd.lo[ax]) + g;
+                const float* farp = (r.near[ax] ? nd.lo[ax] : nd.hi[ax]) + g;
+                __m256d n = _mm256_cvtps_pd(_mm_load_ps(nearp));
+                __m256d f = _mm256_cvtps_pd(_mm_load_ps(farp));
+                __m256d o = _mm256_set1_pd(r.o[ax]), inv = _mm256_set1_pd(r.inv[ax]);
+                a = _mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(n, o), inv), a);
+                b = _mm256_min_pd(
+                    _mm256_mul_pd(_mm256_mul_pd(_mm256_sub_pd(f, o), inv), widen), b);
+            }
+            _mm256_storeu_pd(t0 + g, a);
+            mask |= unsigned(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ))) << g;
         }
-        a = _mm256_sub_ps(
-            a, _mm256_add_ps(_mm256_mul_ps(_mm256_andnot_ps(sign, a), slack), abs));
-        b = _mm256_add_ps(
-            b, _mm256_add_ps(_mm256_mul_ps(_mm256_andnot_ps(sign, b), slack), abs));
-        _mm256_store_ps(t0, a);
-        return unsigned(_mm256_movemask_ps(_mm256_cmp_ps(a, b, _CMP_LE_OQ)));
+        return mask;
     }
 };
 #endif
@@ -399,9 +337,6 @@ Bvh::Bvh(const std::vector<const Shape*>& shapes) : shapes_(shapes) {
     if (set.bounded.empty()) return;
     Builder b(set.bounds, set.bounded);
     root_ = b.build(0, static_cast<uint32_t>(set.bounded.size()), 0, 0, &root_bounds_);
-    for (int a = 0; a < 3; ++a)
-        extent_ = std::max(
-            {extent_, std::fabs(root_bounds_.lo[a]), std::fabs(root_bounds_.hi[a])});
     // The primitives of a binary leaf are set.bounded[b.order[index .. index + count)].
     LeafPrims leaf_prims{set.bounded, b.order};
     // Room for the wide tree: at most one wide node per binary interior node, and the
@@ -504,38 +439,30 @@ inline bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) c
     if (!intersect_bounds(root_bounds_, ray.origin, rc.inv_dir, rc.dir_is_neg, tmin, tmax,
                           &t_enter))
         return found;
-    const BoxRay boxray(ray.origin, rc.inv_dir, rc.dir_is_neg, extent_);
-    const Real scale = boxray.scale, unscale = 1 / scale;  // powers of two: exact
+    const BoxRay boxray(ray.origin, rc.inv_dir, rc.dir_is_neg);
     // The binary tree is below 80 deep (see kMaxSahDepth); each wide level pushes at
     // most kWidth - 1 entries and spans at least one binary level.
     constexpr int kStackSize = (kWidth - 1) * 80 + 1;
     struct Entry {
         Child child;
-        float t;  // at most the exact entry distance, times boxray.scale
+        Real t;
     };
     Entry stack[kStackSize];
     int sp = 0;
     Child cur = root_;
-    const float tmin_f = round_down(tmin * scale);
-    float tmax_f = round_up(tmax * scale);
     for (;;) {
         if (cur.count > 0) {
-            bool narrowed = false;
             for (uint32_t k = cur.index; k < cur.index + cur.count; ++k)
                 if (test_batch<kAnyHit, Isa>(shapes_, batches_[k], rc, tmin, &tmax, hit,
                                              found)) {
                     if (kAnyHit) return true;
-                    found = narrowed = true;
+                    found = true;
                 }
-            if (narrowed) tmax_f = round_up(tmax * scale);
         } else {
             const WideNode& nd = nodes_[cur.index];
-            // The children's references are read only after the boxes' test: start
-            // their load now, beside the boxes', instead of after it.
-            _mm_prefetch(reinterpret_cast<const char*>(nd.child), _MM_HINT_T0);
-            alignas(32) float t0[kWidth];
+            alignas(32) Real t0[kWidth];
             // Empty slots (boxes from +inf to -inf) are never entered.
-            unsigned mask = Isa::boxes(nd, boxray, tmin_f, tmax_f, t0);
+            unsigned mask = Isa::boxes(nd, boxray, tmin, tmax, t0);
             if (mask != 0) {
                 int k = std::countr_zero(mask);
                 mask &= mask - 1;
@@ -565,7 +492,7 @@ inline bool Bvh::traverse(const Ray& ray, Real tmin, Real tmax, ShapeHit* hit) c
         for (;;) {
             if (sp == 0) return found;
             Entry e = stack[--sp];
-            if (Real(e.t) * unscale <= tmax) {
+            if (e.t <= tmax) {
                 cur = e.child;
                 break;
             }

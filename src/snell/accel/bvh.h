@@ -10,9 +10,8 @@ namespace snell {
 // into a layout that does not depend on the thread count, then collapsed to an 8-wide
 // tree (each node takes the largest-area grandchildren in place of its children). A
 // 256-byte node holds the float boxes of its eight children (rounded outward), tested in
-// float with bounded rounding (eight children per AVX2 instruction, four per SSE2 one),
-// so that no box the exact ray meets is missed; traversal visits the children nearest
-// first and skips a child whose entry lies past the closest hit. Leaves
+// double (four children per AVX2 instruction, two per SSE2 one); traversal visits the
+// children nearest first and skips a child whose entry lies past the closest hit. Leaves
 // are batches of four primitives (batch.h), met in traversal order in memory.
 class Bvh final : public Aggregate {
   public:
@@ -58,7 +57,6 @@ class Bvh final : public Aggregate {
     HugeVector<WideNode> nodes_;
     Child root_{0, 0};
     Bounds3 root_bounds_;
-    Real extent_ = 0;  // the largest coordinate magnitude of root_bounds_
 };
 
 }  // namespace snell

@@ -614,8 +614,10 @@ void render_frames(const Scene& scene, const std::vector<Camera>& cameras,
             };
             const int threads =
                 o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency();
-            // Complete frames go to on_frame from this (the main) thread.
+            // Complete frames go to on_frame from this (the main) thread; a frame that
+            // cannot be written ends the job once the render threads are joined.
             int handed = 0;
+            std::exception_ptr write_error;
             auto flush = [&] {
                 std::vector<std::pair<int, Film>> now;
                 {
@@ -623,12 +625,18 @@ void render_frames(const Scene& scene, const std::vector<Camera>& cameras,
                     now.swap(ready);
                 }
                 for (auto& [f, film] : now) {
+                    if (write_error) break;
                     RenderStats st;
                     st.threads = threads;
                     st.samples_per_pixel = st.next_sample = end;
                     st.render_seconds = elapsed();
                     st.build_seconds = scene.build_seconds();
-                    on_frame(f, film, st);
+                    try {
+                        on_frame(f, film, st);
+                    } catch (...) {
+                        write_error = std::current_exception();
+                        break;
+                    }
                     ++handed;
                 }
                 if (request.progress) {
@@ -675,6 +683,7 @@ void render_frames(const Scene& scene, const std::vector<Camera>& cameras,
             renderer.join();
             if (error) std::rethrow_exception(error);
             flush();
+            if (write_error) std::rethrow_exception(write_error);
             if (handed != frames)
                 throw InputError("snell: error: " + std::to_string(frames - handed) +
                                  " frames did not complete");
