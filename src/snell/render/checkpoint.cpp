@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'S', 'N', 'E', 'L', 'L', 'C', 'K', 'P'};
-constexpr uint32_t kFormatVersion = 3;  // 3: per-tile progress
+constexpr uint32_t kFormatVersion = 3;  // 3: per-tile progress, integrator state
 constexpr uint32_t kByteOrder = 0x01020304;
 
 // FNV-1a, 64 bits, continued from `h`.

@@ -100,7 +100,7 @@ Film render_film(const Scene& scene, const RenderRequest& req, RenderStats* stat
                 behind.finished = [](const WorkItem&, Film&) {};
                 integrator->set_tile_queue(&behind);
                 integrator->render(first, catch_up, &film, &done, &per_thread);
-                integrator->set_tile_queue(nullptr);
+                integrator->set_tile_queue(req.tiles);
                 from = catch_up;
                 passes_done = from;
                 pass_done(from);
