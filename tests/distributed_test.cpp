@@ -73,12 +73,19 @@ TEST(Distributed, BidirectionalSplatsFromEveryRankGiveTheSingleProcessImage) {
               0);
     std::string one = bytes_of(dir + "/bd1.exr"), log;
     ASSERT_FALSE(one.empty());
-    ASSERT_EQ(test::run(mpirun(2) + snell + " render " + scene + " -o " + dir +
-                            "/bd2.exr" + args,
-                        &log),
-              0)
-        << log;
-    EXPECT_TRUE(bytes_of(dir + "/bd2.exr") == one) << "the image differs";
+    // Three ranks too: a rank that finishes first sends its splats while rank 0 may
+    // still serve the others (its serving loop once took them for a stray message and
+    // ended the job; whether a run meets that moment depends on the timing).
+    for (int ranks : {2, 3}) {
+        SCOPED_TRACE(std::to_string(ranks) + " ranks");
+        std::string out = dir + "/bd" + std::to_string(ranks) + "r.exr";
+        ASSERT_EQ(
+            test::run(mpirun(ranks) + snell + " render " + scene + " -o " + out + args,
+                      &log),
+            0)
+            << log;
+        EXPECT_TRUE(bytes_of(out) == one) << "the image differs";
+    }
 }
 
 TEST(Distributed, TheWhittedDemoWithAdaptiveAntialiasing) {

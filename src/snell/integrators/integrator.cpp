@@ -92,7 +92,12 @@ void Integrator::for_each_tile(uint64_t first, uint64_t end,
         tbb::parallel_for(0, tbb::this_task_arena::max_concurrency(), [&](int) {
             ForkJoin::Task task;
             for (WorkItem w; (w = queue_->next()).tile >= 0;) {
-                render_item(w);
+                try {
+                    render_item(w);
+                } catch (...) {
+                    if (queue_->failed) queue_->failed();
+                    throw;
+                }
                 queue_->finished(w, *film);
             }
         });

@@ -64,6 +64,10 @@ struct WorkItem {
 struct TileQueue {
     std::function<WorkItem()> next;
     std::function<void(const WorkItem& item, Film& film)> finished;
+    // Optional: called when rendering an item throws (before the exception goes on), so
+    // that next() can hand the other threads no more work: an item that never finishes
+    // would otherwise keep a scheduler waiting for it.
+    std::function<void()> failed;
 };
 
 // Pixels per side of the square tiles the image is rendered in, one task each.

@@ -72,8 +72,8 @@ class Schedule {
             }
             bool more = !stopping_ && goal_ < last_;
             if (complete && more) {
-                size_ = std::min<uint64_t>(size_ * 2, 16);
                 goal_ = next_goal();
+                size_ = std::min<uint64_t>(size_ * 2, 16);
                 continue;
             }
             if (!more) return WorkItem{all_out ? -1 : kWait};
@@ -167,9 +167,12 @@ void serve(const NextFn& next, const AddFn& add, int total, int frames,
             tick();
             last = std::chrono::steady_clock::now();
         }
+        // Requests and results only: a rank done with its items sends its splats (bdpt)
+        // at once, and they wait for the receive after this loop.
         MPI_Status st;
         int flag = 0;
-        MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+        MPI_Iprobe(MPI_ANY_SOURCE, kRequest, MPI_COMM_WORLD, &flag, &st);
+        if (!flag) MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &st);
         if (!flag) {
             std::this_thread::sleep_for(std::chrono::microseconds(200));
             continue;
@@ -184,7 +187,7 @@ void serve(const NextFn& next, const AddFn& add, int total, int frames,
                 ++outstanding;
             WireItem msg{w.tile, w.frame, w.first, w.end};
             MPI_Send(&msg, sizeof msg, MPI_BYTE, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
-        } else if (st.MPI_TAG == kResult) {
+        } else {  // kResult
             int n = 0;
             MPI_Get_count(&st, MPI_BYTE, &n);
             buf.resize(size_t(n));
@@ -202,10 +205,6 @@ void serve(const NextFn& next, const AddFn& add, int total, int frames,
                 MPI_Abort(MPI_COMM_WORLD, 1);
             }
             --outstanding;
-        } else {
-            std::cerr << "snell: error: an unexpected message (tag " << st.MPI_TAG
-                      << ") from rank " << st.MPI_SOURCE << "\n";
-            MPI_Abort(MPI_COMM_WORLD, 1);
         }
     }
 }
@@ -298,8 +297,11 @@ void work_for_rank0(const Scene& scene, RenderRequest req,
             }
             WorkItem item{w.tile, w.first, w.end, nullptr, w.frame};
             if (cameras && w.tile >= 0) {
-                if (w.frame < 0 || size_t(w.frame) >= cameras->size())
+                if (w.frame < 0 || size_t(w.frame) >= cameras->size()) {
+                    std::lock_guard lock(mpi);
+                    no_more = true;
                     throw InputError("rank 0 handed out a frame this rank does not have");
+                }
                 item.camera = &(*cameras)[size_t(w.frame)];
             }
             return item;
@@ -314,6 +316,11 @@ void work_for_rank0(const Scene& scene, RenderRequest req,
         std::memcpy(msg.data() + sizeof head, sums.data(), sums.size());
         std::lock_guard lock(mpi);
         MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, kResult, MPI_COMM_WORLD);
+    };
+    // A failed item: the rank's other threads stop asking, and the job ends (fail_job).
+    queue.failed = [&] {
+        std::lock_guard lock(mpi);
+        no_more = true;
     };
     req.tiles = &queue;
     Film own = render_film(scene, req, mine);
@@ -458,14 +465,17 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                 return (request.stop && request.stop->load()) ||
                        (timed && elapsed() >= request.time_limit);
             };
+            std::atomic<bool> local_failed{false};
             TileQueue local;
             local.next = [&] {
                 for (;;) {
+                    if (local_failed.load()) return WorkItem{};
                     WorkItem w = r0.next();
                     if (w.tile != Schedule::kWait) return w;
                     std::this_thread::sleep_for(std::chrono::milliseconds(1));
                 }
             };
+            local.failed = [&] { local_failed = true; };
             local.finished = [&](const WorkItem& w, Film& f) {
                 TileRect r = tile_rect(w.tile, f.width(), f.height());
                 std::vector<unsigned char> sums = f.take(r.x0, r.y0, r.x1, r.y1);
@@ -522,6 +532,7 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
             }
             renderer.join();
             if (error) std::rethrow_exception(error);
+            tick();  // the last progress and checkpoint, before the film moves out
             // Rank 0's own tiles went into r0.film as they finished; its splats did not.
             Film own = std::move(film);
             film = std::move(r0.film);
@@ -547,7 +558,6 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                     }
                 }
             }
-            tick();
             const uint64_t reached = r0.schedule.least();
             mine.samples_per_pixel = reached - first;
             mine.next_sample = reached;
@@ -650,14 +660,17 @@ void render_frames(const Scene& scene, const std::vector<Camera>& cameras,
                     request.progress(p);
                 }
             };
+            std::atomic<bool> local_failed{false};
             TileQueue local;
             local.next = [&] {
                 for (;;) {
+                    if (local_failed.load()) return WorkItem{};
                     WorkItem w = next();
                     if (w.tile != Schedule::kWait) return w;
                     std::this_thread::sleep_for(std::chrono::milliseconds(1));
                 }
             };
+            local.failed = [&] { local_failed = true; };
             local.finished = [&](const WorkItem& w, Film& f) {
                 TileRect r = tile_rect(w.tile, f.width(), f.height());
                 std::vector<unsigned char> sums = f.take(r.x0, r.y0, r.x1, r.y1);
