@@ -194,12 +194,8 @@ TEST(Animation, FramesUnderMpiAreTheSingleProcessFrames) {
                         "/one.exr"),
               0);
     std::string log;
-    ASSERT_EQ(test::run("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-                        "OMPI_MCA_rmaps_base_oversubscribe=1 "
-                        "OMPI_MCA_btl_vader_single_copy_mechanism=none "
-                        "ASAN_OPTIONS=detect_leaks=0 mpirun --bind-to none -np 2 " +
-                            kSnell + " render " + scene + " --frames 1..2 --quiet -o " +
-                            dir + "/two.exr",
+    ASSERT_EQ(test::run(test::mpirun(2) + kSnell + " render " + scene +
+                            " --frames 1..2 --quiet -o " + dir + "/two.exr",
                         &log),
               0)
         << log;
@@ -219,12 +215,8 @@ TEST(Animation, FramesUnderMpiAreTheSingleProcessFrames) {
     ASSERT_EQ(test::run(kSnell + " render " + moving + " --frames 0..4 --quiet -o " +
                         dir + "/p1.exr"),
               0);
-    ASSERT_EQ(test::run("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-                        "OMPI_MCA_rmaps_base_oversubscribe=1 "
-                        "OMPI_MCA_btl_vader_single_copy_mechanism=none "
-                        "ASAN_OPTIONS=detect_leaks=0 mpirun --bind-to none -np 3 " +
-                            kSnell + " render " + moving + " --frames 0..4 --quiet -o " +
-                            dir + "/p3.exr",
+    ASSERT_EQ(test::run(test::mpirun(3) + kSnell + " render " + moving +
+                            " --frames 0..4 --quiet -o " + dir + "/p3.exr",
                         &log),
               0)
         << log;

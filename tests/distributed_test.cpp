@@ -20,18 +20,6 @@ std::string bytes_of(const std::string& path) {
     return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-// mpirun as CI runs it: as root, on more ranks than cores, in a container (no
-// cross-memory attach), leak checks off (Open MPI's
-// own allocations at exit are not snell's).
-std::string mpirun(int ranks) {
-    return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-           "OMPI_MCA_rmaps_base_oversubscribe=1 "
-           "OMPI_MCA_btl_vader_single_copy_mechanism=none "
-           "ASAN_OPTIONS=detect_leaks=0 "
-           "mpirun --bind-to none -np " +
-           std::to_string(ranks) + " ";
-}
-
 bool have_mpi() {
 #ifdef SNELL_HAVE_MPI
     return test::run("command -v mpirun >/dev/null") == 0;
@@ -54,8 +42,8 @@ TEST(Distributed, EveryRankCountGivesTheSingleProcessImage) {
             SCOPED_TRACE(std::to_string(ranks) + " ranks" + extra);
             std::string out = dir + "/mpi.exr", log;
             std::remove(out.c_str());
-            ASSERT_EQ(test::run(mpirun(ranks) + snell + " render " + scene + " -o " +
-                                    out + args + extra,
+            ASSERT_EQ(test::run(test::mpirun(ranks) + snell + " render " + scene +
+                                    " -o " + out + args + extra,
                                 &log),
                       0)
                 << log;
@@ -79,10 +67,10 @@ TEST(Distributed, BidirectionalSplatsFromEveryRankGiveTheSingleProcessImage) {
     for (int ranks : {2, 3}) {
         SCOPED_TRACE(std::to_string(ranks) + " ranks");
         std::string out = dir + "/bd" + std::to_string(ranks) + "r.exr";
-        ASSERT_EQ(
-            test::run(mpirun(ranks) + snell + " render " + scene + " -o " + out + args,
-                      &log),
-            0)
+        ASSERT_EQ(test::run(test::mpirun(ranks) + snell + " render " + scene + " -o " +
+                                out + args,
+                            &log),
+                  0)
             << log;
         EXPECT_TRUE(bytes_of(out) == one) << "the image differs";
     }
@@ -95,7 +83,9 @@ TEST(Distributed, TheWhittedDemoWithAdaptiveAntialiasing) {
     ASSERT_EQ(test::run(snell + " render -o " + dir + "/demo1.png" + args), 0);
     std::string log;
     ASSERT_EQ(
-        test::run(mpirun(3) + snell + " render -o " + dir + "/demo3.png" + args, &log), 0)
+        test::run(test::mpirun(3) + snell + " render -o " + dir + "/demo3.png" + args,
+                  &log),
+        0)
         << log;
     EXPECT_TRUE(bytes_of(dir + "/demo3.png") == bytes_of(dir + "/demo1.png"));
 }
@@ -112,15 +102,16 @@ TEST(Distributed, CheckpointsAndResumingGiveTheSingleProcessImage) {
     std::string one = bytes_of(dir + "/one.exr");
     ASSERT_FALSE(one.empty());
     // A job that checkpoints as it goes gives the same image.
-    ASSERT_EQ(test::run(mpirun(2) + render + " -o " + dir + "/a.exr --samples 12" + args +
-                            " --checkpoint " + dir + "/a.ckpt --checkpoint-every 0",
-                        &log),
-              0)
+    ASSERT_EQ(
+        test::run(test::mpirun(2) + render + " -o " + dir + "/a.exr --samples 12" + args +
+                      " --checkpoint " + dir + "/a.ckpt --checkpoint-every 0",
+                  &log),
+        0)
         << log;
     EXPECT_TRUE(bytes_of(dir + "/a.exr") == one);
     // A job's checkpoint (7 of 12), resumed in one process.
-    ASSERT_EQ(test::run(mpirun(2) + render + " -o " + dir + "/b.exr --samples 7" + args +
-                            " --checkpoint " + dir + "/b.ckpt",
+    ASSERT_EQ(test::run(test::mpirun(2) + render + " -o " + dir + "/b.exr --samples 7" +
+                            args + " --checkpoint " + dir + "/b.ckpt",
                         &log),
               0)
         << log;
@@ -137,14 +128,14 @@ TEST(Distributed, CheckpointsAndResumingGiveTheSingleProcessImage) {
                         &log),
               0)
         << log;
-    ASSERT_EQ(test::run(mpirun(3) + render + " -o " + dir + "/c.exr --samples 12" + args +
-                            " --resume " + dir + "/c.ckpt",
+    ASSERT_EQ(test::run(test::mpirun(3) + render + " -o " + dir + "/c.exr --samples 12" +
+                            args + " --resume " + dir + "/c.ckpt",
                         &log),
               0)
         << log;
     EXPECT_TRUE(bytes_of(dir + "/c.exr") == one);
     // A time limit: every tile gets the same samples (whole passes).
-    ASSERT_EQ(test::run(mpirun(2) + render + " -o " + dir + "/d.exr" + args +
+    ASSERT_EQ(test::run(test::mpirun(2) + render + " -o " + dir + "/d.exr" + args +
                             " --time-limit 0.3 --checkpoint " + dir + "/d.ckpt",
                         &log),
               0)
@@ -166,7 +157,8 @@ TEST(Distributed, AKilledRankLosesNoCheckpointedWork) {
     // Start the job, wait for its first checkpoint, kill one of mpirun's children.
     std::string ckpt = dir + "/k.ckpt";
     std::string script =
-        mpirun(2) + render + " -o " + dir + "/k.exr" + args + " --checkpoint " + ckpt +
+        test::mpirun(2) + render + " -o " + dir + "/k.exr" + args + " --checkpoint " +
+        ckpt +
         " --checkpoint-every 0 & job=$!; "
         "i=0; while [ ! -f " +
         ckpt +
@@ -190,7 +182,7 @@ TEST(Distributed, AKilledRankLosesNoCheckpointedWork) {
 TEST(Distributed, BidirectionalPassesAreRefusedWithAReason) {
     if (!have_mpi()) GTEST_SKIP() << "snell was built without MPI, or mpirun is missing";
     std::string dir = test::temp_dir(), snell = SNELL_BINARY, log;
-    int status = test::run(mpirun(2) + snell + " render " + test::source_dir() +
+    int status = test::run(test::mpirun(2) + snell + " render " + test::source_dir() +
                                "/scenes/caustics.yaml --width 16 --height 16 -o " + dir +
                                "/t.exr --time-limit 1",
                            &log);

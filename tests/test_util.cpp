@@ -16,6 +16,15 @@ namespace snell::test {
 
 std::string source_dir() { return SNELL_SOURCE_DIR; }
 
+std::string mpirun(int ranks) {
+    return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+           "OMPI_MCA_rmaps_base_oversubscribe=1 "
+           "OMPI_MCA_btl_vader_single_copy_mechanism=none "
+           "ASAN_OPTIONS=detect_leaks=0 "
+           "mpirun --bind-to none -np " +
+           std::to_string(ranks) + " ";
+}
+
 MeshData octahedron() {
     MeshData m;
     m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};

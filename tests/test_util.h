@@ -49,6 +49,10 @@ double chi_square_p(const std::vector<double>& observed,
 int run(const std::string& command, std::string* output = nullptr);
 std::string source_dir();
 std::string temp_dir();
+// The start of a command line that runs `ranks` processes under mpirun as CI runs it:
+// as root, on more ranks than cores, in a container (no cross-memory attach), leak
+// checks off (Open MPI's own allocations at exit are not snell's).
+std::string mpirun(int ranks);
 
 // A fresh folder for each test (removed after it), for tests that write scene files.
 class FileTest : public ::testing::Test {

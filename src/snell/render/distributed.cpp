@@ -272,6 +272,53 @@ class FrameSchedule {
     int lo_ = 0;  // the first frame not yet complete
 };
 
+// Rank 0's part of a job: its own render thread renders what `next` hands out (waiting
+// while the schedule says so) and adds each finished item with `add`, while this thread
+// serves the other ranks. Returns rank 0's own film (what is left in it: bdpt's splats),
+// or rethrows its render thread's failure.
+Film render_and_serve(const Scene& scene, RenderRequest req, const NextFn& next,
+                      const AddFn& add, int total, int frames,
+                      const std::function<void()>& tick, RenderStats* mine) {
+    std::atomic<bool> local_failed{false};
+    TileQueue local;
+    local.next = [&] {
+        for (;;) {
+            if (local_failed.load()) return WorkItem{};
+            WorkItem w = next();
+            if (w.tile != Schedule::kWait) return w;
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+    };
+    local.failed = [&] { local_failed = true; };
+    local.finished = [&](const WorkItem& w, Film& f) {
+        TileRect r = tile_rect(w.tile, f.width(), f.height());
+        std::vector<unsigned char> sums = f.take(r.x0, r.y0, r.x1, r.y1);
+        add(w, sums.data(), sums.size());
+    };
+    req.tiles = &local;
+    Film film;
+    std::exception_ptr error;
+    std::atomic<bool> failed{false};
+    std::thread renderer([&] {
+        try {
+            film = render_film(scene, req, mine);
+        } catch (...) {
+            error = std::current_exception();
+            failed = true;
+        }
+    });
+    try {
+        serve(next, add, total, frames, tick, failed);
+    } catch (...) {
+        // The render thread cannot be joined in time: end the job from here.
+        std::cerr << "snell: error: rank 0 failed while serving tiles\n";
+        abort_job(1);
+    }
+    renderer.join();
+    if (error) std::rethrow_exception(error);
+    return film;
+}
+
 // A rank other than 0: renders what rank 0 hands out until it says there is no more,
 // sending each item's sums back as it finishes, then its splats (bdpt) at once.
 // `cameras` (an animation's) give each item its frame's camera.
@@ -465,23 +512,6 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                 return (request.stop && request.stop->load()) ||
                        (timed && elapsed() >= request.time_limit);
             };
-            std::atomic<bool> local_failed{false};
-            TileQueue local;
-            local.next = [&] {
-                for (;;) {
-                    if (local_failed.load()) return WorkItem{};
-                    WorkItem w = r0.next();
-                    if (w.tile != Schedule::kWait) return w;
-                    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-                }
-            };
-            local.failed = [&] { local_failed = true; };
-            local.finished = [&](const WorkItem& w, Film& f) {
-                TileRect r = tile_rect(w.tile, f.width(), f.height());
-                std::vector<unsigned char> sums = f.take(r.x0, r.y0, r.x1, r.y1);
-                r0.add(w, sums.data(), sums.size());
-            };
-            req.tiles = &local;
             const uint64_t pixels = uint64_t(o.width) * o.height;
             uint64_t ticked = r0.merged_samples;
             auto tick = [&] {
@@ -509,29 +539,12 @@ Film render(const Scene& scene, const RenderRequest& request, RenderStats* stats
                                              [] { return std::string(); }});
                 }
             };
-            std::exception_ptr error;
-            std::atomic<bool> failed{false};
-            std::thread renderer([&] {
-                try {
-                    film = render_film(scene, req, &mine);
-                } catch (...) {
-                    error = std::current_exception();
-                    failed = true;
-                }
-            });
-            try {
-                serve([&] { return r0.next(); },
-                      [&](const WorkItem& w, const unsigned char* d, size_t n) {
-                          return r0.add(w, d, n);
-                      },
-                      total, 1, tick, failed);
-            } catch (...) {
-                // The render thread cannot be joined in time: end the job from here.
-                std::cerr << "snell: error: rank 0 failed while serving tiles\n";
-                abort_job(1);
-            }
-            renderer.join();
-            if (error) std::rethrow_exception(error);
+            film = render_and_serve(
+                scene, req, [&] { return r0.next(); },
+                [&](const WorkItem& w, const unsigned char* d, size_t n) {
+                    return r0.add(w, d, n);
+                },
+                total, 1, tick, &mine);
             tick();  // the last progress and checkpoint, before the film moves out
             // Rank 0's own tiles went into r0.film as they finished; its splats did not.
             Film own = std::move(film);
@@ -660,41 +673,7 @@ void render_frames(const Scene& scene, const std::vector<Camera>& cameras,
                     request.progress(p);
                 }
             };
-            std::atomic<bool> local_failed{false};
-            TileQueue local;
-            local.next = [&] {
-                for (;;) {
-                    if (local_failed.load()) return WorkItem{};
-                    WorkItem w = next();
-                    if (w.tile != Schedule::kWait) return w;
-                    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-                }
-            };
-            local.failed = [&] { local_failed = true; };
-            local.finished = [&](const WorkItem& w, Film& f) {
-                TileRect r = tile_rect(w.tile, f.width(), f.height());
-                std::vector<unsigned char> sums = f.take(r.x0, r.y0, r.x1, r.y1);
-                add(w, sums.data(), sums.size());
-            };
-            req.tiles = &local;
-            std::exception_ptr error;
-            std::atomic<bool> failed{false};
-            std::thread renderer([&] {
-                try {
-                    render_film(scene, req, &mine);
-                } catch (...) {
-                    error = std::current_exception();
-                    failed = true;
-                }
-            });
-            try {
-                serve(next, add, total, frames, flush, failed);
-            } catch (...) {
-                std::cerr << "snell: error: rank 0 failed while serving tiles\n";
-                abort_job(1);
-            }
-            renderer.join();
-            if (error) std::rethrow_exception(error);
+            render_and_serve(scene, req, next, add, total, frames, flush, &mine);
             flush();
             if (write_error) std::rethrow_exception(write_error);
             if (handed != frames)
