@@ -13,21 +13,34 @@ void consider(Real t, int part, Real tmin, Real* best, int* best_part) {
     if (t > tmin && t < *best) *best = t, *best_part = part;
 }
 
-// Caps: disks of `radius` at height y, tested in object space.
-void cap(const Ray& r, Real y, Real radius, int part, Real tmin, Real* best, int* bp) {
+// The azimuth of p about +y, from +x toward -z, in [0, 2 pi).
+Real azimuth(const Point3& p) {
+    Real phi = std::atan2(-p.z, p.x);
+    return phi < 0 ? phi + 2 * kPi : phi;
+}
+
+// Whether p's azimuth is kept (phi_max < 2 pi cuts the rest away).
+bool in_sector(const Point3& p, Real phi_max) {
+    return phi_max >= 2 * kPi || azimuth(p) <= phi_max;
+}
+
+// Caps: disks (or sectors) of `radius` at height y, tested in object space.
+void cap(const Ray& r, Real y, Real radius, Real phi_max, int part, Real tmin, Real* best,
+         int* bp) {
     if (r.direction.y == 0) return;
     Real t = (y - r.origin.y) / r.direction.y;
     Point3 p = r.at(t);
-    if (p.x * p.x + p.z * p.z <= radius * radius) consider(t, part, tmin, best, bp);
+    if (p.x * p.x + p.z * p.z <= radius * radius && in_sector(p, phi_max))
+        consider(t, part, tmin, best, bp);
 }
 
-void fill_uv(const Point3& p, Real height, int part, Real radius, IsectPoint* isect) {
-    Real phi = std::atan2(-p.z, p.x);
-    if (phi < 0) phi += 2 * kPi;
+void fill_uv(const Point3& p, Real height, int part, Real radius, Real phi_max,
+             IsectPoint* isect) {
+    Real phi = azimuth(p);
     if (part == kSide)
-        isect->uv = {phi / (2 * kPi), p.y / height};
+        isect->uv = {phi / phi_max, p.y / height};
     else
-        isect->uv = {phi / (2 * kPi), std::sqrt(p.x * p.x + p.z * p.z) / radius};
+        isect->uv = {phi / phi_max, std::sqrt(p.x * p.x + p.z * p.z) / radius};
 }
 
 }  // namespace
@@ -44,12 +57,13 @@ bool Cylinder::intersect(const Ray& world_ray, uint32_t, Real tmin, Real tmax,
                         o.x * o.x + o.z * o.z - radius_ * radius_, &t0, &t1)) {
         for (Real t : {t0, t1}) {
             Real y = o.y + t * d.y;
-            if (y >= 0 && y <= height_) consider(t, kSide, tmin, &best, &part);
+            if (y >= 0 && y <= height_ && in_sector(r.at(t), phi_max_))
+                consider(t, kSide, tmin, &best, &part);
         }
     }
     if (capped_) {
-        cap(r, 0, radius_, kBottom, tmin, &best, &part);
-        cap(r, height_, radius_, kTop, tmin, &best, &part);
+        cap(r, 0, radius_, phi_max_, kBottom, tmin, &best, &part);
+        cap(r, height_, radius_, phi_max_, kTop, tmin, &best, &part);
     }
     if (part < 0) return false;
     hit->t = best;
@@ -71,7 +85,35 @@ void Cylinder::fill(const Ray& world_ray, const ShapeHit& hit, IsectPoint* isect
         n = Normal3(0, part == kTop ? 1 : -1, 0);
     }
     finish(world_ray, hit, p, n, isect);
-    fill_uv(p, height_, part, radius_, isect);
+    fill_uv(p, height_, part, radius_, phi_max_, isect);
+}
+
+Real Cylinder::object_area() const {
+    Real side = phi_max_ * radius_ * height_;
+    return capped_ ? side + phi_max_ * radius_ * radius_ : side;
+}
+
+bool Cylinder::sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const {
+    // A part chosen in proportion to its area (u.x reused within it), then a point
+    // uniform on it: the side's height and azimuth, a cap's squared radius and azimuth.
+    Real side = phi_max_ * radius_ * height_;
+    Real side_share = side / object_area();
+    Real phi = u.y * phi_max_;
+    Real c = std::cos(phi), s = std::sin(phi);
+    if (u.x < side_share) {
+        Real y = std::min(u.x / side_share, Real(1)) * height_;
+        *p = {radius_ * c, y, -radius_ * s};
+        *n = {c, 0, -s};
+        *uv = {u.y, y / height_};
+        return true;
+    }
+    Real w = (u.x - side_share) / (1 - side_share);  // in [0, 1)
+    bool top = w >= 0.5;
+    Real rho = radius_ * std::sqrt(std::min(top ? 2 * w - 1 : 2 * w, Real(1)));
+    *p = {rho * c, top ? height_ : 0, -rho * s};
+    *n = {0, top ? Real(1) : Real(-1), 0};
+    *uv = {u.y, rho / radius_};
+    return true;
 }
 
 // x^2 + z^2 = k^2 (h - y)^2 with k = radius / height.
@@ -93,7 +135,7 @@ bool Cone::intersect(const Ray& world_ray, uint32_t, Real tmin, Real tmax,
             if (y >= 0 && y <= height_) consider(t, kSide, tmin, &best, &part);
         }
     }
-    if (capped_) cap(r, 0, radius_, kBottom, tmin, &best, &part);
+    if (capped_) cap(r, 0, radius_, 2 * kPi, kBottom, tmin, &best, &part);
     if (part < 0) return false;
     hit->t = best;
     hit->u = part;
@@ -121,7 +163,7 @@ void Cone::fill(const Ray& world_ray, const ShapeHit& hit, IsectPoint* isect) co
         p.y = 0;
     }
     finish(world_ray, hit, p, n, isect);
-    fill_uv(p, height_, part, radius_, isect);
+    fill_uv(p, height_, part, radius_, 2 * kPi, isect);
 }
 
 }  // namespace snell

@@ -13,7 +13,14 @@ bool Disk::intersect(const Ray& world_ray, uint32_t, Real tmin, Real tmax,
     Real t = -r.origin.y / r.direction.y;
     if (!(t > tmin && t < tmax)) return false;
     Point3 p = r.at(t);
-    if (p.x * p.x + p.z * p.z > radius_ * radius_) return false;
+    Real rho2 = p.x * p.x + p.z * p.z;
+    if (rho2 > radius_ * radius_) return false;
+    if (partial_) {
+        if (rho2 < inner_ * inner_) return false;
+        Real phi = std::atan2(-p.z, p.x);
+        if (phi < 0) phi += 2 * kPi;
+        if (phi > phi_max_) return false;
+    }
     hit->t = t;
     return true;
 }
@@ -26,14 +33,24 @@ void Disk::fill(const Ray& world_ray, const ShapeHit& hit, IsectPoint* isect) co
     Real phi = std::atan2(-p.z, p.x);
     if (phi < 0) phi += 2 * kPi;
     Real rho = std::sqrt(p.x * p.x + p.z * p.z);
-    isect->uv = {phi / (2 * kPi), rho / radius_};
-    // p = rho (cos phi, 0, -sin phi) with phi = 2 pi u, rho = radius v.
+    isect->uv = {phi / phi_max_, rho / radius_};
+    // p = rho (cos phi, 0, -sin phi) with phi = phi_max u, rho = radius v.
     Real c = std::cos(phi), s = std::sin(phi);
-    isect->dpdu = world_from_object_(Vector3(-rho * s, 0, -rho * c) * (2 * kPi));
+    isect->dpdu = world_from_object_(Vector3(-rho * s, 0, -rho * c) * phi_max_);
     isect->dpdv = world_from_object_(Vector3(c, 0, -s) * radius_);
 }
 
 bool Disk::sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const {
+    if (partial_) {
+        // Uniform in area: rho^2 uniform between the radii, the azimuth uniform.
+        Real rho =
+            std::sqrt(inner_ * inner_ + u.x * (radius_ * radius_ - inner_ * inner_));
+        Real phi = u.y * phi_max_;
+        *p = {rho * std::cos(phi), 0, -rho * std::sin(phi)};
+        *n = {0, 1, 0};
+        *uv = {u.y, rho / radius_};
+        return true;
+    }
     Point2 d = sample_disk_concentric(u);
     *p = {d.x * radius_, 0, d.y * radius_};
     *n = {0, 1, 0};

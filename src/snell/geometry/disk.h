@@ -1,15 +1,23 @@
 #pragma once
 
+#include <algorithm>
+
 #include "snell/geometry/shape.h"
 
 namespace snell {
 
-// Disk of `radius` about the origin in the xz plane, normal +y (object space).
-// uv: u = azimuth / 2pi, v = distance from the centre / radius.
+// Disk of `radius` about the origin in the xz plane, normal +y (object space); with an
+// inner radius an annulus, and with phi_max < 2 pi a sector (pbrt-v4's innerradius,
+// phimax). uv: u = azimuth / phi_max, v = distance from the centre / radius.
 class Disk final : public TransformedShape {
   public:
-    Disk(const Transform& world_from_object, Real radius)
-        : TransformedShape(world_from_object), radius_(radius) {
+    Disk(const Transform& world_from_object, Real radius, Real inner_radius = 0,
+         Real phi_max = 2 * kPi)
+        : TransformedShape(world_from_object),
+          radius_(radius),
+          inner_(std::clamp(inner_radius, Real(0), radius)),
+          phi_max_(std::clamp(phi_max, Real(0), 2 * kPi)),
+          partial_(inner_ > 0 || phi_max_ < 2 * kPi) {
         init_extent();
     }
     const char* type_name() const override { return "disk"; }
@@ -22,11 +30,15 @@ class Disk final : public TransformedShape {
     bool flat() const override { return true; }
 
   protected:
-    Real object_area() const override { return kPi * radius_ * radius_; }
+    Real object_area() const override {
+        return partial_ ? phi_max_ / 2 * (radius_ * radius_ - inner_ * inner_)
+                        : kPi * radius_ * radius_;
+    }
     bool sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const override;
 
   private:
-    Real radius_;
+    Real radius_, inner_, phi_max_;
+    bool partial_;
 };
 
 }  // namespace snell

@@ -7,6 +7,7 @@
 #include "snell/geometry/box.h"
 #include "snell/geometry/cylinder.h"
 #include "snell/geometry/disk.h"
+#include "snell/geometry/masked_shape.h"
 #include "snell/geometry/plane.h"
 #include "snell/geometry/sphere.h"
 #include "snell/math/random.h"
@@ -252,6 +253,188 @@ TEST(Disk, HitsAreOnTheDiskAndMissesOffIt) {
         }
     }
     EXPECT_GT(hits, 50);
+}
+
+// The azimuth of an object-space offset about +y, from +x toward -z, in [0, 2 pi).
+double azimuth_of(const Vector3& d) {
+    double phi = std::atan2(-d.z, d.x);
+    return phi < 0 ? phi + 2 * kPi : phi;
+}
+
+// A cut quadric against its whole self: the nearest crossing of the whole surface whose
+// object-space point `kept` is the cut shape's hit, and there is none where none is kept.
+// Crossings within `margin` of a cut's edge are skipped (either answer is right there).
+void check_cut(const Shape& whole, const Shape& cut, const Transform& xf,
+               const std::function<double(const Point3&)>& edge_distance, Rng& rng,
+               int* hits) {
+    Transform inv = xf.inverse();
+    for (int k = 0; k < 40; ++k) {
+        Ray r = random_ray(rng);
+        std::vector<ShapeHit> crossings;
+        whole.surface_points(r, &crossings);
+        double expect = kInfinity;
+        bool near_edge = false;
+        for (const ShapeHit& c : crossings) {
+            if (!(c.t > 0)) continue;
+            double e = edge_distance(inv(r.at(c.t)));
+            if (std::abs(e) < 1e-7) near_edge = true;
+            if (e > 0) {
+                expect = c.t;
+                break;
+            }
+        }
+        if (near_edge) continue;
+        ShapeHit h;
+        bool hit = cut.intersect(r, 0, 0, kInfinity, &h);
+        ASSERT_EQ(hit, std::isfinite(expect)) << "ray " << k;
+        if (!hit) continue;
+        ++*hits;
+        EXPECT_NEAR(h.t, expect, 1e-9 * (1 + expect));
+        IsectPoint i;
+        cut.fill(r, h, &i);
+        EXPECT_NEAR(length(i.normal), 1, 1e-12);
+        EXPECT_GE(i.uv.x, -1e-12);
+        EXPECT_LE(i.uv.x, 1 + 1e-12);
+        EXPECT_GE(i.uv.y, -1e-9);
+        EXPECT_LE(i.uv.y, 1 + 1e-9);
+    }
+}
+
+TEST(Sphere, ACutSphereKeepsItsZoneAndSectorOnly) {
+    Rng rng(41);
+    int hits = 0;
+    for (int s = 0; s < 60; ++s) {
+        Transform xf = random_affine(rng);
+        Point3 c(0.2, -0.1, 0.3);
+        double r = 1.1;
+        SphereCut cut{-0.4 + 0.3 * rng.uniform(), 0.2 + 0.8 * rng.uniform(),
+                      radians(30 + 300 * rng.uniform())};
+        Sphere whole(xf, c, r), part(xf, c, r, cut);
+        EXPECT_FALSE(part.closed());
+        // Positive inside the kept part: the least margin to a height or an azimuth.
+        auto edge = [&](const Point3& p) {
+            Vector3 d = p - c;
+            double phi = azimuth_of(d);
+            return std::min(
+                {d.y - cut.y_min, cut.y_max - d.y, r * (cut.phi_max - phi), r * phi});
+        };
+        check_cut(whole, part, xf, edge, rng, &hits);
+    }
+    EXPECT_GT(hits, 300);
+}
+
+TEST(Sphere, ACutSphereHasTheAreaOfItsZone) {
+    // Archimedes: a zone of height h on a sphere of radius r has area 2 pi r h.
+    Sphere zone(Transform(), Point3(), 2, {-0.5, 1.5, 2 * kPi});
+    EXPECT_NEAR(zone.area(0), 2 * kPi * 2 * 2, 1e-12);
+    Sphere sector(Transform(), Point3(), 2, {-kInfinity, kInfinity, kPi / 2});
+    EXPECT_NEAR(sector.area(0), 4 * kPi * 4 / 4, 1e-12);
+    EXPECT_TRUE(Sphere(Transform(), Point3(), 2, {-3, 3, 2 * kPi}).closed());
+    // Samples lie on the part kept, and v runs from its lowest to its highest point.
+    Rng rng(5);
+    for (int i = 0; i < 1000; ++i) {
+        auto smp = zone.sample_area(0, {rng.uniform(), rng.uniform()});
+        ASSERT_TRUE(smp);
+        Point3 p = smp->isect.point;
+        EXPECT_NEAR(length(Vector3(p.x, p.y, p.z)), 2, 1e-12);
+        EXPECT_GE(p.y, -0.5 - 1e-12);
+        EXPECT_LE(p.y, 1.5 + 1e-12);
+        EXPECT_NEAR(smp->pdf, 1 / zone.area(0), 1e-12);
+    }
+    Ray up(Point3(0, -5, 0), Vector3(0, 1, 0));  // through both cut-off poles
+    ShapeHit h;
+    EXPECT_FALSE(zone.intersect(up, 0, 0, kInfinity, &h));
+    Ray side(Point3(-5, 1.5 - 1e-6, 0), Vector3(1, 0, 0));
+    ASSERT_TRUE(zone.intersect(side, 0, 0, kInfinity, &h));
+    IsectPoint i;
+    zone.fill(side, h, &i);
+    EXPECT_NEAR(i.uv.y, 1, 1e-5);
+}
+
+TEST(Disk, AnAnnulusSectorKeepsItsRingAndAzimuthsOnly) {
+    Rng rng(43);
+    int hits = 0;
+    for (int s = 0; s < 80; ++s) {
+        Transform xf = random_affine(rng);
+        double inner = 0.6 * rng.uniform(), phi_max = radians(20 + 330 * rng.uniform());
+        Disk whole(xf, 1.2), part(xf, 1.2, inner, phi_max);
+        auto edge = [&](const Point3& p) {
+            double rho = std::sqrt(p.x * p.x + p.z * p.z), phi = azimuth_of(p - Point3());
+            return std::min({rho - inner, 1.2 - rho, rho * (phi_max - phi), rho * phi});
+        };
+        check_cut(whole, part, xf, edge, rng, &hits);
+        EXPECT_NEAR(part.area(0) / whole.area(0),
+                    phi_max / (2 * kPi) * (1 - inner * inner / 1.44), 1e-12);
+    }
+    EXPECT_GT(hits, 100);
+}
+
+TEST(Cylinder, APartialCylinderKeepsItsAzimuthsOnly) {
+    Rng rng(44);
+    int hits = 0;
+    for (int s = 0; s < 60; ++s) {
+        Transform xf = random_affine(rng);
+        double phi_max = radians(20 + 330 * rng.uniform());
+        Cylinder whole(xf, 0.8, 1.5, false), part(xf, 0.8, 1.5, false, phi_max);
+        auto edge = [&](const Point3& p) {
+            double phi = azimuth_of(p - Point3());
+            return std::min({0.8 * (phi_max - phi), 0.8 * phi, p.y, 1.5 - p.y});
+        };
+        check_cut(whole, part, xf, edge, rng, &hits);
+    }
+    EXPECT_GT(hits, 200);
+    // Areas: the side, and with caps both disks.
+    EXPECT_NEAR(Cylinder(Transform(), 0.8, 1.5, false).area(0), 2 * kPi * 0.8 * 1.5,
+                1e-12);
+    EXPECT_NEAR(Cylinder(Transform(), 0.8, 1.5, true).area(0),
+                2 * kPi * 0.8 * 1.5 + 2 * kPi * 0.64, 1e-12);
+    EXPECT_FALSE(Cylinder(Transform(), 0.8, 1.5, true, kPi).closed());
+}
+
+// Cuts away the half of a shape whose u is below 1/2.
+class HalfMask final : public SurfaceMask {
+  public:
+    bool cut_away(const IsectPoint& isect, const Ray&) const override {
+        return isect.uv.x < 0.5;
+    }
+};
+
+TEST(MaskedShape, RaysGoOnPastWhatTheMaskCutsAway) {
+    // A sphere with the azimuths below pi cut away by a mask is the sphere cut to the
+    // sector [0, pi] turned by pi: the same hits, found by searching past cut-outs.
+    Rng rng(45);
+    HalfMask mask;
+    int hits = 0;
+    for (int s = 0; s < 60; ++s) {
+        Transform xf = random_affine(rng);
+        auto inner = std::make_unique<Sphere>(xf, Point3(), 1.0);
+        MaskedShape masked(std::move(inner), &mask);
+        masked.id = 7;
+        Transform turned = xf * Transform::rotate(180, {0, 1, 0});
+        Sphere sector(turned, Point3(), 1.0, {-kInfinity, kInfinity, kPi});
+        EXPECT_FALSE(masked.closed());
+        Transform inv = turned.inverse();
+        for (int k = 0; k < 40; ++k) {
+            Ray r = random_ray(rng);
+            ShapeHit a, b;
+            bool ha = masked.intersect(r, 0, 0, kInfinity, &a);
+            bool hb = sector.intersect(r, 0, 0, kInfinity, &b);
+            if (hb) {
+                Point3 p = inv(r.at(b.t));
+                double phi = azimuth_of(p - Point3());
+                if (phi < 1e-7 || phi > kPi - 1e-7) continue;  // on the cut's edge
+            }
+            ASSERT_EQ(ha, hb);
+            if (!ha) continue;
+            ++hits;
+            EXPECT_NEAR(a.t, b.t, 1e-9);
+            IsectPoint i;
+            masked.fill(r, a, &i);
+            EXPECT_EQ(i.shape, 7u);  // the wrapper's index, which the scene knows
+            EXPECT_GE(i.uv.x, 0.5);
+        }
+    }
+    EXPECT_GT(hits, 300);
 }
 
 TEST(Quadratic, SolvesWithoutCancellation) {

@@ -1,14 +1,26 @@
 #include "snell/geometry/sphere.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "snell/sampling/warp.h"
 
 namespace snell {
 
-Sphere::Sphere(const Transform& world_from_object, const Point3& center, Real radius)
-    : TransformedShape(world_from_object), center_(center), radius_(radius) {
+Sphere::Sphere(const Transform& world_from_object, const Point3& center, Real radius,
+               const SphereCut& cut)
+    : TransformedShape(world_from_object),
+      center_(center),
+      radius_(radius),
+      y_min_(std::clamp(std::min(cut.y_min, cut.y_max), -radius, radius)),
+      y_max_(std::clamp(std::max(cut.y_min, cut.y_max), -radius, radius)),
+      phi_max_(std::clamp(cut.phi_max, Real(0), 2 * kPi)),
+      theta_low_(std::acos(std::clamp(y_min_ / radius, Real(-1), Real(1)))),
+      theta_high_(std::acos(std::clamp(y_max_ / radius, Real(-1), Real(1)))),
+      partial_(y_min_ > -radius || y_max_ < radius || phi_max_ < 2 * kPi) {
     init_extent();
+    // A cut sphere's lights sample by area: the cone it subtends is not all sphere.
+    if (partial_) return;
     const auto& m = world_from_object.matrix().m;
     Vector3 c[3];
     for (int j = 0; j < 3; ++j) c[j] = {m[0][j], m[1][j], m[2][j]};
@@ -40,11 +52,30 @@ bool Sphere::intersect(const Ray& world_ray, uint32_t, Real tmin, Real tmax,
     Real q = -beta - std::copysign(std::sqrt(disc), beta);
     Real t0 = q / a, t1 = q != 0 ? c / q : t0;
     if (t0 > t1) std::swap(t0, t1);
+    if (partial_) {
+        // The nearer crossing, unless it is cut away; then the farther one.
+        for (Real t : {t0, t1}) {
+            if (!(t > tmin && t < tmax) || !kept(r.at(t))) continue;
+            hit->t = t;
+            hit->u = hit->v = 0;
+            return true;
+        }
+        return false;
+    }
     Real t = t0 > tmin ? t0 : t1;
     if (!(t > tmin && t < tmax)) return false;
     hit->t = t;
     hit->u = hit->v = 0;
     return true;
+}
+
+bool Sphere::kept(const Point3& p) const {
+    Vector3 d = p - center_;
+    if (d.y < y_min_ || d.y > y_max_) return false;
+    if (phi_max_ >= 2 * kPi) return true;
+    Real phi = std::atan2(-d.z, d.x);
+    if (phi < 0) phi += 2 * kPi;
+    return phi <= phi_max_;
 }
 
 void Sphere::fill(const Ray& world_ray, const ShapeHit& hit, IsectPoint* isect) const {
@@ -60,6 +91,20 @@ void Sphere::set_uv(const Vector3& dir, IsectPoint* isect) const {
     Real phi = std::atan2(-dir.z, dir.x);
     if (phi < 0) phi += 2 * kPi;
     Real theta = std::acos(std::clamp(dir.y, Real(-1), Real(1)));
+    if (partial_) {
+        Real range = theta_low_ - theta_high_;
+        isect->uv = {phi / phi_max_, range > 0 ? (theta_low_ - theta) / range : 0};
+        // As below, with phi = phi_max u and theta = theta_low - range v.
+        Vector3 dpdu = Vector3(dir.z, 0, -dir.x) * (phi_max_ * radius_);
+        Real st = std::sqrt(dir.x * dir.x + dir.z * dir.z);
+        Vector3 dpdv;
+        if (st > 0)
+            dpdv = Vector3(dir.x * (dir.y / st), -st, dir.z * (dir.y / st)) *
+                   (-range * radius_);
+        isect->dpdu = world_from_object_(dpdu);
+        isect->dpdv = world_from_object_(dpdv);
+        return;
+    }
     isect->uv = {phi / (2 * kPi), 1 - theta / kPi};
     // p = c + r (cos phi sin theta, cos theta, -sin phi sin theta), phi = 2 pi u,
     // theta = pi (1 - v); the derivatives written in the direction's own coordinates
@@ -76,6 +121,19 @@ void Sphere::set_uv(const Vector3& dir, IsectPoint* isect) const {
 }
 
 bool Sphere::sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const {
+    if (partial_) {
+        // Archimedes: the area of a zone is proportional to its height, so a uniform
+        // height and azimuth are uniform in area.
+        Real y = std::min(y_min_ + u.x * (y_max_ - y_min_), y_max_) / radius_;
+        Real phi = u.y * phi_max_, s = safe_sqrt(1 - y * y);
+        Vector3 d(s * std::cos(phi), y, -s * std::sin(phi));
+        *p = center_ + d * radius_;
+        *n = Normal3(d);
+        Real range = theta_low_ - theta_high_;
+        Real theta = std::acos(std::clamp(y, Real(-1), Real(1)));
+        *uv = {u.y, range > 0 ? (theta_low_ - theta) / range : 0};
+        return true;
+    }
     Vector3 d = sample_uniform_sphere(u);
     *p = center_ + d * radius_;
     *n = Normal3(d);

@@ -10,6 +10,7 @@
 #include "snell/geometry/cylinder.h"
 #include "snell/geometry/disk.h"
 #include "snell/geometry/fractal.h"
+#include "snell/geometry/masked_shape.h"
 #include "snell/geometry/plane.h"
 #include "snell/geometry/rectangle.h"
 #include "snell/geometry/sphere.h"
@@ -209,9 +210,27 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
     }
 
     std::unique_ptr<Shape> shape;
+    // The azimuth a quadric keeps, in degrees (pbrt-v4's phimax); 360 is exactly 2 pi.
+    auto phi_max = [&q] {
+        double deg = q.number_in("phi_max", 360, 0, 360);
+        return deg >= 360 ? 2 * kPi : radians(deg);
+    };
+    auto check_phi = [&q](Real phi) {
+        if (!(phi > 0)) q.fail("phi_max", "phi_max must be above 0 degrees");
+        return phi;
+    };
     if (type == "sphere") {
-        shape = std::make_unique<Sphere>(xf, q.point("center", {0, 0, 0}),
-                                         q.positive("radius", 1));
+        Point3 center = q.point("center", {0, 0, 0});
+        Real r = q.positive("radius", 1);
+        SphereCut cut;
+        cut.y_min = q.number("y_min", -r);
+        cut.y_max = q.number("y_max", r);
+        if (!(std::max(cut.y_min, -r) < std::min(cut.y_max, r)))
+            q.fail(q.has("y_max") ? "y_max" : "y_min",
+                   "y_min and y_max keep nothing of the sphere (they must overlap "
+                   "[-radius, radius], y_min below y_max)");
+        cut.phi_max = check_phi(phi_max());
+        shape = std::make_unique<Sphere>(xf, center, r, cut);
     } else if (type == "plane") {
         Vector3 n = q.vector("normal", {0, 1, 0});
         if (!(length(n) > 0)) q.fail("normal", "the normal is the zero vector");
@@ -230,12 +249,14 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         if (!(length(cross(u, v)) > 0)) q.fail("v", "u and v span no area");
         shape = std::make_unique<Rectangle>(xf, corner, u, v);
     } else if (type == "disk") {
-        shape = std::make_unique<Disk>(xf, q.positive("radius", 1));
+        Real r = q.positive("radius", 1), inner = q.non_negative("inner_radius", 0);
+        if (!(inner < r)) q.fail("inner_radius", "inner_radius must be below the radius");
+        shape = std::make_unique<Disk>(xf, r, inner, check_phi(phi_max()));
     } else if (type == "cylinder" || type == "cone") {
         double r = q.positive("radius", 1), h = q.positive("height", 1);
         bool capped = q.boolean("capped", true);
         if (type == "cylinder")
-            shape = std::make_unique<Cylinder>(xf, r, h, capped);
+            shape = std::make_unique<Cylinder>(xf, r, h, capped, check_phi(phi_max()));
         else
             shape = std::make_unique<Cone>(xf, r, h, capped);
     } else if (type == "blob") {
@@ -472,6 +493,23 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
     }
     if (shape) {
         if (!shape->material) shape->material = mat;
+        // A cut-out of an analytic shape (meshes test theirs per triangle; groups,
+        // instances and CSG pass the material on to their members).
+        bool analytic = type != "group" && type != "instance" && type != "union" &&
+                        type != "intersection" && type != "difference";
+        if (analytic && shape->material && shape->material->alpha_mask) {
+            if (in_csg_) {
+                warn_at(src, node,
+                        type +
+                            ": a CSG child is not cut out (it must stay a closed "
+                            "solid); its material's 'alpha' is ignored");
+            } else {
+                const SurfaceMask* m = shape->material->alpha_mask.get();
+                const Material* own = shape->material;
+                shape = std::make_unique<MaskedShape>(std::move(shape), m);
+                shape->material = own;
+            }
+        }
         shape->name = name;
         add(std::move(shape));
     }

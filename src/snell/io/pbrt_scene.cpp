@@ -641,6 +641,13 @@ class Translator {
         return m;
     }
 
+    // A quadric's "float phimax" in degrees, clamped to [0, 360] as pbrt-v4 does.
+    double phi_max(Params& ps, const Loc& loc, const std::string& shape) {
+        double phi = std::clamp(ps.number("phimax", 360), 0.0, 360.0);
+        if (!(phi > 0)) fail(loc, shape + ": phimax 0 keeps nothing of the " + shape);
+        return phi;
+    }
+
     void shape(const std::string& type, Params& ps, const Loc& loc) {
         if (!world_begun_) start_world();
         YAML::Node obj;
@@ -651,13 +658,18 @@ class Translator {
         Matrix4 local = Matrix4::identity();
         if (type == "sphere") {
             obj["type"] = "sphere";
-            obj["radius"] = ps.number("radius", 1);
-            if (ps.has("zmin") || ps.has("zmax") || ps.has("phimax")) {
-                ps.get("zmin"), ps.get("zmax"), ps.get("phimax");
-                warn(loc,
-                     "sphere: a partial sphere (zmin, zmax, phimax) is rendered whole");
-            }
-            closed = true;
+            double r = ps.number("radius", 1);
+            obj["radius"] = r;
+            // A partial sphere: pbrt's z is snell's y after the turn below.
+            double z0 = std::clamp(ps.number("zmin", -r), -r, r),
+                   z1 = std::clamp(ps.number("zmax", r), -r, r);
+            if (z1 < z0) std::swap(z0, z1);
+            if (!(z1 > z0)) fail(loc, "sphere: zmin and zmax keep nothing of the sphere");
+            double phi = phi_max(ps, loc, "sphere");
+            if (z0 > -r) obj["y_min"] = z0;
+            if (z1 < r) obj["y_max"] = z1;
+            if (phi < 360) obj["phi_max"] = phi;
+            closed = z0 == -r && z1 == r && phi >= 360;
             // pbrt's (u, v) run about z (phi from +x toward +y, v from the -z pole);
             // snell's about y: turned as the disk and cylinder are, they agree.
             local = rows({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1});
@@ -666,10 +678,11 @@ class Translator {
             obj["type"] = "disk";
             obj["radius"] = ps.number("radius", 1);
             double h = ps.number("height", 0);
-            if (ps.has("innerradius") || ps.has("phimax")) {
-                ps.get("innerradius"), ps.get("phimax");
-                warn(loc, "disk: 'innerradius' and 'phimax' are not read");
-            }
+            double inner = ps.number("innerradius", 0);
+            if (inner < 0 || !(inner < obj["radius"].as<double>()))
+                fail(loc, "disk: innerradius must be at least 0 and below the radius");
+            if (inner > 0) obj["inner_radius"] = inner;
+            if (double phi = phi_max(ps, loc, "disk"); phi < 360) obj["phi_max"] = phi;
             local = rows({1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, h, 0, 0, 0, 1});
         } else if (type == "cylinder") {
             // pbrt's: about z from zmin to zmax, open; snell's: about y from 0.
@@ -677,9 +690,9 @@ class Translator {
                    z1 = ps.number("zmax", 1);
             if (z1 < z0) std::swap(z0, z1);
             if (!(z1 > z0)) fail(loc, "cylinder: zmin and zmax are equal");
-            if (ps.has("phimax"))
-                ps.get("phimax"), warn(loc, "cylinder: 'phimax' is not read");
             obj["type"] = "cylinder";
+            if (double phi = phi_max(ps, loc, "cylinder"); phi < 360)
+                obj["phi_max"] = phi;
             obj["radius"] = r;
             obj["height"] = z1 - z0;
             obj["capped"] = false;
@@ -709,16 +722,13 @@ class Translator {
         if (has_alpha && !(alpha.IsScalar() && alpha.as<double>() >= 1)) {
             if (gs_.area) {
                 warn(loc, type + ": an area light is not cut out; 'alpha' is ignored");
-            } else if (obj["type"].Scalar() == "mesh") {
+            } else {
                 // A copy with the cut-out (yaml-cpp's assignment would write through
                 // into the graphics state's material).
                 YAML::Node cut =
                     m.IsScalar() ? YAML::Clone(materials_[m.Scalar()]) : YAML::Clone(m);
                 cut["alpha"] = alpha;
                 obj["material"] = cut;
-            } else {
-                warn(loc, type + ": 'alpha' cut-outs apply to meshes; the " + type +
-                              " is rendered solid");
             }
         }
         if (!obj["material"]) obj["material"] = m;

@@ -65,12 +65,44 @@ TEST_F(Pbrt, PlusXIsOnTheRightAsInPbrt) {
     auto mirrored = load_scene_file(write("mirrored.pbrt", two_balls("Scale -1 1 1")));
     Image m = test::render_scene(*mirrored);
     EXPECT_GT(half_mean(m, false), 10 * half_mean(m, true));
-    // The partial sphere's zmin is named in a warning.
-    bool warned = false;
-    for (const std::string& w : scene->warnings)
-        warned |= w.find("balls.pbrt:14:") != std::string::npos &&
-                  w.find("partial sphere") != std::string::npos;
-    EXPECT_TRUE(warned);
+    // The partial sphere is cut (pbrt's z is snell's y), with no warning.
+    for (const std::string& w : scene->warnings) EXPECT_EQ(w.find("sphere"), w.npos) << w;
+    YAML::Node y = yaml(two_balls(""));
+    EXPECT_NEAR(y["objects"][1]["y_min"].as<double>(), -0.5, 1e-12);
+    EXPECT_FALSE(y["objects"][1]["y_max"]);
+}
+
+// Partial quadrics as pbrt-v4 cuts them: a sphere's zmin/zmax/phimax, a disk's
+// innerradius/phimax, a cylinder's phimax, all about pbrt's z axis.
+TEST_F(Pbrt, PartialQuadricsAreCutAsInPbrt) {
+    auto scene = load_scene_file(write("cut.pbrt", R"(WorldBegin
+Shape "sphere" "float radius" 1 "float zmin" -0.5 "float zmax" 0.8 "float phimax" 90
+Translate 0 0 3
+Shape "disk" "float radius" 1 "float innerradius" 0.5 "float phimax" 180
+Translate 0 0 3
+Shape "cylinder" "float radius" 1 "float zmin" 0 "float zmax" 1 "float phimax" 270
+)"));
+    EXPECT_TRUE(scene->warnings.empty());
+    ASSERT_TRUE(scene->prepare());
+    auto hits_at = [&](const Point3& o, const Vector3& d) {
+        ShapeHit h;
+        return scene->intersect(Ray(o, d), 0, kInfinity, &h) ? h.t : -1.0;
+    };
+    // With no camera, pbrt's world is mirrored in x (snell's x = -pbrt's x), since
+    // pbrt's camera space is left-handed; the points below are in snell's world.
+    // The sphere keeps pbrt's phi in [0, 90] degrees (+x toward +y) and z in [-0.5, 0.8].
+    const double s2 = std::sqrt(0.5), s3 = std::sqrt(0.75);
+    EXPECT_NEAR(hits_at({0, 0, 0}, {-s2, s2, 0}), 1, 1e-9);  // phi 45
+    EXPECT_LT(hits_at({-5, 5, 0.9}, {s2, -s2, 0}), 0);       // above zmax
+    // Along pbrt's +x at y = 0.5: the crossing at phi 150 is cut, the one at 30 kept.
+    EXPECT_NEAR(hits_at({5, 0.5, 0}, {-1, 0, 0}), 5 + s3, 1e-9);
+    // The disk at z = 3: the hole (r < 0.5) and phi > 180 (y < 0) are cut away.
+    EXPECT_NEAR(hits_at({0, 0.7, 5}, {0, 0, -1}), 2, 1e-9);
+    EXPECT_LT(hits_at({0.1, 0.1, 5}, {0, 0, -1}), 0);
+    EXPECT_LT(hits_at({0, -0.7, 5}, {0, 0, -1}), 0);
+    // The cylinder at z from 6 to 7: phi in (270, 360) (pbrt's x > 0, y < 0) is open.
+    EXPECT_NEAR(hits_at({5, 0, 6.5}, {-1, 0, 0}), 4, 1e-9);          // phi 180: kept
+    EXPECT_NEAR(hits_at({-0.5, -5, 6.5}, {0, 1, 0}), 5 + s3, 1e-9);  // phi 300 cut
 }
 
 TEST_F(Pbrt, CameraFilmSamplerAndIntegratorMap) {
@@ -207,8 +239,8 @@ Shape "sphere"
 }
 
 // pbrt-v4's shape "alpha" (a float or a float texture) becomes the mesh's material's
-// cut-out (stochastic, as pbrt-v4 tests it); on a sphere it is a warning.
-TEST_F(Pbrt, AlphaCutsMeshesOut) {
+// cut-out (stochastic, as pbrt-v4 tests it), and an analytic shape's too.
+TEST_F(Pbrt, AlphaCutsShapesOut) {
     PbrtSceneText out = pbrt_scene(write("alpha.pbrt", R"(WorldBegin
 MakeNamedMaterial "red" "string type" "diffuse" "rgb reflectance" [0.8 0.1 0.1]
 NamedMaterial "red"
@@ -225,12 +257,10 @@ Shape "sphere" "float alpha" 0.5
     EXPECT_NEAR(objs[0]["material"]["alpha"].as<double>(), 0.25, 1e-12);
     EXPECT_NEAR(objs[0]["material"]["reflectance"][0].as<double>(), 0.8, 1e-12);
     EXPECT_TRUE(objs[1]["material"]["alpha"].IsMap());
-    EXPECT_TRUE(objs[2]["material"].IsScalar());  // the sphere keeps the named material
-    bool warned = false;
-    for (const std::string& w : out.warnings)
-        warned =
-            warned || w.find("'alpha' cut-outs apply to meshes") != std::string::npos;
-    EXPECT_TRUE(warned);
+    // The sphere too: the named material's copy with the cut-out, and no warning.
+    EXPECT_NEAR(objs[2]["material"]["alpha"].as<double>(), 0.5, 1e-12);
+    EXPECT_NEAR(objs[2]["material"]["reflectance"][0].as<double>(), 0.8, 1e-12);
+    EXPECT_TRUE(out.warnings.empty());
     // It renders: the loader accepts the cut-out materials.
     EXPECT_NO_THROW(load_scene_file((dir_ / "alpha.pbrt").string()));
 }

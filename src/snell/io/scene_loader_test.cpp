@@ -646,3 +646,57 @@ TEST(SceneLoader, MtlIlluminationModelsBecomeTheChaptersTerms) {
 
 }  // namespace
 }  // namespace snell
+
+namespace snell {
+namespace {
+
+// A material's alpha cuts analytic shapes out as it does meshes: rays go on through the
+// holes to what lies behind; a CSG child stays solid, with a warning.
+TEST(SceneLoader, AlphaCutsAnalyticShapesOut) {
+    auto scene = test::scene_from(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+lights: [{type: point, position: [0, 0, 5]}]
+materials:
+  # Checks in uv (u the azimuth, v the height): alpha 1 in half of them; with 7 in u,
+  # the points a ray meets in front and at the back share a check's parity.
+  holes: {type: diffuse, alpha: {type: checker, space: uv, a: 1, b: 0, uv_scale: [7, 4]}}
+objects:
+  - {type: sphere, radius: 1, material: {type: diffuse, alpha: 0}}
+  - {type: sphere, material: holes, transform: [{translate: [0, 0, -3]}]}
+  - {type: box, transform: [{translate: [0, 0, -10]}]}
+  - type: difference
+    material: {type: diffuse, alpha: 0}
+    children: [{type: sphere, center: [9, 0, 0]}, {type: box, min: [9, 0, 0], max: [11, 1, 1]}]
+)");
+    ASSERT_TRUE(scene->prepare());
+    ShapeHit h;
+    // Through the invisible sphere to the box behind it (its face at z = -9).
+    ASSERT_TRUE(
+        scene->intersect(Ray(Point3(0, 0, 5), Vector3(0, 0, -1)), 0, kInfinity, &h));
+    EXPECT_NEAR(h.t, 14, 1e-9);
+    // Across the checked sphere: some rays stop on it, others pass through its holes
+    // (in front and at the back) to the box; each stops where the checker's alpha is 1.
+    int stopped = 0, passed = 0;
+    for (int i = 0; i < 64; ++i) {
+        double x = -0.9 + 1.8 * i / 63;
+        Ray r(Point3(x, 0.1, 5), Vector3(0, 0, -1));
+        ASSERT_TRUE(scene->intersect(r, 0, kInfinity, &h));
+        if (h.t < 9) {
+            ++stopped;
+            IsectPoint at;
+            scene->fill(r, h, &at);
+            EXPECT_GE(at.material->alpha_mask->alpha.evaluate(at), 1);
+        } else {
+            ++passed;
+        }
+    }
+    EXPECT_GT(stopped, 4);
+    EXPECT_GT(passed, 4);
+    bool warned = false;
+    for (const std::string& w : scene->warnings)
+        warned = warned || w.find("CSG child is not cut out") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+}  // namespace
+}  // namespace snell

@@ -56,6 +56,12 @@ void chi_square(const Scene& scene, const Light& light, const Point3& p, double 
             if (!scene.intersect(r, 0, kInfinity, &hit) ||
                 std::abs(hit.t - s->distance) > 1e-7 * s->distance)
                 continue;
+            // At grazing incidence a curved surface's two crossings come within that
+            // tolerance of each other, and the one found may not be the one sampled:
+            // a set of directions of measure almost zero, left out.
+            IsectPoint at;
+            scene.fill(r, hit, &at);
+            if (absdot(at.geometric_normal, s->wi) < 1e-4) continue;
         }
         observed[cell(s->wi)] += 1;
         // The sample's density is the one pdf_li reports for its direction.
@@ -117,6 +123,15 @@ TEST(Lights, EmittingShapesSampleDirectionsByTheirDensity) {
         "material: glow}\n",
         "  - {type: disk, radius: 1.2, material: glow, transform: [{rotate_x: 40}, "
         "{translate: [0, 1, 0]}]}\n",
+        // Cut quadrics: sampled over the part kept, by area.
+        "  - {type: sphere, radius: 0.9, y_min: -0.3, y_max: 0.6, phi_max: 250, "
+        "material: glow, transform: [{rotate_x: 30}, {translate: [0, 0.8, 0]}]}\n",
+        "  - {type: disk, radius: 1.2, inner_radius: 0.5, phi_max: 200, material: glow, "
+        "transform: [{rotate_x: 40}, {translate: [0, 1, 0]}]}\n",
+        "  - {type: cylinder, radius: 0.6, height: 1.2, material: glow, transform: "
+        "[{rotate_z: 70}, {translate: [0.6, 0.5, 0]}]}\n",
+        "  - {type: cylinder, radius: 0.6, height: 1.2, capped: false, phi_max: 270, "
+        "material: glow, transform: [{rotate_x: 20}, {translate: [0, 0.4, 0]}]}\n",
         "  - {type: box, min: [-0.5, 0.5, -0.3], max: [0.7, 1.1, 0.4], material: glow, "
         "transform: [{rotate_y: 25}]}\n",
         "  - {type: triangle, vertices: [[-1, 1, 0], [1, 1.2, -0.5], [0, 2, 1]], "
