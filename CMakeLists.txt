@@ -17,6 +17,11 @@ option(SNELL_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang), with ASan and
 option(SNELL_PYTHON "The Python module (pybind11, NumPy), when CMake finds them" ON)
 
 add_compile_options(-Wall -Wextra)
+# No fused multiply-adds anywhere: code compiled for an instruction set with FMA (a
+# target attribute, another architecture's baseline) then computes exactly the baseline
+# x86-64 figures, so an image does not depend on the machine's instruction set. On
+# x86-64 today's code has none to contract, so this changes no result.
+add_compile_options(-ffp-contract=off)
 if(SNELL_WERROR)
   add_compile_options(-Werror)
 endif()

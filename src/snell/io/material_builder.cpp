@@ -8,6 +8,7 @@
 #include "snell/io/object_builder.h"
 #include "snell/shading/fresnel.h"
 #include "snell/shading/metals.h"
+#include "snell/shading/noise.h"
 #include "snell/spectrum/color_space.h"
 #include "snell/spectrum/spectrum.h"
 
@@ -530,8 +531,9 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
                                        const std::string& what, bool allow, bool srgb) {
     if (!node.IsMap() || !allow) return constant_texture(read_color(src, node, what));
     Params p(src, node, what + " texture");
-    std::string type = p.choice(
-        "type", "", {"checker", "stripes", "image", "mix", "product", "projected"});
+    std::string type =
+        p.choice("type", "",
+                 {"checker", "stripes", "image", "mix", "product", "projected", "noise"});
     auto uv_pair = [&](const char* key, std::array<double, 2>* v) {
         if (YAML::Node n = p.get(key); n.IsDefined()) {
             if (!n.IsSequence() || n.size() != 2)
@@ -600,6 +602,24 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
         t = std::make_shared<ProjectedTexture>(
             read_texture(src, inner, what + ".texture", true, srgb), pr,
             world_from_texture.inverse(), v1, v2, offset[0], offset[1]);
+    } else if (type == "noise") {
+        // Perlin noise (pbrt-v4's fbm, wrinkled and windy textures), grey, in the
+        // object's frame or the frame `transform` places.
+        std::string kind = p.choice("noise", "fbm", {"fbm", "wrinkled", "windy"});
+        int octaves = static_cast<int>(p.integer("octaves", 8, 1, 30));
+        double rough = p.number_in("roughness", 0.5, 0, 1);
+        if (kind == "windy")
+            for (const char* k : {"octaves", "roughness"})
+                if (p.has(k))
+                    p.fail(k, std::string("windy noise has fixed octaves; remove '") + k +
+                                  "'");
+        std::optional<Transform> texture_from_world;
+        if (YAML::Node tn = p.get("transform"); tn.IsDefined())
+            texture_from_world = read_transform(src, tn).inverse();
+        t = std::make_shared<NoiseTexture>(kind == "fbm"        ? NoiseKind::kFbm
+                                           : kind == "wrinkled" ? NoiseKind::kWrinkled
+                                                                : NoiseKind::kWindy,
+                                           octaves, rough, texture_from_world);
     } else if (type == "mix") {
         auto a = sub_texture("a", Color(0)), b = sub_texture("b", Color(1));
         t = std::make_shared<MixTexture>(a, b, sub_texture("amount", Color(0.5)));

@@ -76,6 +76,10 @@ class Translator {
     Translator(const std::string& path, std::string prefix)
         : top_(path), prefix_(std::move(prefix)) {
         base_dir_ = fs::path(path).parent_path().string();
+        out_.sources.file = path;
+        // The image and render settings: the file's, not the part before them.
+        out_.sources.add("image", {path, 0, 0});
+        out_.sources.add("render", {path, 0, 0});
     }
 
     MitsubaSceneText run() {
@@ -379,6 +383,7 @@ class Translator {
             integrator(f, n);
         } else if (tag == "sensor") {
             sensor_ = n, sensor_file_ = &f;
+            out_.sources.add("camera", here(f, n));
             // A mirroring camera transform is matched by mirroring the world (snell's
             // camera cannot mirror), for the shapes that follow.
             if (det3(to_world(f, n)) < 0) {
@@ -395,12 +400,13 @@ class Translator {
                 warn(here(f, n), "a <bsdf> without an id is never used");
             } else {
                 materials_[id] = m;
+                out_.sources.add("materials/" + id, here(f, n));
             }
         } else if (tag == "texture") {
             std::string id = attr(f, n, "id");
             textures_[id] = texture(f, n);
         } else if (tag == "shape") {
-            shape(f, n, &objects_);
+            shape(f, n, &objects_, "objects/");
         } else if (tag == "emitter") {
             emitter(f, n);
         } else if (tag == "medium") {
@@ -721,6 +727,7 @@ class Translator {
             return;
         }
         unused(f, n, "emitter '" + type + "'");
+        out_.sources.add("lights/" + std::to_string(lights_.size()), here(f, n));
         lights_.push_back(l);
     }
 
@@ -757,9 +764,13 @@ class Translator {
         bool_prop(f, n, "sample_emitters", true);
         unused(f, n, "medium");
         media_[name] = m;
+        out_.sources.add("media/" + name, here(f, n));
     }
 
-    void shape(const XmlFile& f, const pugi::xml_node& n, YAML::Node* into) {
+    // Adds the shape to `into`, the list at the YAML path `list` ("objects/", or a
+    // shapegroup's "definitions/ID/children/").
+    void shape(const XmlFile& f, const pugi::xml_node& n, YAML::Node* into,
+               const std::string& list) {
         std::string type = attr(f, n, "type");
         Matrix4 world =
             (into == &objects_ ? mirror_ : Matrix4::identity()) * to_world(f, n);
@@ -872,6 +883,7 @@ class Translator {
             obj["of"] = id;
             obj["transform"] = matrix_node(world);
             unused(f, n, "instance");
+            out_.sources.add(list + std::to_string(into->size()), here(f, n));
             into->push_back(obj);
             return;
         } else if (type == "shapegroup") {
@@ -880,7 +892,7 @@ class Translator {
             YAML::Node children(YAML::NodeType::Sequence);
             for (pugi::xml_node c : n.children("shape")) {
                 used(c);
-                shape(f, c, &children);
+                shape(f, c, &children, "definitions/" + id + "/children/");
             }
             YAML::Node g;
             g["type"] = "group";
@@ -960,6 +972,7 @@ class Translator {
             }
         }
         unused(f, n, "shape '" + type + "'");
+        out_.sources.add(list + std::to_string(into->size()), here(f, n));
         into->push_back(obj);
     }
 

@@ -13,11 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "snell/io/yaml_writer.h"
+
 namespace snell {
 
 struct MitsubaSceneText {
     std::string yaml;
     std::vector<std::string> warnings;  // "file:line:column: warning: ..."
+    yaml_writer::SourceMap sources;     // the element each part of `yaml` came from
 };
 
 bool is_mitsuba_path(const std::string& path);

@@ -239,6 +239,20 @@ TEST_F(Mitsuba, BadInputIsALocatedError) {
                     "filename=\"missing.xml\"/>\n</scene>\n")
                   .find("cannot read"),
               std::string::npos);
+    // What the YAML front end finds in the translation is reported at the element it
+    // came from: a shape's missing image, a named BSDF's.
+    EXPECT_NE(error("<scene version=\"3.0.0\">\n  <shape type=\"sphere\"/>\n  <shape "
+                    "type=\"sphere\">\n    <bsdf type=\"diffuse\"><texture "
+                    "type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" "
+                    "value=\"nope.png\"/></texture></bsdf>\n  </shape>\n</scene>\n")
+                  .find("bad.xml:3:4: error: cannot read the image"),
+              std::string::npos);
+    EXPECT_NE(error("<scene version=\"3.0.0\">\n  <bsdf type=\"diffuse\" id=\"b\">"
+                    "<texture type=\"bitmap\" name=\"reflectance\"><string "
+                    "name=\"filename\" value=\"nope.png\"/></texture></bsdf>\n  "
+                    "<shape type=\"sphere\"><ref id=\"b\"/></shape>\n</scene>\n")
+                  .find("bad.xml:2:4: error: cannot read the image"),
+              std::string::npos);
 }
 
 // An envmap faces where Mitsuba 3 faces it: its texel (u, v) is the direction

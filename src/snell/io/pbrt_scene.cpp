@@ -196,6 +196,10 @@ class Translator {
         gs_.material["type"] = "diffuse";
         gs_.material["reflectance"] = 0.5;  // pbrt-v4's default material
         objects_ = &objects_root_;
+        out_.sources.file = path;
+        // The image and render settings: the file's, not the part before them.
+        out_.sources.add("image", {path, 0, 0});
+        out_.sources.add("render", {path, 0, 0});
     }
 
     PbrtSceneText run() {
@@ -458,6 +462,7 @@ class Translator {
                      "ColorSpace '" + n.text + "': snell reads RGB values as sRGB");
         } else if (d == "Camera") {
             camera_type_ = expect_string(t, "a camera type");
+            out_.sources.add("camera", camera_type_.loc);
             camera_params_ = params();
             camera_from_world_ = gs_.ctm[0];
             have_camera_ = true;
@@ -498,6 +503,7 @@ class Translator {
             if (!type || type->str.size() != 1)
                 fail(n.loc, "MakeNamedMaterial: expected a \"string type\" parameter");
             materials_[n.text] = material(type->str[0], ps, n.loc);
+            out_.sources.add("materials/" + safe_name(n.text), n.loc);
             material_names_.insert(n.text);
         } else if (d == "Material") {
             Token type = expect_string(t, "a material type");
@@ -583,7 +589,7 @@ class Translator {
             inst["type"] = "instance";
             inst["of"] = safe_name(n.text);
             place(inst);
-            objects_->push_back(inst);
+            add_object(inst, n.loc);
         } else if (d == "MakeNamedMedium") {
             Token n = expect_string(t, "a medium name");
             Params ps = params("medium");
@@ -646,6 +652,16 @@ class Translator {
         double phi = std::clamp(ps.number("phimax", 360), 0.0, 360.0);
         if (!(phi > 0)) fail(loc, shape + ": phimax 0 keeps nothing of the " + shape);
         return phi;
+    }
+
+    // An object, where the YAML will hold it: the scene's list or the open
+    // ObjectBegin's definition.
+    void add_object(const YAML::Node& obj, const Loc& loc) {
+        std::string list = objects_ == &objects_root_
+                               ? std::string("objects/")
+                               : "definitions/" + safe_name(object_name_) + "/children/";
+        out_.sources.add(list + std::to_string(objects_->size()), loc);
+        objects_->push_back(obj);
     }
 
     void shape(const std::string& type, Params& ps, const Loc& loc) {
@@ -745,7 +761,7 @@ class Translator {
             else
                 obj["interior"] = gs_.interior;
         }
-        objects_->push_back(obj);
+        add_object(obj, loc);
     }
 
     static YAML::Node pbrt_corner_uvs() {
@@ -1022,10 +1038,19 @@ class Translator {
 
     YAML::Node material(const std::string& type, Params& ps, const Loc& loc) {
         YAML::Node m;
-        if (ps.has("normalmap"))
-            ps.get("normalmap"), warn(loc, "'normalmap' is not read");
-        if (ps.has("displacement"))
-            ps.get("displacement"), warn(loc, "'displacement' is not read");
+        // pbrt-v4's shading-normal perturbations: a displacement (a float texture,
+        // bump-mapped) or, without one, a normal map (an image of tangent-space normals
+        // read as linear values, in the frame of dp/du and the normal, at pbrt's
+        // image-texture (u, 1 - v) as snell's image textures are).
+        const bool has_bump = ps.has("displacement");
+        YAML::Node bump = has_bump ? float_value(ps, "displacement", 0) : YAML::Node();
+        std::string normal_map = ps.string("normalmap", "");
+        if (has_bump && !normal_map.empty()) {
+            warn(loc,
+                 "a material with a 'displacement' ignores its 'normalmap', as "
+                 "pbrt-v4 does");
+            normal_map.clear();
+        }
         ps.get("type");
         if (type == "diffuse") {
             m["type"] = "diffuse";
@@ -1198,6 +1223,14 @@ class Translator {
             m["type"] = "diffuse";
             m["reflectance"] = 0.5;
         }
+        std::string made = m["type"] ? m["type"].Scalar() : "";
+        if ((has_bump || !normal_map.empty()) && (made == "mix" || made == "interface")) {
+            warn(loc, "a '" + type + "' material has no surface of its own to bump");
+        } else if (has_bump && !bump.IsScalar()) {
+            m["bump"] = bump;  // a constant displaces, but bends no normal
+        } else if (!normal_map.empty()) {
+            m["normal_map"] = file_name(normal_map);
+        }
         unused(ps, type);
         return m;
     }
@@ -1298,6 +1331,19 @@ class Translator {
             t["a"] = color_value(ps, "tex1", YAML::Node(0.0), Spd::kReflectance);
             t["b"] = color_value(ps, "tex2", YAML::Node(1.0), Spd::kReflectance);
             t["amount"] = float_value(ps, "amount", 0.5);
+        } else if (cls == "fbm" || cls == "wrinkled" || cls == "windy") {
+            // Perlin noise in the frame of the Texture directive's transform.
+            if (!world_begun_) start_world();
+            t["type"] = "noise";
+            t["noise"] = cls;
+            if (cls != "windy") {
+                t["octaves"] =
+                    std::clamp(static_cast<int>(ps.number("octaves", 8)), 1, 30);
+                t["roughness"] = std::clamp(ps.number("roughness", 0.5), 0.0, 1.0);
+            }
+            t["transform"] = matrix_node(mirror_ * gs_.ctm[0]);
+            if (std::string m = ps.string("mapping", "point"); m != "point")
+                warn(loc, cls + ": the 3D mapping '" + m + "' is read as 'point'");
         } else if (cls == "constant") {
             Param* v = ps.get("value");
             if (v) v->used = false;
@@ -1415,6 +1461,7 @@ class Translator {
             return;
         }
         unused(ps, type);
+        out_.sources.add("lights/" + std::to_string(lights_.size()), loc);
         lights_.push_back(l);
     }
 
@@ -1508,6 +1555,7 @@ class Translator {
         }
         unused(ps, "medium");
         media_[name] = m;
+        out_.sources.add("media/" + name, loc);
     }
 
     // --- the result ---

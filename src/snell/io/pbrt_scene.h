@@ -14,11 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "snell/io/yaml_writer.h"
+
 namespace snell {
 
 struct PbrtSceneText {
     std::string yaml;
     std::vector<std::string> warnings;  // "file:line:column: warning: ..."
+    yaml_writer::SourceMap sources;     // the directive each part of `yaml` came from
 };
 
 bool is_pbrt_path(const std::string& path);

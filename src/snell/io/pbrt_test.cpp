@@ -13,6 +13,8 @@
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
 #include "snell/sampling/warp.h"
+#include "snell/shading/material.h"
+#include "snell/shading/noise.h"
 #include "test_util.h"
 
 namespace snell {
@@ -236,6 +238,95 @@ Shape "sphere"
     }
     auto scene = load_scene_file((dir_ / "s.pbrt").string());
     EXPECT_GE(scene->materials.size(), 13u);
+}
+
+// A material's "normalmap" (tangent-space normals in the frame of dp/du and the
+// normal, read as linear values) and "displacement" (a float texture, bump-mapped) bend
+// the shading normal as pbrt-v4's NormalMap and BumpMap do.
+TEST_F(Pbrt, NormalMapsAndDisplacementBendTheShadingNormal) {
+    Image tilt(1, 1);
+    tilt.at(0, 0) = Color(0.8, 0.5, 0.9);  // the tangent-space normal (0.6, 0, 0.8)
+    write_image(tilt, (dir_ / "tilt.exr").string());
+    std::string quad =
+        R"(Shape "trianglemesh" "point3 P" [0 0 0  1 0 0  1 1 0  0 1 0]
+    "point2 uv" [0 0  1 0  1 1  0 1] "integer indices" [0 1 2  0 2 3]
+)";
+    std::string text =
+        "WorldBegin\n"
+        "Texture \"h\" \"float\" \"imagemap\" \"string filename\" \"tilt.exr\"\n"
+        "Material \"diffuse\" \"string normalmap\" \"tilt.exr\"\n" +
+        quad +
+        "Material \"conductor\" \"texture displacement\" \"h\"\n"
+        "    \"string normalmap\" \"tilt.exr\"\n" +
+        quad;
+    PbrtSceneText out = pbrt_scene(write("bent.pbrt", text));
+    YAML::Node y = YAML::Load(out.yaml);
+    EXPECT_EQ(y["objects"][0]["material"]["normal_map"].as<std::string>(), "tilt.exr");
+    // With both, the displacement wins (a warning says the normal map is ignored).
+    EXPECT_EQ(y["objects"][1]["material"]["bump"]["type"].as<std::string>(), "image");
+    EXPECT_FALSE(y["objects"][1]["material"]["normal_map"]);
+    bool warned = false;
+    for (const std::string& w : out.warnings)
+        warned = warned || w.find("ignores its 'normalmap'") != std::string::npos;
+    EXPECT_TRUE(warned);
+
+    auto scene = load_scene_file((dir_ / "bent.pbrt").string());
+    ASSERT_TRUE(scene->prepare());
+    Ray r(Point3(-0.3, 0.6, 2), Vector3(0, 0, -1));
+    ShapeHit h;
+    ASSERT_TRUE(scene->intersect(r, 0, kInfinity, &h));
+    IsectPoint at;
+    scene->fill(r, h, &at);
+    Bsdf b = make_bsdf(*at.material, at, {});
+    // (0.6, 0, 0.8) in the frame x = dp/du (made normal to n), z = n.
+    Vector3 n(at.normal), x = at.dpdu - n * dot(at.dpdu, n);
+    Vector3 expect = normalize(normalize(x) * 0.6 + n * 0.8);
+    EXPECT_NEAR(dot(b.frame().z, expect), 1, 1e-9);
+}
+
+// pbrt-v4's noise textures (fbm, wrinkled, windy) in the frame of their Texture
+// directive's transform, as bump maps or anywhere a float texture goes.
+TEST_F(Pbrt, NoiseTexturesMapOntoSnellsNoise) {
+    std::string text = R"(WorldBegin
+AttributeBegin
+  Scale 2 2 2
+  Texture "waves" "float" "windy"
+  Texture "rough" "float" "fbm" "integer octaves" 4 "float roughness" 0.3
+  Texture "crinkle" "float" "wrinkled"
+AttributeEnd
+Material "dielectric" "texture displacement" "waves"
+Shape "sphere"
+Material "conductor" "texture roughness" "rough"
+Shape "sphere" "float radius" 0.5
+Material "diffuse" "texture reflectance" "crinkle"
+Translate 5 0 0
+Shape "sphere" "float radius" 0.25
+)";
+    YAML::Node y = yaml(text);
+    YAML::Node waves = y["objects"][0]["material"]["bump"];
+    EXPECT_EQ(waves["type"].as<std::string>(), "noise");
+    EXPECT_EQ(waves["noise"].as<std::string>(), "windy");
+    EXPECT_FALSE(waves["octaves"]);
+    YAML::Node rough = y["objects"][1]["material"]["roughness"];
+    EXPECT_EQ(rough["noise"].as<std::string>(), "fbm");
+    EXPECT_EQ(rough["octaves"].as<int>(), 4);
+    EXPECT_NEAR(rough["roughness"].as<double>(), 0.3, 1e-12);
+    YAML::Node crinkle = y["objects"][2]["material"]["reflectance"];
+    EXPECT_EQ(crinkle["noise"].as<std::string>(), "wrinkled");
+    EXPECT_EQ(crinkle["octaves"].as<int>(), 8);  // pbrt-v4's defaults
+    EXPECT_NEAR(crinkle["roughness"].as<double>(), 0.5, 1e-12);
+    // Placed by the directive's transform: at a world point p the texture reads p / 2
+    // (pbrt's x mirrored into snell's world, as everywhere without a camera).
+    auto scene = load_scene_file(write("noise.pbrt", text));
+    ASSERT_TRUE(scene->prepare());
+    Ray r(Point3(-4.95, 0.1, 3), Vector3(0, 0, -1));  // the third sphere, at pbrt's x = 5
+    ShapeHit h;
+    ASSERT_TRUE(scene->intersect(r, 0, kInfinity, &h));
+    IsectPoint at;
+    scene->fill(r, h, &at);
+    Point3 q = at.point;
+    EXPECT_NEAR(make_bsdf(*at.material, at, {}).diffuse_albedo().r,
+                turbulence({-q.x / 2, q.y / 2, q.z / 2}, 0.5, 8), 1e-9);
 }
 
 // pbrt-v4's shape "alpha" (a float or a float texture) becomes the mesh's material's
@@ -599,6 +690,27 @@ TEST_F(Pbrt, BadInputIsALocatedError) {
         std::string::npos);
     EXPECT_NE(error("WorldBegin\nMakeNamedMaterial \"\" \"string type\" \"diffuse\"\n")
                   .find("the name is empty"),
+              std::string::npos);
+    // What the YAML front end finds in the translation is reported at the directive
+    // it came from: a shape's missing file, a named material's missing image, a light's
+    // or a medium's bad value, an object inside ObjectBegin.
+    EXPECT_NE(error("WorldBegin\nShape \"sphere\"\n\nShape \"plymesh\" \"string "
+                    "filename\" \"nope.ply\"\n")
+                  .find("bad.pbrt:4:7: error: mesh.file: cannot load 'nope.ply'"),
+              std::string::npos);
+    EXPECT_NE(error("WorldBegin\nTexture \"t\" \"spectrum\" \"imagemap\" \"string "
+                    "filename\" \"nope.png\"\nMakeNamedMaterial \"m\" \"string type\" "
+                    "\"diffuse\" \"texture reflectance\" \"t\"\nShape \"sphere\"\n")
+                  .find("bad.pbrt:3:19: error: cannot read the image"),
+              std::string::npos);
+    EXPECT_NE(error("WorldBegin\nObjectBegin \"o\"\nShape \"sphere\"\nShape "
+                    "\"plymesh\" \"string filename\" \"x.ply\"\nObjectEnd\n"
+                    "ObjectInstance \"o\"\n")
+                  .find("bad.pbrt:4:7: error:"),
+              std::string::npos);
+    EXPECT_NE(error("WorldBegin\nShape \"sphere\"\nMakeNamedMedium \"fog\" \"string "
+                    "type\" \"homogeneous\" \"float g\" 3\n")
+                  .find("bad.pbrt:3:17: error:"),
               std::string::npos);
     // Include of itself nests until the limit.
     std::string loop = write("loop.pbrt", "Include \"loop.pbrt\"\n");

@@ -659,7 +659,17 @@ std::unique_ptr<Scene> load_scene_file(const std::string& path,
     if (is_gltf_path(path)) {
         GltfSceneText g =
             gltf_scene(path, options.camera, fs::path(path).filename().string());
-        auto scene = load(g.yaml, path, fs::path(path).parent_path().string(), "");
+        // The YAML's line numbers mean nothing in a glTF file: what the YAML front end
+        // finds there is reported against the file alone.
+        yaml_writer::SourceMap file_only;
+        file_only.file = path;
+        std::unique_ptr<Scene> scene;
+        try {
+            scene = load(g.yaml, path, fs::path(path).parent_path().string(), "");
+        } catch (const SceneError& e) {
+            file_only.rethrow(e, g.yaml, path);
+        }
+        for (std::string& w : scene->warnings) w = file_only.relocate(w, g.yaml, path);
         scene->warnings.insert(scene->warnings.begin(), g.warnings.begin(),
                                g.warnings.end());
         return scene;
@@ -671,7 +681,14 @@ std::unique_ptr<Scene> load_scene_file(const std::string& path,
                 "--camera chooses among a glTF file's cameras; a Mitsuba file "
                 "has one <sensor>");
         MitsubaSceneText m = mitsuba_scene(path);
-        auto scene = load(m.yaml, path, fs::path(path).parent_path().string(), "");
+        // What the YAML front end finds is reported at the element it came from.
+        std::unique_ptr<Scene> scene;
+        try {
+            scene = load(m.yaml, path, fs::path(path).parent_path().string(), "");
+        } catch (const SceneError& e) {
+            m.sources.rethrow(e, m.yaml, path);
+        }
+        for (std::string& w : scene->warnings) w = m.sources.relocate(w, m.yaml, path);
         scene->warnings.insert(scene->warnings.begin(), m.warnings.begin(),
                                m.warnings.end());
         return scene;
@@ -683,7 +700,14 @@ std::unique_ptr<Scene> load_scene_file(const std::string& path,
                 "--camera chooses among a glTF file's cameras; a pbrt file has "
                 "one 'Camera'");
         PbrtSceneText p = pbrt_scene(path);
-        auto scene = load(p.yaml, path, fs::path(path).parent_path().string(), "");
+        // What the YAML front end finds is reported at the pbrt directive it came from.
+        std::unique_ptr<Scene> scene;
+        try {
+            scene = load(p.yaml, path, fs::path(path).parent_path().string(), "");
+        } catch (const SceneError& e) {
+            p.sources.rethrow(e, p.yaml, path);
+        }
+        for (std::string& w : scene->warnings) w = p.sources.relocate(w, p.yaml, path);
         scene->warnings.insert(scene->warnings.begin(), p.warnings.begin(),
                                p.warnings.end());
         return scene;

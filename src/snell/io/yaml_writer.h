@@ -5,10 +5,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <initializer_list>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "snell/io/scene_error.h"
 #include "snell/math/color.h"
@@ -29,6 +33,93 @@ struct Loc {
 inline std::string where(const Loc& l) {
     return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.col);
 }
+
+// Where each part of a translated scene came from, so that what the YAML loader finds
+// wrong in a part (an image it cannot read, a value out of range) is reported at the
+// directive in the translated file, not at a line of YAML the user never saw. A part
+// is named by its path in the YAML: "objects/3", "materials/gold", "lights/0",
+// "definitions/tree/children/2", "media/fog", "camera".
+struct SourceMap {
+    std::string file;  // the translated file, for what no part covers
+    std::map<std::string, Loc> parts;
+
+    void add(const std::string& path, const Loc& l) { parts.emplace(path, l); }
+
+    // The place of line `line` (1-based) of the YAML text `yaml`: that of the part whose
+    // text begins last at or before it (parts are emitted one after another, each
+    // section's parts together), or the file alone. The text is read once, at the first
+    // call, and must be the same at every call.
+    Loc locate(const std::string& yaml, int line) const {
+        if (parts.empty() || line <= 0) return {file, 0, 0};
+        if (!indexed_) index(yaml);
+        auto it = std::upper_bound(
+            starts_.begin(), starts_.end(), line,
+            [](int l, const std::pair<int, Loc>& s) { return l < s.first; });
+        return it == starts_.begin() ? Loc{file, 0, 0} : std::prev(it)->second;
+    }
+
+    // A SceneError found in the YAML text `yaml` (shown to the loader as `yaml_name`),
+    // moved to the translated file; errors of other files (an included mesh) pass as
+    // they are.
+    [[noreturn]] void rethrow(const SceneError& e, const std::string& yaml,
+                              const std::string& yaml_name) const {
+        if (e.file() != yaml_name) throw e;
+        Loc l = e.line() > 0 ? locate(yaml, e.line()) : Loc{file, 0, 0};
+        throw SceneError(l.file, l.line, l.col, e.message());
+    }
+
+    // A warning "yaml_name:line:column: warning: ..." moved the same way.
+    std::string relocate(const std::string& warning, const std::string& yaml,
+                         const std::string& yaml_name) const {
+        std::string head = yaml_name + ":";
+        if (warning.rfind(head, 0) != 0) return warning;
+        size_t colon = warning.find(": warning: ", head.size());
+        if (colon == std::string::npos) return warning;
+        int line = 0;
+        try {
+            line = std::stoi(warning.substr(head.size()));
+        } catch (const std::exception&) {
+            return warning;
+        }
+        Loc l = locate(yaml, line);
+        std::string at = l.line > 0 ? where(l) : l.file;
+        return at + warning.substr(colon);
+    }
+
+  private:
+    // Each part's first line in the YAML, in order.
+    void index(const std::string& yaml) const {
+        indexed_ = true;
+        YAML::Node root;
+        try {
+            root = YAML::Load(yaml);
+        } catch (const YAML::Exception&) {
+            return;
+        }
+        // Visits mappings and lists of mappings (never the long lists of numbers a
+        // mesh holds), depth first.
+        auto visit = [&](auto&& self, const YAML::Node& n, const std::string& path,
+                         int depth) -> void {
+            if (depth > 6) return;
+            if (auto it = parts.find(path); it != parts.end())
+                starts_.emplace_back(n.Mark().line + 1, it->second);
+            std::string prefix = path.empty() ? "" : path + "/";
+            if (n.IsMap()) {
+                for (auto kv : n)
+                    if (kv.first.IsScalar())
+                        self(self, kv.second, prefix + kv.first.Scalar(), depth + 1);
+            } else if (n.IsSequence() && n.size() > 0 && n[0].IsMap()) {
+                for (size_t i = 0; i < n.size(); ++i)
+                    self(self, n[i], prefix + std::to_string(i), depth + 1);
+            }
+        };
+        visit(visit, root, "", 0);
+        std::stable_sort(starts_.begin(), starts_.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
+    mutable bool indexed_ = false;
+    mutable std::vector<std::pair<int, Loc>> starts_;
+};
 
 // How deep a translated file's includes may nest.
 constexpr int kMaxIncludeDepth = 32;
