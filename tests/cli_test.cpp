@@ -42,6 +42,39 @@ TEST(Cli, HelpAndVersion) {
     EXPECT_NE(out.find("--accel"), std::string::npos);
 }
 
+// `snell info --list` prints what the registries hold; each object type it names is
+// one the loader builds (a scene with it fails, if at all, on its own keys, never as
+// an unknown type).
+TEST(Cli, InfoListsTheRegistries) {
+    std::string out;
+    ASSERT_EQ(test::run(snell_cmd("info --list"), &out), 0) << out;
+    EXPECT_NE(out.find("integrators: whitted, distributed, path"), std::string::npos)
+        << out;
+    EXPECT_NE(out.find("accelerators: "), std::string::npos) << out;
+    size_t at = out.find("objects: ");
+    ASSERT_NE(at, std::string::npos) << out;
+    std::string names = out.substr(at + 9, out.find('\n', at) - at - 9);
+    const std::string kScene =
+        "version: 1\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0]}\n";
+    int listed = 0;
+    for (size_t b = 0; b < names.size();) {
+        size_t e = std::min(names.find(", ", b), names.size());
+        std::string type = names.substr(b, e - b);
+        b = e + 2;
+        ++listed;
+        std::string err = test::load_error(kScene + "objects: [{type: " + type + "}]\n");
+        EXPECT_EQ(err.find("unknown object type"), std::string::npos)
+            << type << ": " << err;
+        EXPECT_EQ(err.find("camera"), std::string::npos) << err;  // it got that far
+    }
+    EXPECT_GE(listed, 19);
+    EXPECT_NE(test::load_error(kScene + "objects: [{type: sphre}]\n")
+                  .find("unknown object type 'sphre' (did you mean 'sphere'?)"),
+              std::string::npos);
+    EXPECT_NE(out.find("materials: "), std::string::npos) << out;
+    EXPECT_EQ(test::run(snell_cmd("info"), &out), 2);
+}
+
 TEST(Cli, BadCommandLinesExitWithTwo) {
     std::string out;
     EXPECT_EQ(test::run(snell_cmd("render --width 0"), &out), 2);

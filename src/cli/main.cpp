@@ -21,8 +21,10 @@
 
 #include "snell/accel/aggregate.h"
 #include "snell/image/image_io.h"
+#include "snell/integrators/integrator.h"
 #include "snell/io/gltf_scene.h"
 #include "snell/io/mitsuba_scene.h"
+#include "snell/io/object_builder.h"
 #include "snell/io/params.h"
 #include "snell/io/pbrt_scene.h"
 #include "snell/io/scene_error.h"
@@ -681,6 +683,26 @@ int cmd_convert(const std::string& in, const std::string& out,
     return 0;
 }
 
+// What this build knows, from the registries the loader and renderer read: one name
+// per entry, so the list cannot drift from what `render` accepts.
+int cmd_list() {
+    auto line = [](const char* what, const std::vector<std::string>& names) {
+        std::string s;
+        for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+        std::printf("%s: %s\n", what, s.c_str());
+    };
+    std::vector<std::string> accels(snell::aggregate_names().begin(),
+                                    snell::aggregate_names().end());
+    std::vector<std::string> integrators;
+    for (const snell::IntegratorInfo& i : snell::integrators())
+        integrators.emplace_back(i.name);
+    line("integrators", integrators);
+    line("accelerators", accels);
+    line("objects", snell::object_type_names());
+    line("materials", snell::material_type_names());
+    return 0;
+}
+
 int cmd_info(const std::string& path) {
     std::string text;
     auto scene = load(path, &text);
@@ -799,9 +821,13 @@ int main(int argc, char** argv) {
     convert->add_option("--camera", convert_camera,
                         "the glTF camera to keep, by name (default: its first)");
     std::string info_scene;
+    bool info_list = false;
     auto* info =
         app.add_subcommand("info", "validate a scene and print its counts and bounds");
-    info->add_option("SCENE", info_scene, "scene file")->required();
+    info->add_option("SCENE", info_scene, "scene file");
+    info->add_flag("--list", info_list,
+                   "print the integrators, accelerators, object types and material types "
+                   "this snell knows");
     // An unknown command, or a misspelt option, with the nearest known one.
     std::vector<std::string> commands = {"render", "info", "convert"};
     if (argc > 1 && argv[1][0] != '-' &&
@@ -836,6 +862,9 @@ int main(int argc, char** argv) {
         return code == 0 ? 0 : 2;
     }
     try {
+        if (*info && info_list) return cmd_list();
+        if (*info && info_scene.empty())
+            return bad("info: expected a SCENE file, or --list (snell info --help)");
         if (*info) return cmd_info(info_scene);
         if (*convert) return cmd_convert(convert_in, convert_out, convert_camera);
         if (!r.memory_limit.empty()) {

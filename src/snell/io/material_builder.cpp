@@ -17,18 +17,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kMaterialTypes = {"phong",
-                                                 "diffuse",
-                                                 "conductor",
-                                                 "dielectric",
-                                                 "plastic",
-                                                 "mix",
-                                                 "principled",
-                                                 "coated_diffuse",
-                                                 "coated_conductor",
-                                                 "interface",
-                                                 "diffuse_transmission"};
-
 // The Phong exponent whose lobe is about as wide as a Trowbridge-Reitz lobe of alpha
 // (Walter et al. 2007's correspondence 2 / alpha^2 - 2), for the Whitted reading.
 double phong_exponent(double alpha) {
@@ -39,7 +27,346 @@ double f0_of(double ior) { return (ior - 1) * (ior - 1) / ((ior + 1) * (ior + 1)
 
 }  // namespace
 
-const std::vector<std::string>& material_type_names() { return kMaterialTypes; }
+// --- the material types: one entry each, the name written once ---
+
+const std::vector<ObjectBuilder::MaterialType>& ObjectBuilder::material_types() {
+    static const std::vector<MaterialType> types = {
+        {"phong", &ObjectBuilder::create_phong},
+        {"diffuse", &ObjectBuilder::create_diffuse},
+        {"conductor", &ObjectBuilder::create_conductor},
+        {"dielectric", &ObjectBuilder::create_dielectric},
+        {"plastic", &ObjectBuilder::create_plastic},
+        {"mix", &ObjectBuilder::create_mix},
+        {"principled", &ObjectBuilder::create_principled},
+        {"coated_diffuse", &ObjectBuilder::create_coated},
+        {"coated_conductor", &ObjectBuilder::create_coated},
+        {"interface", &ObjectBuilder::create_interface},
+        {"diffuse_transmission", &ObjectBuilder::create_diffuse_transmission},
+    };
+    return types;
+}
+
+const ObjectBuilder::MaterialType* ObjectBuilder::find_material_type(
+    const std::string& name) {
+    for (const MaterialType& t : material_types())
+        if (name == t.name) return &t;
+    return nullptr;
+}
+
+const std::vector<std::string>& material_type_names() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n;
+        for (const auto& t : ObjectBuilder::material_types()) n.emplace_back(t.name);
+        return n;
+    }();
+    return names;
+}
+
+// A microfacet material's `roughness`, and its u and v roughness (each the common one
+// unless given).
+FloatTexture ObjectBuilder::roughness_pair(Params& p, double def, FloatTexture* u,
+                                           FloatTexture* v) {
+    FloatTexture r = float_texture(p, "roughness", def);
+    *u = p.has("roughness_u") ? float_texture(p, "roughness_u", def) : r;
+    *v = p.has("roughness_v") ? float_texture(p, "roughness_v", def) : r;
+    return r;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_phong(MaterialBuild& mb) {
+    const Source& src = mb.src;
+    Params& p = mb.p;
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    auto pm = std::make_shared<PhongMaterial>();
+    ChapterModel& k = pm->chapter;
+    if (YAML::Node cn = p.get("color"); cn.IsDefined())
+        k.color = read_texture(src, cn, "color", true);
+    k.ambient = p.non_negative("ambient", k.ambient);
+    k.diffuse = p.non_negative("diffuse", k.diffuse);
+    k.specular = p.non_negative("specular", k.specular);
+    k.specular_color = p.color("specular_color", k.specular_color);
+    k.shininess = p.non_negative("shininess", k.shininess);
+    k.reflect = p.color("reflect", k.reflect);
+    k.transmit = p.color("transmit", k.transmit);
+    k.ior = p.positive("ior", k.ior);
+    k.fresnel = p.boolean("fresnel", k.fresnel);
+    k.opacity = p.number("opacity", std::clamp(1 - k.transmit.average(), 0.0, 1.0));
+    if (k.opacity < 0 || k.opacity > 1) p.fail("opacity", "expected a number in [0, 1]");
+    k.absorption = p.color("absorption", k.absorption);
+    k.emission = p.color("emission", k.emission);
+    if (!k.emission.is_black()) pm->emission = constant_texture(k.emission);
+    m = pm;
+    c = k;
+    return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_diffuse(MaterialBuild& mb) {
+    Params& p = mb.p;
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    TexturePtr r = color_texture(p, "reflectance", Color(0.8));
+    m = std::make_shared<DiffuseMaterial>(r);
+    c.color = r;
+    c.diffuse = 1;
+    c.ambient = 1;
+    return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_diffuse_transmission(MaterialBuild& mb) {
+    Params& p = mb.p;
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    TexturePtr r = color_texture(p, "reflectance", Color(0.25));
+    TexturePtr t = color_texture(p, "transmittance", Color(0.25));
+    m = std::make_shared<DiffuseTransmissionMaterial>(r, t);
+    c.color = r;  // the chapter's reading: the reflection
+    c.diffuse = 1;
+    c.ambient = 1;
+    return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_conductor(MaterialBuild& mb) {
+    Params& p = mb.p;
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    TexturePtr te, tk, refl;
+    std::string metal_name;
+    if (p.has("reflectance")) {
+        if (p.has("metal") || p.has("eta") || p.has("k"))
+            p.fail("reflectance", "give 'reflectance' or the index, not both");
+        refl = color_texture(p, "reflectance", Color(1));
+        Color k;
+        for (int i = 0; i < 3; ++i) {
+            double v = std::clamp(refl->average()[i], 0.0, 0.9999);
+            k[i] = 2 * std::sqrt(v) / std::sqrt(1 - v);
+        }
+        te = constant_texture(Color(1));
+        tk = constant_texture(k);  // the chapter's reading: the mean colour's metal
+    } else if (p.has("metal")) {
+        std::string metal = p.choice("metal", "Cu", metal_names());
+        if (p.has("eta") || p.has("k"))
+            p.fail("metal", "give either 'metal' or 'eta' and 'k', not both");
+        auto rgb = metal_rgb(metal);
+        te = constant_texture(rgb->eta);
+        tk = constant_texture(rgb->k);
+        metal_name = metal;
+    } else if (p.has("eta") || p.has("k")) {
+        te = color_texture(p, "eta", Color(1));
+        tk = color_texture(p, "k", Color(0));
+    } else {
+        auto rgb = metal_rgb("Cu");  // pbrt-v4's default conductor
+        te = constant_texture(rgb->eta);
+        tk = constant_texture(rgb->k);
+        metal_name = "Cu";
+    }
+    FloatTexture ru, rv;
+    FloatTexture r = roughness_pair(p, 0, &ru, &rv);
+    auto cm = std::make_shared<ConductorMaterial>(te, tk, ru, rv);
+    cm->beckmann = p.choice("distribution", "ggx", {"ggx", "beckmann"}) == "beckmann";
+    cm->reflectance = refl;
+    cm->set_metal(metal_name);
+    m = cm;
+    Color f0 = fresnel_complex(1.0, te->average(), tk->average());
+    c.color = constant_texture(f0);
+    c.diffuse = 0;
+    c.ambient = 1;
+    if (std::max(ru.average(), rv.average()) < 1e-3) {
+        c.reflect = f0;
+    } else {
+        c.specular = 1;
+        c.specular_color = f0;
+        c.shininess = phong_exponent(r.average());
+    }
+    return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_dielectric(MaterialBuild& mb) {
+    Params& p = mb.p;
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    std::optional<Dispersion> dispersion;
+    double ior = dielectric_ior(p, 1.5, &dispersion);
+    FloatTexture ru, rv;
+    roughness_pair(p, 0, &ru, &rv);
+    bool thin = p.boolean("thin", false);
+    TexturePtr tint = p.has("tint") ? color_texture(p, "tint", Color(1)) : nullptr;
+    auto dm = std::make_shared<DielectricMaterial>(ior, ru, rv, thin, tint);
+    dm->beckmann = p.choice("distribution", "ggx", {"ggx", "beckmann"}) == "beckmann";
+    if (dispersion) {
+        dm->set_dispersion(*dispersion);
+        scene_->spectral_used = true;
+    }
+    dm->chapter.absorption = p.color("absorption", Color(0));
+    c.absorption = dm->chapter.absorption;
+    m = dm;
+    c.color = constant_texture(Color(1));
+    c.diffuse = 0;
+    c.ambient = 0;
+    c.reflect = Color(1);
+    c.transmit = tint ? tint->average() : Color(1);
+    c.ior = thin ? 1 : ior;
+    c.fresnel = true;
+    c.opacity = 0;
+    return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_interface(MaterialBuild& mb) {
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    m = std::make_shared<InterfaceMaterial>();
+    scene_->media_used = true;  // a boundary only volpath crosses
+    c = m->chapter;
+    return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_plastic(MaterialBuild& mb) {
+    Params& p = mb.p;
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    TexturePtr r = color_texture(p, "reflectance", Color(0.8));
+    double ior = index_of_refraction(p, 1.5);
+    FloatTexture rough = float_texture(p, "roughness", 0);
+    m = std::make_shared<PlasticMaterial>(r, ior, rough);
+    c.color = r;
+    c.diffuse = 1;
+    c.ambient = 1;
+    if (rough.average() < 1e-3) {
+        c.reflect = Color(f0_of(ior));
+    } else {
+        c.specular = f0_of(ior);
+        c.shininess = phong_exponent(rough.average());
+    }
+    return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_coated(MaterialBuild& mb) {
+    Params& p = mb.p;
+    const std::string& type = mb.type;
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    // pbrt-v4's coated materials: the coat's index, roughness and layer, then the
+    // base.
+    CoatedMaterial::Coat coat;
+    coat.ior = index_of_refraction(p, 1.5);
+    bool diffuse = type == "coated_diffuse";
+    const std::string rk = diffuse ? "roughness" : "coat_roughness";
+    coat.ru = float_texture(p, rk, 0);
+    coat.rv = coat.ru;
+    coat.thickness = p.non_negative("thickness", 0.01);
+    coat.max_depth = static_cast<int>(p.integer("max_depth", 10, 1, 1000));
+    coat.samples = static_cast<int>(p.integer("samples", 1, 1, 1000));
+    coat.pbrt_weights = p.boolean("pbrt_weights", false);
+    double coat_rough = coat.ru.average();
+    Color f0;
+    if (diffuse) {
+        TexturePtr r = color_texture(p, "reflectance", Color(0.5));
+        m = std::make_shared<CoatedMaterial>(coat, r);
+        c.color = r;
+        c.diffuse = 1;
+        f0 = Color(f0_of(coat.ior));
+    } else {
+        TexturePtr te, tk;
+        std::string metal_name;
+        bool schlick = false;
+        if (p.has("reflectance")) {
+            if (p.has("metal") || p.has("eta") || p.has("k"))
+                p.fail("reflectance", "give 'reflectance' or the index, not both");
+            te = color_texture(p, "reflectance", Color(1));
+            tk = constant_texture(Color(0));
+            schlick = true;
+        } else if (p.has("eta") || p.has("k")) {
+            if (p.has("metal"))
+                p.fail("metal", "give either 'metal' or 'eta' and 'k', not both");
+            te = color_texture(p, "eta", Color(1));
+            tk = color_texture(p, "k", Color(0));
+        } else {
+            metal_name = p.choice("metal", "Cu", metal_names());
+            auto rgb = metal_rgb(metal_name);
+            te = constant_texture(rgb->eta);
+            tk = constant_texture(rgb->k);
+        }
+        FloatTexture ru, rv;
+        roughness_pair(p, 0, &ru, &rv);
+        m = std::make_shared<CoatedMaterial>(coat, te, tk, schlick, metal_name, ru, rv);
+        if (schlick) {
+            double r = std::clamp(te->average().average(), 0.0, 0.9999);
+            f0 = fresnel_complex(1.0, Color(1 / coat.ior),
+                                 Color(2 * std::sqrt(r / (1 - r)) / coat.ior));
+        } else {
+            f0 = fresnel_complex(1.0, te->average() / coat.ior, tk->average() / coat.ior);
+        }
+        c.color = constant_texture(f0);
+        c.diffuse = 0;
+    }
+    c.ambient = 1;
+    if (coat_rough < 1e-3) {
+        c.reflect = diffuse ? f0 : Color(std::max(f0.average(), f0_of(coat.ior)));
+    } else {
+        c.specular = diffuse ? f0.average() : 1;
+        c.specular_color = diffuse ? Color(1) : f0;
+        c.shininess = phong_exponent(coat_rough);
+    }
+    return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_mix(MaterialBuild& mb) {
+    const Source& src = mb.src;
+    Params& p = mb.p;
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    YAML::Node list = p.require("materials");
+    if (!list.IsSequence() || list.size() != 2)
+        fail_at(src, list,
+                "mix.materials: expected a list of two material names, found " +
+                    describe(list));
+    const Material* a = material(src, list[0]);
+    const Material* b = material(src, list[1]);
+    FloatTexture amount = float_texture(p, "amount", 0.5);
+    double t = amount.average();
+    if (t < 0 || t > 1) p.fail("amount", "expected an amount in [0, 1]");
+    m = std::make_shared<MixMaterial>(a, b, amount);
+    c = (t < 0.5 ? a : b)->chapter;
+    return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_principled(MaterialBuild& mb) {
+    Params& p = mb.p;
+    ChapterModel& c = mb.chapter;
+    std::shared_ptr<Material> m;
+    TexturePtr base = color_texture(p, "base_color", Color(0.8));
+    FloatTexture metallic = float_texture(p, "metallic", 0);
+    FloatTexture rough = float_texture(p, "roughness", 0.5);
+    FloatTexture trans = float_texture(p, "transmission", 0);
+    double ior = index_of_refraction(p, 1.5);
+    for (const char* k : {"metallic", "transmission", "roughness"}) {
+        double v = (std::string(k) == "metallic"       ? metallic
+                    : std::string(k) == "transmission" ? trans
+                                                       : rough)
+                       .average();
+        if (v < 0 || v > 1) p.fail(k, "expected a number in [0, 1]");
+    }
+    auto pm = std::make_shared<PrincipledMaterial>(base, metallic, rough, trans, ior);
+    pm->specular = float_texture(p, "specular", 1);
+    if (p.has("specular_color"))
+        pm->specular_color = color_texture(p, "specular_color", Color(1));
+    pm->clearcoat = float_texture(p, "clearcoat", 0);
+    pm->clearcoat_roughness = float_texture(p, "clearcoat_roughness", 0);
+    for (const char* k : {"specular", "clearcoat", "clearcoat_roughness"}) {
+        const FloatTexture& f = std::string(k) == "specular"    ? pm->specular
+                                : std::string(k) == "clearcoat" ? pm->clearcoat
+                                                                : pm->clearcoat_roughness;
+        if (f.average() < 0 || f.average() > 1) p.fail(k, "expected a number in [0, 1]");
+    }
+    if (pm->specular_color) {
+        Color a = pm->specular_color->average();
+        if (std::min({a.r, a.g, a.b}) < 0)
+            p.fail("specular_color", "expected a colour that is not negative");
+    }
+    m = pm;
+    c = principled_chapter_model(c, base, metallic.average(), trans.average(),
+                                 rough.average(), ior);
+    return m;
+}
 
 ChapterModel principled_chapter_model(ChapterModel c, const TexturePtr& base, double mt,
                                       double tr, double a, double ior) {
@@ -93,255 +420,10 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
                                                        const std::string& name) {
     std::string what = name.empty() ? "material" : "material '" + name + "'";
     Params p(src, node, what);
-    std::string type = p.choice("type", "phong", kMaterialTypes);
-    std::shared_ptr<Material> m;
+    std::string type = p.choice("type", "phong", material_type_names());
     ChapterModel c;  // the Whitted integrator's reading of the non-chapter types
-    auto roughness_pair = [&](double def, FloatTexture* u, FloatTexture* v) {
-        FloatTexture r = float_texture(p, "roughness", def);
-        *u = p.has("roughness_u") ? float_texture(p, "roughness_u", def) : r;
-        *v = p.has("roughness_v") ? float_texture(p, "roughness_v", def) : r;
-        return r;
-    };
-    if (type == "phong") {
-        auto pm = std::make_shared<PhongMaterial>();
-        ChapterModel& k = pm->chapter;
-        if (YAML::Node cn = p.get("color"); cn.IsDefined())
-            k.color = read_texture(src, cn, "color", true);
-        k.ambient = p.non_negative("ambient", k.ambient);
-        k.diffuse = p.non_negative("diffuse", k.diffuse);
-        k.specular = p.non_negative("specular", k.specular);
-        k.specular_color = p.color("specular_color", k.specular_color);
-        k.shininess = p.non_negative("shininess", k.shininess);
-        k.reflect = p.color("reflect", k.reflect);
-        k.transmit = p.color("transmit", k.transmit);
-        k.ior = p.positive("ior", k.ior);
-        k.fresnel = p.boolean("fresnel", k.fresnel);
-        k.opacity = p.number("opacity", std::clamp(1 - k.transmit.average(), 0.0, 1.0));
-        if (k.opacity < 0 || k.opacity > 1)
-            p.fail("opacity", "expected a number in [0, 1]");
-        k.absorption = p.color("absorption", k.absorption);
-        k.emission = p.color("emission", k.emission);
-        if (!k.emission.is_black()) pm->emission = constant_texture(k.emission);
-        m = pm;
-        c = k;
-    } else if (type == "diffuse") {
-        TexturePtr r = color_texture(p, "reflectance", Color(0.8));
-        m = std::make_shared<DiffuseMaterial>(r);
-        c.color = r;
-        c.diffuse = 1;
-        c.ambient = 1;
-    } else if (type == "diffuse_transmission") {
-        TexturePtr r = color_texture(p, "reflectance", Color(0.25));
-        TexturePtr t = color_texture(p, "transmittance", Color(0.25));
-        m = std::make_shared<DiffuseTransmissionMaterial>(r, t);
-        c.color = r;  // the chapter's reading: the reflection
-        c.diffuse = 1;
-        c.ambient = 1;
-    } else if (type == "conductor") {
-        TexturePtr te, tk, refl;
-        std::string metal_name;
-        if (p.has("reflectance")) {
-            if (p.has("metal") || p.has("eta") || p.has("k"))
-                p.fail("reflectance", "give 'reflectance' or the index, not both");
-            refl = color_texture(p, "reflectance", Color(1));
-            Color k;
-            for (int i = 0; i < 3; ++i) {
-                double v = std::clamp(refl->average()[i], 0.0, 0.9999);
-                k[i] = 2 * std::sqrt(v) / std::sqrt(1 - v);
-            }
-            te = constant_texture(Color(1));
-            tk = constant_texture(k);  // the chapter's reading: the mean colour's metal
-        } else if (p.has("metal")) {
-            std::string metal = p.choice("metal", "Cu", metal_names());
-            if (p.has("eta") || p.has("k"))
-                p.fail("metal", "give either 'metal' or 'eta' and 'k', not both");
-            auto rgb = metal_rgb(metal);
-            te = constant_texture(rgb->eta);
-            tk = constant_texture(rgb->k);
-            metal_name = metal;
-        } else if (p.has("eta") || p.has("k")) {
-            te = color_texture(p, "eta", Color(1));
-            tk = color_texture(p, "k", Color(0));
-        } else {
-            auto rgb = metal_rgb("Cu");  // pbrt-v4's default conductor
-            te = constant_texture(rgb->eta);
-            tk = constant_texture(rgb->k);
-            metal_name = "Cu";
-        }
-        FloatTexture ru, rv;
-        FloatTexture r = roughness_pair(0, &ru, &rv);
-        auto cm = std::make_shared<ConductorMaterial>(te, tk, ru, rv);
-        cm->beckmann = p.choice("distribution", "ggx", {"ggx", "beckmann"}) == "beckmann";
-        cm->reflectance = refl;
-        cm->set_metal(metal_name);
-        m = cm;
-        Color f0 = fresnel_complex(1.0, te->average(), tk->average());
-        c.color = constant_texture(f0);
-        c.diffuse = 0;
-        c.ambient = 1;
-        if (std::max(ru.average(), rv.average()) < 1e-3) {
-            c.reflect = f0;
-        } else {
-            c.specular = 1;
-            c.specular_color = f0;
-            c.shininess = phong_exponent(r.average());
-        }
-    } else if (type == "dielectric") {
-        std::optional<Dispersion> dispersion;
-        double ior = dielectric_ior(p, 1.5, &dispersion);
-        FloatTexture ru, rv;
-        roughness_pair(0, &ru, &rv);
-        bool thin = p.boolean("thin", false);
-        TexturePtr tint = p.has("tint") ? color_texture(p, "tint", Color(1)) : nullptr;
-        auto dm = std::make_shared<DielectricMaterial>(ior, ru, rv, thin, tint);
-        dm->beckmann = p.choice("distribution", "ggx", {"ggx", "beckmann"}) == "beckmann";
-        if (dispersion) {
-            dm->set_dispersion(*dispersion);
-            scene_->spectral_used = true;
-        }
-        dm->chapter.absorption = p.color("absorption", Color(0));
-        c.absorption = dm->chapter.absorption;
-        m = dm;
-        c.color = constant_texture(Color(1));
-        c.diffuse = 0;
-        c.ambient = 0;
-        c.reflect = Color(1);
-        c.transmit = tint ? tint->average() : Color(1);
-        c.ior = thin ? 1 : ior;
-        c.fresnel = true;
-        c.opacity = 0;
-    } else if (type == "interface") {
-        m = std::make_shared<InterfaceMaterial>();
-        scene_->media_used = true;  // a boundary only volpath crosses
-        c = m->chapter;
-    } else if (type == "plastic") {
-        TexturePtr r = color_texture(p, "reflectance", Color(0.8));
-        double ior = index_of_refraction(p, 1.5);
-        FloatTexture rough = float_texture(p, "roughness", 0);
-        m = std::make_shared<PlasticMaterial>(r, ior, rough);
-        c.color = r;
-        c.diffuse = 1;
-        c.ambient = 1;
-        if (rough.average() < 1e-3) {
-            c.reflect = Color(f0_of(ior));
-        } else {
-            c.specular = f0_of(ior);
-            c.shininess = phong_exponent(rough.average());
-        }
-    } else if (type == "coated_diffuse" || type == "coated_conductor") {
-        // pbrt-v4's coated materials: the coat's index, roughness and layer, then the
-        // base.
-        CoatedMaterial::Coat coat;
-        coat.ior = index_of_refraction(p, 1.5);
-        bool diffuse = type == "coated_diffuse";
-        const std::string rk = diffuse ? "roughness" : "coat_roughness";
-        coat.ru = float_texture(p, rk, 0);
-        coat.rv = coat.ru;
-        coat.thickness = p.non_negative("thickness", 0.01);
-        coat.max_depth = static_cast<int>(p.integer("max_depth", 10, 1, 1000));
-        coat.samples = static_cast<int>(p.integer("samples", 1, 1, 1000));
-        coat.pbrt_weights = p.boolean("pbrt_weights", false);
-        double coat_rough = coat.ru.average();
-        Color f0;
-        if (diffuse) {
-            TexturePtr r = color_texture(p, "reflectance", Color(0.5));
-            m = std::make_shared<CoatedMaterial>(coat, r);
-            c.color = r;
-            c.diffuse = 1;
-            f0 = Color(f0_of(coat.ior));
-        } else {
-            TexturePtr te, tk;
-            std::string metal_name;
-            bool schlick = false;
-            if (p.has("reflectance")) {
-                if (p.has("metal") || p.has("eta") || p.has("k"))
-                    p.fail("reflectance", "give 'reflectance' or the index, not both");
-                te = color_texture(p, "reflectance", Color(1));
-                tk = constant_texture(Color(0));
-                schlick = true;
-            } else if (p.has("eta") || p.has("k")) {
-                if (p.has("metal"))
-                    p.fail("metal", "give either 'metal' or 'eta' and 'k', not both");
-                te = color_texture(p, "eta", Color(1));
-                tk = color_texture(p, "k", Color(0));
-            } else {
-                metal_name = p.choice("metal", "Cu", metal_names());
-                auto rgb = metal_rgb(metal_name);
-                te = constant_texture(rgb->eta);
-                tk = constant_texture(rgb->k);
-            }
-            FloatTexture ru, rv;
-            roughness_pair(0, &ru, &rv);
-            m = std::make_shared<CoatedMaterial>(coat, te, tk, schlick, metal_name, ru,
-                                                 rv);
-            if (schlick) {
-                double r = std::clamp(te->average().average(), 0.0, 0.9999);
-                f0 = fresnel_complex(1.0, Color(1 / coat.ior),
-                                     Color(2 * std::sqrt(r / (1 - r)) / coat.ior));
-            } else {
-                f0 = fresnel_complex(1.0, te->average() / coat.ior,
-                                     tk->average() / coat.ior);
-            }
-            c.color = constant_texture(f0);
-            c.diffuse = 0;
-        }
-        c.ambient = 1;
-        if (coat_rough < 1e-3) {
-            c.reflect = diffuse ? f0 : Color(std::max(f0.average(), f0_of(coat.ior)));
-        } else {
-            c.specular = diffuse ? f0.average() : 1;
-            c.specular_color = diffuse ? Color(1) : f0;
-            c.shininess = phong_exponent(coat_rough);
-        }
-    } else if (type == "mix") {
-        YAML::Node list = p.require("materials");
-        if (!list.IsSequence() || list.size() != 2)
-            fail_at(src, list,
-                    "mix.materials: expected a list of two material names, found " +
-                        describe(list));
-        const Material* a = material(src, list[0]);
-        const Material* b = material(src, list[1]);
-        FloatTexture amount = float_texture(p, "amount", 0.5);
-        double t = amount.average();
-        if (t < 0 || t > 1) p.fail("amount", "expected an amount in [0, 1]");
-        m = std::make_shared<MixMaterial>(a, b, amount);
-        c = (t < 0.5 ? a : b)->chapter;
-    } else {  // principled
-        TexturePtr base = color_texture(p, "base_color", Color(0.8));
-        FloatTexture metallic = float_texture(p, "metallic", 0);
-        FloatTexture rough = float_texture(p, "roughness", 0.5);
-        FloatTexture trans = float_texture(p, "transmission", 0);
-        double ior = index_of_refraction(p, 1.5);
-        for (const char* k : {"metallic", "transmission", "roughness"}) {
-            double v = (std::string(k) == "metallic"       ? metallic
-                        : std::string(k) == "transmission" ? trans
-                                                           : rough)
-                           .average();
-            if (v < 0 || v > 1) p.fail(k, "expected a number in [0, 1]");
-        }
-        auto pm = std::make_shared<PrincipledMaterial>(base, metallic, rough, trans, ior);
-        pm->specular = float_texture(p, "specular", 1);
-        if (p.has("specular_color"))
-            pm->specular_color = color_texture(p, "specular_color", Color(1));
-        pm->clearcoat = float_texture(p, "clearcoat", 0);
-        pm->clearcoat_roughness = float_texture(p, "clearcoat_roughness", 0);
-        for (const char* k : {"specular", "clearcoat", "clearcoat_roughness"}) {
-            const FloatTexture& f = std::string(k) == "specular" ? pm->specular
-                                    : std::string(k) == "clearcoat"
-                                        ? pm->clearcoat
-                                        : pm->clearcoat_roughness;
-            if (f.average() < 0 || f.average() > 1)
-                p.fail(k, "expected a number in [0, 1]");
-        }
-        if (pm->specular_color) {
-            Color a = pm->specular_color->average();
-            if (std::min({a.r, a.g, a.b}) < 0)
-                p.fail("specular_color", "expected a colour that is not negative");
-        }
-        m = pm;
-        c = principled_chapter_model(c, base, metallic.average(), trans.average(),
-                                     rough.average(), ior);
-    }
+    MaterialBuild build{src, p, type, c};
+    std::shared_ptr<Material> m = (this->*find_material_type(type)->create)(build);
     if (type != "phong") {
         // Every type may emit; the chapter's model adds the mean as a local term.
         if (p.has("emission")) {
@@ -351,7 +433,7 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
         }
         m->chapter = c;
     }
-    if (p.has("alpha")) {  // a cut-out, on any type (meshes honour it)
+    if (p.has("alpha")) {  // a cut-out, on any type and any surface
         FloatTexture a = float_texture(p, "alpha", 1);
         double cutoff = p.number("alpha_cutoff", -1);
         if (p.has("alpha_cutoff") && !(cutoff >= 0 && cutoff <= 1))

@@ -35,11 +35,13 @@ constexpr int kMaxNesting = 128;
 constexpr uint64_t kMaxObjects = uint64_t(1) << 22;
 constexpr uint64_t kBytesPerObject = 1024;
 
-const std::vector<std::string> kObjectTypes = {
-    "sphere",     "plane",    "box",   "triangle", "mesh",       "cylinder",
-    "cone",       "disk",     "torus", "group",    "union",      "intersection",
-    "difference", "instance", "blob",  "julia",    "mandelbulb", "bezier_patches",
-    "rectangle"};
+// The azimuth a quadric keeps (pbrt-v4's phimax), `phi_max` in degrees above 0; 360
+// (the default) is exactly 2 pi, so a whole quadric stays bit for bit what it was.
+Real read_phi_max(Params& q) {
+    double deg = q.number_in("phi_max", 360, 0, 360);
+    if (!(deg > 0)) q.fail("phi_max", "phi_max must be above 0 degrees");
+    return deg >= 360 ? 2 * kPi : radians(deg);
+}
 
 template <class T>
 std::vector<std::string> keys_of(const std::map<std::string, T>& m) {
@@ -175,9 +177,11 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
     Params p(src, node, "object");
     YAML::Node type_node = p.require("type");
     std::string type = p.string("type");
-    if (std::find(kObjectTypes.begin(), kObjectTypes.end(), type) == kObjectTypes.end())
-        fail_at(src, type_node,
-                "unknown object type '" + type + "'" + suggestion(type, kObjectTypes));
+    const ObjectType* kind = find_object_type(type);
+    if (!kind)
+        fail_at(
+            src, type_node,
+            "unknown object type '" + type + "'" + suggestion(type, object_type_names()));
     Params q(src, node, type);
     q.has("type");
     std::string name = q.string("name", "");
@@ -209,260 +213,8 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         xf = parent * read_transform(src, tnode);
     }
 
-    std::unique_ptr<Shape> shape;
-    // The azimuth a quadric keeps, in degrees (pbrt-v4's phimax); 360 is exactly 2 pi.
-    auto phi_max = [&q] {
-        double deg = q.number_in("phi_max", 360, 0, 360);
-        return deg >= 360 ? 2 * kPi : radians(deg);
-    };
-    auto check_phi = [&q](Real phi) {
-        if (!(phi > 0)) q.fail("phi_max", "phi_max must be above 0 degrees");
-        return phi;
-    };
-    if (type == "sphere") {
-        Point3 center = q.point("center", {0, 0, 0});
-        Real r = q.positive("radius", 1);
-        SphereCut cut;
-        cut.y_min = q.number("y_min", -r);
-        cut.y_max = q.number("y_max", r);
-        if (!(std::max(cut.y_min, -r) < std::min(cut.y_max, r)))
-            q.fail(q.has("y_max") ? "y_max" : "y_min",
-                   "y_min and y_max keep nothing of the sphere (they must overlap "
-                   "[-radius, radius], y_min below y_max)");
-        cut.phi_max = check_phi(phi_max());
-        shape = std::make_unique<Sphere>(xf, center, r, cut);
-    } else if (type == "plane") {
-        Vector3 n = q.vector("normal", {0, 1, 0});
-        if (!(length(n) > 0)) q.fail("normal", "the normal is the zero vector");
-        shape = std::make_unique<Plane>(xf, q.point("point", {0, 0, 0}), Normal3(n));
-    } else if (type == "box") {
-        Point3 lo = q.point("min", {-1, -1, -1}), hi = q.point("max", {1, 1, 1});
-        for (int a = 0; a < 3; ++a)
-            if (!(lo[a] < hi[a]))
-                q.fail("max",
-                       "each coordinate of max must exceed min's (a box of zero or "
-                       "negative size)");
-        shape = std::make_unique<Box>(xf, lo, hi);
-    } else if (type == "rectangle") {
-        Point3 corner = q.point("corner", {-0.5, 0, 0.5});
-        Vector3 u = q.vector("u", {1, 0, 0}), v = q.vector("v", {0, 0, -1});
-        if (!(length(cross(u, v)) > 0)) q.fail("v", "u and v span no area");
-        shape = std::make_unique<Rectangle>(xf, corner, u, v);
-    } else if (type == "disk") {
-        Real r = q.positive("radius", 1), inner = q.non_negative("inner_radius", 0);
-        if (!(inner < r)) q.fail("inner_radius", "inner_radius must be below the radius");
-        shape = std::make_unique<Disk>(xf, r, inner, check_phi(phi_max()));
-    } else if (type == "cylinder" || type == "cone") {
-        double r = q.positive("radius", 1), h = q.positive("height", 1);
-        bool capped = q.boolean("capped", true);
-        if (type == "cylinder")
-            shape = std::make_unique<Cylinder>(xf, r, h, capped, check_phi(phi_max()));
-        else
-            shape = std::make_unique<Cone>(xf, r, h, capped);
-    } else if (type == "blob") {
-        double threshold = q.positive("threshold", 0.5);
-        YAML::Node els = q.require("elements");
-        if (!els.IsSequence() || els.size() == 0)
-            fail_at(src, els,
-                    "blob.elements: expected a list of elements, found " + describe(els));
-        std::vector<BlobElement> elements;
-        for (const YAML::Node& e : els) {
-            Params ep(src, e, "blob element");
-            BlobElement b;
-            b.center = ep.point("center", {0, 0, 0});
-            b.radius = ep.positive("radius", 1);
-            b.strength = ep.number("strength", 1);
-            ep.finish();
-            elements.push_back(b);
-        }
-        shape = std::make_unique<Blob>(xf, std::move(elements), threshold);
-    } else if (type == "julia") {
-        Real c[4] = {-0.2, 0.6, 0.2, 0.0};
-        if (YAML::Node cn = q.get("c"); cn.IsDefined()) {
-            if (!cn.IsSequence() || cn.size() != 4)
-                fail_at(
-                    src, cn,
-                    "julia.c: expected a quaternion [a, b, c, d], found " + describe(cn));
-            for (int i = 0; i < 4; ++i) c[i] = read_number(src, cn[i], "julia.c");
-        }
-        int it = static_cast<int>(q.integer("iterations", 12, 1, 1000));
-        double slice = q.number("slice", 0);
-        double accuracy = q.positive("accuracy", 1e-4);
-        shape = std::make_unique<JuliaSet>(xf, c, it, slice, accuracy);
-    } else if (type == "mandelbulb") {
-        double power = q.positive("power", 8);
-        int it = static_cast<int>(q.integer("iterations", 12, 1, 1000));
-        double accuracy = q.positive("accuracy", 1e-4);
-        shape = std::make_unique<Mandelbulb>(xf, power, it, accuracy);
-    } else if (type == "bezier_patches") {
-        std::vector<BezierNet> nets;
-        if (q.has("file")) {
-            YAML::Node f = q.get("file");
-            fs::path path = fs::path(src.dir) / q.string("file");
-            try {
-                nets = read_bpt(path.string(), path.string());
-            } catch (const MeshError& e) {
-                fail_at(src, f,
-                        std::string("bezier_patches.file: cannot load '") +
-                            q.string("file") + "': " + e.what());
-            }
-            if (q.has("patches"))
-                q.fail("patches", "give either 'file' or inline 'patches', not both");
-        } else {
-            YAML::Node ps = q.require("patches");
-            if (!ps.IsSequence() || ps.size() == 0)
-                fail_at(src, ps,
-                        "bezier_patches.patches: expected a list of patches, found " +
-                            describe(ps));
-            for (const YAML::Node& p : ps) {
-                if (!p.IsSequence() || p.size() != 16)
-                    fail_at(src, p,
-                            "bezier_patches.patches: a bicubic patch has 16 control "
-                            "points, found " +
-                                describe(p));
-                BezierNet net;
-                for (int i = 0; i < 16; ++i)
-                    net[i] = Point3(read_vector(src, p[i], "bezier_patches.patches"));
-                nets.push_back(net);
-            }
-        }
-        int split = static_cast<int>(q.integer("split", 8, 1, 64));
-        shape = std::make_unique<BezierPatches>(xf, nets, split);
-    } else if (type == "torus") {
-        shape = std::make_unique<Torus>(xf, q.positive("major", 1),
-                                        q.positive("minor", 0.25));
-    } else if (type == "triangle" || type == "mesh") {
-        mesh_interior_ = interior;  // build_mesh adds the mesh itself
-        build_mesh(q, xf, mat, q.has("material"));
-        mesh_interior_ = nullptr;
-        if (interior) {
-            if (!last_mesh_ || !last_mesh_->closed())
-                fail_at(
-                    src, interior_node,
-                    "interior: this " + type +
-                        " is not closed (every edge shared by exactly two triangles), "
-                        "so it cannot hold a medium");
-            last_mesh_->interior = interior;
-            scene_->media_used = true;
-            interior = nullptr;  // placed
-        }
-    } else if (type == "group") {
-        // Inside CSG a group is the union of its members: no separate hierarchy node.
-        BoundsKind kind = read_bounds(q, "aabb");
-        // Inside CSG, and past the deepest instance nesting a hit can record, the
-        // members join the parent's list.
-        if (in_csg_ || instance_depth_ >= kMaxInstanceDepth) kind = BoundsKind::kNone;
-        YAML::Node children = q.require("children");
-        if (!children.IsSequence())
-            fail_at(src, children,
-                    "group.children: expected a list of objects, found " +
-                        describe(children));
-        if (kind == BoundsKind::kNone) {
-            // No bounding volume: the children join the parent's list, transforms
-            // composed.
-            for (const YAML::Node& c : children) build_object(src, c, xf, mat, depth + 1);
-        } else {
-            // A node of the hierarchy: its children in its own frame, behind its volume.
-            auto* outer = target_;
-            std::vector<std::unique_ptr<Shape>> inner;
-            target_ = &inner;
-            ++instance_depth_;
-            for (const YAML::Node& c : children)
-                build_object(src, c, Transform(), mat, depth + 1);
-            --instance_depth_;
-            target_ = outer;
-            if (!inner.empty()) {
-                auto proto = std::make_shared<Prototype>(std::move(inner));
-                scene_->prototypes.push_back(proto);
-                shape = std::make_unique<Instance>(proto, xf, kind);
-            }
-        }
-    } else if (type == "union" || type == "intersection" || type == "difference") {
-        YAML::Node children = q.require("children");
-        if (!children.IsSequence() || children.size() == 0)
-            fail_at(src, children,
-                    type + ".children: expected a list of one or more solids, found " +
-                        describe(children));
-        std::vector<std::unique_ptr<Shape>> solids;
-        for (const YAML::Node& c : children) {
-            // Each child in its own list, so that it can be checked and named.
-            auto* outer = target_;
-            bool outer_csg = in_csg_;
-            std::vector<std::unique_ptr<Shape>> built;
-            target_ = &built;
-            in_csg_ = true;
-            build_object(src, c, xf, mat, depth + 1);
-            target_ = outer;
-            in_csg_ = outer_csg;
-            if (built.empty())
-                fail_at(src, c,
-                        type +
-                            ": this child holds no solid (an empty group, or an "
-                            "instance of an empty definition)");
-            for (const auto& s : built)
-                if (!s->closed())
-                    fail_at(
-                        src, c,
-                        type + ": a " + s->type_name() +
-                            " is not a closed solid, so it cannot be a CSG child (use a "
-                            "sphere, box, capped cylinder or cone, closed mesh, plane or "
-                            "CSG node)");
-            if (built.size() == 1) {
-                solids.push_back(std::move(built[0]));
-            } else if (!built.empty()) {  // a group: the union of its members
-                solids.push_back(std::make_unique<Csg>(CsgOp::kUnion, std::move(built)));
-                solids.back()->material = mat;
-            }
-        }
-        CsgOp op = type == "union"          ? CsgOp::kUnion
-                   : type == "intersection" ? CsgOp::kIntersection
-                                            : CsgOp::kDifference;
-        shape = std::make_unique<Csg>(op, std::move(solids));
-    } else if (type == "instance") {
-        YAML::Node of = q.require("of");
-        std::string def = q.string("of");
-        auto it = definition_nodes_.find(def);
-        if (it == definition_nodes_.end())
-            fail_at(src, of,
-                    "undefined definition '" + def + "'" +
-                        suggestion(def, keys_of(definition_nodes_)));
-        if (std::find(definitions_open_.begin(), definitions_open_.end(), def) !=
-            definitions_open_.end())
-            fail_at(
-                src, of,
-                "instance loop: definition '" + def + "' contains an instance of itself");
-        BoundsKind kind = read_bounds(q, "aabb");
-        // One prototype per definition and inherited material, shared by every instance:
-        // its acceleration structure is built once.
-        auto key = std::make_pair(def, mat);
-        auto found = prototypes_.find(key);
-        if (found == prototypes_.end() && instance_depth_ < kMaxInstanceDepth) {
-            definitions_open_.push_back(def);
-            auto* outer = target_;
-            std::vector<std::unique_ptr<Shape>> inner;
-            target_ = &inner;
-            ++instance_depth_;
-            count(it->second.src, it->second.value);
-            build_object(it->second.src, it->second.value, Transform(), mat, depth + 1);
-            --instance_depth_;
-            target_ = outer;
-            definitions_open_.pop_back();
-            auto proto = std::make_shared<Prototype>(std::move(inner));
-            scene_->prototypes.push_back(proto);
-            found = prototypes_.emplace(key, proto).first;
-        }
-        if (found == prototypes_.end() ||
-            instance_depth_ + found->second->levels() > kMaxInstanceDepth) {
-            // Deeper than a hit's instance path can record: this level is built in
-            // place, its transform composed into the definition's objects.
-            definitions_open_.push_back(def);
-            count(it->second.src, it->second.value);
-            build_object(it->second.src, it->second.value, xf, mat, depth + 1);
-            definitions_open_.pop_back();
-        } else if (!found->second->shapes().empty()) {
-            shape = std::make_unique<Instance>(found->second, xf, kind);
-        }
-    }
+    ObjectContext ctx{src, q, type, xf, mat, interior, interior_node, depth};
+    std::unique_ptr<Shape> shape = (this->*kind->create)(ctx);
     q.finish();
     if (interior && !shape)
         fail_at(
@@ -493,11 +245,9 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
     }
     if (shape) {
         if (!shape->material) shape->material = mat;
-        // A cut-out of an analytic shape (meshes test theirs per triangle; groups,
-        // instances and CSG pass the material on to their members).
-        bool analytic = type != "group" && type != "instance" && type != "union" &&
-                        type != "intersection" && type != "difference";
-        if (analytic && shape->material && shape->material->alpha_mask) {
+        // A cut-out of an analytic shape (meshes test theirs per triangle, in
+        // build_mesh; groups, instances and CSG pass the material on to their members).
+        if (kind->surface && shape->material && shape->material->alpha_mask) {
             if (in_csg_) {
                 warn_at(src, node,
                         type +
@@ -513,6 +263,371 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
         shape->name = name;
         add(std::move(shape));
     }
+}
+
+// --- the object types: one entry each, the name written once ---
+
+const std::vector<ObjectBuilder::ObjectType>& ObjectBuilder::object_types() {
+    // surface: a shape of its own, which a material's alpha cuts out (meshes cut
+    // theirs per triangle; groups, CSG and instances hand the material on).
+    static const std::vector<ObjectType> types = {
+        {"sphere", &ObjectBuilder::create_sphere, true},
+        {"plane", &ObjectBuilder::create_plane, true},
+        {"box", &ObjectBuilder::create_box, true},
+        {"triangle", &ObjectBuilder::create_mesh, false},
+        {"mesh", &ObjectBuilder::create_mesh, false},
+        {"rectangle", &ObjectBuilder::create_rectangle, true},
+        {"disk", &ObjectBuilder::create_disk, true},
+        {"cylinder", &ObjectBuilder::create_quadric_of_revolution, true},
+        {"cone", &ObjectBuilder::create_quadric_of_revolution, true},
+        {"torus", &ObjectBuilder::create_torus, true},
+        {"blob", &ObjectBuilder::create_blob, true},
+        {"julia", &ObjectBuilder::create_julia, true},
+        {"mandelbulb", &ObjectBuilder::create_mandelbulb, true},
+        {"bezier_patches", &ObjectBuilder::create_bezier_patches, true},
+        {"group", &ObjectBuilder::create_group, false},
+        {"union", &ObjectBuilder::create_csg, false},
+        {"intersection", &ObjectBuilder::create_csg, false},
+        {"difference", &ObjectBuilder::create_csg, false},
+        {"instance", &ObjectBuilder::create_instance, false},
+    };
+    return types;
+}
+
+const ObjectBuilder::ObjectType* ObjectBuilder::find_object_type(
+    const std::string& name) {
+    for (const ObjectType& t : object_types())
+        if (name == t.name) return &t;
+    return nullptr;
+}
+
+std::vector<std::string> object_type_names() {
+    std::vector<std::string> names;
+    for (const auto& t : ObjectBuilder::object_types()) names.emplace_back(t.name);
+    return names;
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_sphere(ObjectContext& ctx) {
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    Point3 center = q.point("center", {0, 0, 0});
+    Real r = q.positive("radius", 1);
+    SphereCut cut;
+    cut.y_min = q.number("y_min", -r);
+    cut.y_max = q.number("y_max", r);
+    if (!(std::max(cut.y_min, -r) < std::min(cut.y_max, r)))
+        q.fail(q.has("y_max") ? "y_max" : "y_min",
+               "y_min and y_max keep nothing of the sphere (they must overlap "
+               "[-radius, radius], y_min below y_max)");
+    cut.phi_max = read_phi_max(q);
+    return std::make_unique<Sphere>(xf, center, r, cut);
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_plane(ObjectContext& ctx) {
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    Vector3 n = q.vector("normal", {0, 1, 0});
+    if (!(length(n) > 0)) q.fail("normal", "the normal is the zero vector");
+    return std::make_unique<Plane>(xf, q.point("point", {0, 0, 0}), Normal3(n));
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_box(ObjectContext& ctx) {
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    Point3 lo = q.point("min", {-1, -1, -1}), hi = q.point("max", {1, 1, 1});
+    for (int a = 0; a < 3; ++a)
+        if (!(lo[a] < hi[a]))
+            q.fail("max",
+                   "each coordinate of max must exceed min's (a box of zero or "
+                   "negative size)");
+    return std::make_unique<Box>(xf, lo, hi);
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_rectangle(ObjectContext& ctx) {
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    Point3 corner = q.point("corner", {-0.5, 0, 0.5});
+    Vector3 u = q.vector("u", {1, 0, 0}), v = q.vector("v", {0, 0, -1});
+    if (!(length(cross(u, v)) > 0)) q.fail("v", "u and v span no area");
+    return std::make_unique<Rectangle>(xf, corner, u, v);
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_disk(ObjectContext& ctx) {
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    Real r = q.positive("radius", 1), inner = q.non_negative("inner_radius", 0);
+    if (!(inner < r)) q.fail("inner_radius", "inner_radius must be below the radius");
+    return std::make_unique<Disk>(xf, r, inner, read_phi_max(q));
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_quadric_of_revolution(ObjectContext& ctx) {
+    Params& q = ctx.q;
+    const std::string& type = ctx.type;
+    const Transform& xf = ctx.xf;
+    std::unique_ptr<Shape> shape;
+    double r = q.positive("radius", 1), h = q.positive("height", 1);
+    bool capped = q.boolean("capped", true);
+    if (type == "cylinder")
+        shape = std::make_unique<Cylinder>(xf, r, h, capped, read_phi_max(q));
+    else
+        shape = std::make_unique<Cone>(xf, r, h, capped);
+    return shape;
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_blob(ObjectContext& ctx) {
+    const Source& src = ctx.src;
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    double threshold = q.positive("threshold", 0.5);
+    YAML::Node els = q.require("elements");
+    if (!els.IsSequence() || els.size() == 0)
+        fail_at(src, els,
+                "blob.elements: expected a list of elements, found " + describe(els));
+    std::vector<BlobElement> elements;
+    for (const YAML::Node& e : els) {
+        Params ep(src, e, "blob element");
+        BlobElement b;
+        b.center = ep.point("center", {0, 0, 0});
+        b.radius = ep.positive("radius", 1);
+        b.strength = ep.number("strength", 1);
+        ep.finish();
+        elements.push_back(b);
+    }
+    return std::make_unique<Blob>(xf, std::move(elements), threshold);
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_julia(ObjectContext& ctx) {
+    const Source& src = ctx.src;
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    Real c[4] = {-0.2, 0.6, 0.2, 0.0};
+    if (YAML::Node cn = q.get("c"); cn.IsDefined()) {
+        if (!cn.IsSequence() || cn.size() != 4)
+            fail_at(src, cn,
+                    "julia.c: expected a quaternion [a, b, c, d], found " + describe(cn));
+        for (int i = 0; i < 4; ++i) c[i] = read_number(src, cn[i], "julia.c");
+    }
+    int it = static_cast<int>(q.integer("iterations", 12, 1, 1000));
+    double slice = q.number("slice", 0);
+    double accuracy = q.positive("accuracy", 1e-4);
+    return std::make_unique<JuliaSet>(xf, c, it, slice, accuracy);
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_mandelbulb(ObjectContext& ctx) {
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    double power = q.positive("power", 8);
+    int it = static_cast<int>(q.integer("iterations", 12, 1, 1000));
+    double accuracy = q.positive("accuracy", 1e-4);
+    return std::make_unique<Mandelbulb>(xf, power, it, accuracy);
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_bezier_patches(ObjectContext& ctx) {
+    const Source& src = ctx.src;
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    std::vector<BezierNet> nets;
+    if (q.has("file")) {
+        YAML::Node f = q.get("file");
+        fs::path path = fs::path(src.dir) / q.string("file");
+        try {
+            nets = read_bpt(path.string(), path.string());
+        } catch (const MeshError& e) {
+            fail_at(src, f,
+                    std::string("bezier_patches.file: cannot load '") + q.string("file") +
+                        "': " + e.what());
+        }
+        if (q.has("patches"))
+            q.fail("patches", "give either 'file' or inline 'patches', not both");
+    } else {
+        YAML::Node ps = q.require("patches");
+        if (!ps.IsSequence() || ps.size() == 0)
+            fail_at(src, ps,
+                    "bezier_patches.patches: expected a list of patches, found " +
+                        describe(ps));
+        for (const YAML::Node& p : ps) {
+            if (!p.IsSequence() || p.size() != 16)
+                fail_at(src, p,
+                        "bezier_patches.patches: a bicubic patch has 16 control "
+                        "points, found " +
+                            describe(p));
+            BezierNet net;
+            for (int i = 0; i < 16; ++i)
+                net[i] = Point3(read_vector(src, p[i], "bezier_patches.patches"));
+            nets.push_back(net);
+        }
+    }
+    int split = static_cast<int>(q.integer("split", 8, 1, 64));
+    return std::make_unique<BezierPatches>(xf, nets, split);
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_torus(ObjectContext& ctx) {
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    return std::make_unique<Torus>(xf, q.positive("major", 1), q.positive("minor", 0.25));
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_mesh(ObjectContext& ctx) {
+    const Source& src = ctx.src;
+    Params& q = ctx.q;
+    const std::string& type = ctx.type;
+    const Transform& xf = ctx.xf;
+    const Material* mat = ctx.mat;
+    const YAML::Node& interior_node = ctx.interior_node;
+    mesh_interior_ = ctx.interior;  // build_mesh adds the mesh itself
+    build_mesh(q, xf, mat, q.has("material"));
+    mesh_interior_ = nullptr;
+    if (ctx.interior) {
+        if (!last_mesh_ || !last_mesh_->closed())
+            fail_at(src, interior_node,
+                    "interior: this " + type +
+                        " is not closed (every edge shared by exactly two triangles), "
+                        "so it cannot hold a medium");
+        last_mesh_->interior = ctx.interior;
+        scene_->media_used = true;
+        ctx.interior = nullptr;  // placed
+    }
+    return nullptr;  // build_mesh added it
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_group(ObjectContext& ctx) {
+    const Source& src = ctx.src;
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    const Material* mat = ctx.mat;
+    int depth = ctx.depth;
+    std::unique_ptr<Shape> shape;
+    // Inside CSG a group is the union of its members: no separate hierarchy node.
+    BoundsKind kind = read_bounds(q, "aabb");
+    // Inside CSG, and past the deepest instance nesting a hit can record, the
+    // members join the parent's list.
+    if (in_csg_ || instance_depth_ >= kMaxInstanceDepth) kind = BoundsKind::kNone;
+    YAML::Node children = q.require("children");
+    if (!children.IsSequence())
+        fail_at(
+            src, children,
+            "group.children: expected a list of objects, found " + describe(children));
+    if (kind == BoundsKind::kNone) {
+        // No bounding volume: the children join the parent's list, transforms
+        // composed.
+        for (const YAML::Node& c : children) build_object(src, c, xf, mat, depth + 1);
+    } else {
+        // A node of the hierarchy: its children in its own frame, behind its volume.
+        auto* outer = target_;
+        std::vector<std::unique_ptr<Shape>> inner;
+        target_ = &inner;
+        ++instance_depth_;
+        for (const YAML::Node& c : children)
+            build_object(src, c, Transform(), mat, depth + 1);
+        --instance_depth_;
+        target_ = outer;
+        if (!inner.empty()) {
+            auto proto = std::make_shared<Prototype>(std::move(inner));
+            scene_->prototypes.push_back(proto);
+            shape = std::make_unique<Instance>(proto, xf, kind);
+        }
+    }
+    return shape;
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_csg(ObjectContext& ctx) {
+    const Source& src = ctx.src;
+    Params& q = ctx.q;
+    const std::string& type = ctx.type;
+    const Transform& xf = ctx.xf;
+    const Material* mat = ctx.mat;
+    int depth = ctx.depth;
+    YAML::Node children = q.require("children");
+    if (!children.IsSequence() || children.size() == 0)
+        fail_at(src, children,
+                type + ".children: expected a list of one or more solids, found " +
+                    describe(children));
+    std::vector<std::unique_ptr<Shape>> solids;
+    for (const YAML::Node& c : children) {
+        // Each child in its own list, so that it can be checked and named.
+        auto* outer = target_;
+        bool outer_csg = in_csg_;
+        std::vector<std::unique_ptr<Shape>> built;
+        target_ = &built;
+        in_csg_ = true;
+        build_object(src, c, xf, mat, depth + 1);
+        target_ = outer;
+        in_csg_ = outer_csg;
+        if (built.empty())
+            fail_at(src, c,
+                    type +
+                        ": this child holds no solid (an empty group, or an "
+                        "instance of an empty definition)");
+        for (const auto& s : built)
+            if (!s->closed())
+                fail_at(src, c,
+                        type + ": a " + s->type_name() +
+                            " is not a closed solid, so it cannot be a CSG child (use a "
+                            "sphere, box, capped cylinder or cone, closed mesh, plane or "
+                            "CSG node)");
+        if (built.size() == 1) {
+            solids.push_back(std::move(built[0]));
+        } else if (!built.empty()) {  // a group: the union of its members
+            solids.push_back(std::make_unique<Csg>(CsgOp::kUnion, std::move(built)));
+            solids.back()->material = mat;
+        }
+    }
+    CsgOp op = type == "union"          ? CsgOp::kUnion
+               : type == "intersection" ? CsgOp::kIntersection
+                                        : CsgOp::kDifference;
+    return std::make_unique<Csg>(op, std::move(solids));
+}
+
+std::unique_ptr<Shape> ObjectBuilder::create_instance(ObjectContext& ctx) {
+    const Source& src = ctx.src;
+    Params& q = ctx.q;
+    const Transform& xf = ctx.xf;
+    const Material* mat = ctx.mat;
+    int depth = ctx.depth;
+    std::unique_ptr<Shape> shape;
+    YAML::Node of = q.require("of");
+    std::string def = q.string("of");
+    auto it = definition_nodes_.find(def);
+    if (it == definition_nodes_.end())
+        fail_at(src, of,
+                "undefined definition '" + def + "'" +
+                    suggestion(def, keys_of(definition_nodes_)));
+    if (std::find(definitions_open_.begin(), definitions_open_.end(), def) !=
+        definitions_open_.end())
+        fail_at(src, of,
+                "instance loop: definition '" + def + "' contains an instance of itself");
+    BoundsKind kind = read_bounds(q, "aabb");
+    // One prototype per definition and inherited material, shared by every instance:
+    // its acceleration structure is built once.
+    auto key = std::make_pair(def, mat);
+    auto found = prototypes_.find(key);
+    if (found == prototypes_.end() && instance_depth_ < kMaxInstanceDepth) {
+        definitions_open_.push_back(def);
+        auto* outer = target_;
+        std::vector<std::unique_ptr<Shape>> inner;
+        target_ = &inner;
+        ++instance_depth_;
+        count(it->second.src, it->second.value);
+        build_object(it->second.src, it->second.value, Transform(), mat, depth + 1);
+        --instance_depth_;
+        target_ = outer;
+        definitions_open_.pop_back();
+        auto proto = std::make_shared<Prototype>(std::move(inner));
+        scene_->prototypes.push_back(proto);
+        found = prototypes_.emplace(key, proto).first;
+    }
+    if (found == prototypes_.end() ||
+        instance_depth_ + found->second->levels() > kMaxInstanceDepth) {
+        // Deeper than a hit's instance path can record: this level is built in
+        // place, its transform composed into the definition's objects.
+        definitions_open_.push_back(def);
+        count(it->second.src, it->second.value);
+        build_object(it->second.src, it->second.value, xf, mat, depth + 1);
+        definitions_open_.pop_back();
+    } else if (!found->second->shapes().empty()) {
+        shape = std::make_unique<Instance>(found->second, xf, kind);
+    }
+    return shape;
 }
 
 void ObjectBuilder::build_moving(Params& q, const Transform& parent,

@@ -17,6 +17,8 @@ namespace snell {
 
 // Names of the material types, for messages and the command line.
 const std::vector<std::string>& material_type_names();
+// Names of the object types (`type:` of an object), in the order the docs list them.
+std::vector<std::string> object_type_names();
 
 // The chapter's reading of a principled material (for `whitted`), from `c` (the
 // defaults): base colour, mean metallic, transmission and roughness, and ior.
@@ -42,7 +44,77 @@ class ObjectBuilder {
     // A `transform:` list (as objects take it; environment lights read one too).
     Transform read_transform(const Source& src, const YAML::Node& node);
 
+    // What building one object knows, for its type's factory: its checked parameters,
+    // where they came from, its frame and material, and the medium inside it (which
+    // the factory may place itself, clearing it).
+    struct ObjectContext {
+        const Source& src;
+        Params& q;
+        const std::string& type;
+        const Transform& xf;
+        const Material* mat;
+        const Medium*& interior;
+        const YAML::Node& interior_node;
+        int depth;
+    };
+    // An object type: its name, the factory that builds it (which returns no shape
+    // when it added its own, as a mesh does), and whether it is a surface of its own
+    // that a material's alpha cuts out.
+    struct ObjectType {
+        const char* name;
+        std::unique_ptr<Shape> (ObjectBuilder::*create)(ObjectContext&);
+        bool surface;
+    };
+    static const std::vector<ObjectType>& object_types();
+    static const ObjectType* find_object_type(const std::string& name);
+
+    // What building one material knows, for its type's factory: its checked
+    // parameters, their file, its type, and the Whitted integrator's reading of it,
+    // which the factory fills for every type but the chapter's own.
+    struct MaterialBuild {
+        const Source& src;
+        Params& p;
+        const std::string& type;
+        ChapterModel& chapter;
+    };
+    struct MaterialType {
+        const char* name;
+        std::shared_ptr<Material> (ObjectBuilder::*create)(MaterialBuild&);
+    };
+    static const std::vector<MaterialType>& material_types();
+    static const MaterialType* find_material_type(const std::string& name);
+
   private:
+    // The factories of the object types (object_types() names them).
+    std::unique_ptr<Shape> create_sphere(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_plane(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_box(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_rectangle(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_disk(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_quadric_of_revolution(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_torus(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_blob(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_julia(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_mandelbulb(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_bezier_patches(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_mesh(ObjectContext& ctx);  // adds the mesh itself
+    std::unique_ptr<Shape> create_group(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_csg(ObjectContext& ctx);
+    std::unique_ptr<Shape> create_instance(ObjectContext& ctx);
+    // The factories of the material types (material_types() names them;
+    // material_builder.cpp).
+    std::shared_ptr<Material> create_phong(MaterialBuild& mb);
+    std::shared_ptr<Material> create_diffuse(MaterialBuild& mb);
+    std::shared_ptr<Material> create_diffuse_transmission(MaterialBuild& mb);
+    std::shared_ptr<Material> create_conductor(MaterialBuild& mb);
+    std::shared_ptr<Material> create_dielectric(MaterialBuild& mb);
+    std::shared_ptr<Material> create_interface(MaterialBuild& mb);
+    std::shared_ptr<Material> create_plastic(MaterialBuild& mb);
+    std::shared_ptr<Material> create_coated(MaterialBuild& mb);
+    std::shared_ptr<Material> create_mix(MaterialBuild& mb);
+    std::shared_ptr<Material> create_principled(MaterialBuild& mb);
+    FloatTexture roughness_pair(Params& p, double def, FloatTexture* u, FloatTexture* v);
+
     struct Named {
         Source src;
         YAML::Node key, value;
