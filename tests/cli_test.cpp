@@ -75,6 +75,28 @@ TEST(Cli, InfoListsTheRegistries) {
     EXPECT_EQ(test::run(snell_cmd("info"), &out), 2);
 }
 
+// A cropped scene's size is its own: --width or --height would move its window.
+TEST(Cli, ACroppedSceneKeepsItsSize) {
+    std::string dir = test::temp_dir();
+    std::string scene = dir + "/crop.yaml";
+    std::ofstream(scene)
+        << "version: 1\nimage: {width: 40, height: 30, crop_pixels: [4, 20, "
+           "3, 15]}\ncamera: {position: [0, 0, 5], look_at: [0, 0, 0]}\n"
+           "objects: [{type: sphere}]\n";
+    std::string out;
+    EXPECT_EQ(test::run(snell_cmd("render " + scene + " --width 20 -o " + dir + "/a.png"),
+                        &out),
+              2);
+    EXPECT_NE(out.find("crop window"), std::string::npos) << out;
+    ASSERT_EQ(
+        test::run(snell_cmd("render " + scene + " -o " + dir + "/b.png --quiet"), &out),
+        0)
+        << out;
+    Image b = read_image(dir + "/b.png");
+    EXPECT_EQ(b.width, 16);
+    EXPECT_EQ(b.height, 12);
+}
+
 TEST(Cli, BadCommandLinesExitWithTwo) {
     std::string out;
     EXPECT_EQ(test::run(snell_cmd("render --width 0"), &out), 2);

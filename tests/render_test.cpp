@@ -124,6 +124,54 @@ objects:
     EXPECT_GT(plane_pixels, 1000);
 }
 
+// A crop window (image.crop_pixels, image.crop) renders exactly those pixels of the
+// full image: the same camera rays and the same random numbers, bit for bit.
+TEST(Render, ACropWindowRendersExactlyThosePixelsOfTheFullImage) {
+    auto scene_text = [](const std::string& integrator, const std::string& crop) {
+        return "version: 1\nimage: {width: 40, height: 30" + crop +
+               "}\ncamera: {position: [0, 1, 5], look_at: [0, 0.5, 0], fov: 50, "
+               "aperture: 0.1}\nrender: {integrator: " +
+               integrator + R"(, samples: 4, filter: gaussian}
+lights: [{type: point, position: [2, 4, 3], intensity: 30}]
+objects:
+  - {type: plane, material: {type: diffuse, reflectance: 0.6}}
+  - {type: sphere, center: [0, 0.5, 0], radius: 0.5, material: {type: dielectric, ior: 1.5}}
+  - {type: sphere, center: [-1, 0.4, -0.5], radius: 0.4, material: {type: conductor, metal: Au, roughness: 0.2}}
+)";
+    };
+    for (const char* integrator : {"whitted", "path", "distributed"}) {
+        SCOPED_TRACE(integrator);
+        Image full = test::render_text(scene_text(integrator, ""));
+        Image crop =
+            test::render_text(scene_text(integrator, ", crop_pixels: [7, 31, 4, 22]"));
+        ASSERT_EQ(crop.width, 24);
+        ASSERT_EQ(crop.height, 18);
+        int differing = 0;
+        for (int y = 0; y < crop.height; ++y)
+            for (int x = 0; x < crop.width; ++x)
+                for (int c = 0; c < 3; ++c)
+                    differing += crop.at(x, y)[c] != full.at(x + 7, y + 4)[c];
+        EXPECT_EQ(differing, 0);
+    }
+    // Fractions as pbrt-v4 reads its cropwindow: ceil(size * fraction).
+    auto s = test::scene_from(scene_text("path", ", crop: [0.25, 0.8, 0.1, 0.9]"));
+    EXPECT_EQ(s->options.width, 32 - 10);
+    EXPECT_EQ(s->options.height, 27 - 3);
+    EXPECT_EQ(s->options.crop.x0, 10);
+    EXPECT_EQ(s->options.crop.y0, 3);
+    EXPECT_EQ(s->options.crop.full_width, 40);
+    // Bad crops are located errors.
+    EXPECT_NE(test::load_error(scene_text("path", ", crop: [0.5, 0.5, 0, 1]"))
+                  .find("the crop window holds no pixel"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(scene_text("path", ", crop_pixels: [0, 41, 0, 30]"))
+                  .find("test.yaml:2:"),
+              std::string::npos);
+    EXPECT_NE(test::load_error(scene_text("path", ", crop: [0, 1.5, 0, 1]"))
+                  .find("expected a fraction of the image"),
+              std::string::npos);
+}
+
 TEST(Render, EveryExampleSceneIsIdenticalUnderEveryAccelerator) {
     int scenes = 0;
     for (const auto& entry :

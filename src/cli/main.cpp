@@ -263,6 +263,11 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
     if (!a.quiet)
         for (const std::string& w : scene->warnings) std::cerr << w << "\n";
     snell::RenderOptions& o = scene->options;
+    if ((a.width || a.height) && o.crop.active())
+        return bad("--width and --height: this scene renders a crop window of its " +
+                   std::to_string(o.crop.full_width) + "x" +
+                   std::to_string(o.crop.full_height) +
+                   " image, which would no longer match; change its 'image' instead");
     if (a.width) o.width = *a.width;
     if (a.height) o.height = *a.height;
     if (a.samples) o.samples = *a.samples;
@@ -585,7 +590,7 @@ int cmd_render(const RenderArgs& args, const std::string& scene_path, std::strin
                            "): the camera path gives a camera that cannot make an "
                            "image: " +
                            why);
-            cameras.emplace_back(placed, o.width, o.height);
+            cameras.push_back(snell::camera_for(placed, o));
         }
         snell::bounds_stats_reset();
         int status = 0;

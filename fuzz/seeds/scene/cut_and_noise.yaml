@@ -1,5 +1,5 @@
 version: 1
-image: {width: 8, height: 6}
+image: {width: 8, height: 6, crop: [0.25, 0.75, 0, 0.5]}
 camera: {position: [0, 2, 6], look_at: [0, 0.5, 0]}
 render: {integrator: path, samples: 1}
 materials:

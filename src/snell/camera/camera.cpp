@@ -67,6 +67,15 @@ Camera::Camera(const CameraDesc& desc, int width, int height) : desc_(desc) {
     if (desc.aperture > 0) lens_area_ = kPi * sqr(desc.aperture / 2);
 }
 
+Camera::Camera(const CameraDesc& desc, int width, int height, int crop_x, int crop_y,
+               int crop_width, int crop_height)
+    : Camera(desc, width, height) {
+    crop_x_ = crop_x;
+    crop_y_ = crop_y;
+    width_ = crop_width;
+    height_ = crop_height;
+}
+
 std::string Camera::importance_problem() const {
     if (desc_.orthographic) return "an orthographic camera";
     return "";
@@ -81,7 +90,8 @@ double Camera::We(const Point3& origin, const Vector3& w, double* x, double* y) 
     double rc = dot(r, n_);
     if (!(rc > 0)) return 0;
     Point3 q = desc_.position + r / rc;  // on the view window at distance 1
-    double px = dot(q - p_ul_, u_) / length(du_), py = dot(p_ul_ - q, v_) / length(dv_);
+    double px = dot(q - p_ul_, u_) / length(du_) - crop_x_,
+           py = dot(p_ul_ - q, v_) / length(dv_) - crop_y_;
     if (!(px >= 0 && px < width_ && py >= 0 && py < height_)) return 0;
     *x = px;
     *y = py;

@@ -60,11 +60,28 @@ class Camera {
     // desc must be valid (see io/scene_loader): position != look_at, up not parallel
     // to the view direction, 0 < fov < 180.
     Camera(const CameraDesc& desc, int width, int height);
+    // The camera of a `width` x `height` image of which only the `crop_width` x
+    // `crop_height` pixels from (crop_x, crop_y) are rendered: generate() still takes
+    // the full image's positions, while pixel() and We() speak of the crop's pixels (its
+    // (0, 0) the full image's (crop_x, crop_y)); the projection and the importance's
+    // normalization are the full image's.
+    Camera(const CameraDesc& desc, int width, int height, int crop_x, int crop_y,
+           int crop_width, int crop_height);
 
     // Ray through image position (x, y) in pixels from the upper-left corner: pixel
     // (i, j)'s centre is (i + 0.5, j + 0.5) (15.20). (lu, lv) in [0,1)^2 pick the lens
     // point when the aperture is open. The ray starts on the near clipping surface.
     Ray generate(double x, double y, double lu = 0.5, double lv = 0.5) const;
+    // The ray through offset `in` (in [0,1)^2) of pixel p of the image rendered (the
+    // crop's pixel p when cropped), computed from the full image's position exactly as
+    // an uncropped render computes it, so that a crop renders the same numbers.
+    Ray pixel(Pixel p, Point2 in, double lu = 0.5, double lv = 0.5) const {
+        return generate(double(p.x + crop_x_) + in.x, double(p.y + crop_y_) + in.y, lu,
+                        lv);
+    }
+    // The crop's first pixel in the full image ((0, 0) without a crop).
+    int crop_x() const { return crop_x_; }
+    int crop_y() const { return crop_y_; }
     bool has_lens() const { return desc_.aperture > 0; }
     bool has_shutter() const { return desc_.shutter_close > desc_.shutter_open; }
     // The instant for u in [0, 1): uniform over the shutter interval.
@@ -106,7 +123,8 @@ class Camera {
     Point3 p_ul_;        // upper-left corner of the view window (15.16, 15.17)
     Vector3 du_, dv_;    // pixel steps (15.18, 15.19)
     double focus_ = 1;
-    int width_ = 1, height_ = 1;
+    int width_ = 1, height_ = 1;  // the image rendered (the crop's size)
+    int crop_x_ = 0, crop_y_ = 0;
     double window_area_ = 1, lens_area_ = 1;  // at distance 1; 1 for a pinhole
 };
 

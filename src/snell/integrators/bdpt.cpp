@@ -578,6 +578,12 @@ Color BdptIntegrator::li(const Ray& ray, Sampler& sampler, ThreadStats& stats,
                 if (lambda) c = lambda->to_rgb(c);
                 double m = std::max({std::abs(c.r), std::abs(c.g), std::abs(c.b)});
                 if (m > limit) c *= limit / m;
+                // The camera's importance is normalized over the whole image, whose
+                // pixels' light paths all splat; a crop window traces those of its own
+                // pixels only, so each stands for full / crop of them.
+                if (opt_.crop.active())
+                    c *= double(opt_.crop.full_width) * opt_.crop.full_height /
+                         (double(opt_.width) * opt_.height);
                 int px = std::clamp(int(x), 0, film_->width() - 1);
                 int py = std::clamp(int(y), 0, film_->height() - 1);
                 film_->add_splat(px, py, c);

@@ -82,6 +82,32 @@ TEST(Bdpt, EveryStrategyAloneEstimatesTheSameLight) {
     expect_close(path, nee + render_only(0, 2), 0.01, "(1, 2) + (0, 2) against path");
 }
 
+TEST(Bdpt, LightTracingInACropWindowStandsForTheWholeImage) {
+    // Light tracing (2, 1) and next-event estimation (1, 2) agree inside a crop window
+    // too: its light paths, traced from its own pixels only, are weighted for the
+    // whole image's, whose camera importance the splats carry.
+    auto render_only = [](int s, int t) {
+        std::string text = box_scene("bdpt", 1024, 0);
+        const std::string image = "image: {width: 20, height: 20}";
+        text.replace(text.find(image), image.size(),
+                     "image: {width: 20, height: 20, crop_pixels: [4, 16, 2, 12]}");
+        auto scene = test::scene_from(text);
+        scene->options.threads = 2;
+        EXPECT_TRUE(scene->prepare());
+        EXPECT_EQ(scene->options.width, 12);
+        EXPECT_EQ(scene->options.height, 10);
+        BdptIntegrator bdpt(*scene, make_scene_sampler(*scene),
+                            make_scene_filter(*scene));
+        bdpt.only_strategy(s, t);
+        Film film(scene->options.width, scene->options.height);
+        std::atomic<uint64_t> done{0};
+        std::vector<ThreadStats> stats;
+        bdpt.render(0, 1024, &film, &done, &stats);
+        return mean(film.image());
+    };
+    expect_close(render_only(1, 2), render_only(2, 1), 0.03, "(2, 1) against (1, 2)");
+}
+
 TEST(Bdpt, InfiniteAndDeltaLightsAgreeWithPathTracing) {
     // An environment, a directional light and a spot with an inner cone, over an
     // unbounded plane (points past the environment's disk) and a rough metal ball.

@@ -44,7 +44,7 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     Point2 lu{0.5, 0.5};
                     if (lens) lu = sampler.get_2d();
                     double t = moving ? sampler.get_1d() : 0;
-                    Ray ray = camera.generate(x + fs.p.x, y + fs.p.y, lu.x, lu.y);
+                    Ray ray = camera.pixel({x, y}, fs.p, lu.x, lu.y);
                     ray.time = camera.time(t);
                     AovSample aov;
                     Color L;
@@ -112,7 +112,12 @@ std::unique_ptr<Sampler> make_scene_sampler(const Scene& scene) {
         const IntegratorInfo* info = find_integrator(o.integrator);
         name = info ? info->sampler : "independent";
     }
-    return make_sampler(name, o.samples, o.seed, o.width);
+    if (!o.crop.active()) return make_sampler(name, o.samples, o.seed, o.width);
+    // A crop window's pixels draw the numbers of the full image's pixels they are, so
+    // that a cropped render is exactly that part of the full one.
+    auto inner = make_sampler(name, o.samples, o.seed, o.crop.full_width);
+    if (!inner) return nullptr;
+    return std::make_unique<OffsetSampler>(std::move(inner), Pixel{o.crop.x0, o.crop.y0});
 }
 
 std::unique_ptr<Filter> make_scene_filter(const Scene& scene) {

@@ -225,7 +225,7 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     Point2 lu{0.5, 0.5};
                     if (lens) lu = sampler.get_2d();
                     double t = moving ? sampler.get_1d() : 0;
-                    Ray ray = camera.generate(x + fs.p.x, y + fs.p.y, lu.x, lu.y);
+                    Ray ray = camera.pixel({x, int(y)}, fs.p, lu.x, lu.y);
                     ray.time = camera.time(t);
                     ++counts.primary;
                     Color beta(1), ld;

@@ -120,7 +120,11 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
                     Point2 lu{0.5, 0.5};
                     if (lens) lu = sampler.get_2d();
                     double t = moving ? sampler.get_1d() : 0;
-                    Ray ray = camera.generate(double(gx) / n, double(gy) / n, lu.x, lu.y);
+                    // The lattice point's position in the full image (the same
+                    // figure as an uncropped render's, when cropped).
+                    Ray ray =
+                        camera.generate(double(gx + camera.crop_x() * n) / n,
+                                        double(gy + camera.crop_y() * n) / n, lu.x, lu.y);
                     ray.time = camera.time(t);
                     Color L = li(ray, sampler, ts, nullptr, nullptr);
                     if (!std::isfinite(L.r) || !std::isfinite(L.g) ||

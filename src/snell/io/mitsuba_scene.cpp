@@ -996,7 +996,7 @@ class Translator {
         int w = 768, h = 576, spp = 4;
         std::string sampler, filter = "gaussian";
         double filter_radius = 2;
-        YAML::Node cam;
+        YAML::Node cam, crop;
         Matrix4 cam_world = Matrix4::identity();
         if (sensor_) {
             const XmlFile& sf = *sensor_file_;
@@ -1030,8 +1030,17 @@ class Translator {
                     if (t == "box" || t == "tent")
                         filter_radius = float_prop(sf, rf, "radius", filter_radius);
                 }
-                if (prop(film, "crop_width") || prop(film, "crop_offset_x"))
-                    warn(here(sf, film), "film: the crop window is not read");
+                // Mitsuba's crop: the crop_width x crop_height pixels from the offset.
+                if (prop(film, "crop_width") || prop(film, "crop_height") ||
+                    prop(film, "crop_offset_x") || prop(film, "crop_offset_y")) {
+                    int cx = static_cast<int>(float_prop(sf, film, "crop_offset_x", 0));
+                    int cy = static_cast<int>(float_prop(sf, film, "crop_offset_y", 0));
+                    int cw = static_cast<int>(float_prop(sf, film, "crop_width", w - cx));
+                    int ch =
+                        static_cast<int>(float_prop(sf, film, "crop_height", h - cy));
+                    crop = YAML::Node(YAML::NodeType::Sequence);
+                    for (int v : {cx, cx + cw, cy, cy + ch}) crop.push_back(v);
+                }
                 unused(sf, film, "film");
             }
             if (w < 1 || h < 1)
@@ -1134,6 +1143,7 @@ class Translator {
         YAML::Node image;
         image["width"] = w;
         image["height"] = h;
+        if (crop.IsSequence()) image["crop_pixels"] = crop;  // checked by the loader
         root["image"] = image;
         root["camera"] = cam;
         YAML::Node r;

@@ -202,6 +202,30 @@ TEST_F(Mitsuba, BsdfsEmittersShapesAndMediaMap) {
     EXPECT_EQ(scene->lights.size(), 4u);
 }
 
+// A film's crop (crop_offset_x/y, crop_width/height): the image rendered is that part.
+TEST_F(Mitsuba, FilmCropsCropTheImage) {
+    auto scene = load_scene_file(write("crop.xml", R"(<scene version="3.0.0">
+  <sensor type="perspective">
+    <film type="hdrfilm">
+      <integer name="width" value="40"/>
+      <integer name="height" value="30"/>
+      <integer name="crop_offset_x" value="6"/>
+      <integer name="crop_offset_y" value="4"/>
+      <integer name="crop_width" value="20"/>
+      <integer name="crop_height" value="10"/>
+    </film>
+  </sensor>
+  <shape type="sphere"/>
+</scene>
+)"));
+    EXPECT_EQ(scene->options.width, 20);
+    EXPECT_EQ(scene->options.height, 10);
+    EXPECT_EQ(scene->options.crop.x0, 6);
+    EXPECT_EQ(scene->options.crop.y0, 4);
+    EXPECT_EQ(scene->options.crop.full_width, 40);
+    for (const std::string& w : scene->warnings) EXPECT_EQ(w.find("crop"), w.npos) << w;
+}
+
 TEST_F(Mitsuba, BadInputIsALocatedError) {
     EXPECT_NE(error("<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n</scene>\n")
                   .find("bad.xml:3:"),

@@ -472,7 +472,10 @@ class Translator {
             named_cs_["camera"] = {*inv0, *inv1};
             camera_medium_ = gs_.exterior;
         } else if (d == "Film") {
-            film_type_ = expect_string(t, "a film type").text;
+            Token ft = expect_string(t, "a film type");
+            film_type_ = ft.text;
+            film_loc_ = ft.loc;
+            out_.sources.parts["image"] = ft.loc;  // the crop, the size
             film_params_ = params();
         } else if (d == "Sampler") {
             sampler_type_ = expect_string(t, "a sampler type").text;
@@ -1571,14 +1574,33 @@ class Translator {
         for (const char* k : {"iso", "exposuretime", "sensor", "savefp16",
                               "maxcomponentvalue", "diagonal"})
             film_params_.get(k);
-        if (film_params_.has("cropwindow")) {
-            film_params_.get("cropwindow");
-            warn(Loc{top_, 0, 0},
-                 "Film: 'cropwindow' is not read (the whole image renders)");
-        }
         YAML::Node image;
         image["width"] = w;
         image["height"] = h;
+        // The part of the image rendered: pbrt-v4's cropwindow (which wins over
+        // pixelbounds, as there), clamped to [0, 1]; or pixelbounds, clamped to the
+        // image.
+        std::vector<double> cw = film_params_.numbers("cropwindow", 4);
+        std::vector<double> pb = film_params_.numbers("pixelbounds", 4);
+        if (cw.size() > 4 || pb.size() > 4)
+            fail(film_loc_, "Film: 'cropwindow' and 'pixelbounds' take 4 numbers");
+        if (cw.size() == 4) {
+            if (pb.size() == 4)
+                warn(film_loc_,
+                     "Film: both 'pixelbounds' and 'cropwindow'; the crop "
+                     "window is used, as in pbrt-v4");
+            YAML::Node c(YAML::NodeType::Sequence);
+            for (double v : cw) c.push_back(std::clamp(v, 0.0, 1.0));
+            image["crop"] = c;
+        } else if (pb.size() == 4) {
+            YAML::Node c(YAML::NodeType::Sequence);
+            for (int i = 0; i < 4; ++i)
+                c.push_back(static_cast<int>(
+                    std::clamp(std::round(pb[i]), 0.0, double(i < 2 ? w : h))));
+            if (!(c[1].as<int>() > c[0].as<int>() && c[3].as<int>() > c[2].as<int>()))
+                fail(film_loc_, "Film: 'pixelbounds' holds no pixel of the image");
+            image["crop_pixels"] = c;
+        }
         root["image"] = image;
         root["camera"] = camera(w, h);
         YAML::Node r;
@@ -1762,6 +1784,7 @@ class Translator {
     size_t object_depth_ = 0;  // the stack's size inside ObjectBegin
     Token camera_type_;
     std::string film_type_, sampler_type_, integrator_type_, filter_type_, camera_medium_;
+    Loc film_loc_;
     Params camera_params_, film_params_, sampler_params_, integrator_params_,
         filter_params_;
     Matrix4 camera_from_world_ = Matrix4::identity();

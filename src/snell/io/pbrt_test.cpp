@@ -329,6 +329,34 @@ Shape "sphere" "float radius" 0.25
                 turbulence({-q.x / 2, q.y / 2, q.z / 2}, 0.5, 8), 1e-9);
 }
 
+// The Film's cropwindow (fractions; pbrt-v4's ceil(size * fraction) pixels) and
+// pixelbounds: the image rendered is that part of the full one.
+TEST_F(Pbrt, CropWindowsAndPixelBoundsCropTheImage) {
+    auto scene = load_scene_file(write("crop.pbrt", R"(Film "rgb" "integer xresolution" 40
+    "integer yresolution" 30 "float cropwindow" [0.8 0.25 0.1 0.9]
+WorldBegin
+Shape "sphere"
+)"));
+    EXPECT_EQ(scene->options.width, 32 - 10);
+    EXPECT_EQ(scene->options.height, 27 - 3);
+    EXPECT_EQ(scene->options.crop.x0, 10);
+    EXPECT_EQ(scene->options.crop.full_height, 30);
+    auto bounds =
+        load_scene_file(write("bounds.pbrt", R"(Film "rgb" "integer xresolution" 40
+    "integer yresolution" 30 "integer pixelbounds" [5 25 0 50]
+WorldBegin
+Shape "sphere"
+)"));
+    EXPECT_EQ(bounds->options.width, 20);
+    EXPECT_EQ(bounds->options.height, 30);  // clamped to the image, as pbrt-v4 does
+    EXPECT_EQ(bounds->options.crop.x0, 5);
+    EXPECT_NE(
+        error("Film \"rgb\" \"float cropwindow\" [0.5 0.5 0 1]\nWorldBegin\n"
+              "Shape \"sphere\"\n")
+            .find("bad.pbrt:1:6: error: image.crop: the crop window holds no pixel"),
+        std::string::npos);
+}
+
 // pbrt-v4's shape "alpha" (a float or a float texture) becomes the mesh's material's
 // cut-out (stochastic, as pbrt-v4 tests it), and an analytic shape's too.
 TEST_F(Pbrt, AlphaCutsShapesOut) {

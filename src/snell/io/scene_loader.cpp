@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "snell/image/film.h"
@@ -151,10 +152,22 @@ class Loader {
   private:
     void read_image() {
         RenderOptions& o = scene_->options;
+        // A crop window: the last file's that gives one, applied to the final size.
+        struct Crop {
+            Source src;
+            YAML::Node node;
+            bool pixels;
+        };
+        std::optional<Crop> crop;
         for (const auto& [src, node] : blocks_["image"]) {
             Params p(src, node, "image");
             o.width = static_cast<int>(p.integer("width", o.width, 1, kMaxImageSide));
             o.height = static_cast<int>(p.integer("height", o.height, 1, kMaxImageSide));
+            YAML::Node cn = p.get("crop"), pn = p.get("crop_pixels");
+            if (cn.IsDefined() && pn.IsDefined())
+                p.fail("crop_pixels", "give either 'crop' or 'crop_pixels', not both");
+            if (cn.IsDefined()) crop = Crop{src, cn, false};
+            if (pn.IsDefined()) crop = Crop{src, pn, true};
             if (int64_t(o.width) * o.height > kMaxPixels)
                 p.fail("an image of " + std::to_string(o.width) + "x" +
                        std::to_string(o.height) + " pixels is larger than the limit of " +
@@ -167,6 +180,49 @@ class Loader {
                 p.fail(m);
             p.finish();
         }
+        if (crop) apply_crop(crop->src, crop->node, crop->pixels, &o);
+    }
+
+    // image.crop: [x0, x1, y0, y1] as fractions of the image (pbrt-v4's cropwindow,
+    // whose pixels it finds as pbrt-v4 does: ceil(size * fraction) in single precision,
+    // so that a pbrt scene's crop is pbrt's to the pixel); image.crop_pixels: the same
+    // as pixel bounds, x1 and y1 past the last pixel (pbrt-v4's pixelbounds).
+    void apply_crop(const Source& src, const YAML::Node& n, bool pixels,
+                    RenderOptions* o) {
+        const char* key = pixels ? "image.crop_pixels" : "image.crop";
+        if (!n.IsSequence() || n.size() != 4)
+            fail_at(
+                src, n,
+                std::string(key) + ": expected [x0, x1, y0, y1], found " + describe(n));
+        int b[4];
+        const int size[4] = {o->width, o->width, o->height, o->height};
+        for (int i = 0; i < 4; ++i) {
+            if (pixels) {
+                long long v = read_integer(src, n[i], key);
+                if (v < 0 || v > size[i])
+                    fail_at(src, n[i],
+                            std::string(key) + ": expected a pixel bound from 0 to " +
+                                std::to_string(size[i]) + ", found " + std::to_string(v));
+                b[i] = static_cast<int>(v);
+            } else {
+                double f = read_number(src, n[i], key);
+                if (!(f >= 0 && f <= 1))
+                    fail_at(src, n[i],
+                            std::string(key) + ": expected a fraction of the image in " +
+                                "[0, 1], found " + describe(n[i]));
+                b[i] = static_cast<int>(std::ceil(float(size[i]) * float(f)));
+            }
+        }
+        if (!pixels) {  // pbrt-v4 orders each pair
+            if (b[0] > b[1]) std::swap(b[0], b[1]);
+            if (b[2] > b[3]) std::swap(b[2], b[3]);
+        }
+        if (!(b[1] > b[0] && b[3] > b[2]))
+            fail_at(src, n, std::string(key) + ": the crop window holds no pixel");
+        if (b[0] == 0 && b[2] == 0 && b[1] == o->width && b[3] == o->height) return;
+        o->crop = {o->width, o->height, b[0], b[2]};
+        o->width = b[1] - b[0];
+        o->height = b[3] - b[2];
     }
 
     void read_render() {

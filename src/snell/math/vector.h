@@ -133,4 +133,9 @@ inline void coordinate_system(const Vector3& n, Vector3* t, Vector3* b) {
 constexpr Real kPi = 3.14159265358979323846;
 constexpr Real radians(Real deg) { return deg * (kPi / 180); }
 
+// A pixel of an image: column x from the left, row y from the top.
+struct Pixel {
+    int x = 0, y = 0;
+};
+
 }  // namespace snell

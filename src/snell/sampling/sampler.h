@@ -16,10 +16,6 @@
 
 namespace snell {
 
-struct Pixel {
-    int x = 0, y = 0;
-};
-
 class Sampler {
   public:
     virtual ~Sampler() = default;
@@ -48,6 +44,30 @@ std::span<const char* const> sampler_names();
 // nullptr for an unknown name.
 std::unique_ptr<Sampler> make_sampler(const std::string& name, int spp, uint64_t seed,
                                       int width);
+
+// Another sampler's numbers for the pixel `offset` away: a crop window's pixel (x, y)
+// draws what the full image's pixel (x, y) + offset draws.
+class OffsetSampler final : public Sampler {
+  public:
+    OffsetSampler(std::unique_ptr<Sampler> inner, Pixel offset)
+        : Sampler(inner->samples_per_pixel(), 0),
+          inner_(std::move(inner)),
+          offset_(offset) {}
+    std::unique_ptr<Sampler> clone() const override {
+        return std::make_unique<OffsetSampler>(inner_->clone(), offset_);
+    }
+    void start_pixel_sample(Pixel p, uint64_t index) override {
+        inner_->start_pixel_sample({p.x + offset_.x, p.y + offset_.y}, index);
+    }
+    double get_1d() override { return inner_->get_1d(); }
+    Point2 get_2d() override { return inner_->get_2d(); }
+    Point2 get_pixel_2d() override { return inner_->get_pixel_2d(); }
+    bool splittable() const override { return inner_->splittable(); }
+
+  private:
+    std::unique_ptr<Sampler> inner_;
+    Pixel offset_;
+};
 
 // Independent uniform numbers: a PCG32 stream per (pixel, sample).
 class IndependentSampler final : public Sampler {

@@ -9,8 +9,18 @@
 
 namespace snell {
 
+// A crop window (pbrt-v4's cropwindow and pixelbounds, Mitsuba's crop): only the
+// pixels [x0, x1) x [y0, y1) of a full_width x full_height image are rendered, and the
+// image written is theirs.
+struct CropWindow {
+    int full_width = 0, full_height = 0;  // 0: no crop
+    int x0 = 0, y0 = 0;                   // the first pixel rendered
+    bool active() const { return full_width > 0; }
+};
+
 struct RenderOptions {
-    int width = 640, height = 480;
+    int width = 640, height = 480;  // the image rendered: the crop's size when cropped
+    CropWindow crop;
     std::string integrator = "whitted";
     int max_depth = 5;  // primary ray = depth 0
     double min_strength = 0.01;

@@ -245,7 +245,7 @@ void Scene::set_camera(const CameraDesc& desc) {
                          std::to_string(desc.shutter_open) + " gives a camera that " +
                          "cannot make an image: " + why);
     camera_desc = desc;
-    camera_ = Camera(placed, options.width, options.height);
+    camera_ = camera_for(placed, options);
 }
 
 }  // namespace snell

@@ -19,6 +19,13 @@
 
 namespace snell {
 
+// The camera `placed` makes for the image `o` renders (its crop window, if any).
+inline Camera camera_for(const CameraDesc& placed, const RenderOptions& o) {
+    if (!o.crop.active()) return Camera(placed, o.width, o.height);
+    return Camera(placed, o.crop.full_width, o.crop.full_height, o.crop.x0, o.crop.y0,
+                  o.width, o.height);
+}
+
 class Scene {
   public:
     std::string name = "scene";
