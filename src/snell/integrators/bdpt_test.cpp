@@ -163,6 +163,17 @@ objects:
     // nothing brighter than the directly lit floor nearest the light.
     EXPECT_GT(brightest_bdpt, 3 * brightest_path);
     EXPECT_GT(mean(bdpt).average(), 1.02 * mean(path).average());
+    // Regularized path tracing (pbrt-v4's regularize): after the floor's diffuse bounce
+    // the glass is rough enough for next-event estimation through it, so it finds a
+    // blurred caustic, most of the light bdpt finds there, at the price of a bias.
+    auto regularized = test::scene_from(scene);
+    regularized->options.integrator = "path";
+    regularized->options.regularize = true;
+    Image reg = test::render_scene(*regularized);
+    double gained = mean(reg).average() - mean(path).average();
+    double caustic = mean(bdpt).average() - mean(path).average();
+    EXPECT_GT(gained, 0.5 * caustic);
+    EXPECT_LT(gained, 1.5 * caustic);
 }
 
 TEST(Bdpt, TheSameImageOnAnyThreadCountAndForAnySplitOfTheSamples) {

@@ -10,6 +10,7 @@ Color PathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats& s
     Ray ray = camera_ray;
     MediumStack media;
     bool specular = true;  // the last scattering was a delta lobe (or the camera)
+    bool any_non_specular = false;  // a scattering before was not a delta lobe
     double bsdf_pdf = 0, eta_scale = 1;
     LightSampleContext prev;
     Vertex v;
@@ -21,7 +22,7 @@ Color PathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats& s
             L += beta * emitted_escape(ray, specular, prev, bsdf_pdf, lambda);
             break;
         }
-        make_vertex(ray, hit, media, &v, lambda);
+        make_vertex(ray, hit, media, &v, lambda, opt_.regularize && any_non_specular);
         if (aov && depth == 0) record_aov(v, hit.t, aov);
         L += beta * emitted_hit(ray, hit, v.isect, specular, prev, bsdf_pdf, lambda);
         if (depth > opt_.max_depth) break;  // the vertex past the last bounce
@@ -37,6 +38,7 @@ Color PathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats& s
         beta *= bs->f * (absdot(bs->wi, v.bsdf.frame().z) / bs->pdf);
         bsdf_pdf = bs->pdf;
         specular = bs->specular();
+        any_non_specular = any_non_specular || !specular;
         prev = {v.isect.point, v.isect.geometric_normal};
         bool through;
         ray = continue_path(v, wo, bs->wi, ray.time, &media, counts, &through);

@@ -17,7 +17,7 @@ TransportIntegrator::TransportIntegrator(const Scene& scene,
 
 void TransportIntegrator::make_vertex(const Ray& ray, const ShapeHit& hit,
                                       const MediumStack& media, Vertex* v,
-                                      SampledWavelengths* lambda) const {
+                                      SampledWavelengths* lambda, bool regularize) const {
     scene_.fill(ray, hit, &v->isect);
     const IsectPoint& isect = v->isect;
     const Material& m = *isect.material;
@@ -25,6 +25,7 @@ void TransportIntegrator::make_vertex(const Ray& ray, const ShapeHit& hit,
     MaterialContext& ctx = v->ctx;
     ctx = MaterialContext{};
     ctx.lambda = lambda;
+    ctx.regularize = regularize;
     // The index on the normal's side: where the ray is now when it enters, what lies
     // behind this object's medium when it leaves.
     if (v->entering || !media.contains(isect.object_key)) {

@@ -32,9 +32,10 @@ class TransportIntegrator : public TileIntegrator {
     };
     // Builds the vertex at a hit: the index outside comes from the stack; in a spectral
     // render the BSDF is at the wavelengths `lambda` (which a dispersive material may
-    // reduce to the hero).
+    // reduce to the hero); `regularize` widens its near-specular lobes.
     void make_vertex(const Ray& ray, const ShapeHit& hit, const MediumStack& media,
-                     Vertex* v, SampledWavelengths* lambda = nullptr) const;
+                     Vertex* v, SampledWavelengths* lambda = nullptr,
+                     bool regularize = false) const;
     // The stack after a path crosses the surface of `v` (transmission).
     void cross(const Vertex& v, MediumStack* media) const;
     // A ray leaving the vertex along dir, offset off the surface to the side it goes.

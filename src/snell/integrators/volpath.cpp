@@ -108,6 +108,7 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
     MediumStack media;
     media.set_base(scene_.camera_medium);
     bool specular = true;  // the last scattering was a delta lobe (or the camera)
+    bool any_non_specular = false;  // a scattering before was not a delta lobe
     double scatter_pdf = 0, eta_scale = 1;
     LightSampleContext prev;
     Vertex v;
@@ -149,6 +150,7 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
                 Vector3 wi = phase.sample(wo, sampler.get_2d(), &pdf);
                 scatter_pdf = pdf;  // f / pdf = 1
                 specular = false;
+                any_non_specular = true;
                 prev = ctx;
                 ray = Ray(p, wi);
                 ray.time = camera_ray.time;
@@ -167,7 +169,7 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
             L += beta * emitted_escape(ray, specular, prev, scatter_pdf, lambda);
             break;
         }
-        make_vertex(ray, hit, media, &v, lambda);
+        make_vertex(ray, hit, media, &v, lambda, opt_.regularize && any_non_specular);
         if (v.isect.material->is_interface()) {
             // A medium's boundary: the ray goes on unchanged, into or out of it.
             if (++crossings > 1024) break;
@@ -213,6 +215,7 @@ Color VolPathIntegrator::li(const Ray& camera_ray, Sampler& sampler, ThreadStats
         beta *= bs->f * (absdot(bs->wi, v.bsdf.frame().z) / bs->pdf);
         scatter_pdf = bs->pdf;
         specular = bs->specular();
+        any_non_specular = any_non_specular || !specular;
         prev = {v.isect.point, ng};
         if (dot(bs->wi, ng) * dot(wo, ng) < 0) {
             cross_media(v, &media);

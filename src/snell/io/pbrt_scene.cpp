@@ -1628,9 +1628,27 @@ class Translator {
                      " (emitters seen directly, no light reflected) is rendered with "
                      "direct light (snell's max_depth 0)");
         r["max_depth"] = std::max(maxdepth - 1, 0);
-        for (const char* k :
-             {"regularize", "lightsampler", "visualizestrategies", "visualizeweights",
-              "photonsperiteration", "radius", "seed"})
+        if (ours == "sppm") {
+            // pbrt-v4's SPPM: the initial search radius (1 scene unit unless given) and
+            // photons per iteration (one per pixel unless given), as snell's.
+            double radius = integrator_params_.number("radius", 1);
+            if (!(radius > 0))
+                fail(Loc{top_, 0, 0}, "Integrator: 'radius' must be positive");
+            r["photon_radius"] = radius;
+            double photons = integrator_params_.number("photonsperiteration", -1);
+            if (photons > 0) r["photons"] = static_cast<int64_t>(photons);
+        }
+        if (integrator_params_.boolean("regularize", false)) {
+            if (ours == "path" || ours == "volpath")
+                r["regularize"] = true;  // pbrt-v4's, as snell's path and volpath do it
+            else
+                warn(Loc{top_, 0, 0},
+                     "Integrator '" + integ +
+                         "': 'regularize' is applied by snell's path and "
+                         "volpath only; rendered without it");
+        }
+        for (const char* k : {"lightsampler", "visualizestrategies", "visualizeweights",
+                              "photonsperiteration", "radius", "seed"})
             integrator_params_.get(k);
         int spp = static_cast<int>(sampler_params_.number("pixelsamples", 16));
         r["samples"] = std::max(spp, 1);

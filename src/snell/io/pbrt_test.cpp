@@ -107,6 +107,26 @@ Shape "cylinder" "float radius" 1 "float zmin" 0 "float zmax" 1 "float phimax" 2
     EXPECT_NEAR(hits_at({-0.5, -5, 6.5}, {0, 1, 0}), 5 + s3, 1e-9);  // phi 300 cut
 }
 
+// Integrator parameters snell has too: path regularization, and SPPM's initial radius
+// (pbrt-v4's default 1) and photons per iteration.
+TEST_F(Pbrt, RegularizeAndSppmSettingsMap) {
+    YAML::Node y = yaml(
+        "Integrator \"volpath\" \"bool regularize\" true\nWorldBegin\n"
+        "Shape \"sphere\"\n");
+    EXPECT_TRUE(y["render"]["regularize"].as<bool>());
+    YAML::Node s = yaml(
+        "Integrator \"sppm\" \"integer photonsperiteration\" 5000\n"
+        "WorldBegin\nShape \"sphere\"\n");
+    EXPECT_EQ(s["render"]["integrator"].as<std::string>(), "sppm");
+    EXPECT_EQ(s["render"]["photons"].as<int>(), 5000);
+    EXPECT_NEAR(s["render"]["photon_radius"].as<double>(), 1, 1e-12);
+    YAML::Node r = yaml(
+        "Integrator \"sppm\" \"float radius\" 0.05\nWorldBegin\n"
+        "Shape \"sphere\"\n");
+    EXPECT_NEAR(r["render"]["photon_radius"].as<double>(), 0.05, 1e-12);
+    EXPECT_FALSE(r["render"]["photons"]);
+}
+
 TEST_F(Pbrt, CameraFilmSamplerAndIntegratorMap) {
     YAML::Node y = yaml(R"(
 Film "rgb" "integer xresolution" 200 "integer yresolution" 100 "string filename" "x.exr"

@@ -293,6 +293,7 @@ class Loader {
             o.terminator_offset =
                 p.choice("shadow_terminator", o.terminator_offset ? "offset" : "none",
                          {"offset", "none"}) == "offset";
+            o.regularize = p.boolean("regularize", o.regularize);
             if (YAML::Node sp = p.get("spectral"); sp.IsDefined()) {
                 o.spectral = p.boolean("spectral", false);
                 scene_->spectral_asked = true;

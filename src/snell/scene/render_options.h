@@ -52,6 +52,9 @@ struct RenderOptions {
     // "Hacking the shadow terminator"): the shadow line of a coarse smooth mesh is then
     // smooth instead of stair-stepped. "none": the flat triangle, as before.
     bool terminator_offset = true;
+    // path and volpath: pbrt-v4's path regularization (MaterialContext::regularize)
+    // after the first non-specular bounce.
+    bool regularize = false;
     // Adaptive antialiasing for the Whitted integrator (Whitted 1980; POV-Ray's +A with
     // its recursive method): each pixel's four corners are traced, and a square whose
     // corners differ by more than `antialias_threshold` (in any channel, display values

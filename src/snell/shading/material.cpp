@@ -46,8 +46,13 @@ Normal3 mapped_normal(const Texture& map, const IsectPoint& isect) {
 }
 
 TrowbridgeReitz roughness(const FloatTexture& u, const FloatTexture& v,
-                          const IsectPoint& isect, bool beckmann = false) {
+                          const IsectPoint& isect, const MaterialContext& ctx,
+                          bool beckmann = false) {
     double au = std::max(0.0, u.evaluate(isect)), av = std::max(0.0, v.evaluate(isect));
+    if (ctx.regularize) {  // pbrt-v4's TrowbridgeReitzDistribution::Regularize
+        if (au < 0.3) au = std::clamp(2 * au, 0.1, 0.3);
+        if (av < 0.3) av = std::clamp(2 * av, 0.1, 0.3);
+    }
     return beckmann ? TrowbridgeReitz::beckmann(au, av) : TrowbridgeReitz(au, av);
 }
 
@@ -144,7 +149,7 @@ void ConductorMaterial::add_lobes(const IsectPoint& isect, const MaterialContext
         eta = ctx.unbounded(eta_->evaluate(isect));
         k = ctx.unbounded(k_->evaluate(isect));
     }
-    ConductorLobe l{eta / e, k / e, roughness(ru_, rv_, isect, beckmann)};
+    ConductorLobe l{eta / e, k / e, roughness(ru_, rv_, isect, ctx, beckmann)};
     bsdf->add(l, w);
 }
 
@@ -161,8 +166,8 @@ void DielectricMaterial::add_lobes(const IsectPoint& isect, const MaterialContex
         bsdf->add(ThinDielectricLobe{ior}, w * tint);
         return;
     }
-    bsdf->add(DielectricLobe{ior / ctx.exterior_ior, roughness(ru_, rv_, isect, beckmann),
-                             Color(1), tint},
+    bsdf->add(DielectricLobe{ior / ctx.exterior_ior,
+                             roughness(ru_, rv_, isect, ctx, beckmann), Color(1), tint},
               w);
 }
 
@@ -187,7 +192,7 @@ void CoatedMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& c
                                const Color& w, Bsdf* bsdf) const {
     LayeredLobe l;
     l.coat = DielectricLobe{coat_.ior / ctx.exterior_ior,
-                            roughness(coat_.ru, coat_.rv, isect)};
+                            roughness(coat_.ru, coat_.rv, isect, ctx)};
     l.thickness = coat_.thickness;
     l.max_depth = coat_.max_depth;
     l.samples = coat_.samples;
@@ -215,8 +220,8 @@ void CoatedMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& c
             k = ctx.unbounded(k_->evaluate(isect));
         }
         // Under the coat the conductor meets the coat's medium.
-        l.base =
-            ConductorLobe{eta / coat_.ior, k / coat_.ior, roughness(ru_, rv_, isect)};
+        l.base = ConductorLobe{eta / coat_.ior, k / coat_.ior,
+                               roughness(ru_, rv_, isect, ctx)};
     }
     bsdf->add(l, w);
 }

@@ -49,6 +49,11 @@ struct MaterialContext {
     // A spectral render's wavelengths (null: RGB). Materials uplift their RGB values to
     // them; a dispersive one may leave the hero alone (terminate_secondary()).
     SampledWavelengths* lambda = nullptr;
+    // Path regularization (pbrt-v4's BSDF::Regularize, for paths that have bounced off
+    // a non-specular surface): microfacet lobes of alpha below 0.3 widen to twice it,
+    // within [0.1, 0.3], so that nearly specular chains (caustics seen in a mirror)
+    // are found at the price of a bias.
+    bool regularize = false;
     // An RGB reflectance, and an RGB value not bounded by 1 (an index, k), as the
     // transport carries them: unchanged in RGB, at the wavelengths in spectral mode.
     Color albedo(const Color& rgb) const { return lambda ? lambda->albedo(rgb) : rgb; }

@@ -89,3 +89,46 @@ TEST(Material, TheChaptersGlassIsADielectricWeightedByReflectAndTransmit) {
 
 }  // namespace
 }  // namespace snell
+
+namespace snell {
+namespace {
+
+// pbrt-v4's path regularization: a smooth or nearly smooth microfacet lobe widens to
+// alpha min(max(2 alpha, 0.1), 0.3); rough lobes (alpha >= 0.3) stay as they are.
+TEST(Material, RegularizationWidensNearSpecularLobesOnly) {
+    MaterialContext plain, reg;
+    reg.regularize = true;
+    IsectPoint at = plane_hit(0.3, 0.4);
+    Vector3 wo = normalize(Vector3(0.3, 0.1, 1));
+    DielectricMaterial glass(1.5, FloatTexture(0.0), FloatTexture(0.0), false, nullptr);
+    EXPECT_FALSE(make_bsdf(glass, at, plain).has_non_specular());
+    Bsdf widened = make_bsdf(glass, at, reg);
+    EXPECT_TRUE(widened.has_non_specular());
+    // The widened lobe is the one of alpha 0.1: the same values in every direction.
+    DielectricMaterial rough01(1.5, FloatTexture(0.1), FloatTexture(0.1), false, nullptr);
+    Bsdf ref = make_bsdf(rough01, at, plain);
+    for (const Vector3& wi :
+         {Vector3(-0.2, 0.05, 1), Vector3(0.4, -0.3, -1), Vector3(-0.1, 0.1, -1)}) {
+        double p1, p2;
+        Color a = widened.eval(wo, normalize(wi), &p1, TransportMode::kRadiance,
+                               SampleLobes::kAll);
+        Color b =
+            ref.eval(wo, normalize(wi), &p2, TransportMode::kRadiance, SampleLobes::kAll);
+        EXPECT_NEAR(a.g, b.g, 1e-12 * (1 + b.g));
+        EXPECT_NEAR(p1, p2, 1e-12 * (1 + p2));
+    }
+    // A conductor of alpha 0.5 is rough already: unchanged.
+    ConductorMaterial metal(constant_texture(Color(0.2)), constant_texture(Color(3)),
+                            FloatTexture(0.5), FloatTexture(0.5));
+    Vector3 wi = normalize(Vector3(-0.2, 0.3, 1));
+    double p1, p2;
+    Color a = make_bsdf(metal, at, reg)
+                  .eval(wo, wi, &p1, TransportMode::kRadiance, SampleLobes::kAll);
+    Color b = make_bsdf(metal, at, plain)
+                  .eval(wo, wi, &p2, TransportMode::kRadiance, SampleLobes::kAll);
+    EXPECT_EQ(a.r, b.r);
+    EXPECT_EQ(p1, p2);
+}
+
+}  // namespace
+}  // namespace snell
