@@ -613,9 +613,9 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
                                        const std::string& what, bool allow, bool srgb) {
     if (!node.IsMap() || !allow) return constant_texture(read_color(src, node, what));
     Params p(src, node, what + " texture");
-    std::string type =
-        p.choice("type", "",
-                 {"checker", "stripes", "image", "mix", "product", "projected", "noise"});
+    std::string type = p.choice("type", "",
+                                {"checker", "stripes", "image", "mix", "product",
+                                 "projected", "noise", "direction_mix"});
     auto uv_pair = [&](const char* key, std::array<double, 2>* v) {
         if (YAML::Node n = p.get(key); n.IsDefined()) {
             if (!n.IsSequence() || n.size() != 2)
@@ -702,6 +702,11 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
                                            : kind == "wrinkled" ? NoiseKind::kWrinkled
                                                                 : NoiseKind::kWindy,
                                            octaves, rough, texture_from_world);
+    } else if (type == "direction_mix") {
+        Vector3 d = p.vector("direction", {0, 1, 0});
+        if (!(length(d) > 0)) p.fail("direction", "the direction is the zero vector");
+        t = std::make_shared<DirectionMixTexture>(
+            sub_texture("a", Color(1)), sub_texture("b", Color(0)), normalize(d));
     } else if (type == "mix") {
         auto a = sub_texture("a", Color(0)), b = sub_texture("b", Color(1));
         t = std::make_shared<MixTexture>(a, b, sub_texture("amount", Color(0.5)));

@@ -1334,6 +1334,19 @@ class Translator {
             t["a"] = color_value(ps, "tex1", YAML::Node(0.0), Spd::kReflectance);
             t["b"] = color_value(ps, "tex2", YAML::Node(1.0), Spd::kReflectance);
             t["amount"] = float_value(ps, "amount", 0.5);
+        } else if (cls == "directionmix") {
+            // tex1 where the normal is along dir (taken by the directive's transform),
+            // tex2 where it is across.
+            if (!world_begun_) start_world();
+            t["type"] = "direction_mix";
+            t["a"] = color_value(ps, "tex1", YAML::Node(0.0), Spd::kReflectance);
+            t["b"] = color_value(ps, "tex2", YAML::Node(1.0), Spd::kReflectance);
+            std::vector<double> d = ps.numbers("dir", 3);
+            Vector3 dir = d.size() == 3 ? Vector3(d[0], d[1], d[2]) : Vector3(0, 1, 0);
+            if (d.size() > 3) fail(loc, "directionmix: 'dir' takes three numbers");
+            dir = apply_vector(mirror_ * gs_.ctm[0], dir);
+            if (!(length(dir) > 0)) fail(loc, "directionmix: 'dir' is the zero vector");
+            t["direction"] = vec_node(normalize(dir));
         } else if (cls == "fbm" || cls == "wrinkled" || cls == "windy") {
             // Perlin noise in the frame of the Texture directive's transform.
             if (!world_begun_) start_world();

@@ -306,6 +306,30 @@ TEST_F(Pbrt, NormalMapsAndDisplacementBendTheShadingNormal) {
 
 // pbrt-v4's noise textures (fbm, wrinkled, windy) in the frame of their Texture
 // directive's transform, as bump maps or anywhere a float texture goes.
+// directionmix: tex1 where the normal is along dir (in the Texture directive's frame).
+TEST_F(Pbrt, DirectionMixTexturesMap) {
+    YAML::Node y = yaml(R"(WorldBegin
+AttributeBegin
+  Rotate 90 1 0 0
+  Texture "moss" "spectrum" "directionmix" "rgb tex1" [0 1 0] "rgb tex2" [0.5 0.5 0.5]
+      "vector3 dir" [0 1 0]
+AttributeEnd
+Material "diffuse" "texture reflectance" "moss"
+Shape "sphere"
+)");
+    YAML::Node t = y["objects"][0]["material"]["reflectance"];
+    EXPECT_EQ(t["type"].as<std::string>(), "direction_mix");
+    // +y turned 90 degrees about x is +z (snell's world mirrors x, which leaves z).
+    EXPECT_NEAR(t["direction"][2].as<double>(), 1, 1e-12);
+    EXPECT_NEAR(t["a"][1].as<double>(), 1, 1e-12);
+    auto scene = load_scene_file(write("moss.pbrt", R"(WorldBegin
+Texture "moss" "spectrum" "directionmix" "rgb tex1" [0 1 0] "rgb tex2" [0.5 0.5 0.5]
+Material "diffuse" "texture reflectance" "moss"
+Shape "sphere"
+)"));
+    EXPECT_TRUE(scene->warnings.empty());
+}
+
 TEST_F(Pbrt, NoiseTexturesMapOntoSnellsNoise) {
     std::string text = R"(WorldBegin
 AttributeBegin

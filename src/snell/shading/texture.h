@@ -70,6 +70,27 @@ class CheckerTexture final : public Texture {
 };
 
 // (1 - amount) a + amount b, amount read as the mean of its channels (pbrt-v4's mix).
+// a |n . d| + b (1 - |n . d|), n the surface's geometric normal, d a unit world
+// direction (pbrt-v4's directionmix: moss on the tops of stones, dust on ledges).
+class DirectionMixTexture final : public Texture {
+  public:
+    DirectionMixTexture(TexturePtr a, TexturePtr b, const Vector3& unit_direction)
+        : a_(std::move(a)), b_(std::move(b)), d_(unit_direction) {}
+    Color evaluate(const IsectPoint& isect) const override {
+        double t = std::min(1.0, absdot(Vector3(isect.geometric_normal), d_));
+        Color c;
+        if (t > 0) c += a_->evaluate(isect) * t;
+        if (t < 1) c += b_->evaluate(isect) * (1 - t);
+        return c;
+    }
+    // Over every direction a normal can face, |n . d| averages 1/2.
+    Color average() const override { return (a_->average() + b_->average()) * 0.5; }
+
+  private:
+    TexturePtr a_, b_;
+    Vector3 d_;
+};
+
 class MixTexture final : public Texture {
   public:
     MixTexture(TexturePtr a, TexturePtr b, TexturePtr amount)

@@ -106,3 +106,32 @@ TEST(Texture, BlackWrapFadesToBlackPastTheEdge) {
 
 }  // namespace
 }  // namespace snell
+
+namespace snell {
+namespace {
+
+// pbrt-v4's directionmix: a |n . d| + b (1 - |n . d|) with the geometric normal n, so
+// both faces of a surface read alike; its mean over all normals is (a + b) / 2.
+TEST(Texture, DirectionMixWeighsByTheNormalsCosineToTheDirection) {
+    DirectionMixTexture t(constant_texture(Color(1, 0, 0)),
+                          constant_texture(Color(0, 0, 1)), normalize(Vector3(0, 1, 1)));
+    Rng rng(81);
+    double sum = 0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+        double z = 2 * rng.uniform() - 1, phi = 2 * kPi * rng.uniform();
+        double s = std::sqrt(1 - z * z);
+        IsectPoint at;
+        at.geometric_normal = Normal3(s * std::cos(phi), s * std::sin(phi), z);
+        at.normal = Normal3(0, 0, 1);  // the shading normal plays no part
+        double c = std::abs(s * std::sin(phi) + z) / std::sqrt(2.0);
+        Color v = t.evaluate(at);
+        EXPECT_NEAR(v.r, c, 1e-12);
+        EXPECT_NEAR(v.b, 1 - c, 1e-12);
+        sum += v.r;
+    }
+    EXPECT_NEAR(sum / n, t.average().r, 0.01);
+}
+
+}  // namespace
+}  // namespace snell
