@@ -72,6 +72,9 @@ TEST(Cli, InfoListsTheRegistries) {
                   .find("unknown object type 'sphre' (did you mean 'sphere'?)"),
               std::string::npos);
     EXPECT_NE(out.find("materials: "), std::string::npos) << out;
+    EXPECT_NE(out.find("lights: point, directional, spot, area, environment"),
+              std::string::npos)
+        << out;
     EXPECT_EQ(test::run(snell_cmd("info"), &out), 2);
 }
 

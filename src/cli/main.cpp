@@ -705,6 +705,7 @@ int cmd_list() {
     line("accelerators", accels);
     line("objects", snell::object_type_names());
     line("materials", snell::material_type_names());
+    line("lights", snell::light_type_names());
     return 0;
 }
 

@@ -554,10 +554,144 @@ class Loader {
         }
     }
 
+  public:
+    // What building one light knows, for its type's factory: its checked parameters,
+    // their file, its emission (colour times intensity, as RGB) and attenuation.
+    struct LightBuild {
+        const Source& src;
+        Params& q;
+        const Color& e;
+        const Attenuation& att;
+    };
+    // A light type: its name, its factory, and whether it takes the chapter's
+    // distance attenuation (lights at a finite distance).
+    struct LightType {
+        const char* name;
+        std::unique_ptr<Light> (Loader::*create)(LightBuild&);
+        bool attenuates;
+    };
+    static const std::vector<LightType>& light_types() {
+        static const std::vector<LightType> types = {
+            {"point", &Loader::create_point_light, true},
+            {"directional", &Loader::create_directional_light, false},
+            {"spot", &Loader::create_spot_light, true},
+            {"area", &Loader::create_area_light, true},
+            {"environment", &Loader::create_environment_light, false},
+        };
+        return types;
+    }
+    static const LightType* find_light_type(const std::string& name) {
+        for (const LightType& t : light_types())
+            if (name == t.name) return &t;
+        return nullptr;
+    }
+    static std::vector<std::string> light_names() {
+        std::vector<std::string> names;
+        for (const LightType& t : light_types()) names.emplace_back(t.name);
+        return names;
+    }
+
+  private:
+    // --- the light types' factories (light_types() names them) ---
+
+    std::unique_ptr<Light> create_point_light(LightBuild& lb) {
+        Params& q = lb.q;
+        const Color& e = lb.e;
+        const Attenuation& att = lb.att;
+        return std::make_unique<PointLight>(q.point("position"), e, att);
+    }
+
+    std::unique_ptr<Light> create_directional_light(LightBuild& lb) {
+        Params& q = lb.q;
+        const Color& e = lb.e;
+        Vector3 d = q.vector("direction");
+        if (!(length(d) > 0)) q.fail("direction", "the direction is the zero vector");
+        return std::make_unique<DirectionalLight>(d, e);
+    }
+
+    std::unique_ptr<Light> create_spot_light(LightBuild& lb) {
+        Params& q = lb.q;
+        const Color& e = lb.e;
+        const Attenuation& att = lb.att;
+        Point3 pos = q.point("position");
+        Vector3 d = q.vector("direction");
+        if (!(length(d) > 0)) q.fail("direction", "the direction is the zero vector");
+        double angle = q.positive("angle", 30);
+        if (angle >= 180)
+            q.fail("angle", "expected a cone half-angle in (0, 180) degrees");
+        double inner = -1;
+        if (q.has("inner_angle")) {
+            if (q.has("falloff"))
+                q.fail("falloff", "give either 'falloff' or 'inner_angle', not both");
+            inner = q.non_negative("inner_angle", 0);
+            if (inner > angle)
+                q.fail("inner_angle",
+                       "expected an inner half-angle no larger than "
+                       "'angle'");
+        }
+        return std::make_unique<SpotLight>(
+            pos, d, angle, inner >= 0 ? 0 : q.non_negative("falloff", 5), e, att, inner);
+    }
+
+    std::unique_ptr<Light> create_area_light(LightBuild& lb) {
+        Params& q = lb.q;
+        const Color& e = lb.e;
+        const Attenuation& att = lb.att;
+        Point3 corner = q.point("corner");
+        Vector3 u = q.vector("u"), v = q.vector("v");
+        if (!(length(cross(u, v)) > 0)) q.fail("v", "u and v span no area");
+        int samples = static_cast<int>(q.integer("samples", 16, 1, 4096));
+        bool two_sided = q.boolean("two_sided", false);
+        return std::make_unique<AreaLight>(corner, u, v, e, samples, att, two_sided);
+    }
+
+    std::unique_ptr<Light> create_environment_light(LightBuild& lb) {
+        const Source& src = lb.src;
+        Params& q = lb.q;
+        const Color& e = lb.e;
+        std::shared_ptr<const Image> image;
+        if (YAML::Node f = q.get("file"); f.IsDefined()) {
+            fs::path path = fs::path(src.dir) / q.string("file");
+            std::error_code ec;
+            if (!fs::is_regular_file(path, ec))
+                fail_at(src, f,
+                        "environment.file: cannot read '" + path.string() +
+                            "': no such file");
+            try {
+                image = std::make_shared<Image>(snell::read_image(path.string()));
+            } catch (const ImageError& err) {
+                fail_at(src, f, std::string("environment.file: ") + err.what());
+            }
+            if (image->width == 0 || image->height == 0)
+                fail_at(src, f, "environment.file: the image has no pixels");
+        }
+        double rot = q.number("rotate_y", 0);
+        EnvMapping mapping =
+            q.choice("mapping", "equirect", {"equirect", "equal_area"}) == "equal_area"
+                ? EnvMapping::kEqualArea
+                : EnvMapping::kEquirect;
+        if (mapping == EnvMapping::kEqualArea && image && image->width != image->height)
+            q.fail("mapping", "an equal-area map is a square image, not " +
+                                  std::to_string(image->width) + "x" +
+                                  std::to_string(image->height));
+        // The map's orientation: rotate_y, then the transform (its linear part,
+        // which must keep angles: a rotation, a reflection, a uniform scale).
+        Transform xf = Transform::rotate(rot, Vector3(0, 1, 0));
+        if (YAML::Node t = q.get("transform"); t.IsDefined()) {
+            Transform m = objects_.read_transform(src, t);
+            if (!keeps_angles(m.matrix()))
+                fail_at(src, t,
+                        "environment.transform: expected a rotation (with a "
+                        "reflection or a uniform scale at most): it must keep "
+                        "angles between directions");
+            xf = m * xf;
+        }
+        return std::make_unique<EnvironmentLight>(e, image, xf, mapping);
+    }
+
     std::unique_ptr<Light> read_light(const Source& src, const YAML::Node& node) {
         Params p(src, node, "light");
-        std::string type =
-            p.choice("type", "", {"point", "directional", "spot", "area", "environment"});
+        std::string type = p.choice("type", "", light_names());
         Params q(src, node, type + " light");
         q.has("type");
         Color e = q.color("color", Color(1)) * q.non_negative("intensity", 1);
@@ -578,7 +712,7 @@ class Loader {
         bool transport = integrator_uses_light_transport(scene_->options.integrator);
         Attenuation att;
         std::string attenuation_error;
-        if (type != "directional" && type != "environment") {
+        if (find_light_type(type)->attenuates) {
             if (YAML::Node a = q.get("attenuation"); a.IsDefined()) {
                 Vector3 v = read_vector(src, a, type + " light.attenuation");
                 if (v.x < 0 || v.y < 0 || v.z < 0 || (v.x == 0 && v.y == 0 && v.z == 0))
@@ -599,81 +733,8 @@ class Loader {
                                                        a.Mark().column + 1, msg);
             }
         }
-        std::unique_ptr<Light> light;
-        if (type == "point") {
-            light = std::make_unique<PointLight>(q.point("position"), e, att);
-        } else if (type == "directional") {
-            Vector3 d = q.vector("direction");
-            if (!(length(d) > 0)) q.fail("direction", "the direction is the zero vector");
-            light = std::make_unique<DirectionalLight>(d, e);
-        } else if (type == "spot") {
-            Point3 pos = q.point("position");
-            Vector3 d = q.vector("direction");
-            if (!(length(d) > 0)) q.fail("direction", "the direction is the zero vector");
-            double angle = q.positive("angle", 30);
-            if (angle >= 180)
-                q.fail("angle", "expected a cone half-angle in (0, 180) degrees");
-            double inner = -1;
-            if (q.has("inner_angle")) {
-                if (q.has("falloff"))
-                    q.fail("falloff", "give either 'falloff' or 'inner_angle', not both");
-                inner = q.non_negative("inner_angle", 0);
-                if (inner > angle)
-                    q.fail("inner_angle",
-                           "expected an inner half-angle no larger than "
-                           "'angle'");
-            }
-            light = std::make_unique<SpotLight>(
-                pos, d, angle, inner >= 0 ? 0 : q.non_negative("falloff", 5), e, att,
-                inner);
-        } else if (type == "area") {
-            Point3 corner = q.point("corner");
-            Vector3 u = q.vector("u"), v = q.vector("v");
-            if (!(length(cross(u, v)) > 0)) q.fail("v", "u and v span no area");
-            int samples = static_cast<int>(q.integer("samples", 16, 1, 4096));
-            bool two_sided = q.boolean("two_sided", false);
-            light = std::make_unique<AreaLight>(corner, u, v, e, samples, att, two_sided);
-        } else {
-            std::shared_ptr<const Image> image;
-            if (YAML::Node f = q.get("file"); f.IsDefined()) {
-                fs::path path = fs::path(src.dir) / q.string("file");
-                std::error_code ec;
-                if (!fs::is_regular_file(path, ec))
-                    fail_at(src, f,
-                            "environment.file: cannot read '" + path.string() +
-                                "': no such file");
-                try {
-                    image = std::make_shared<Image>(snell::read_image(path.string()));
-                } catch (const ImageError& err) {
-                    fail_at(src, f, std::string("environment.file: ") + err.what());
-                }
-                if (image->width == 0 || image->height == 0)
-                    fail_at(src, f, "environment.file: the image has no pixels");
-            }
-            double rot = q.number("rotate_y", 0);
-            EnvMapping mapping = q.choice("mapping", "equirect",
-                                          {"equirect", "equal_area"}) == "equal_area"
-                                     ? EnvMapping::kEqualArea
-                                     : EnvMapping::kEquirect;
-            if (mapping == EnvMapping::kEqualArea && image &&
-                image->width != image->height)
-                q.fail("mapping", "an equal-area map is a square image, not " +
-                                      std::to_string(image->width) + "x" +
-                                      std::to_string(image->height));
-            // The map's orientation: rotate_y, then the transform (its linear part,
-            // which must keep angles: a rotation, a reflection, a uniform scale).
-            Transform xf = Transform::rotate(rot, Vector3(0, 1, 0));
-            if (YAML::Node t = q.get("transform"); t.IsDefined()) {
-                Transform m = objects_.read_transform(src, t);
-                if (!keeps_angles(m.matrix()))
-                    fail_at(src, t,
-                            "environment.transform: expected a rotation (with a "
-                            "reflection or a uniform scale at most): it must keep "
-                            "angles between directions");
-                xf = m * xf;
-            }
-            light = std::make_unique<EnvironmentLight>(e, image, xf, mapping);
-        }
+        LightBuild build{src, q, e, att};
+        std::unique_ptr<Light> light = (this->*find_light_type(type)->create)(build);
         light->local_model_only = attenuation_error;
         if (spectrum) light->set_spectrum(spectrum, tint, e);
         q.finish();
@@ -704,6 +765,8 @@ std::unique_ptr<Scene> load(const std::string& text, const std::string& display_
 }
 
 }  // namespace
+
+std::vector<std::string> light_type_names() { return Loader::light_names(); }
 
 bool is_gltf_path(const std::string& path) {
     std::string ext = fs::path(path).extension().string();

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "snell/scene/scene.h"
 
@@ -13,6 +14,9 @@ namespace snell {
 struct LoadOptions {
     std::string camera;  // a glTF file's camera by name ("" : its first)
 };
+
+// Names of the light types (`lights: [{type: ...}]`), from the loader's table.
+std::vector<std::string> light_type_names();
 
 // Whether `path` names a glTF file (.gltf or .glb), which loads as a whole scene.
 bool is_gltf_path(const std::string& path);
