@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -318,9 +319,53 @@ class Translator {
             } else {
                 add(v);
             }
+            if (p.type == "spectrum" && p.str.size() == 1) read_spectrum_file(&p);
             ps.list.push_back(std::move(p));
         }
         return ps;
+    }
+
+    // pbrt-v4 reads a spectrum given by a string that is no named spectrum as a file of
+    // wavelength-value pairs ('#' to the end of a line a comment), relative to the
+    // scene's folder: its numbers replace the name, as if written inline.
+    void read_spectrum_file(Param* p) {
+        const std::string& name = p->str[0];
+        fs::path f =
+            fs::path(name).is_absolute() ? fs::path(name) : fs::path(base_dir_) / name;
+        std::error_code ec;
+        if (!fs::is_regular_file(f, ec)) return;  // a named spectrum (or none at all)
+        constexpr uintmax_t kMaxBytes = uintmax_t(1) << 24;
+        if (fs::file_size(f, ec) > kMaxBytes)
+            fail(p->loc, "the spectrum file '" + name + "' is larger than 16 MB");
+        std::ifstream in(f);
+        if (!in) fail(p->loc, "cannot read the spectrum file '" + name + "'");
+        std::vector<double> v;
+        std::string line;
+        int line_no = 0;
+        while (std::getline(in, line)) {
+            ++line_no;
+            line = line.substr(0, line.find('#'));
+            std::istringstream ls(line);
+            std::string word;
+            while (ls >> word) {
+                char* end = nullptr;
+                double x = std::strtod(word.c_str(), &end);
+                if (end != word.c_str() + word.size() || !std::isfinite(x))
+                    fail(Loc{f.string(), line_no, 0},
+                         "expected a number in the spectrum file, found '" + word + "'");
+                v.push_back(x);
+            }
+        }
+        if (v.size() < 4 || v.size() % 2)
+            fail(p->loc, "the spectrum file '" + name +
+                             "': expected wavelength-value pairs, found " +
+                             std::to_string(v.size()) + " numbers");
+        for (size_t i = 2; i < v.size(); i += 2)
+            if (!(v[i] > v[i - 2]))
+                fail(p->loc,
+                     "the spectrum file '" + name + "': the wavelengths must increase");
+        p->num = std::move(v);
+        p->str.clear();
     }
     void warn(const Loc& l, const std::string& msg) {
         out_.warnings.push_back(where(l) + ": warning: " + msg);

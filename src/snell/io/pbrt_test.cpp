@@ -127,6 +127,36 @@ TEST_F(Pbrt, RegularizeAndSppmSettingsMap) {
     EXPECT_FALSE(r["render"]["photons"]);
 }
 
+// A spectrum named by a file of wavelength-value pairs (pbrt-v4-scenes' killeroos give
+// their gold as "spds/Au.eta.spd" and "spds/Au.k.spd"): read as if written inline, so a
+// conductor made of them is that metal, not the default copper.
+TEST_F(Pbrt, SpectrumFilesAreReadAsTheirPairs) {
+    fs::create_directories(dir_ / "spds");
+    std::ofstream((dir_ / "spds/eta.spd").string())
+        << "# eta of a made-up metal\n400 0.2\n550 0.4  # green\n700 1.6\n";
+    std::ofstream((dir_ / "spds/k.spd").string()) << "400 2.0 550 2.5 700 3.5\n";
+    std::ofstream((dir_ / "spds/bad.spd").string()) << "400 1 550\n";
+    PbrtSceneText out = pbrt_scene(write("spd.pbrt", R"(WorldBegin
+Material "conductor" "spectrum eta" "spds/eta.spd" "spectrum k" "spds/k.spd"
+Shape "sphere"
+Material "conductor" "spectrum eta" [400 0.2 550 0.4 700 1.6] "spectrum k" [400 2.0 550 2.5 700 3.5]
+Shape "sphere"
+)"));
+    EXPECT_TRUE(out.warnings.empty()) << out.warnings[0];
+    YAML::Node y = YAML::Load(out.yaml);
+    YAML::Node file = y["objects"][0]["material"], inline_ = y["objects"][1]["material"];
+    ASSERT_TRUE(file["eta"].IsSequence());
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(file["eta"][c].as<double>(), inline_["eta"][c].as<double>());
+        EXPECT_EQ(file["k"][c].as<double>(), inline_["k"][c].as<double>());
+    }
+    EXPECT_NE(
+        error("WorldBegin\nMaterial \"conductor\" \"spectrum eta\" \"spds/bad.spd\"\n"
+              "Shape \"sphere\"\n")
+            .find("expected wavelength-value pairs, found 3 numbers"),
+        std::string::npos);
+}
+
 TEST_F(Pbrt, CameraFilmSamplerAndIntegratorMap) {
     YAML::Node y = yaml(R"(
 Film "rgb" "integer xresolution" 200 "integer yresolution" 100 "string filename" "x.exr"
