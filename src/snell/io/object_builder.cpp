@@ -253,6 +253,11 @@ void ObjectBuilder::build_object(const Source& src, const YAML::Node& node,
                         type +
                             ": a CSG child is not cut out (it must stay a closed "
                             "solid); its material's 'alpha' is ignored");
+            } else if (shape->interior) {
+                fail_at(src, interior_node,
+                        "interior: this " + type +
+                            " is cut out by its material's 'alpha', so it is not a "
+                            "closed solid and cannot hold a medium");
             } else {
                 const SurfaceMask* m = shape->material->alpha_mask.get();
                 const Material* own = shape->material;

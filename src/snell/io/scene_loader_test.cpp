@@ -696,6 +696,15 @@ objects:
     for (const std::string& w : scene->warnings)
         warned = warned || w.find("CSG child is not cut out") != std::string::npos;
     EXPECT_TRUE(warned);
+    // With holes it bounds nothing, so it cannot hold a medium.
+    EXPECT_NE(test::load_error(R"(version: 1
+camera: {position: [0, 0, 5], look_at: [0, 0, 0]}
+media: {fog: {sigma_s: 1}}
+objects:
+  - {type: sphere, interior: fog, material: {type: dielectric, alpha: 0.5}}
+)")
+                  .find("test.yaml:5:30: error: interior: this sphere is cut out"),
+              std::string::npos);
 }
 
 }  // namespace
