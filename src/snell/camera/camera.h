@@ -72,9 +72,10 @@ class Camera {
     // (i, j)'s centre is (i + 0.5, j + 0.5) (15.20). (lu, lv) in [0,1)^2 pick the lens
     // point when the aperture is open. The ray starts on the near clipping surface.
     Ray generate(double x, double y, double lu = 0.5, double lv = 0.5) const;
-    // The ray through offset `in` (in [0,1)^2) of pixel p of the image rendered (the
-    // crop's pixel p when cropped), computed from the full image's position exactly as
-    // an uncropped render computes it, so that a crop renders the same numbers.
+    // The ray through offset `in` from the upper-left corner of pixel p of the image
+    // rendered (the crop's pixel p when cropped; `in` leaves [0,1)^2 under a filter
+    // wider than a pixel), computed from the full image's position exactly as an
+    // uncropped render computes it, so that a crop renders the same numbers.
     Ray pixel(Pixel p, Point2 in, double lu = 0.5, double lv = 0.5) const {
         return generate(double(p.x + crop_x_) + in.x, double(p.y + crop_y_) + in.y, lu,
                         lv);
