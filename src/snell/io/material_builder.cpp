@@ -25,6 +25,14 @@ double phong_exponent(double alpha) {
 
 double f0_of(double ior) { return (ior - 1) * (ior - 1) / ((ior + 1) * (ior + 1)); }
 
+// The chapter's reading of a Lambertian surface of reflectance r: its diffuse and
+// ambient terms in that colour.
+void read_as_lambertian(ChapterModel* c, const TexturePtr& r) {
+    c->color = r;
+    c->diffuse = 1;
+    c->ambient = 1;
+}
+
 }  // namespace
 
 // --- the material types: one entry each, the name written once ---
@@ -103,26 +111,18 @@ std::shared_ptr<Material> ObjectBuilder::create_phong(MaterialBuild& mb) {
 std::shared_ptr<Material> ObjectBuilder::create_diffuse(MaterialBuild& mb) {
     Params& p = mb.p;
     ChapterModel& c = mb.chapter;
-    std::shared_ptr<Material> m;
     TexturePtr r = color_texture(p, "reflectance", Color(0.8));
-    m = std::make_shared<DiffuseMaterial>(r);
-    c.color = r;
-    c.diffuse = 1;
-    c.ambient = 1;
-    return m;
+    read_as_lambertian(&c, r);
+    return std::make_shared<DiffuseMaterial>(r);
 }
 
 std::shared_ptr<Material> ObjectBuilder::create_diffuse_transmission(MaterialBuild& mb) {
     Params& p = mb.p;
     ChapterModel& c = mb.chapter;
-    std::shared_ptr<Material> m;
     TexturePtr r = color_texture(p, "reflectance", Color(0.25));
     TexturePtr t = color_texture(p, "transmittance", Color(0.25));
-    m = std::make_shared<DiffuseTransmissionMaterial>(r, t);
-    c.color = r;  // the chapter's reading: the reflection
-    c.diffuse = 1;
-    c.ambient = 1;
-    return m;
+    read_as_lambertian(&c, r);  // the chapter's reading: the reflection
+    return std::make_shared<DiffuseTransmissionMaterial>(r, t);
 }
 
 std::shared_ptr<Material> ObjectBuilder::create_conductor(MaterialBuild& mb) {
@@ -227,9 +227,7 @@ std::shared_ptr<Material> ObjectBuilder::create_plastic(MaterialBuild& mb) {
     double ior = index_of_refraction(p, 1.5);
     FloatTexture rough = float_texture(p, "roughness", 0);
     m = std::make_shared<PlasticMaterial>(r, ior, rough);
-    c.color = r;
-    c.diffuse = 1;
-    c.ambient = 1;
+    read_as_lambertian(&c, r);
     if (rough.average() < 1e-3) {
         c.reflect = Color(f0_of(ior));
     } else {

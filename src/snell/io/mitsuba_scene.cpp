@@ -198,6 +198,13 @@ class Translator {
         }
         return number(f, p);
     }
+    // A whole-number property, clamped to [lo, hi] before its conversion (a number past
+    // int's range has none); the callers check the range that matters.
+    int int_prop(const XmlFile& f, const pugi::xml_node& parent, const char* name,
+                 double def, int lo, int hi) {
+        return static_cast<int>(
+            std::clamp(float_prop(f, parent, name, def), double(lo), double(hi)));
+    }
     std::string string_prop(const XmlFile& f, const pugi::xml_node& parent,
                             const char* name, const std::string& def) {
         pugi::xml_node p = prop(parent, name);
@@ -439,12 +446,12 @@ class Translator {
             warn(here(f, n), "integrator '" + type + "' is rendered by snell's path");
         // Mitsuba counts path vertices (1: emitters seen directly, 2: direct light);
         // snell counts bounces after the camera's hit (0: direct light).
-        int md = static_cast<int>(float_prop(f, inner, "max_depth", -1));
+        int md = int_prop(f, inner, "max_depth", -1, -1, 1 << 20);
         if (type == "direct") md = 2;
         if (md < 0) md = 1000;
         if (md < 2) warn(here(f, n), "max_depth below 2 is read as direct lighting");
         max_depth_ = std::max(md - 2, 0);
-        rr_depth_ = static_cast<int>(float_prop(f, inner, "rr_depth", 5));
+        rr_depth_ = int_prop(f, inner, "rr_depth", 5, -1, 1 << 20);
         float_prop(f, inner, "hide_emitters", 0);
     }
 
@@ -791,8 +798,7 @@ class Translator {
             if (file.empty()) fail(here(f, n), "serialized: expected a 'filename'");
             obj["type"] = "mesh";
             obj["file"] = file_name(file);
-            if (int index = static_cast<int>(float_prop(f, n, "shape_index", 0));
-                index != 0)
+            if (int index = int_prop(f, n, "shape_index", 0, -1, 1 << 30); index != 0)
                 obj["shape_index"] = index;
             if (bool_prop(f, n, "face_normals", false)) obj["smooth"] = false;
             if (bool_prop(f, n, "flip_normals", false))
@@ -1004,8 +1010,8 @@ class Translator {
             cam_world = to_world(sf, sensor_);
             if (pugi::xml_node film = sensor_.child("film")) {
                 used(film);
-                w = static_cast<int>(float_prop(sf, film, "width", 768));
-                h = static_cast<int>(float_prop(sf, film, "height", 576));
+                w = int_prop(sf, film, "width", 768, 0, 1 << 20);
+                h = int_prop(sf, film, "height", 576, 0, 1 << 20);
                 for (const char* k : {"file_format", "pixel_format", "component_format",
                                       "banner", "rfilter"})
                     string_prop(sf, film, k, "");
@@ -1033,11 +1039,10 @@ class Translator {
                 // Mitsuba's crop: the crop_width x crop_height pixels from the offset.
                 if (prop(film, "crop_width") || prop(film, "crop_height") ||
                     prop(film, "crop_offset_x") || prop(film, "crop_offset_y")) {
-                    int cx = static_cast<int>(float_prop(sf, film, "crop_offset_x", 0));
-                    int cy = static_cast<int>(float_prop(sf, film, "crop_offset_y", 0));
-                    int cw = static_cast<int>(float_prop(sf, film, "crop_width", w - cx));
-                    int ch =
-                        static_cast<int>(float_prop(sf, film, "crop_height", h - cy));
+                    int cx = int_prop(sf, film, "crop_offset_x", 0, -1, 1 << 20);
+                    int cy = int_prop(sf, film, "crop_offset_y", 0, -1, 1 << 20);
+                    int cw = int_prop(sf, film, "crop_width", w - cx, -1, 1 << 20);
+                    int ch = int_prop(sf, film, "crop_height", h - cy, -1, 1 << 20);
                     crop = YAML::Node(YAML::NodeType::Sequence);
                     for (int v : {cx, cx + cw, cy, cy + ch}) crop.push_back(v);
                 }
@@ -1048,7 +1053,7 @@ class Translator {
             if (pugi::xml_node s = sensor_.child("sampler")) {
                 used(s);
                 std::string t = attr(sf, s, "type");
-                spp = static_cast<int>(float_prop(sf, s, "sample_count", 4));
+                spp = int_prop(sf, s, "sample_count", 4, 0, 1 << 30);
                 sampler = t == "independent"  ? "independent"
                           : t == "stratified" ? "stratified"
                                               : "sobol";

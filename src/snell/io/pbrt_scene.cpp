@@ -143,6 +143,12 @@ class Params {
                              std::to_string(p->num.size()));
         return p->num[0];
     }
+    // A whole number, held within +-2^30 before its conversion (a number past int's
+    // range has none); what is out of a setting's own range is reported where it is read.
+    int integer(const std::string& name, int def) {
+        return static_cast<int>(
+            std::clamp(number(name, def), -1073741824.0, 1073741824.0));
+    }
     std::string string(const std::string& name, const std::string& def) {
         Param* p = get(name);
         if (!p) return def;
@@ -1075,8 +1081,8 @@ class Translator {
             m[key] = r;
         }
         m["thickness"] = ps.number("thickness", 0.01);
-        m["max_depth"] = static_cast<int>(ps.number("maxdepth", 10));
-        m["samples"] = static_cast<int>(ps.number("nsamples", 1));
+        m["max_depth"] = ps.integer("maxdepth", 10);
+        m["samples"] = ps.integer("nsamples", 1);
         m["pbrt_weights"] = true;  // evaluated as pbrt-v4 evaluates it
         Param* albedo = ps.get("albedo");
         if (albedo && !(albedo->num.size() == 1 && albedo->num[0] == 0))
@@ -1398,8 +1404,9 @@ class Translator {
             t["type"] = "noise";
             t["noise"] = cls;
             if (cls != "windy") {
+                // Clamped before the conversion: a number past int's range has none.
                 t["octaves"] =
-                    std::clamp(static_cast<int>(ps.number("octaves", 8)), 1, 30);
+                    static_cast<int>(std::clamp(ps.number("octaves", 8), 1.0, 30.0));
                 t["roughness"] = std::clamp(ps.number("roughness", 0.5), 0.0, 1.0);
             }
             t["transform"] = matrix_node(mirror_ * gs_.ctm[0]);
@@ -1624,8 +1631,8 @@ class Translator {
         if (!stack_.empty()) warn(Loc{top_, 0, 0}, "the file ends inside AttributeBegin");
         YAML::Node root;
         root["version"] = 1;
-        int w = static_cast<int>(film_params_.number("xresolution", 1280));
-        int h = static_cast<int>(film_params_.number("yresolution", 720));
+        int w = film_params_.integer("xresolution", 1280);
+        int h = film_params_.integer("yresolution", 720);
         if (w < 1 || h < 1)
             fail(Loc{top_, 0, 0}, "Film: the resolution must be positive");
         film_params_.get("filename");
@@ -1679,7 +1686,7 @@ class Translator {
         // pbrt-v4's maxdepth counts bounces (direct light at the first maxdepth
         // vertices, the camera hit included); snell's max_depth the bounces after the
         // camera hit (direct light at max_depth + 1 vertices): one less.
-        int maxdepth = static_cast<int>(integrator_params_.number("maxdepth", 5));
+        int maxdepth = integrator_params_.integer("maxdepth", 5);
         if (maxdepth < 1)
             warn(Loc{top_, 0, 0},
                  "Integrator: maxdepth " + std::to_string(maxdepth) +
@@ -1694,7 +1701,9 @@ class Translator {
                 fail(Loc{top_, 0, 0}, "Integrator: 'radius' must be positive");
             r["photon_radius"] = radius;
             double photons = integrator_params_.number("photonsperiteration", -1);
-            if (photons > 0) r["photons"] = static_cast<int64_t>(photons);
+            if (photons > 0)  // snell's range, 1 to 2^32, before the conversion
+                r["photons"] =
+                    static_cast<int64_t>(std::clamp(photons, 1.0, 4294967296.0));
         }
         if (integrator_params_.boolean("regularize", false)) {
             if (ours == "path" || ours == "volpath")
@@ -1708,7 +1717,7 @@ class Translator {
         for (const char* k : {"lightsampler", "visualizestrategies", "visualizeweights",
                               "photonsperiteration", "radius", "seed"})
             integrator_params_.get(k);
-        int spp = static_cast<int>(sampler_params_.number("pixelsamples", 16));
+        int spp = sampler_params_.integer("pixelsamples", 16);
         r["samples"] = std::max(spp, 1);
         sampler_params_.get("seed"), sampler_params_.get("randomization");
         static const std::map<std::string, std::string> kSamplers = {
