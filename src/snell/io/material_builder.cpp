@@ -56,17 +56,12 @@ const std::vector<ObjectBuilder::MaterialType>& ObjectBuilder::material_types() 
 
 const ObjectBuilder::MaterialType* ObjectBuilder::find_material_type(
     const std::string& name) {
-    for (const MaterialType& t : material_types())
-        if (name == t.name) return &t;
-    return nullptr;
+    return find_named(material_types(), name);
 }
 
 const std::vector<std::string>& material_type_names() {
-    static const std::vector<std::string> names = [] {
-        std::vector<std::string> n;
-        for (const auto& t : ObjectBuilder::material_types()) n.emplace_back(t.name);
-        return n;
-    }();
+    static const std::vector<std::string> names =
+        names_of(ObjectBuilder::material_types());
     return names;
 }
 

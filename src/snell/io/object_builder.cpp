@@ -301,15 +301,11 @@ const std::vector<ObjectBuilder::ObjectType>& ObjectBuilder::object_types() {
 
 const ObjectBuilder::ObjectType* ObjectBuilder::find_object_type(
     const std::string& name) {
-    for (const ObjectType& t : object_types())
-        if (name == t.name) return &t;
-    return nullptr;
+    return find_named(object_types(), name);
 }
 
 std::vector<std::string> object_type_names() {
-    std::vector<std::string> names;
-    for (const auto& t : ObjectBuilder::object_types()) names.emplace_back(t.name);
-    return names;
+    return names_of(ObjectBuilder::object_types());
 }
 
 std::unique_ptr<Shape> ObjectBuilder::create_sphere(ObjectContext& ctx) {

@@ -50,6 +50,21 @@ long long read_integer(const Source& src, const YAML::Node& node,
 Vector3 read_vector(const Source& src, const YAML::Node& node, const std::string& what);
 Color read_color(const Source& src, const YAML::Node& node, const std::string& what);
 
+// The entry of a table of named entries (object, material and light types) called
+// `name`, or null; and the table's names, in order, for messages and the command line.
+template <class Entry>
+const Entry* find_named(const std::vector<Entry>& table, const std::string& name) {
+    for (const Entry& e : table)
+        if (name == e.name) return &e;
+    return nullptr;
+}
+template <class Entry>
+std::vector<std::string> names_of(const std::vector<Entry>& table) {
+    std::vector<std::string> names;
+    for (const Entry& e : table) names.emplace_back(e.name);
+    return names;
+}
+
 class Params {
   public:
     // `what` names the mapping in messages ("sphere", "camera"). Fails if not a mapping.

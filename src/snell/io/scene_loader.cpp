@@ -581,15 +581,9 @@ class Loader {
         return types;
     }
     static const LightType* find_light_type(const std::string& name) {
-        for (const LightType& t : light_types())
-            if (name == t.name) return &t;
-        return nullptr;
+        return find_named(light_types(), name);
     }
-    static std::vector<std::string> light_names() {
-        std::vector<std::string> names;
-        for (const LightType& t : light_types()) names.emplace_back(t.name);
-        return names;
-    }
+    static std::vector<std::string> light_names() { return names_of(light_types()); }
 
   private:
     // --- the light types' factories (light_types() names them) ---
@@ -764,6 +758,23 @@ std::unique_ptr<Scene> load(const std::string& text, const std::string& display_
     return scene;
 }
 
+// The scene another format's file (at `path`) was translated into: built from its YAML,
+// with what the YAML front end finds there (errors and warnings) moved by `sources` to
+// the place in the file it came from, after the translation's own warnings.
+std::unique_ptr<Scene> load_translated(const std::string& path, const std::string& yaml,
+                                       const std::vector<std::string>& warnings,
+                                       const yaml_writer::SourceMap& sources) {
+    std::unique_ptr<Scene> scene;
+    try {
+        scene = load(yaml, path, fs::path(path).parent_path().string(), "");
+    } catch (const SceneError& e) {
+        sources.rethrow(e, yaml, path);
+    }
+    for (std::string& w : scene->warnings) w = sources.relocate(w, yaml, path);
+    scene->warnings.insert(scene->warnings.begin(), warnings.begin(), warnings.end());
+    return scene;
+}
+
 }  // namespace
 
 std::vector<std::string> light_type_names() { return Loader::light_names(); }
@@ -783,16 +794,7 @@ std::unique_ptr<Scene> load_scene_file(const std::string& path,
         // finds there is reported against the file alone.
         yaml_writer::SourceMap file_only;
         file_only.file = path;
-        std::unique_ptr<Scene> scene;
-        try {
-            scene = load(g.yaml, path, fs::path(path).parent_path().string(), "");
-        } catch (const SceneError& e) {
-            file_only.rethrow(e, g.yaml, path);
-        }
-        for (std::string& w : scene->warnings) w = file_only.relocate(w, g.yaml, path);
-        scene->warnings.insert(scene->warnings.begin(), g.warnings.begin(),
-                               g.warnings.end());
-        return scene;
+        return load_translated(path, g.yaml, g.warnings, file_only);
     }
     if (is_mitsuba_path(path)) {
         if (!options.camera.empty())
@@ -801,17 +803,7 @@ std::unique_ptr<Scene> load_scene_file(const std::string& path,
                 "--camera chooses among a glTF file's cameras; a Mitsuba file "
                 "has one <sensor>");
         MitsubaSceneText m = mitsuba_scene(path);
-        // What the YAML front end finds is reported at the element it came from.
-        std::unique_ptr<Scene> scene;
-        try {
-            scene = load(m.yaml, path, fs::path(path).parent_path().string(), "");
-        } catch (const SceneError& e) {
-            m.sources.rethrow(e, m.yaml, path);
-        }
-        for (std::string& w : scene->warnings) w = m.sources.relocate(w, m.yaml, path);
-        scene->warnings.insert(scene->warnings.begin(), m.warnings.begin(),
-                               m.warnings.end());
-        return scene;
+        return load_translated(path, m.yaml, m.warnings, m.sources);
     }
     if (is_pbrt_path(path)) {
         if (!options.camera.empty())
@@ -820,17 +812,7 @@ std::unique_ptr<Scene> load_scene_file(const std::string& path,
                 "--camera chooses among a glTF file's cameras; a pbrt file has "
                 "one 'Camera'");
         PbrtSceneText p = pbrt_scene(path);
-        // What the YAML front end finds is reported at the pbrt directive it came from.
-        std::unique_ptr<Scene> scene;
-        try {
-            scene = load(p.yaml, path, fs::path(path).parent_path().string(), "");
-        } catch (const SceneError& e) {
-            p.sources.rethrow(e, p.yaml, path);
-        }
-        for (std::string& w : scene->warnings) w = p.sources.relocate(w, p.yaml, path);
-        scene->warnings.insert(scene->warnings.begin(), p.warnings.begin(),
-                               p.warnings.end());
-        return scene;
+        return load_translated(path, p.yaml, p.warnings, p.sources);
     }
     if (!options.camera.empty())
         throw SceneError(path, 0, 0,
