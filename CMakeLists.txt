@@ -87,6 +87,11 @@ if(SNELL_SANITIZE OR SNELL_FUZZ)
   # Third-party stb: see the file's comment for the one check it is spared.
   set_source_files_properties(src/snell/image/stb_impl.cpp PROPERTIES
                               COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
+  # OpenVDB's trees hold TBB concurrent_hash_maps, whose iterators (TBB's headers,
+  # compiled here) static_cast the small-integer sentinels TBB keeps in bucket
+  # pointers; clang's alignment check reports those casts when a tree is destroyed.
+  set_source_files_properties(src/snell/io/vdb_reader.cpp PROPERTIES
+                              COMPILE_OPTIONS -fno-sanitize=alignment)
 endif()
 target_link_libraries(snell_lib PUBLIC yaml-cpp TBB::tbb
                       PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF pugixml::pugixml OpenEXR::OpenEXR PNG::PNG

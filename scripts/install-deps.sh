@@ -21,7 +21,7 @@ packages=(
   libembree-dev          # bench/: Embree 3 as the ray-casting yardstick
   povray                 # bench/povray.sh: POV-Ray 3.7 as the Whitted-scene yardstick
   python3                # bench/: scene generators
-  clang                  # fuzz/: libFuzzer harnesses (-fsanitize=fuzzer)
+  clang                  # the sanitized test build and fuzz/'s libFuzzer harnesses
   pybind11-dev           # the Python module (optional: built when found)
   python3-dev            #   with the system Python's headers,
   python3-numpy          #   NumPy arrays for images,

@@ -2,6 +2,9 @@
 # Builds snell and runs the whole test suite with CTest.
 #   scripts/test.sh             Release build in build/
 #   scripts/test.sh --sanitize  AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/
+#                               (clang, which is also the fuzzers' compiler: GCC compiles
+#                               the sanitized tree about three times slower; -O1 with line
+#                               tables keeps the compile short and the stack traces exact)
 #   scripts/test.sh --tsan      ThreadSanitizer in build-tsan/ (suppressions: scripts/tsan.supp)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,7 +12,13 @@ dir=build
 flags=(-DCMAKE_BUILD_TYPE=Release -DSNELL_WERROR=ON)
 if [ "${1:-}" = "--sanitize" ]; then
   dir=build-asan
-  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSNELL_SANITIZE=ON -DSNELL_BENCH=OFF -DSNELL_WERROR=ON)
+  cxx=${CXX_SANITIZE:-clang++}
+  # A tree configured with another compiler cannot be switched in place.
+  if [ -f "$dir/CMakeCache.txt" ] && ! grep -q "^CMAKE_CXX_COMPILER:[A-Z]*=$(command -v "$cxx")\$" "$dir/CMakeCache.txt"; then
+    rm -rf "$dir"
+  fi
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG"
+         -DCMAKE_CXX_COMPILER="$cxx" -DSNELL_SANITIZE=ON -DSNELL_BENCH=OFF -DSNELL_WERROR=ON)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 elif [ "${1:-}" = "--tsan" ]; then

@@ -231,10 +231,10 @@ TEST(Render, AcceleratorsAgreeRayByRayOnRandomScenes) {
     ASSERT_TRUE(b->prepare());
     int hits = 0;
     for (int i = 0; i < 5000; ++i) {
-        Point3 org(12 * rng.uniform() - 6, 12 * rng.uniform() - 6,
-                   12 * rng.uniform() - 6);
+        Point3 org{12 * rng.uniform() - 6, 12 * rng.uniform() - 6,
+                   12 * rng.uniform() - 6};
         Vector3 d = normalize(
-            Vector3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5));
+            Vector3{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5});
         if (i % 10 == 0) d = Vector3(0, 0, (i % 20) ? 1 : -1);  // axis-parallel rays too
         Ray r(org, d);
         ShapeHit ha, hb;

@@ -87,13 +87,20 @@ double fraction_differing(const Image& a, const Image& b, double tol) {
 }
 
 Transform random_affine(Rng& rng) {
+    // One draw per statement or braced list: a call's arguments have no order of
+    // evaluation, and the same seed must give the same transform with any compiler.
     auto u = [&] { return rng.uniform() * 2 - 1; };
-    Transform t = Transform::rotate(360 * rng.uniform(), {u(), u(), u() + 0.01});
-    t = Transform::scale(0.3 + 1.5 * rng.uniform(), 0.3 + 1.5 * rng.uniform(),
-                         0.3 + 1.5 * rng.uniform()) *
-        t;
-    t = Transform::rotate(360 * rng.uniform(), {u() + 0.01, u(), u()}) * t;
-    return Transform::translate({u(), u(), u()}) * t;
+    double angle = 360 * rng.uniform();
+    Vector3 axis{u(), u(), u() + 0.01};
+    Transform t = Transform::rotate(angle, axis);
+    Vector3 s{0.3 + 1.5 * rng.uniform(), 0.3 + 1.5 * rng.uniform(),
+              0.3 + 1.5 * rng.uniform()};
+    t = Transform::scale(s.x, s.y, s.z) * t;
+    angle = 360 * rng.uniform();
+    axis = {u() + 0.01, u(), u()};
+    t = Transform::rotate(angle, axis) * t;
+    Vector3 d{u(), u(), u()};
+    return Transform::translate(d) * t;
 }
 
 double gamma_q(double a, double x) {

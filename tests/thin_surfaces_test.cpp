@@ -71,8 +71,8 @@ TEST(CutOut, AFractionalAlphaKeepsThatShareOfHitsAndTheSameRayDecidesTheSame) {
     const int n = 20000;
     int kept = 0;
     for (int i = 0; i < n; ++i) {
-        Point3 o(rng.uniform(), rng.uniform(), 1 + rng.uniform());
-        Point3 to(0.25 + 0.5 * rng.uniform(), 0.25 + 0.5 * rng.uniform(), 0);
+        Point3 o{rng.uniform(), rng.uniform(), 1 + rng.uniform()};
+        Point3 to{0.25 + 0.5 * rng.uniform(), 0.25 + 0.5 * rng.uniform(), 0};
         Ray r(o, normalize(to - o));
         ShapeHit a, b, again;
         ASSERT_TRUE(bvh->intersect(r, 0, kInfinity, &a));

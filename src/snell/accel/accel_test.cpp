@@ -40,14 +40,14 @@ std::unique_ptr<Scene> random_scene(uint64_t seed, bool with_plane) {
     s->add_shape(std::make_unique<TriangleMesh>(Transform::translate({0, -2, 0}), field));
     MeshData soup;
     for (int t = 0; t < 300; ++t) {
-        Point3 c(3 * u(), 3 * u(), 3 * u());
+        Point3 c{3 * u(), 3 * u(), 3 * u()};
         uint32_t k = static_cast<uint32_t>(soup.positions.size());
         soup.positions.push_back(c);
-        soup.positions.push_back(c + Vector3(0.6 * u(), 0.6 * u(), 0.6 * u()));
+        soup.positions.push_back(c + Vector3{0.6 * u(), 0.6 * u(), 0.6 * u()});
         if (t % 25 == 0)
             soup.positions.push_back(c);  // degenerate: a repeated vertex
         else
-            soup.positions.push_back(c + Vector3(0.6 * u(), 0.6 * u(), 0.6 * u()));
+            soup.positions.push_back(c + Vector3{0.6 * u(), 0.6 * u(), 0.6 * u()});
         soup.indices.push_back({k, k + 1, k + 2});
     }
     s->add_shape(std::make_unique<TriangleMesh>(Transform(), soup));
@@ -72,8 +72,8 @@ std::vector<Ray> random_rays(const Scene& scene, uint64_t seed, int count) {
     std::vector<Ray> rays;
     auto exhaustive = make_aggregate("none", scene.shapes());
     for (int i = 0; i < count; ++i) {
-        Point3 o(6 * u(), 6 * u(), 6 * u());
-        Vector3 d = normalize(Vector3(u(), u(), u()));
+        Point3 o{6 * u(), 6 * u(), 6 * u()};
+        Vector3 d = normalize(Vector3{u(), u(), u()});
         switch (i % 5) {
             case 1: {  // axis-parallel
                 int axis = i % 3;
@@ -95,7 +95,7 @@ std::vector<Ray> random_rays(const Scene& scene, uint64_t seed, int count) {
                     IsectPoint isect;
                     scene.shape(h.shape).fill(r, h, &isect);
                     o = isect.point;
-                    d = normalize(Vector3(u(), u(), u()));
+                    d = normalize(Vector3{u(), u(), u()});
                     Ray s(o, d);
                     s.origin_shape = h.shape;
                     s.origin_prim = h.prim;
@@ -183,7 +183,7 @@ TEST_P(Accelerators, EndOnNonFiniteAndHugeRays) {
     Rng rng(7);
     MeshData m;
     for (int i = 0; i < 200; ++i) {
-        Point3 c(rng.uniform() * 4 - 2, rng.uniform() * 4 - 2, rng.uniform() * 4 - 2);
+        Point3 c{rng.uniform() * 4 - 2, rng.uniform() * 4 - 2, rng.uniform() * 4 - 2};
         uint32_t k = static_cast<uint32_t>(m.positions.size());
         m.positions.push_back(c);
         m.positions.push_back(c + Vector3(0.3, 0, 0));
@@ -226,18 +226,18 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearchInSparseScenes) {
     auto add_triangle = [&](const Point3& c, double size) {
         uint32_t k = static_cast<uint32_t>(m.positions.size());
         m.positions.push_back(c);
-        m.positions.push_back(c + Vector3(size * u(), size * u(), size * u()));
-        m.positions.push_back(c + Vector3(size * u(), size * u(), size * u()));
+        m.positions.push_back(c + Vector3{size * u(), size * u(), size * u()});
+        m.positions.push_back(c + Vector3{size * u(), size * u(), size * u()});
         m.indices.push_back({k, k + 1, k + 2});
         targets.push_back(c);
         targets.push_back(c + (m.positions[k + 1] - c) * 0.5);  // an edge's midpoint
     };
     for (int cluster = 0; cluster < 6; ++cluster) {
-        Point3 centre(40 * u(), 40 * u(), 40 * u());
+        Point3 centre{40 * u(), 40 * u(), 40 * u()};
         for (int t = 0; t < 400; ++t)
-            add_triangle(centre + Vector3(u(), u(), u()) * 1.5, 0.2);
+            add_triangle(centre + Vector3{u(), u(), u()} * 1.5, 0.2);
     }
-    for (int t = 0; t < 60; ++t) add_triangle(Point3(45 * u(), 45 * u(), 45 * u()), 0.5);
+    for (int t = 0; t < 60; ++t) add_triangle(Point3{45 * u(), 45 * u(), 45 * u()}, 0.5);
     Scene scene;
     scene.add_shape(std::make_unique<TriangleMesh>(Transform(), m));
     auto ref = make_aggregate("none", scene.shapes());
@@ -246,7 +246,7 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearchInSparseScenes) {
     for (int i = 0; i < 6000; ++i) {
         const Point3& target =
             targets[static_cast<size_t>(rng.uniform() * targets.size())];
-        Point3 o(60 * u(), 60 * u(), 60 * u());
+        Point3 o{60 * u(), 60 * u(), 60 * u()};
         if (i % 4 == 1) {  // along an axis through the target
             int axis = i % 3;
             o = target;
@@ -270,11 +270,11 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearchFarFromTheOrigin) {
     std::vector<Point3> targets;
     const Point3 centre(1e5 + 0.1234567, -1e5 + 0.7654321, 3e4 + 0.5);
     for (int t = 0; t < 500; ++t) {
-        Point3 c = centre + Vector3(u(), u(), u()) * 2;
+        Point3 c = centre + Vector3{u(), u(), u()} * 2;
         uint32_t k = static_cast<uint32_t>(m.positions.size());
         m.positions.push_back(c);
-        m.positions.push_back(c + Vector3(0.05 * u(), 0.05 * u(), 0.05 * u()));
-        m.positions.push_back(c + Vector3(0.05 * u(), 0.05 * u(), 0.05 * u()));
+        m.positions.push_back(c + Vector3{0.05 * u(), 0.05 * u(), 0.05 * u()});
+        m.positions.push_back(c + Vector3{0.05 * u(), 0.05 * u(), 0.05 * u()});
         m.indices.push_back({k, k + 1, k + 2});
         targets.push_back(c);
         targets.push_back(c + (m.positions[k + 1] - c) * 0.5);
@@ -288,7 +288,7 @@ TEST_P(Accelerators, AgreeWithExhaustiveSearchFarFromTheOrigin) {
     for (int i = 0; i < 6000; ++i) {
         const Point3& target =
             targets[static_cast<size_t>(rng.uniform() * targets.size())];
-        Point3 o = centre + Vector3(u(), u(), u()) * 3;
+        Point3 o = centre + Vector3{u(), u(), u()} * 3;
         Vector3 d = normalize(target - o);
         if (i % 3 == 1) {  // a direction component of 1e-30 to 1e-300
             int axis = i % 3;
@@ -329,7 +329,7 @@ TEST(Grid, ResolutionFollowsTheBoxShape) {
     // 1000 small triangles spread along a 10 x 1 x 1 box.
     Rng rng(84);
     for (int i = 0; i < 1000; ++i) {
-        Point3 c(10 * rng.uniform(), rng.uniform(), rng.uniform());
+        Point3 c{10 * rng.uniform(), rng.uniform(), rng.uniform()};
         uint32_t k = static_cast<uint32_t>(m.positions.size());
         m.positions.push_back(c);
         m.positions.push_back(c + Vector3(0.01, 0, 0));

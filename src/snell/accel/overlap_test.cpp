@@ -43,11 +43,11 @@ TEST(TriangleBoxOverlap, AgreesWithClippingOnRandomTriangles) {
     for (int i = 0; i < 20000; ++i) {
         // Triangles around the box, of every size, many of them near its corners and
         // edges where only the edge-cross-axis tests separate them.
-        Point3 c(1.6 * u(), 0.9 * u(), 0.6 * u());
+        Point3 c{1.6 * u(), 0.9 * u(), 0.6 * u()};
         double size = i % 3 == 0 ? 0.1 : (i % 3 == 1 ? 0.6 : 3.0);
-        Point3 a = c + Vector3(u(), u(), u()) * size,
-               b = c + Vector3(u(), u(), u()) * size,
-               d = c + Vector3(u(), u(), u()) * size;
+        Point3 a = c + Vector3{u(), u(), u()} * size,
+               b = c + Vector3{u(), u(), u()} * size,
+               d = c + Vector3{u(), u(), u()} * size;
         bool expect = clipped_nonempty(a, b, d, box);
         bool got = triangle_overlaps_box(a, b, d, box);
         if (expect != got) {

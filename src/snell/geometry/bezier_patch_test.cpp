@@ -83,10 +83,10 @@ TEST(BezierPatch, TheTeapotAgreesWithADenseTessellation) {
     Rng rng(132);
     int rays = 0, hits = 0, mismatches = 0;
     for (int k = 0; k < 6000; ++k) {
-        Vector3 dir(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+        Vector3 dir{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
         Point3 o = Point3(0, 0, 1.5) + normalize(dir) * 8;
-        Point3 target(5 * rng.uniform() - 2.5, 3 * rng.uniform() - 1.5,
-                      3.2 * rng.uniform());
+        Point3 target{5 * rng.uniform() - 2.5, 3 * rng.uniform() - 1.5,
+                      3.2 * rng.uniform()};
         Ray r(o, normalize(target - o));
         ShapeHit he, hm;
         bool fe = exact->intersect(r, 0, kInfinity, &he),

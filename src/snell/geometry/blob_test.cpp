@@ -15,7 +15,7 @@ std::vector<BlobElement> random_elements(Rng& rng, int n) {
     std::vector<BlobElement> e;
     for (int i = 0; i < n; ++i)
         e.push_back(
-            {Point3(2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 2 * rng.uniform() - 1),
+            {Point3{2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 2 * rng.uniform() - 1},
              0.4 + 0.6 * rng.uniform(), i % 7 == 6 ? -0.5 : 0.5 + rng.uniform()});
     return e;
 }
@@ -45,10 +45,10 @@ TEST(Blob, AgreesWithDenseSamplingOfItsField) {
     for (int s = 0; s < 20; ++s) {
         Blob blob(Transform(), random_elements(rng, 12), 0.5);
         for (int k = 0; k < 100; ++k) {
-            Vector3 a(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+            Vector3 a{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
             Point3 o = Point3(normalize(a) * 4);
-            Ray r(o, normalize(Point3(rng.uniform() - 0.5, rng.uniform() - 0.5,
-                                      rng.uniform() - 0.5) -
+            Ray r(o, normalize(Point3{rng.uniform() - 0.5, rng.uniform() - 0.5,
+                                      rng.uniform() - 0.5} -
                                o));
             ShapeHit h;
             bool hit = blob.intersect(r, 0, 0, kInfinity, &h);

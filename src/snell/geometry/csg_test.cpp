@@ -22,10 +22,10 @@ namespace {
 std::unique_ptr<Shape> solid(uint64_t seed) {
     Rng rng(seed);
     if (seed >= 100) {  // centred on the origin, so that any two overlap
-        Transform xf =
-            Transform::rotate(360 * rng.uniform(), {rng.uniform(), 1, rng.uniform()}) *
-            Transform::scale(0.6 + rng.uniform(), 0.6 + rng.uniform(),
-                             0.6 + rng.uniform());
+        double angle = 360 * rng.uniform();
+        Vector3 axis{rng.uniform(), 1, rng.uniform()};
+        Vector3 s{0.6 + rng.uniform(), 0.6 + rng.uniform(), 0.6 + rng.uniform()};
+        Transform xf = Transform::rotate(angle, axis) * Transform::scale(s.x, s.y, s.z);
         if (seed % 2) return std::make_unique<Sphere>(xf, Point3(), 1.0);
         return std::make_unique<Box>(xf, Point3(-1, -1, -1), Point3(1, 1, 1));
     }
@@ -69,10 +69,10 @@ void expect_same(const Csg& a, const Csg& b, uint64_t seed) {
     for (int i = 0; i < 500; ++i) {
         // From anywhere around, at a random point of the first node's box.
         Bounds3 box = a.bounds(0);
-        Point3 target(box.lo.x + (box.hi.x - box.lo.x) * rng.uniform(),
+        Point3 target{box.lo.x + (box.hi.x - box.lo.x) * rng.uniform(),
                       box.lo.y + (box.hi.y - box.lo.y) * rng.uniform(),
-                      box.lo.z + (box.hi.z - box.lo.z) * rng.uniform());
-        Point3 o(6 * rng.uniform() - 3, 6 * rng.uniform() - 3, 6 * rng.uniform() - 3);
+                      box.lo.z + (box.hi.z - box.lo.z) * rng.uniform()};
+        Point3 o{6 * rng.uniform() - 3, 6 * rng.uniform() - 3, 6 * rng.uniform() - 3};
         Vector3 d = normalize(target - o);
         Ray r(o, d);
         bool sa, sb;
@@ -99,7 +99,7 @@ TEST(Csg, DifferenceWithItselfIsEmpty) {
         auto d = node(CsgOp::kDifference, list(s, s));
         for (int i = 0; i < 300; ++i) {
             Ray r(Point3(0, 0, 5),
-                  normalize(Vector3(rng.uniform() - 0.5, rng.uniform() - 0.5, -2)));
+                  normalize(Vector3{rng.uniform() - 0.5, rng.uniform() - 0.5, -2}));
             bool start;
             EXPECT_TRUE(points(*d, r, &start).empty());
             EXPECT_FALSE(start);

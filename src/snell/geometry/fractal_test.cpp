@@ -22,15 +22,15 @@ void check(const DistanceEstimated& f, uint64_t seed) {
     Rng rng(seed);
     int hits = 0, facing = 0, agree = 0, rays = 300;
     for (int i = 0; i < rays; ++i) {
-        Vector3 a(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+        Vector3 a{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
         Point3 o = Point3(normalize(a) * 3);
         Ray r(o,
-              normalize(Point3(0.6 * (rng.uniform() - 0.5), 0.6 * (rng.uniform() - 0.5),
-                               0.6 * (rng.uniform() - 0.5)) -
+              normalize(Point3{0.6 * (rng.uniform() - 0.5), 0.6 * (rng.uniform() - 0.5),
+                               0.6 * (rng.uniform() - 0.5)} -
                         o));
         ShapeHit h;
         bool hit = f.intersect(r, 0, 0, kInfinity, &h);
-        double ref = first_inside(f, r, 2e-3, 6);
+        double ref = first_inside(f, r, 1e-3, 6);
         // The estimate is a lower bound: the march never passes the set.
         if (std::isfinite(ref)) {
             EXPECT_TRUE(hit) << i;
@@ -47,7 +47,7 @@ void check(const DistanceEstimated& f, uint64_t seed) {
     EXPECT_GT(hits, rays / 4);
     // Most hits stop just before the surface the sampling finds; the rest are filaments
     // thinner than the sampling step, which the estimate sees and sampling does not.
-    EXPECT_GT(agree, hits * 17 / 20);
+    EXPECT_GT(agree, hits * 17 / 20) << agree << " of " << hits;
     EXPECT_GT(facing, hits * 9 / 10);  // gradient normals face the incoming rays
 }
 

@@ -22,10 +22,10 @@ using test::random_affine;
 // origin.
 Ray random_ray(Rng& rng) {
     auto u = [&] { return rng.uniform() * 2 - 1; };
-    Vector3 a(u(), u(), u());
-    while (length(a) < 0.1) a = Vector3(u(), u(), u());
+    Vector3 a{u(), u(), u()};
+    while (length(a) < 0.1) a = Vector3{u(), u(), u()};
     Point3 o = Point3(normalize(a) * 6);
-    Point3 target(1.5 * u(), 1.5 * u(), 1.5 * u());
+    Point3 target{1.5 * u(), 1.5 * u(), 1.5 * u()};
     return Ray(o, normalize(target - o));
 }
 
@@ -86,7 +86,7 @@ TEST(Sphere, MatchesTheWorldSpaceQuadricOfItsEllipsoid) {
     Rng rng(11);
     for (int s = 0; s < 100; ++s) {
         Transform xf = random_affine(rng);
-        Point3 c(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+        Point3 c{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
         double radius = 0.3 + rng.uniform();
         Sphere sphere(xf, c, radius);
         // Q = M^-T S M^-1 with S the object-space quadric |x - c|^2 - r^2.
@@ -197,8 +197,8 @@ TEST(Plane, HitsLieOnTheTransformedPlane) {
     Rng rng(16);
     for (int s = 0; s < 100; ++s) {
         Transform xf = random_affine(rng);
-        Point3 p0(rng.uniform(), rng.uniform(), rng.uniform());
-        Normal3 n(rng.uniform() - 0.5, rng.uniform() - 0.5 + 0.01, rng.uniform() - 0.5);
+        Point3 p0{rng.uniform(), rng.uniform(), rng.uniform()};
+        Normal3 n{rng.uniform() - 0.5, rng.uniform() - 0.5 + 0.01, rng.uniform() - 0.5};
         Plane plane(xf, p0, n);
         Transform inv = xf.inverse();
         for (int k = 0; k < 20; ++k) {

@@ -67,10 +67,10 @@ TEST(Torus, AgreesWithADenseMeshOfItself) {
     auto mesh = make_aggregate("bvh", scene.shapes());
     int rays = 0, mismatches = 0, hits = 0;
     for (int i = 0; i < 20000; ++i) {
-        Vector3 a(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+        Vector3 a{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
         Point3 o = Point3(normalize(a) * 4);
-        Point3 target(1.6 * (rng.uniform() - 0.5), 0.8 * (rng.uniform() - 0.5),
-                      1.6 * (rng.uniform() - 0.5));
+        Point3 target{1.6 * (rng.uniform() - 0.5), 0.8 * (rng.uniform() - 0.5),
+                      1.6 * (rng.uniform() - 0.5)};
         Ray r(o, normalize(target - o));
         ShapeHit ht, hm;
         bool ft = torus.intersect(r, 0, 0, kInfinity, &ht),
@@ -93,10 +93,10 @@ TEST(Torus, HitsLieOnTheSurfaceWithOutwardNormals) {
     Torus torus(Transform(), kR, kr);
     int hits = 0;
     for (int i = 0; i < 5000; ++i) {
-        Vector3 a(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+        Vector3 a{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
         Point3 o = Point3(normalize(a) * 3);
-        Ray r(o, normalize(Point3(rng.uniform() - 0.5, 0.3 * (rng.uniform() - 0.5),
-                                  rng.uniform() - 0.5) -
+        Ray r(o, normalize(Point3{rng.uniform() - 0.5, 0.3 * (rng.uniform() - 0.5),
+                                  rng.uniform() - 0.5} -
                            o));
         ShapeHit h;
         if (!torus.intersect(r, 0, 0, kInfinity, &h)) continue;

@@ -34,13 +34,13 @@ TEST(Triangle, AgreesWithMollerTrumbore) {
     auto u = [&] { return rng.uniform() * 2 - 1; };
     int hits = 0, misses = 0;
     for (int i = 0; i < 20000; ++i) {
-        Point3 p0(u(), u(), u()), p1(u(), u(), u()), p2(u(), u(), u());
+        Point3 p0{u(), u(), u()}, p1{u(), u(), u()}, p2{u(), u(), u()};
         // Aim at a point of known barycentrics, inside or outside the triangle.
         double w1 = 1.6 * rng.uniform() - 0.3, w2 = 1.6 * rng.uniform() - 0.3;
         double w0 = 1 - w1 - w2;
         Point3 target(Vector3(p0.x, p0.y, p0.z) * w0 + Vector3(p1.x, p1.y, p1.z) * w1 +
                       Vector3(p2.x, p2.y, p2.z) * w2);
-        Point3 origin(3 * u(), 3 * u(), 3 * u());
+        Point3 origin{3 * u(), 3 * u(), 3 * u()};
         Ray r(origin, normalize(target - origin));
         double t = 0, b1 = 0, b2 = 0, rt = 0, rb1 = 0, rb2 = 0;
         bool a =
@@ -87,8 +87,8 @@ TEST(Triangle, ClosedMeshIsWatertightThroughEdgesAndVertices) {
         Point3 a = p[f[0]], b = p[f[1]];
         double s = (i % 3 == 0) ? 0 : rng.uniform();
         Point3 target = a + (b - a) * s;
-        Point3 origin(0.2 * (rng.uniform() - 0.5), 0.2 * (rng.uniform() - 0.5),
-                      0.2 * (rng.uniform() - 0.5));
+        Point3 origin{0.2 * (rng.uniform() - 0.5), 0.2 * (rng.uniform() - 0.5),
+                      0.2 * (rng.uniform() - 0.5)};
         Ray r(origin, normalize(target - origin));
         bool hit = false;
         for (uint32_t k = 0; k < mesh.primitive_count() && !hit; ++k) {

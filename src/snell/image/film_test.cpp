@@ -22,7 +22,7 @@ TEST(Film, SumsMergeExactlyInAnyOrderAndSplit) {
     for (int i = 0; i < 400; ++i) {
         double m = std::pow(10.0, rng.uniform() * 12 - 6);
         samples.push_back(
-            {Color(m * rng.uniform(), m, 1e-3 * rng.uniform()), 0.5 + rng.uniform()});
+            {Color{m * rng.uniform(), m, 1e-3 * rng.uniform()}, 0.5 + rng.uniform()});
     }
     Film whole(3, 2, kAovVariance);
     for (const auto& [L, w] : samples) whole.add_sample(1, 1, L, w);

@@ -17,7 +17,7 @@ TEST(ToneMap, ClampIsTheIdentityOnZeroToOne) {
     DisplayTransform d;
     Rng rng(3);
     for (int i = 0; i < 1000; ++i) {
-        Color c(rng.uniform(), rng.uniform(), rng.uniform());
+        Color c{rng.uniform(), rng.uniform(), rng.uniform()};
         EXPECT_EQ(d.apply(c), c);
     }
     EXPECT_EQ(d.apply(Color(2, -1, 0.5)), Color(1, 0, 0.5));

@@ -285,8 +285,8 @@ TEST(Bdpt, TheCameraSeesThePointsItsImportanceSaysItSees) {
         Rng rng(3);
         int seen = 0;
         for (int i = 0; i < 200; ++i) {
-            Point3 ref(rng.uniform() * 4 - 2, rng.uniform() * 3 - 1,
-                       rng.uniform() * 2 - 1);
+            Point3 ref{rng.uniform() * 4 - 2, rng.uniform() * 3 - 1,
+                       rng.uniform() * 2 - 1};
             auto s = cam.sample_wi(ref, {rng.uniform(), rng.uniform()});
             if (!s) continue;
             ++seen;

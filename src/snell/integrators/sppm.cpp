@@ -399,8 +399,12 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                             ray = spawn(v.isect, ray.direction, ray.time);
                             continue;
                         }
-                        auto bs = v.bsdf.sample(wi, rng.uniform(), u2d(),
-                                                TransportMode::kImportance);
+                        // Drawn in their own statements: a call's arguments are
+                        // evaluated in an order the compiler chooses, and the image
+                        // must not depend on the compiler.
+                        Point2 ub = u2d();
+                        double uc = rng.uniform();
+                        auto bs = v.bsdf.sample(wi, uc, ub, TransportMode::kImportance);
                         if (!bs || !(bs->pdf > 0)) break;
                         Vector3 ns(v.bsdf.frame().z);
                         double corr = importance_shading_factor(wi, bs->wi, ns,

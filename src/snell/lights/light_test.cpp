@@ -272,7 +272,7 @@ TEST(Lights, BvhSamplerProbabilitiesSumToOneAndMatchItsChoices) {
         for (int trial = 0; trial < 20; ++trial) {
             LightSampleContext ctx{
                 {6 * u(), 6 * u(), 6 * u()},
-                trial % 2 ? Normal3(normalize(Vector3(u(), u(), u()))) : Normal3()};
+                trial % 2 ? Normal3(normalize(Vector3{u(), u(), u()})) : Normal3()};
             // The probabilities sum to one, less the chance of choosing no light: the
             // BVH gives up where every light below a node has zero importance (they
             // cannot reach ctx), which the other samplers never do.

@@ -54,8 +54,8 @@ TEST(AnimatedTransform, MotionBoundsHoldTheBoxAtEveryInstant) {
         Bounds3 mb = a.motion_bounds(box);
         for (int k = 0; k < 2000; ++k) {
             Transform t = a.at(rng.uniform());
-            Point3 p(box.lo.x + rng.uniform() * 2, box.lo.y + rng.uniform(),
-                     box.lo.z + rng.uniform() * 0.9);
+            Point3 p{box.lo.x + rng.uniform() * 2, box.lo.y + rng.uniform(),
+                     box.lo.z + rng.uniform() * 0.9};
             EXPECT_TRUE(mb.contains(t(p)));
         }
     }

@@ -39,7 +39,7 @@ TEST(Transform, NormalsStayPerpendicularToTransformedTangents) {
     Rng rng(2);
     for (int i = 0; i < 200; ++i) {
         Transform t = random_affine(rng);
-        Vector3 n(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+        Vector3 n{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
         Vector3 a, b;
         coordinate_system(normalize(n), &a, &b);
         Normal3 tn = t(Normal3(normalize(n)));
@@ -55,8 +55,8 @@ TEST(Transform, BoundsContainEveryTransformedPoint) {
         Transform t = random_affine(rng);
         Bounds3 tb = t(box);
         for (int k = 0; k < 50; ++k) {
-            Point3 p(-1 + 2 * rng.uniform(), -2 + 4 * rng.uniform(),
-                     -3 + 6 * rng.uniform());
+            Point3 p{-1 + 2 * rng.uniform(), -2 + 4 * rng.uniform(),
+                     -3 + 6 * rng.uniform()};
             Point3 q = t(p);
             EXPECT_TRUE(tb.contains(q));
         }
@@ -74,9 +74,9 @@ TEST(Bounds, SlabTestAgreesWithPointSampling) {
     Rng rng(4);
     Bounds3 box({-1, -1, -1}, {1, 2, 0.5});
     for (int i = 0; i < 2000; ++i) {
-        Point3 o(6 * rng.uniform() - 3, 6 * rng.uniform() - 3, 6 * rng.uniform() - 3);
+        Point3 o{6 * rng.uniform() - 3, 6 * rng.uniform() - 3, 6 * rng.uniform() - 3};
         Vector3 d = normalize(
-            Vector3(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5));
+            Vector3{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5});
         Vector3 inv(1 / d.x, 1 / d.y, 1 / d.z);
         int neg[3] = {inv.x < 0, inv.y < 0, inv.z < 0};
         Real te;

@@ -95,7 +95,8 @@ TEST(HomogeneousMedium, DistanceSamplingIsUnbiasedPerChannel) {
     Color through, scattered;
     const int n = 400000;
     for (int i = 0; i < n; ++i) {
-        auto s = m.sample(tmax, rng.uniform(), rng.uniform());
+        double u1 = rng.uniform(), u2 = rng.uniform();
+        auto s = m.sample(tmax, u1, u2);
         if (s.scattered) {
             ASSERT_LT(s.t, tmax);
             scattered += s.weight;
@@ -249,7 +250,7 @@ TEST(MajorantGrid, BoundsTheDensityInEveryCellAndAlongEveryRay) {
         EXPECT_EQ(m.res[2], std::clamp(n - 2, 1, 16));  // one point across: one cell
         Rng rng(90 + n);
         for (int i = 0; i < 4000; ++i) {
-            Point3 p(2 * rng.uniform(), 2 * rng.uniform(), 2 * rng.uniform());
+            Point3 p{2 * rng.uniform(), 2 * rng.uniform(), 2 * rng.uniform()};
             int c[3];
             for (int a = 0; a < 3; ++a)
                 c[a] = std::min(int(p[a] / 2 * m.res[a]), m.res[a] - 1);
@@ -258,10 +259,10 @@ TEST(MajorantGrid, BoundsTheDensityInEveryCellAndAlongEveryRay) {
         float top = *std::max_element(m.bound.begin(), m.bound.end());
         EXPECT_EQ(top, g->max_value);
         for (int i = 0; i < 300; ++i) {
-            Point3 o(-1 + 4 * rng.uniform(), -1 + 4 * rng.uniform(),
-                     -1 + 4 * rng.uniform());
-            Vector3 d = normalize(Vector3(rng.uniform() - 0.5, rng.uniform() - 0.5,
-                                          i % 7 == 0 ? 0.0 : rng.uniform() - 0.5));
+            Point3 o{-1 + 4 * rng.uniform(), -1 + 4 * rng.uniform(),
+                     -1 + 4 * rng.uniform()};
+            Vector3 d = normalize(Vector3{rng.uniform() - 0.5, rng.uniform() - 0.5,
+                                          i % 7 == 0 ? 0.0 : rng.uniform() - 0.5});
             Ray r(o, d);
             double t0 = 0, t1 = 10;
             for (int a = 0; a < 3; ++a) {  // the ray's span in the box

@@ -446,8 +446,9 @@ TEST(Layered, SamplingAndEvaluationAgreeUnderARoughCoat) {
     EXPECT_EQ(mirror.flags(), kBxdfReflection | kBxdfSpecular);
     Rng rng(4);
     for (int i = 0; i < 100; ++i) {
-        auto s = mirror.sample(direction(35, 0), rng.uniform(),
-                               {rng.uniform(), rng.uniform()}, TransportMode::kRadiance);
+        double uc = rng.uniform();
+        Point2 u{rng.uniform(), rng.uniform()};
+        auto s = mirror.sample(direction(35, 0), uc, u, TransportMode::kRadiance);
         if (s) {
             EXPECT_TRUE(s->specular());
         }

@@ -17,9 +17,9 @@ Point3 scaled(const Point3& p, double k) { return {p.x * k, p.y * k, p.z * k}; }
 TEST(Noise, IsZeroOnTheLatticeWithAGradientEdgeSlope) {
     Rng rng(61);
     for (int k = 0; k < 200; ++k) {
-        Point3 q(std::floor(rng.uniform() * 600 - 300),
+        Point3 q{std::floor(rng.uniform() * 600 - 300),
                  std::floor(rng.uniform() * 600 - 300),
-                 std::floor(rng.uniform() * 600 - 300));
+                 std::floor(rng.uniform() * 600 - 300)};
         EXPECT_EQ(perlin_noise(q), 0);
         // Near a lattice point the noise is its gradient dotted with the offset: one of
         // the 12 directions (+-1, +-1, 0) and permutations, so each partial derivative
@@ -44,14 +44,14 @@ TEST(Noise, IsBoundedPeriodicAndSmooth) {
     double lo = 0, hi = 0, sum = 0;
     const int n = 20000;
     for (int k = 0; k < n; ++k) {
-        Point3 p(rng.uniform() * 512 - 256, rng.uniform() * 512 - 256,
-                 rng.uniform() * 512 - 256);
+        Point3 p{rng.uniform() * 512 - 256, rng.uniform() * 512 - 256,
+                 rng.uniform() * 512 - 256};
         double v = perlin_noise(p);
         lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
         // Every 256 units along each axis the lattice's hash repeats.
         EXPECT_NEAR(perlin_noise(p + Vector3(256, -512, 768)), v, 1e-9);
         // Continuous, with bounded slope (at most sqrt(3) * 2 for unit gradients).
-        Vector3 step(1e-4 * rng.uniform(), 1e-4 * rng.uniform(), 1e-4 * rng.uniform());
+        Vector3 step{1e-4 * rng.uniform(), 1e-4 * rng.uniform(), 1e-4 * rng.uniform()};
         EXPECT_LE(std::abs(perlin_noise(p + step) - v), 4 * length(step));
     }
     EXPECT_GT(lo, -1.5);
@@ -64,7 +64,7 @@ TEST(Noise, IsBoundedPeriodicAndSmooth) {
 TEST(Noise, OctaveSumsFollowTheirFormulas) {
     Rng rng(63);
     for (int k = 0; k < 100; ++k) {
-        Point3 p(rng.uniform() * 40, rng.uniform() * 40, rng.uniform() * 40);
+        Point3 p{rng.uniform() * 40, rng.uniform() * 40, rng.uniform() * 40};
         double omega = rng.uniform();
         EXPECT_EQ(fbm(p, omega, 1), perlin_noise(p));
         double f3 = perlin_noise(p) + omega * perlin_noise(scaled(p, 1.99)) +
