@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (clang, ASan + UBSan) in build-fuzz/ and runs each for
 # SECONDS (default 30): CI runs it so; run it for hours to go deeper.
-#   fuzz/run.sh [SECONDS] [TARGET...]       targets: scene ply obj bpt image checkpoint gltf pbrt mitsuba serialized
+#   fuzz/run.sh [SECONDS] [TARGET...]       targets: scene ply obj bpt image checkpoint gltf pbrt mitsuba serialized bsdf
 # Seeds: fuzz/seeds/TARGET and fuzz/regressions/TARGET (committed), plus the example
 # scenes and their assets; what a run learns stays in build-fuzz/corpus/TARGET. A
 # finding (crash, sanitizer report, timeout, memory blow-up) is written to
@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-30}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scene ply obj bpt image checkpoint gltf pbrt mitsuba serialized)
+[ ${#targets[@]} -gt 0 ] || targets=(scene ply obj bpt image checkpoint gltf pbrt mitsuba serialized bsdf)
 cxx=${CXX_FUZZ:-clang++}
 command -v "$cxx" >/dev/null || { echo "fuzz: $cxx not found (apt-get install clang)" >&2; exit 1; }
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \

@@ -13,6 +13,8 @@
 #include "snell/render/checkpoint.h"
 #include "snell/render/renderer.h"
 #include "snell/scene/input_error.h"
+#include "snell/shading/bxdf.h"
+#include "snell/shading/measured.h"
 #include "snell/util/memory_limit.h"
 
 namespace snell::fuzz {
@@ -158,6 +160,28 @@ void serialized(const uint8_t* data, size_t size) {
     }
 }
 
+// Measured BRDFs (RGL .bsdf tensor files): read, then evaluated and sampled at a few
+// directions, so that every table is looked up.
+void bsdf(const uint8_t* data, size_t size) {
+    SmallMemoryLimit limit;
+    try {
+        auto b = MeasuredBrdf::load(scratch_file(".bsdf", data, size));
+        const Vector3 dirs[] = {
+            {0, 0, 1}, {0.6, 0, 0.8}, {-0.36, 0.48, 0.8}, {0.99, 0, 0.141}};
+        double lambda[3] = {400, 550, 700};
+        for (const Vector3& wo : dirs)
+            for (const Vector3& wi : dirs) {
+                (void)b->f(wo, wi, nullptr);
+                (void)b->f(wo, wi, lambda);
+                (void)b->pdf(wo, wi);
+            }
+        for (const Vector3& wo : dirs)
+            for (Point2 u : {Point2{0.1, 0.2}, Point2{0.7, 0.9}, Point2{0.999, 0.001}})
+                (void)b->sample(wo, u, lambda);
+    } catch (const InputError&) {
+    }
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
@@ -166,7 +190,8 @@ const std::vector<Target>& targets() {
         {"obj", obj},         {"bpt", bpt},
         {"image", image},     {"checkpoint", checkpoint},
         {"gltf", gltf},       {"pbrt", pbrt},
-        {"mitsuba", mitsuba}, {"serialized", serialized}};
+        {"mitsuba", mitsuba}, {"serialized", serialized},
+        {"bsdf", bsdf}};
     return t;
 }
 

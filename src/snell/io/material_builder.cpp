@@ -7,6 +7,7 @@
 #include "snell/image/image_io.h"
 #include "snell/io/object_builder.h"
 #include "snell/shading/fresnel.h"
+#include "snell/shading/measured.h"
 #include "snell/shading/metals.h"
 #include "snell/shading/noise.h"
 #include "snell/spectrum/color_space.h"
@@ -50,6 +51,7 @@ const std::vector<ObjectBuilder::MaterialType>& ObjectBuilder::material_types() 
         {"coated_conductor", &ObjectBuilder::create_coated},
         {"interface", &ObjectBuilder::create_interface},
         {"diffuse_transmission", &ObjectBuilder::create_diffuse_transmission},
+        {"measured", &ObjectBuilder::create_measured},
     };
     return types;
 }
@@ -212,6 +214,26 @@ std::shared_ptr<Material> ObjectBuilder::create_interface(MaterialBuild& mb) {
     scene_->media_used = true;  // a boundary only volpath crosses
     c = m->chapter;
     return m;
+}
+
+std::shared_ptr<Material> ObjectBuilder::create_measured(MaterialBuild& mb) {
+    const Source& src = mb.src;
+    Params& p = mb.p;
+    YAML::Node f = p.require("file");
+    std::string file = p.string("file");
+    fs::path path = fs::path(src.dir) / file;
+    std::shared_ptr<const MeasuredBrdf> brdf;
+    try {
+        brdf = MeasuredBrdf::load(path.string());
+    } catch (const InputError& e) {
+        // The reader's message names the file; here the scene's place names it.
+        std::string why = e.what(), prefix = path.string() + ": error: ";
+        if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size());
+        fail_at(src, f, "measured.file: cannot load '" + file + "': " + why);
+    }
+    // The chapter's reading: a Lambertian surface of the measured albedo.
+    read_as_lambertian(&mb.chapter, constant_texture(brdf->albedo()));
+    return std::make_shared<MeasuredMaterial>(brdf);
 }
 
 std::shared_ptr<Material> ObjectBuilder::create_plastic(MaterialBuild& mb) {

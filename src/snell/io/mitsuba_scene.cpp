@@ -548,6 +548,13 @@ class Translator {
                                          " distribution is rendered as GGX");
                 m["roughness"] = float_prop(f, n, "alpha", 0.1);
             }
+        } else if (type == "measured") {
+            // An RGL database BRDF, the file pbrt-v4 reads too. Mitsuba's is black seen
+            // from behind unless wrapped in "twosided"; snell's has both sides.
+            std::string file = string_prop(f, n, "filename", "");
+            if (file.empty()) fail(here(f, n), "measured: expected a 'filename'");
+            m["type"] = "measured";
+            m["file"] = file_name(file);
         } else if (type == "twosided" || type == "mask" || type == "bumpmap" ||
                    type == "normalmap") {
             pugi::xml_node inner = n.child("bsdf");

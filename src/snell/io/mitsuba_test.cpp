@@ -227,6 +227,15 @@ TEST_F(Mitsuba, FilmCropsCropTheImage) {
 }
 
 TEST_F(Mitsuba, BadInputIsALocatedError) {
+    // A measured BSDF becomes snell's, whose file the builder reads (measured_test.cpp
+    // renders one); its error points at the element.
+    std::string measured = error(
+        "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n    <bsdf "
+        "type=\"measured\"><string name=\"filename\" value=\"paint.bsdf\"/></bsdf>\n"
+        "  </shape>\n</scene>\n");
+    EXPECT_NE(measured.find("bad.xml:2:"), std::string::npos) << measured;  // its shape
+    EXPECT_NE(measured.find("measured.file: cannot load 'paint.bsdf'"), std::string::npos)
+        << measured;
     EXPECT_NE(error("<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n</scene>\n")
                   .find("bad.xml:3:"),
               std::string::npos);

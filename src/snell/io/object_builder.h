@@ -109,6 +109,7 @@ class ObjectBuilder {
     std::shared_ptr<Material> create_conductor(MaterialBuild& mb);
     std::shared_ptr<Material> create_dielectric(MaterialBuild& mb);
     std::shared_ptr<Material> create_interface(MaterialBuild& mb);
+    std::shared_ptr<Material> create_measured(MaterialBuild& mb);
     std::shared_ptr<Material> create_plastic(MaterialBuild& mb);
     std::shared_ptr<Material> create_coated(MaterialBuild& mb);
     std::shared_ptr<Material> create_mix(MaterialBuild& mb);

@@ -1269,6 +1269,12 @@ class Translator {
                 }
                 m[key] = v;
             }
+        } else if (type == "measured") {
+            // An RGL database BRDF (Dupuy and Jakob 2018), read as pbrt-v4 reads it.
+            std::string f = ps.string("filename", "");
+            if (f.empty()) fail(loc, "measured: expected a \"string filename\"");
+            m["type"] = "measured";
+            m["file"] = file_name(f);
         } else if (type == "" || type == "none") {
             m["type"] = "interface";
         } else {

@@ -759,6 +759,19 @@ AttributeEnd
 }
 
 TEST_F(Pbrt, BadInputIsALocatedError) {
+    // A measured material is snell's, its file read by the builder (shading/measured.h;
+    // measured_test.cpp renders one), whose error points at the directive.
+    std::string measured = error(
+        "WorldBegin\nMaterial \"measured\" \"string filename\" \"bsdfs/paint.bsdf\"\n"
+        "Shape \"sphere\"\n");
+    EXPECT_NE(measured.find("bad.pbrt:3:"), std::string::npos)
+        << measured;  // the shape using it
+    EXPECT_NE(measured.find("measured.file: cannot load 'bsdfs/paint.bsdf'"),
+              std::string::npos)
+        << measured;
+    EXPECT_NE(error("WorldBegin\nMaterial \"measured\"\nShape \"sphere\"\n")
+                  .find("measured: expected a \"string filename\""),
+              std::string::npos);
     EXPECT_NE(error("WorldBegin\nShape \"sphere\"\nFrobnicate 1 2\n")
                   .find("bad.pbrt:3:1: error: unknown directive 'Frobnicate'"),
               std::string::npos);

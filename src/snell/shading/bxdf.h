@@ -250,9 +250,25 @@ struct GltfClearcoatLobe {
     double base_pdf(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
 };
 
-using Lobe = std::variant<LambertLobe, LambertTransmissionLobe, PhongLobe, MirrorLobe,
-                          ConductorLobe, DielectricLobe, ThinDielectricLobe, PlasticLobe,
-                          GltfDielectricLobe, LayeredLobe, GltfClearcoatLobe>;
+// A measured BRDF (shading/measured.h): the tables, shared, and the path's wavelengths
+// (spectral) or none (RGB).
+class MeasuredBrdf;
+struct MeasuredLobe {
+    const MeasuredBrdf* brdf = nullptr;
+    double lambda[3] = {0, 0, 0};
+    bool spectral = false;
+    uint32_t flags() const { return kBxdfReflection | kBxdfGlossy; }
+    Color f(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    std::optional<BsdfSample> sample(const Vector3& wo, double uc, Point2 u,
+                                     TransportMode) const;
+    double pdf(const Vector3& wo, const Vector3& wi, TransportMode) const;
+    Color albedo() const;
+};
+
+using Lobe =
+    std::variant<LambertLobe, LambertTransmissionLobe, PhongLobe, MirrorLobe,
+                 ConductorLobe, DielectricLobe, ThinDielectricLobe, PlasticLobe,
+                 GltfDielectricLobe, LayeredLobe, GltfClearcoatLobe, MeasuredLobe>;
 
 // Directional albedo of a rough dielectric coat (reflection only), tabulated at
 // PlasticLobe::kCoatTable cosines by quadrature; shared by materials with equal

@@ -153,6 +153,17 @@ void ConductorMaterial::add_lobes(const IsectPoint& isect, const MaterialContext
     bsdf->add(l, w);
 }
 
+void MeasuredMaterial::add_lobes(const IsectPoint&, const MaterialContext& ctx,
+                                 const Color& w, Bsdf* bsdf) const {
+    MeasuredLobe l;
+    l.brdf = brdf_.get();
+    if (ctx.lambda) {
+        l.spectral = true;
+        for (int i = 0; i < kSpectrumSamples; ++i) l.lambda[i] = (*ctx.lambda)[i];
+    }
+    bsdf->add(l, w);
+}
+
 void DielectricMaterial::add_lobes(const IsectPoint& isect, const MaterialContext& ctx,
                                    const Color& w, Bsdf* bsdf) const {
     Color tint = tint_ ? ctx.albedo(tint_->evaluate(isect)) : Color(1);

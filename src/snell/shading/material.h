@@ -211,6 +211,21 @@ class ConductorMaterial final : public Material {
     FloatTexture ru_, rv_;
 };
 
+// A measured BRDF (an RGL database .bsdf file; shading/measured.h), as pbrt-v4's and
+// Mitsuba 3's `measured`: reflection only, two-sided.
+class MeasuredMaterial final : public Material {
+  public:
+    explicit MeasuredMaterial(std::shared_ptr<const MeasuredBrdf> brdf)
+        : brdf_(std::move(brdf)) {}
+    const char* type_name() const override { return "measured"; }
+    void add_lobes(const IsectPoint& isect, const MaterialContext& ctx, const Color& w,
+                   Bsdf* bsdf) const override;
+    const MeasuredBrdf& brdf() const { return *brdf_; }
+
+  private:
+    std::shared_ptr<const MeasuredBrdf> brdf_;
+};
+
 class DielectricMaterial final : public Material {
   public:
     DielectricMaterial(double ior, FloatTexture ru, FloatTexture rv, bool thin,
