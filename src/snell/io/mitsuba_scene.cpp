@@ -198,12 +198,19 @@ class Translator {
         }
         return number(f, p);
     }
-    // A whole-number property, clamped to [lo, hi] before its conversion (a number past
-    // int's range has none); the callers check the range that matters.
+    // A whole-number property in [lo, hi] (checked before its conversion: a number past
+    // int's range has none), else an error at the property with the value as written.
+    // The bounds lie just beyond the setting's own range, which the loader checks.
     int int_prop(const XmlFile& f, const pugi::xml_node& parent, const char* name,
                  double def, int lo, int hi) {
-        return static_cast<int>(
-            std::clamp(float_prop(f, parent, name, def), double(lo), double(hi)));
+        double v = float_prop(f, parent, name, def);
+        if (!(v >= lo && v <= hi)) {
+            std::ostringstream text;
+            text << v;
+            fail(here(f, prop(parent, name)),
+                 std::string("'") + name + "': " + text.str() + " is out of range");
+        }
+        return static_cast<int>(v);
     }
     std::string string_prop(const XmlFile& f, const pugi::xml_node& parent,
                             const char* name, const std::string& def) {

@@ -227,6 +227,12 @@ TEST_F(Mitsuba, FilmCropsCropTheImage) {
 }
 
 TEST_F(Mitsuba, BadInputIsALocatedError) {
+    std::string huge = error(
+        "<scene version=\"3.0.0\">\n  <sensor type=\"perspective\">\n    <film "
+        "type=\"hdrfilm\">"
+        "<integer name=\"width\" value=\"1e12\"/></film>\n  </sensor>\n</scene>\n");
+    EXPECT_NE(huge.find("bad.xml:3:"), std::string::npos) << huge;
+    EXPECT_NE(huge.find("'width': 1e+12 is out of range"), std::string::npos) << huge;
     // A measured BSDF becomes snell's, whose file the builder reads (measured_test.cpp
     // renders one); its error points at the element.
     std::string measured = error(

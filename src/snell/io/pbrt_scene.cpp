@@ -143,11 +143,19 @@ class Params {
                              std::to_string(p->num.size()));
         return p->num[0];
     }
-    // A whole number, held within +-2^30 before its conversion (a number past int's
-    // range has none); what is out of a setting's own range is reported where it is read.
+    // A whole number within +-2^30 (a number past int's range has no conversion): one
+    // beyond is an error at the parameter, with the value as written; what is out of a
+    // setting's own range is reported where it is read.
     int integer(const std::string& name, int def) {
-        return static_cast<int>(
-            std::clamp(number(name, def), -1073741824.0, 1073741824.0));
+        double v = number(name, def);
+        if (!(std::abs(v) <= 1073741824.0)) {
+            std::ostringstream text;
+            text << v;
+            fail(get(name)->loc,
+                 "'" + name + "': " + text.str() +
+                     " is beyond the whole numbers snell reads (|n| <= 2^30)");
+        }
+        return static_cast<int>(v);
     }
     std::string string(const std::string& name, const std::string& def) {
         Param* p = get(name);

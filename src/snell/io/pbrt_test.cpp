@@ -769,6 +769,12 @@ TEST_F(Pbrt, BadInputIsALocatedError) {
     EXPECT_NE(measured.find("measured.file: cannot load 'bsdfs/paint.bsdf'"),
               std::string::npos)
         << measured;
+    // A whole number past int's range, reported as written, where it is written.
+    EXPECT_NE(
+        error("Film \"rgb\" \"integer xresolution\" 1e12\nWorldBegin\n")
+            .find(
+                "bad.pbrt:1:12: error: 'xresolution': 1e+12 is beyond the whole numbers"),
+        std::string::npos);
     EXPECT_NE(error("WorldBegin\nMaterial \"measured\"\nShape \"sphere\"\n")
                   .find("measured: expected a \"string filename\""),
               std::string::npos);
