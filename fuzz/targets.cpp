@@ -10,6 +10,7 @@
 #include "snell/io/mesh_io.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
+#include "snell/io/vdb_reader.h"
 #include "snell/render/checkpoint.h"
 #include "snell/render/renderer.h"
 #include "snell/scene/input_error.h"
@@ -182,6 +183,19 @@ void bsdf(const uint8_t* data, size_t size) {
     }
 }
 
+// OpenVDB density grids (the grid medium's .vdb files), read through OpenVDB into a
+// DensityGrid of at most 2^20 points, then looked up.
+void vdb(const uint8_t* data, size_t size) {
+    if (!vdb_supported()) return;
+    SmallMemoryLimit limit;
+    DensityGrid grid;
+    std::string error =
+        read_vdb_density(scratch_file(".vdb", data, size), "", 1 << 20, &grid);
+    if (!error.empty()) return;
+    for (double t : {0.1, 0.5, 0.9})
+        (void)grid.at(grid.box.lo + (grid.box.hi - grid.box.lo) * t);
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
@@ -191,7 +205,7 @@ const std::vector<Target>& targets() {
         {"image", image},     {"checkpoint", checkpoint},
         {"gltf", gltf},       {"pbrt", pbrt},
         {"mitsuba", mitsuba}, {"serialized", serialized},
-        {"bsdf", bsdf}};
+        {"bsdf", bsdf},       {"vdb", vdb}};
     return t;
 }
 

@@ -18,7 +18,7 @@ struct Target {
     void (*run)(const uint8_t* data, size_t size);
 };
 
-// scene, ply, obj, bpt, image, checkpoint, gltf, pbrt, mitsuba, serialized, bsdf.
+// scene, ply, obj, bpt, image, checkpoint, gltf, pbrt, mitsuba, serialized, bsdf, vdb.
 const std::vector<Target>& targets();
 const Target* find_target(const std::string& name);
 

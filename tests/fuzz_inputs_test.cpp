@@ -45,8 +45,8 @@ TEST(FuzzInputs, TargetsAreFoundByName) {
 }
 
 // Every target is built (fuzz/CMakeLists.txt's list) and run by CI's fuzz step
-// (fuzz/run.sh's default list): a target missing from either would go unfuzzed, or
-// fail CI's build.
+// (fuzz/run.sh's default list) or named in its list of targets run by hand (with its
+// reason there): a target missing from both would go unfuzzed, or fail CI's build.
 TEST(FuzzInputs, EveryTargetIsBuiltAndRun) {
     auto text = [](const char* file) {
         std::ifstream f(fs::path(test::source_dir()) / "fuzz" / file);
@@ -66,7 +66,8 @@ TEST(FuzzInputs, EveryTargetIsBuiltAndRun) {
         return s + " ";
     };
     std::string built = words(line_with(cmake, "foreach(target ")),
-                ran = words(line_with(run, "|| targets=("));
+                ran = words(line_with(run, "|| targets=(")) +
+                      words(line_with(run, "manual_targets=("));
     ASSERT_GT(built.size(), 1u);
     ASSERT_GT(ran.size(), 1u);
     for (const auto& target : fuzz::targets()) {

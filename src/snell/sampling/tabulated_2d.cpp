@@ -22,6 +22,9 @@ int find_interval(int n, const Below& below) {
     return lo;
 }
 
+// A coordinate held in [0, 1], NaN taken as 0 (std::clamp would keep it).
+double unit(double v) { return v >= 0 ? (v <= 1 ? v : 1) : 0; }
+
 // The fraction t in [0, 1] of a unit interval over which a density rising linearly from
 // a to b accumulates r: a t + (b - a) t^2 / 2 = r.
 double solve_linear(double a, double b, double r) {
@@ -30,7 +33,7 @@ double solve_linear(double a, double b, double r) {
         t = 2 * r / (a + b);
     else
         t = (a - std::sqrt(std::max(0.0, a * a - 2 * r * (a - b)))) / (a - b);
-    return std::clamp(t, 0.0, 1.0);
+    return unit(t);
 }
 
 }  // namespace
@@ -44,35 +47,38 @@ Tabulated2D::Tabulated2D(std::vector<float> values, int size_x, int size_y,
     if (!distribution) return;
     marginal_.assign(slices * ny_, 0.0f);
     conditional_.assign(slices * n, 0.0f);
+    std::vector<double> cond(n), marg(ny_);
     for (size_t s = 0; s < slices; ++s) {
         float* v = data_.data() + s * n;
-        float* cond = conditional_.data() + s * n;
-        float* marg = marginal_.data() + s * ny_;
-        // Each row's CDF in x, then the rows' totals' CDF in y (cells of unit width).
+        // Each row's CDF in x, then the rows' totals' CDF in y (cells of unit width), in
+        // double: float sums of large values would overflow before the normalization.
         for (int y = 0; y < ny_; ++y) {
             double sum = 0;
             const float* row = v + size_t(y) * nx_;
             cond[size_t(y) * nx_] = 0;
             for (int x = 0; x + 1 < nx_; ++x) {
                 sum += 0.5 * (double(row[x]) + double(row[x + 1]));
-                cond[size_t(y) * nx_ + x + 1] = float(sum);
+                cond[size_t(y) * nx_ + x + 1] = sum;
             }
         }
         double sum = 0;
         marg[0] = 0;
         for (int y = 0; y + 1 < ny_; ++y) {
-            sum += 0.5 * (double(cond[size_t(y + 1) * nx_ - 1]) +
-                          double(cond[size_t(y + 2) * nx_ - 1]));
-            marg[y + 1] = float(sum);
+            sum += 0.5 * (cond[size_t(y + 1) * nx_ - 1] + cond[size_t(y + 2) * nx_ - 1]);
+            marg[y + 1] = sum;
         }
-        // A slice of no mass stays zero: sampling it fails (pdf 0) rather than divide.
-        if (!(sum > 0)) continue;
-        float scale = float(1 / sum);
+        // A slice of no mass (or of values whose sum is not finite) is zero: sampling it
+        // fails (pdf 0) rather than divide.
+        if (!(sum > 0) || !std::isfinite(sum)) {
+            std::fill(v, v + n, 0.0f);
+            continue;
+        }
+        double scale = 1 / sum;
         for (size_t i = 0; i < n; ++i) {
-            v[i] *= scale;
-            cond[i] *= scale;
+            v[i] = float(v[i] * scale);
+            conditional_[s * n + i] = float(cond[i] * scale);
         }
-        for (int y = 0; y < ny_; ++y) marg[y] *= scale;
+        for (int y = 0; y < ny_; ++y) marginal_[s * ny_ + y] = float(marg[y] * scale);
     }
 }
 
@@ -119,8 +125,7 @@ double Tabulated2D::lookup(const std::vector<float>& table, size_t stride, size_
 
 double Tabulated2D::eval(Point2 p, const double* params) const {
     Blend b = blend(params);
-    double x = std::clamp(p.x, 0.0, 1.0) * (nx_ - 1),
-           y = std::clamp(p.y, 0.0, 1.0) * (ny_ - 1);
+    double x = unit(p.x) * (nx_ - 1), y = unit(p.y) * (ny_ - 1);
     int i = std::min(int(x), nx_ - 2), j = std::min(int(y), ny_ - 2);
     double s = x - i, t = y - j;
     const size_t n = size_t(nx_) * ny_, at = size_t(j) * nx_ + i;
@@ -137,7 +142,7 @@ Tabulated2D::Result Tabulated2D::sample(Point2 u, const double* params) const {
     double total = marginal(ny_ - 1);
     if (!(total > 0)) return {};
     // The row: the marginal CDF's interval, then the fraction within it.
-    double target = std::clamp(u.y, 0.0, 1.0) * total;
+    double target = unit(u.y) * total;
     int j = find_interval(ny_, [&](int k) { return marginal(k) < target; });
     size_t row = size_t(j) * nx_;
     double r0 = lookup(conditional_, n, row + nx_ - 1, b),
@@ -145,7 +150,7 @@ Tabulated2D::Result Tabulated2D::sample(Point2 u, const double* params) const {
     if (!(r0 + r1 > 0)) return {};
     double t = solve_linear(r0, r1, target - marginal(j));
     // The column, from the two rows' CDFs blended at t.
-    double tx = std::clamp(u.x, 0.0, 1.0) * ((1 - t) * r0 + t * r1);
+    double tx = unit(u.x) * ((1 - t) * r0 + t * r1);
     auto conditional = [&](int i) {
         return (1 - t) * lookup(conditional_, n, row + i, b) +
                t * lookup(conditional_, n, row + nx_ + i, b);
@@ -164,8 +169,7 @@ Tabulated2D::Result Tabulated2D::sample(Point2 u, const double* params) const {
 Tabulated2D::Result Tabulated2D::invert(Point2 p, const double* params) const {
     Blend b = blend(params);
     const size_t n = size_t(nx_) * ny_;
-    double x = std::clamp(p.x, 0.0, 1.0) * (nx_ - 1),
-           y = std::clamp(p.y, 0.0, 1.0) * (ny_ - 1);
+    double x = unit(p.x) * (nx_ - 1), y = unit(p.y) * (ny_ - 1);
     int i = std::min(int(x), nx_ - 2), j = std::min(int(y), ny_ - 2);
     double s = x - i, t = y - j;
     size_t row = size_t(j) * nx_, at = row + i;

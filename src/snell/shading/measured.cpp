@@ -160,7 +160,7 @@ struct Fields {
     }
     std::vector<float> floats(const char* name, const TensorField& f) const {
         std::vector<float> v(f.data.size() / 4);
-        std::memcpy(v.data(), f.data.data(), v.size() * 4);
+        if (!v.empty()) std::memcpy(v.data(), f.data.data(), v.size() * 4);
         for (float x : v)
             if (!std::isfinite(x))
                 fail(path, std::string("field '") + name +
@@ -227,17 +227,26 @@ std::shared_ptr<const MeasuredBrdf> MeasuredBrdf::load(const std::string& path) 
         fail(path,
              "an anisotropic BRDF measured over part of the circle of azimuths (a "
              "symmetry reduction) is not supported");
+    // The densities and areas may not be negative (the spectra may: they are clamped to
+    // 0 where evaluated, as pbrt-v4 does).
     auto table = [&](const char* name, const TensorField& f,
-                     std::vector<std::vector<float>> params, bool distribution) {
+                     std::vector<std::vector<float>> params, bool distribution,
+                     bool positive = true) {
         size_t r = f.shape.size();
-        return Tabulated2D(fs.floats(name, f), int(f.shape[r - 1]), int(f.shape[r - 2]),
+        std::vector<float> v = fs.floats(name, f);
+        if (positive)
+            for (float x : v)
+                if (x < 0)
+                    fail(path,
+                         std::string("field '") + name + "' holds a negative value");
+        return Tabulated2D(std::move(v), int(f.shape[r - 1]), int(f.shape[r - 2]),
                            std::move(params), distribution);
     };
     b->ndf_ = table("ndf", ndf, {}, false);
     b->sigma_ = table("sigma", sigma, {}, false);
     b->vndf_ = table("vndf", vndf, {phi_i, theta_i}, true);
     b->luminance_ = table("luminance", luminance, {phi_i, theta_i}, true);
-    b->spectra_ = table("spectra", spectra, {phi_i, theta_i, wavelengths}, false);
+    b->spectra_ = table("spectra", spectra, {phi_i, theta_i, wavelengths}, false, false);
 
     // The RGB table: each node's spectrum (piecewise linear in wavelength) as linear
     // sRGB under D65, by weights per measured wavelength (the colour of a spectrum that

@@ -49,6 +49,25 @@ TEST(Tabulated2D, ADistributionIntegratesToOneAtEveryParameterPoint) {
         }
 }
 
+TEST(Tabulated2D, HugeValuesNormalizeAndNanPointsStayInTheSquare) {
+    // Values near float's largest, whose sums a float would overflow (a fuzzer's find).
+    std::vector<float> v(4 * 3, 3e38f);
+    v[5] = 1e38f;
+    Tabulated2D t(v, 4, 3, {}, true);
+    double sum = 0;
+    const int k = 200;
+    for (int y = 0; y < k; ++y)
+        for (int x = 0; x < k; ++x) sum += t.eval({(x + 0.5) / k, (y + 0.5) / k});
+    EXPECT_NEAR(sum / (k * k), 1, 1e-4);
+    double nan = std::nan("");
+    EXPECT_TRUE(std::isfinite(t.eval({nan, 0.5})));
+    Tabulated2D::Result s = t.sample({nan, nan});
+    EXPECT_TRUE(s.p.x >= 0 && s.p.x <= 1 && s.p.y >= 0 && s.p.y <= 1);
+    // A table of no mass samples nothing.
+    Tabulated2D zero(std::vector<float>(12, 0.0f), 4, 3, {}, true);
+    EXPECT_EQ(zero.sample({0.5, 0.5}).pdf, 0);
+}
+
 TEST(Tabulated2D, SampleAndInvertAreInversesAndAgreeOnTheDensity) {
     Tabulated2D t = random_table(true);
     Rng rng(9);
