@@ -149,6 +149,8 @@ void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
             m->normal_map = std::make_shared<AffineTexture>(
                 texture(g.normal_texture, false), Color(k, k, 1),
                 Color(0.5 - 0.5 * k, 0.5 - 0.5 * k, 0));
+            m->normal_map_uv_frame =
+                true;  // glTF's bitangent follows the uvs' handedness
         }
         m->name = g.name;
         mesh->materials.push_back(m.get());

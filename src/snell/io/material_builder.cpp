@@ -491,6 +491,12 @@ std::shared_ptr<Material> ObjectBuilder::read_material(const Source& src,
             m->normal_map = read_texture(src, n, "normal_map", true, /*srgb=*/false);
         }
     }
+    if (YAML::Node f = p.get("normal_map_frame"); f.IsDefined()) {
+        std::string frame = p.string("normal_map_frame");
+        if (frame != "tangent" && frame != "uv")
+            p.fail("normal_map_frame", "expected 'tangent' or 'uv'");
+        m->normal_map_uv_frame = frame == "uv";
+    }
     if (p.has("bump")) m->bump = float_texture(p, "bump", 0);
     p.finish();
     return m;

@@ -36,11 +36,13 @@ Normal3 bumped_normal(const FloatTexture& bump, const IsectPoint& isect) {
 }
 
 // A tangent-space normal map: RGB in [0,1] read as a direction in (dpdu, bitangent, n).
-Normal3 mapped_normal(const Texture& map, const IsectPoint& isect) {
+Normal3 mapped_normal(const Texture& map, bool uv_frame, const IsectPoint& isect) {
     Color c = map.evaluate(isect);
     Vector3 v(2 * c.r - 1, 2 * c.g - 1, 2 * c.b - 1);
     if (!(length_squared(v) > 0)) return isect.normal;
     Frame f = Frame::from_z_tangent(Vector3(isect.normal), isect.dpdu);
+    // Where the uvs are mirrored, dp/dv lies on the other side of n x dp/du.
+    if (uv_frame && dot(f.y, isect.dpdv) < 0) v.y = -v.y;
     Vector3 n = normalize(f.from_local(normalize(v)));
     return Normal3(n);
 }
@@ -83,7 +85,7 @@ void make_bsdf(const Material& m, const IsectPoint& isect, const MaterialContext
     if (m.bump)
         n = bumped_normal(m.bump, isect);
     else if (m.normal_map)
-        n = mapped_normal(*m.normal_map, isect);
+        n = mapped_normal(*m.normal_map, m.normal_map_uv_frame, isect);
     bsdf->reset(Frame::from_z_tangent(Vector3(n), isect.dpdu), isect.geometric_normal);
     m.add_lobes(isect, ctx, Color(1), bsdf);
 }

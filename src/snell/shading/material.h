@@ -115,7 +115,11 @@ class Material {
     Color emission_spectrum_rgb{1};
     bool two_sided = false;
     TexturePtr normal_map;  // tangent-space normals, RGB in [0,1] -> [-1,1]
-    FloatTexture bump;      // a height field over (u, v) in the scene's length unit
+    // The normal map's second axis: n x dp/du (false, pbrt-v4's NormalMap), or that on
+    // dp/dv's side, so that mirrored uvs mirror the map (true: glTF's and MikkTSpace's
+    // bitangent, cross(n, t) times the uvs' handedness).
+    bool normal_map_uv_frame = false;
+    FloatTexture bump;  // a height field over (u, v) in the scene's length unit
     std::shared_ptr<const AlphaMask> alpha_mask;  // a cut-out (meshes); null: solid
 };
 

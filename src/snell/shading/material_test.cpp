@@ -63,6 +63,24 @@ TEST(Material, NormalMapsAreReadInTheTangentFrame) {
     EXPECT_NEAR(n.z, std::sqrt(0.5), 1e-12);
 }
 
+TEST(Material, NormalMapsFollowMirroredUvsInTheUvFrame) {
+    // A map tilting 45 degrees toward its second axis, on uvs mirrored in u (dp/du
+    // along -x, dp/dv along +y): in the tangent frame (pbrt-v4's) that axis is
+    // n x dp/du = -y; in the uv frame (glTF's) it is dp/dv's side, +y.
+    DiffuseMaterial m(constant_texture(Color(0.5)));
+    double c = 0.5 + 0.5 * std::sqrt(0.5);
+    m.normal_map = constant_texture(Color(0.5, c, c));
+    IsectPoint mirrored = plane_hit(0, 0);
+    mirrored.dpdu = {-1, 0, 0};
+    EXPECT_NEAR(make_bsdf(m, mirrored, {}).frame().z.y, -std::sqrt(0.5), 1e-12);
+    m.normal_map_uv_frame = true;
+    EXPECT_NEAR(make_bsdf(m, mirrored, {}).frame().z.y, std::sqrt(0.5), 1e-12);
+    // Unmirrored uvs read the same in both frames.
+    EXPECT_NEAR(make_bsdf(m, plane_hit(0, 0), {}).frame().z.y, std::sqrt(0.5), 1e-12);
+    m.normal_map_uv_frame = false;
+    EXPECT_NEAR(make_bsdf(m, plane_hit(0, 0), {}).frame().z.y, std::sqrt(0.5), 1e-12);
+}
+
 TEST(Material, TheChaptersGlassIsADielectricWeightedByReflectAndTransmit) {
     // reflect: 0.5, transmit: 1, ior 1.5: at normal incidence the mirror carries
     // 0.5 R, R = 0.04, and the refraction (1 - R) / ior^2 of radiance.
