@@ -142,7 +142,11 @@ Tabulated2D::Result Tabulated2D::sample(Point2 u, const double* params) const {
     double total = marginal(ny_ - 1);
     if (!(total > 0)) return {};
     // The row: the marginal CDF's interval, then the fraction within it.
-    double target = unit(u.y) * total;
+    // Samples kept off the square's edges, as pbrt-v4 does: an edge row or column of no
+    // mass is then passed over rather than chosen.
+    const double lo = 0x1p-24, hi = 1 - 0x1p-24;
+    u = {std::clamp(unit(u.x), lo, hi), std::clamp(unit(u.y), lo, hi)};
+    double target = u.y * total;
     int j = find_interval(ny_, [&](int k) { return marginal(k) < target; });
     size_t row = size_t(j) * nx_;
     double r0 = lookup(conditional_, n, row + nx_ - 1, b),
@@ -150,7 +154,7 @@ Tabulated2D::Result Tabulated2D::sample(Point2 u, const double* params) const {
     if (!(r0 + r1 > 0)) return {};
     double t = solve_linear(r0, r1, target - marginal(j));
     // The column, from the two rows' CDFs blended at t.
-    double tx = unit(u.x) * ((1 - t) * r0 + t * r1);
+    double tx = u.x * ((1 - t) * r0 + t * r1);
     auto conditional = [&](int i) {
         return (1 - t) * lookup(conditional_, n, row + i, b) +
                t * lookup(conditional_, n, row + nx_ + i, b);
@@ -163,7 +167,8 @@ Tabulated2D::Result Tabulated2D::sample(Point2 u, const double* params) const {
     if (!(c0 + c1 > 0)) return {};
     double s = solve_linear(c0, c1, tx - conditional(i));
     return {{(i + s) / (nx_ - 1), (j + t) / (ny_ - 1)},
-            ((1 - s) * c0 + s * c1) * (nx_ - 1) * (ny_ - 1) / total};
+            ((1 - s) * c0 + s * c1) * (nx_ - 1) * (ny_ - 1) / total,
+            true};
 }
 
 Tabulated2D::Result Tabulated2D::invert(Point2 p, const double* params) const {
@@ -186,7 +191,7 @@ Tabulated2D::Result Tabulated2D::invert(Point2 p, const double* params) const {
                 (1 - t) * lookup(conditional_, n, at, b) +
                 t * lookup(conditional_, n, at + nx_, b);
     double uy = t * (r0 + 0.5 * t * (r1 - r0)) + lookup(marginal_, ny_, j, b);
-    return {{ux / row_total, uy / total}, pdf * (nx_ - 1) * (ny_ - 1) / total};
+    return {{ux / row_total, uy / total}, pdf * (nx_ - 1) * (ny_ - 1) / total, true};
 }
 
 }  // namespace snell

@@ -25,7 +25,8 @@ class Tabulated2D {
 
     struct Result {
         Point2 p;
-        double pdf = 0;  // density over the unit square (raw value unless normalized)
+        double pdf = 0;   // density over the unit square (raw value unless normalized)
+        bool ok = false;  // false: the table has no mass there (p means nothing)
     };
 
     Tabulated2D() = default;

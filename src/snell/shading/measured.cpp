@@ -198,7 +198,8 @@ std::shared_ptr<const MeasuredBrdf> MeasuredBrdf::load(const std::string& path) 
     const TensorField& luminance = fs.get("luminance", kFloat32, 4);
     const TensorField& spectra = fs.get("spectra", kFloat32, 5);
     const TensorField& description = fs.get("description", kUInt8, 1);
-    fs.get("jacobian", kUInt8, 1);
+    if (fs.get("jacobian", kUInt8, 1).shape[0] != 1)
+        fail(path, "field 'jacobian' must hold one value");
     const uint64_t np = phi_i.size(), nt = theta_i.size(), nl = wavelengths.size();
     auto shape_is = [&](const TensorField& f, std::vector<uint64_t> s) {
         return f.shape == s;
@@ -227,18 +228,15 @@ std::shared_ptr<const MeasuredBrdf> MeasuredBrdf::load(const std::string& path) 
         fail(path,
              "an anisotropic BRDF measured over part of the circle of azimuths (a "
              "symmetry reduction) is not supported");
-    // The densities and areas may not be negative (the spectra may: they are clamped to
-    // 0 where evaluated, as pbrt-v4 does).
+    // Densities and areas below 0 (a measurement's noise) are taken as 0, so that the
+    // CDFs rise; the spectra keep theirs, clamped to 0 where evaluated, as pbrt-v4 does.
     auto table = [&](const char* name, const TensorField& f,
                      std::vector<std::vector<float>> params, bool distribution,
                      bool positive = true) {
         size_t r = f.shape.size();
         std::vector<float> v = fs.floats(name, f);
         if (positive)
-            for (float x : v)
-                if (x < 0)
-                    fail(path,
-                         std::string("field '") + name + "' holds a negative value");
+            for (float& x : v) x = std::max(x, 0.0f);
         return Tabulated2D(std::move(v), int(f.shape[r - 1]), int(f.shape[r - 2]),
                            std::move(params), distribution);
     };
@@ -267,7 +265,7 @@ std::shared_ptr<const MeasuredBrdf> MeasuredBrdf::load(const std::string& path) 
         for (uint64_t i = 0; i < nodes; ++i) {
             Color c;
             for (uint64_t k = 0; k < nl; ++k)
-                c += weight[k] * double(s[(slice * nl + k) * nodes + i]);
+                c += weight[k] * std::max(0.0, double(s[(slice * nl + k) * nodes + i]));
             for (int ch = 0; ch < 3; ++ch)
                 rgb[(slice * 3 + ch) * nodes + i] = float(c[ch]);
         }
@@ -313,6 +311,7 @@ Color MeasuredBrdf::f(Vector3 wo, Vector3 wi, const double* lambda) const {
     u_wm.y -= std::floor(u_wm.y);
     double params[2] = {phi_o, theta_o};
     Tabulated2D::Result ui = vndf_.invert(u_wm, params);
+    if (!ui.ok) return {};  // the visible normals have no mass there
     Color fr = reflectance(ui.p, phi_o, theta_o, lambda);
     double s = sigma_.eval(u_wo);
     if (!(s > 0)) return {};
