@@ -42,6 +42,14 @@ TriangleMesh::TriangleMesh(const Transform& world_from_object, MeshData data)
         normals_.push_back(length_squared(w) > 0 ? normalize(w) : w);
     }
     extent_ = b.empty() ? 0 : length(b.diagonal());
+    // Tangents are one per position or none (a zero tangent: the uvs' own dp/du).
+    if (data.tangents.size() != data.positions.size()) data.tangents.clear();
+    tangents_.reserve(data.tangents.size());
+    for (const auto& t : data.tangents) {
+        Vector3 w = world_from_object(Vector3(t[0], t[1], t[2]));
+        tangents_.push_back(
+            {float(w.x), float(w.y), float(w.z), float(t[3] < 0 ? -1 : 1)});
+    }
     // A mirroring transform (negative determinant) would turn the faces' winding, and
     // with it their normals, inside out: keep the side the file calls outward.
     const auto& m = world_from_object.matrix().m;
@@ -51,6 +59,9 @@ TriangleMesh::TriangleMesh(const Transform& world_from_object, MeshData data)
     // The faces' order of corners stays (per-corner data and barycentrics refer to it);
     // the geometric normal is negated instead.
     flip_ = det < 0;
+    // Mirrored, cross(n, t) turns to the other side of the bitangent it meant.
+    if (flip_)
+        for (auto& t : tangents_) t[3] = -t[3];
     closed_ = is_closed(indices_, positions_.size());
 }
 
@@ -185,6 +196,23 @@ void TriangleMesh::fill_at(uint32_t prim, Real b1, Real b2, IsectPoint* isect) c
         isect->uv = {b1, b2};
         isect->dpdu = e1;
         isect->dpdv = e2;
+    }
+    if (!tangents_.empty()) {
+        // The vertices' tangents, blended and made perpendicular to the shading normal,
+        // replace dp/du's direction; dp/dv takes the bitangent's side. Their lengths
+        // stay the uvs' (a bump's slope is per unit u and v).
+        const auto &t0 = tangents_[f[0]], &t1 = tangents_[f[1]], &t2 = tangents_[f[2]];
+        Vector3 t(t0[0] * b0 + t1[0] * b1 + t2[0] * b2,
+                  t0[1] * b0 + t1[1] * b1 + t2[1] * b2,
+                  t0[2] * b0 + t1[2] * b1 + t2[2] * b2);
+        Vector3 n(isect->normal);
+        t = t - n * dot(n, t);
+        if (length_squared(t) > 1e-20) {
+            t = normalize(t);
+            double w = t0[3] * b0 + t1[3] * b1 + t2[3] * b2 < 0 ? -1 : 1;
+            isect->dpdu = t * length(isect->dpdu);
+            isect->dpdv = cross(n, t) * (w * length(isect->dpdv));
+        }
     }
     isect->barycentric[0] = b0;
     isect->barycentric[1] = b1;

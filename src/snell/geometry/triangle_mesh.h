@@ -13,6 +13,9 @@ struct MeshData {
     std::vector<Point3> positions;
     std::vector<Normal3> normals;  // empty, or one per position
     std::vector<Point2> uvs;       // empty, or one per position
+    // Empty, or one per position: a tangent (x, y, z) along increasing u, and w = +-1,
+    // the side of the bitangent cross(n, t) * w (glTF's TANGENT, MikkTSpace's).
+    std::vector<std::array<double, 4>> tangents;
     // Without uvs: each triangle's corners take these (pbrt-v4's (0,0), (1,0), (1,1));
     // unset: the barycentrics (b1, b2).
     std::optional<std::array<Point2, 3>> corner_uvs;
@@ -91,6 +94,7 @@ class TriangleMesh final : public Shape {
     Transform object_from_world_;
     std::vector<Point3> positions_;
     std::vector<Normal3> normals_;
+    std::vector<std::array<float, 4>> tangents_;  // world space; w: the bitangent's side
     std::vector<Point2> uvs_;
     std::optional<std::array<Point2, 3>> corner_uvs_;
     std::vector<std::array<uint32_t, 3>> indices_;

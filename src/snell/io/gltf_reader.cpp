@@ -572,7 +572,7 @@ class Reader {
     // A primitive's attributes and triangles, decoded once (a mesh placed by many
     // nodes is decoded for the first and copied for the others).
     struct Decoded {
-        std::vector<double> p, nrm, uv, col;
+        std::vector<double> p, nrm, uv, col, tan;
         int ncol = 0;
         std::vector<std::array<uint64_t, 3>> tris;
     };
@@ -597,6 +597,11 @@ class Reader {
             d.uv = accessor(k, {2}, &n, what + " TEXCOORD_0");
             if (d.uv.size() / 2 != nv)
                 fail(what + ": TEXCOORD_0 and POSITION counts differ");
+        }
+        if (int k = attr("TANGENT"); k >= 0) {
+            d.tan = accessor(k, {4}, &n, what + " TANGENT");
+            if (d.tan.size() / 4 != nv)
+                fail(what + ": TANGENT and POSITION counts differ");
         }
         if (int k = attr("COLOR_0"); k >= 0) {
             d.col = accessor(k, {3, 4}, &d.ncol, what + " COLOR_0");
@@ -671,7 +676,8 @@ class Reader {
             if (it == decoded_.end())
                 it = decoded_.emplace(key, decode(prim, mode, what)).first;
             const Decoded& d = it->second;
-            const std::vector<double>&p = d.p, &nrm = d.nrm, &uv = d.uv, &col = d.col;
+            const std::vector<double>&p = d.p, &nrm = d.nrm, &uv = d.uv, &col = d.col,
+                  &tan = d.tan;
             const int ncol = d.ncol;
             const auto& tris = d.tris;
             size_t nv = p.size() / 3;
@@ -692,6 +698,21 @@ class Reader {
                             nrm.empty() ? Normal3(0, 0, 0)
                                         : (*xf)(Normal3(nrm[i * 3], nrm[i * 3 + 1],
                                                         nrm[i * 3 + 2])));
+                // Tangents likewise: zero (the uvs' dp/du) where a primitive has none.
+                if (!tan.empty() || !out.tangents.empty()) {
+                    out.tangents.resize(base, {0, 0, 0, 1});
+                    for (size_t i = 0; i < nv; ++i) {
+                        if (tan.empty()) {
+                            out.tangents.push_back({0, 0, 0, 1});
+                            continue;
+                        }
+                        Vector3 t =
+                            (*xf)(Vector3(tan[i * 4], tan[i * 4 + 1], tan[i * 4 + 2]));
+                        // A mirroring node turns cross(n, t) to the other side.
+                        double w = (tan[i * 4 + 3] < 0 ? -1 : 1) * (det < 0 ? -1 : 1);
+                        out.tangents.push_back({t.x, t.y, t.z, w});
+                    }
+                }
                 if (!uv.empty() || !out.uvs.empty()) {
                     out.uvs.resize(base, Point2{0, 0});
                     for (size_t i = 0; i < nv; ++i)

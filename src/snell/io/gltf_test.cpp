@@ -254,6 +254,79 @@ Color base_color_at(const std::string& gltf, double s, double t) {
     return bsdf.diffuse_albedo();
 }
 
+// The quad of quad_gltf with normals and a TANGENT of (tx, ty, tz, w) at every vertex:
+// the frame at its centre.
+IsectPoint quad_frame(const std::string& tangent) {
+    Bytes buf;
+    size_t pos = buf.put<float>({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
+    size_t uv = buf.put<float>({0, 1, 1, 1, 1, 0, 0, 0});
+    size_t nrm = buf.put<float>({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+    std::vector<float> t;
+    std::istringstream in(tangent);
+    for (float v; in >> v;) t.push_back(v);
+    size_t tan = buf.b.size();
+    for (int k = 0; k < 4 && !t.empty(); ++k) buf.put<float>({t[0], t[1], t[2], t[3]});
+    size_t idx = buf.put<uint16_t>({0, 1, 2, 0, 2, 3});
+    std::ostringstream s;
+    s << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+"nodes": [{"mesh": 0}],
+"meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "NORMAL": 2)"
+      << (t.empty() ? "" : R"(, "TANGENT": 4)") << R"(}, "indices": 3}]}],
+"accessors": [
+ {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
+ {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+ {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC3"},
+ {"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"},
+ {"bufferView": 4, "componentType": 5126, "count": 4, "type": "VEC4"}],
+"bufferViews": [
+ {"buffer": 0, "byteOffset": )"
+      << pos << R"(, "byteLength": 48}, {"buffer": 0, "byteOffset": )" << uv
+      << R"(, "byteLength": 32}, {"buffer": 0, "byteOffset": )" << nrm
+      << R"(, "byteLength": 48}, {"buffer": 0, "byteOffset": )" << idx
+      << R"(, "byteLength": 12}, {"buffer": 0, "byteOffset": )" << tan
+      << R"(, "byteLength": 64}],
+"buffers": [{"byteLength": )"
+      << buf.b.size() << R"(, "uri": ")" << buf.uri() << "\"}]}";
+    std::string path = write_temp("tangents.gltf", s.str());
+    auto scene = test::scene_from(
+        "version: 1\ncamera: {position: [0,0,1], look_at: [0,0,0]}\n"
+        "objects: [{type: mesh, file: " +
+        path + "}]\n");
+    const Shape* mesh = scene->shapes().at(0);
+    Ray ray(Point3(0.4, 0.6, 1), Vector3(0, 0, -1));
+    ShapeHit hit;
+    IsectPoint isect;
+    for (uint32_t prim = 0; prim < 2; ++prim)
+        if (mesh->intersect(ray, prim, 0, kInfinity, &hit)) {
+            mesh->fill(ray, hit, &isect);
+            return isect;
+        }
+    ADD_FAILURE() << "the ray missed the quad";
+    return isect;
+}
+
+TEST(Gltf, TangentsOrientTheNormalMapsFrame) {
+    // Without TANGENT: the uvs' own frame, dp/du along +x and dp/dv (snell's v, glTF's
+    // flipped) along +y.
+    IsectPoint plain = quad_frame("");
+    EXPECT_NEAR(plain.dpdu.x, 1, 1e-9);
+    EXPECT_NEAR(plain.dpdv.y, 1, 1e-9);
+    // A tangent along +y (w = 1): dp/du turns to it, keeping its length, and dp/dv to
+    // cross(n, t) = -x.
+    IsectPoint turned = quad_frame("0 1 0 1");
+    EXPECT_NEAR(turned.dpdu.y, 1, 1e-6);
+    EXPECT_NEAR(turned.dpdu.x, 0, 1e-6);
+    EXPECT_NEAR(turned.dpdv.x, -1, 1e-6);
+    // w = -1: the bitangent on the other side.
+    IsectPoint mirrored = quad_frame("1 0 0 -1");
+    EXPECT_NEAR(mirrored.dpdu.x, 1, 1e-6);
+    EXPECT_NEAR(mirrored.dpdv.y, -1, 1e-6);
+    // A tangent not perpendicular to the normal is made so.
+    IsectPoint tilted = quad_frame("1 0 1 1");
+    EXPECT_NEAR(tilted.dpdu.z, 0, 1e-6);
+    EXPECT_NEAR(tilted.dpdu.x, 1, 1e-6);
+}
+
 TEST(Gltf, BaseColourIsTheFactorTimesTheSrgbTexelAtGltfsUv) {
     // t = 0 is the image's top row: texel centres at s, t = 0.25 or 0.75.
     std::string g = textured("{\"index\": 0}", "{}");
