@@ -63,6 +63,11 @@ void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
     };
     auto colors =
         std::make_shared<const std::vector<std::array<Color, 3>>>(asset.corner_colors);
+    auto vertex_alphas =
+        std::make_shared<const std::vector<std::array<Color, 3>>>(asset.corner_alphas);
+    bool vertex_alpha = false;  // some COLOR_0 alpha below 1
+    for (const auto& a : asset.corner_alphas)
+        for (const Color& c : a) vertex_alpha = vertex_alpha || c.r < 1;
     for (const GltfAsset::Slot& slot : asset.slots) {
         if (slot.material < 0) {
             mesh->materials.push_back(nullptr);
@@ -125,7 +130,9 @@ void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
         // KHR_materials_volume: Beer-Lambert absorption inside a transmissive solid.
         if (g.transmission > 0) m->chapter.absorption = g.absorption;
         m->two_sided = g.double_sided;
-        bool solid = !g.base_color_texture &&
+        // COLOR_0's alpha multiplies the base colour's, as its colour does.
+        bool with_vertex_alpha = slot.vertex_colors && vertex_alpha;
+        bool solid = !g.base_color_texture && !with_vertex_alpha &&
                      (g.alpha_mode == "MASK" ? g.alpha >= g.alpha_cutoff : g.alpha >= 1);
         if (g.alpha_mode != "OPAQUE" && !solid && m->emission) {
             warn_at(
@@ -135,12 +142,14 @@ void ObjectBuilder::gltf_materials(const Source& src, const YAML::Node& where,
             solid = true;
         }
         if (g.alpha_mode != "OPAQUE" && !solid) {  // MASK: cut at the cutoff; BLEND: odds
-            FloatTexture a(g.alpha);
+            TexturePtr at = constant_texture(Color(g.alpha));
             if (g.base_color_texture)
-                a = FloatTexture(
-                    std::make_shared<ProductTexture>(alpha_texture(g.base_color_texture),
-                                                     constant_texture(Color(g.alpha))),
-                    0);
+                at = std::make_shared<ProductTexture>(alpha_texture(g.base_color_texture),
+                                                      at);
+            if (with_vertex_alpha)
+                at = std::make_shared<ProductTexture>(
+                    at, std::make_shared<VertexColorTexture>(vertex_alphas));
+            FloatTexture a(at, 0);
             m->alpha_mask = std::make_shared<AlphaMask>(
                 a, g.alpha_mode == "MASK" ? g.alpha_cutoff : -1.0);
         }

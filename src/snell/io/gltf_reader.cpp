@@ -726,8 +726,12 @@ class Reader {
                 int s = slot(std::max(prim.material, -1), !col.empty());
                 // Corner colours once a primitive has them (white before and without).
                 auto& corners = out_->corner_colors;
-                if (!col.empty() && corners.size() < out.indices.size())
+                auto& alphas = out_->corner_alphas;
+                any_colors_ = any_colors_ || !col.empty();
+                if (any_colors_) {
                     corners.resize(out.indices.size(), {Color(1), Color(1), Color(1)});
+                    alphas.resize(out.indices.size(), {Color(1), Color(1), Color(1)});
+                }
                 for (const auto& t : tris) {
                     std::array<uint32_t, 3> f = {uint32_t(base + t[0]),
                                                  uint32_t(base + t[1]),
@@ -736,16 +740,18 @@ class Reader {
                         std::swap(f[1], f[2]);  // a mirroring node keeps faces outward
                     out.indices.push_back(f);
                     out.face_material.push_back(uint32_t(s));
-                    if (corners.empty()) continue;
-                    std::array<Color, 3> cc = {Color(1), Color(1), Color(1)};
+                    if (!any_colors_) continue;
+                    std::array<Color, 3> cc = {Color(1), Color(1), Color(1)}, ca = cc;
                     if (!col.empty()) {
                         const uint64_t ti[3] = {t[0], t[1], t[2]};
                         for (int k = 0; k < 3; ++k) {
                             uint64_t v = ti[det < 0 && k > 0 ? 3 - k : k];
                             cc[k] = {col[v * ncol], col[v * ncol + 1], col[v * ncol + 2]};
+                            if (ncol == 4) ca[k] = Color(col[v * ncol + 3]);
                         }
                     }
                     corners.push_back(cc);
+                    alphas.push_back(ca);
                 }
             }
             if (!keep) decoded_.erase(key);
@@ -762,6 +768,7 @@ class Reader {
 
   public:
     bool any_normals_ = false;
+    bool any_colors_ = false;  // some primitive so far has COLOR_0
 };
 
 }  // namespace

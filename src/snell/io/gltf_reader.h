@@ -95,6 +95,8 @@ struct GltfAsset {
     std::vector<Slot> slots;
     // COLOR_0 at each face's corners (white for faces of primitives without it).
     std::vector<std::array<Color, 3>> corner_colors;
+    // COLOR_0's alpha at the same corners, as grey (1 for RGB colours and without).
+    std::vector<std::array<Color, 3>> corner_alphas;
     // The faces each node's mesh contributed, in order (for tools and tests).
     struct NodeFaces {
         std::string node;

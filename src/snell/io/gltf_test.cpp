@@ -254,39 +254,54 @@ Color base_color_at(const std::string& gltf, double s, double t) {
     return bsdf.diffuse_albedo();
 }
 
-// The quad of quad_gltf with normals and a TANGENT of (tx, ty, tz, w) at every vertex:
-// the frame at its centre.
-IsectPoint quad_frame(const std::string& tangent) {
+// The quad of quad_gltf with normals and, unless `values` is empty, the attribute `name`
+// of `type` (VEC4 ...) holding `values` for the four vertices; `extra_top` and
+// `prim_extra` as quad_gltf's.
+std::string quad_with(const std::string& name, const char* type,
+                      const std::vector<float>& values, const std::string& extra_top = "",
+                      const std::string& prim_extra = "") {
     Bytes buf;
     size_t pos = buf.put<float>({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
     size_t uv = buf.put<float>({0, 1, 1, 1, 1, 0, 0, 0});
     size_t nrm = buf.put<float>({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
-    std::vector<float> t;
-    std::istringstream in(tangent);
-    for (float v; in >> v;) t.push_back(v);
-    size_t tan = buf.b.size();
-    for (int k = 0; k < 4 && !t.empty(); ++k) buf.put<float>({t[0], t[1], t[2], t[3]});
     size_t idx = buf.put<uint16_t>({0, 1, 2, 0, 2, 3});
+    size_t extra = buf.b.size();
+    for (float v : values) buf.put<float>({v});
     std::ostringstream s;
     s << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
 "nodes": [{"mesh": 0}],
 "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "NORMAL": 2)"
-      << (t.empty() ? "" : R"(, "TANGENT": 4)") << R"(}, "indices": 3}]}],
+      << (values.empty() ? "" : ", \"" + name + "\": 4") << R"(}, "indices": 3)"
+      << prim_extra << R"(}]}],
 "accessors": [
  {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
  {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
  {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC3"},
  {"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"},
- {"bufferView": 4, "componentType": 5126, "count": 4, "type": "VEC4"}],
+ {"bufferView": 4, "componentType": 5126, "count": 4, "type": ")"
+      << type << R"("}],
 "bufferViews": [
  {"buffer": 0, "byteOffset": )"
       << pos << R"(, "byteLength": 48}, {"buffer": 0, "byteOffset": )" << uv
       << R"(, "byteLength": 32}, {"buffer": 0, "byteOffset": )" << nrm
       << R"(, "byteLength": 48}, {"buffer": 0, "byteOffset": )" << idx
-      << R"(, "byteLength": 12}, {"buffer": 0, "byteOffset": )" << tan
-      << R"(, "byteLength": 64}],
+      << R"(, "byteLength": 12}, {"buffer": 0, "byteOffset": )" << extra
+      << R"(, "byteLength": )" << std::max<size_t>(4, 4 * values.size()) << R"(}],
 "buffers": [{"byteLength": )"
-      << buf.b.size() << R"(, "uri": ")" << buf.uri() << "\"}]}";
+      << buf.b.size() << R"(, "uri": ")" << buf.uri() << "\"}]" << extra_top << "}";
+    return s.str();
+}
+
+// The quad with a TANGENT of (tx, ty, tz, w) at every vertex ("" for none): the frame at
+// a point inside it.
+IsectPoint quad_frame(const std::string& tangent) {
+    std::vector<float> t, values;
+    std::istringstream in(tangent);
+    for (float v; in >> v;) t.push_back(v);
+    for (int k = 0; k < 4 && !t.empty(); ++k)
+        values.insert(values.end(), t.begin(), t.end());
+    std::ostringstream s;
+    s << quad_with("TANGENT", "VEC4", values);
     std::string path = write_temp("tangents.gltf", s.str());
     auto scene = test::scene_from(
         "version: 1\ncamera: {position: [0,0,1], look_at: [0,0,0]}\n"
@@ -303,6 +318,36 @@ IsectPoint quad_frame(const std::string& tangent) {
         }
     ADD_FAILURE() << "the ray missed the quad";
     return isect;
+}
+
+TEST(Gltf, VertexColoursMultiplyTheBaseColour) {
+    // Red at the vertices of x = 0, blue at those of x = 1, times a base colour of 0.5:
+    // half way across, half of each, halved.
+    std::string path = write_temp(
+        "colours.gltf",
+        quad_with(
+            "COLOR_0", "VEC3", {1, 0, 0, 0, 0, 1, 0, 0, 1, 1, 0, 0},
+            R"(, "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1], "metallicFactor": 0}}])",
+            ", \"material\": 0"));
+    auto scene = test::scene_from(
+        "version: 1\ncamera: {position: [0,0,1], look_at: [0,0,0]}\n"
+        "objects: [{type: mesh, file: " +
+        path + "}]\n");
+    const Shape* mesh = scene->shapes().at(0);
+    Ray ray(Point3(0.5, 0.3, 1), Vector3(0, 0, -1));
+    ShapeHit hit;
+    IsectPoint isect;
+    bool found = false;
+    for (uint32_t prim = 0; prim < 2 && !found; ++prim)
+        if (mesh->intersect(ray, prim, 0, kInfinity, &hit)) {
+            mesh->fill(ray, hit, &isect);
+            found = true;
+        }
+    ASSERT_TRUE(found);
+    Color albedo = make_bsdf(*isect.material, isect, MaterialContext{}).diffuse_albedo();
+    EXPECT_NEAR(albedo.r, 0.25, 1e-6);
+    EXPECT_NEAR(albedo.g, 0, 1e-6);
+    EXPECT_NEAR(albedo.b, 0.25, 1e-6);
 }
 
 TEST(Gltf, TangentsOrientTheNormalMapsFrame) {
@@ -514,6 +559,33 @@ TEST(Gltf, AlphaModesCutTheSurface) {
     auto clear = scene_of(R"({"alphaMode": "BLEND",
  "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0]}})");
     EXPECT_FALSE(hits(*clear, 0.25, 0.75));
+    // COLOR_0's alpha multiplies the base colour's: opaque at the vertices of x = 0,
+    // clear at those of x = 1, so a cutoff of 0.5 cuts the quad at x = 0.5.
+    std::string path = write_temp(
+        "vertex-alpha.gltf",
+        quad_with("COLOR_0", "VEC4", {1, 1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 0, 1, 1, 1, 1},
+                  R"(, "materials": [{"alphaMode": "MASK", "alphaCutoff": 0.5}])",
+                  ", \"material\": 0"));
+    auto vertex = test::scene_from(
+        "version: 1\ncamera: {position: [0.5,0.5,3], look_at: [0.5,0.5,0]}\n"
+        "objects: [{type: mesh, file: " +
+        path + "}]\n");
+    ASSERT_TRUE(vertex->prepare());
+    for (double y : {0.2, 0.8}) {
+        EXPECT_TRUE(hits(*vertex, 0.4, y)) << y;
+        EXPECT_FALSE(hits(*vertex, 0.6, y)) << y;
+    }
+    // With OPAQUE the alpha is not used.
+    path = write_temp(
+        "vertex-opaque.gltf",
+        quad_with("COLOR_0", "VEC4", {1, 1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 0, 1, 1, 1, 1},
+                  R"(, "materials": [{}])", ", \"material\": 0"));
+    auto opaque_vertex = test::scene_from(
+        "version: 1\ncamera: {position: [0.5,0.5,3], look_at: [0.5,0.5,0]}\n"
+        "objects: [{type: mesh, file: " +
+        path + "}]\n");
+    ASSERT_TRUE(opaque_vertex->prepare());
+    EXPECT_TRUE(hits(*opaque_vertex, 0.6, 0.5));
 }
 
 TEST(Gltf, CamerasAndLightsBecomeTheScenes) {
