@@ -1610,8 +1610,58 @@ class Translator {
         (*l)["intensity"] = scale * illuminance / e;
     }
 
+    // pbrt-v4's cloud medium, as snell's cloud (baked into a grid at load): its noise
+    // parameters, its box p0 to p1 in the medium's space, placed by the directive's
+    // transform, which must keep the axes (a grid's box is axis-aligned).
+    void cloud(const std::string& name, Params& ps, const Loc& loc) {
+        Matrix4 world = mirror_ * gs_.ctm[0];
+        for (int r = 0; r < 3; ++r)
+            for (int k = 0; k < 3; ++k)
+                if (r != k &&
+                    std::abs(world.m[r][k]) >
+                        1e-12 * (std::abs(world.m[r][r]) + std::abs(world.m[k][k]))) {
+                    warn(loc,
+                         "the cloud medium '" + name +
+                             "' is rotated; snell's grid media keep the world's axes, "
+                             "so it is not read");
+                    for (Param& q : ps.list) q.used = true;
+                    return;
+                }
+        YAML::Node m;
+        m["type"] = "cloud";
+        for (const char* k : {"density", "wispiness", "frequency"})
+            m[k] = ps.number(k, std::string(k) == "frequency" ? 5 : 1);
+        auto corner = [&](const char* key, double def) {
+            std::vector<double> v = ps.numbers(key, 3);
+            if (v.empty()) v = {def, def, def};
+            if (v.size() != 3)
+                fail(loc, std::string("cloud: '") + key + "' takes 3 numbers");
+            YAML::Node n(YAML::NodeType::Sequence);
+            n.SetStyle(YAML::EmitterStyle::Flow);
+            for (double x : v) n.push_back(x);
+            return n;
+        };
+        m["min"] = corner("p0", 0);
+        m["max"] = corner("p1", 1);
+        for (const char* key : {"sigma_a", "sigma_s"}) {
+            YAML::Node v = color_value(ps, key, YAML::Node(1.0), Spd::kReflectance);
+            if (!v.IsScalar() && !v.IsSequence())
+                fail(loc, std::string("cloud: '") + key + "' cannot be a texture");
+            m[key] = v;
+        }
+        m["g"] = ps.number("g", 0);
+        m["transform"] = matrix_node(world);
+        unused(ps, "medium");
+        media_[name] = m;
+        out_.sources.add("media/" + name, loc);
+    }
+
     void medium(const std::string& name, Params& ps, const Loc& loc) {
         std::string type = ps.string("type", "");
+        if (type == "cloud") {
+            cloud(name, ps, loc);
+            return;
+        }
         if (type != "homogeneous") {
             warn(loc, "the medium '" + name + "' of type '" + type +
                           "' is not read (snell reads pbrt's homogeneous media)");

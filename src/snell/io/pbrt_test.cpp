@@ -758,6 +758,58 @@ AttributeEnd
     EXPECT_TRUE(scene->spectral_used);
 }
 
+TEST_F(Pbrt, CloudMediaBecomeSnellsBakedClouds) {
+    PbrtSceneText out = pbrt_scene(write("c.pbrt", R"(
+LookAt 0 0 -5  0 0 0  0 1 0
+Camera "perspective"
+WorldBegin
+AttributeBegin
+Translate 1 0 0
+Scale 2 1 1
+MakeNamedMedium "sky" "string type" "cloud" "float density" 2 "float wispiness" 0.5
+    "point3 p0" [0 0 0] "point3 p1" [1 2 1] "rgb sigma_s" [1 2 3]
+AttributeEnd
+AttributeBegin
+Rotate 30 0 1 0
+MakeNamedMedium "turned" "string type" "cloud"
+AttributeEnd
+MediumInterface "sky" ""
+Shape "sphere"
+)"));
+    YAML::Node y = YAML::Load(out.yaml);
+    YAML::Node sky = y["media"]["sky"];
+    ASSERT_TRUE(sky.IsDefined()) << out.yaml;
+    EXPECT_EQ(sky["type"].as<std::string>(), "cloud");
+    EXPECT_EQ(sky["density"].as<double>(), 2);
+    EXPECT_EQ(sky["wispiness"].as<double>(), 0.5);
+    EXPECT_EQ(sky["frequency"].as<double>(), 5);  // pbrt-v4's default
+    EXPECT_EQ(sky["max"][1].as<double>(), 2);
+    EXPECT_EQ(sky["sigma_s"][2].as<double>(), 3);
+    EXPECT_TRUE(sky["transform"].IsDefined());
+    // Rotated: not expressible by an axis-aligned grid, so warned and left out.
+    EXPECT_FALSE(y["media"]["turned"].IsDefined());
+    bool warned = false;
+    for (const std::string& w : out.warnings)
+        warned = warned || w.find("'turned' is rotated") != w.npos;
+    EXPECT_TRUE(warned);
+    // And the scene loads, the cloud baked in the world where pbrt-v4 puts it.
+    auto scene = load_scene_file(write("c2.pbrt", R"(
+LookAt 0 0 -5  0 0 0  0 1 0
+Camera "perspective"
+WorldBegin
+Translate 1 0 0
+MakeNamedMedium "sky" "string type" "cloud"
+MediumInterface "sky" ""
+Material "interface"
+Shape "sphere" "float radius" 3
+)"));
+    ASSERT_EQ(scene->media.size(), 1u);
+    ASSERT_NE(scene->media[0]->grid(), nullptr);
+    const Bounds3& b = scene->media[0]->grid()->box;
+    EXPECT_NEAR(b.hi.y - b.lo.y, 1, 1e-9);
+    EXPECT_NEAR(std::abs(b.hi.x - b.lo.x), 1, 1e-9);
+}
+
 TEST_F(Pbrt, BadInputIsALocatedError) {
     // A measured material is snell's, its file read by the builder (shading/measured.h;
     // measured_test.cpp renders one), whose error points at the directive.

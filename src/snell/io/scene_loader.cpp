@@ -24,6 +24,7 @@
 #include "snell/io/pbrt_scene.h"
 #include "snell/io/vdb_reader.h"
 #include "snell/lights/light_sampler.h"
+#include "snell/media/cloud.h"
 #include "snell/sampling/sampler.h"
 #include "snell/spectrum/color_space.h"
 #include "snell/spectrum/spectrum.h"
@@ -412,7 +413,7 @@ class Loader {
                 YAML::Node v = it->second;
                 Params p(src, v, "medium '" + name + "'");
                 std::string type =
-                    p.choice("type", "homogeneous", {"homogeneous", "grid"});
+                    p.choice("type", "homogeneous", {"homogeneous", "grid", "cloud"});
                 Color sa = p.color("sigma_a", Color(0)),
                       ss = p.color("sigma_s", Color(0));
                 double scale = p.non_negative("scale", 1);
@@ -420,7 +421,11 @@ class Loader {
                 Color le = p.color("Le", Color(0));  // colours are never negative
                 std::shared_ptr<DensityGrid> grid;
                 int majorant_cells = 16;
-                if (type == "grid") {
+                if (type == "cloud") {
+                    grid = bake_cloud(src, p);
+                    majorant_cells =
+                        static_cast<int>(p.integer("majorant_cells", 16, 1, 256));
+                } else if (type == "grid") {
                     grid = read_density_grid(src, p);
                     majorant_cells =
                         static_cast<int>(p.integer("majorant_cells", 16, 1, 256));
@@ -437,6 +442,53 @@ class Loader {
                     media.push_back(std::move(m));
             }
         }
+    }
+
+    // pbrt-v4's cloud: its procedural density baked at `resolution` points over the box
+    // `min` to `max` of the cloud's own space (default the unit cube, pbrt-v4's p0 and
+    // p1), which `transform` (scales and translations only: a grid's box keeps the
+    // world's axes) places in the world.
+    std::shared_ptr<DensityGrid> bake_cloud(const Source& src, Params& p) {
+        CloudParams c;
+        c.density = p.non_negative("density", c.density);
+        c.wispiness = p.non_negative("wispiness", c.wispiness);
+        c.frequency = p.non_negative("frequency", c.frequency);
+        Point3 lo = p.has("min") ? p.point("min") : Point3(0, 0, 0),
+               hi = p.has("max") ? p.point("max") : Point3(1, 1, 1);
+        if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
+            p.fail("max", "expected a box: every coordinate of max above min's");
+        int n[3] = {96, 96, 96};
+        if (YAML::Node res = p.get("resolution"); res.IsDefined()) {
+            if (!res.IsSequence() || res.size() != 3)
+                fail_at(src, res,
+                        "resolution: expected [nx, ny, nz], found " + describe(res));
+            for (int a = 0; a < 3; ++a) {
+                long long v = read_integer(src, res[a], "resolution");
+                if (v < 2 || v > 1024)
+                    fail_at(src, res[a],
+                            "resolution: expected 2 to 1024 points per axis");
+                n[a] = static_cast<int>(v);
+            }
+        }
+        uint64_t count = uint64_t(n[0]) * n[1] * n[2];
+        if (std::string m = over_memory_limit(count * sizeof(float), "a cloud's grid");
+            !m.empty())
+            p.fail("resolution", m);
+        Bounds3 box(lo);
+        box.extend(hi);
+        Transform xf;
+        if (YAML::Node t = p.get("transform"); t.IsDefined()) {
+            xf = objects_.read_transform(src, t);
+            const auto& m = xf.matrix().m;
+            for (int r = 0; r < 3; ++r)
+                for (int k = 0; k < 3; ++k)
+                    if (r != k && m[r][k] != 0)
+                        fail_at(
+                            src, t,
+                            "cloud.transform: expected scales and translations only (a "
+                            "grid's box keeps the world's axes)");
+        }
+        return std::make_shared<DensityGrid>(cloud_grid(c, box, xf, n[0], n[1], n[2]));
     }
 
     // A grid medium's density: `resolution: [nx, ny, nz]` points spanning the box `min`
