@@ -1610,23 +1610,123 @@ class Translator {
         (*l)["intensity"] = scale * illuminance / e;
     }
 
+    // Whether the directive's transform keeps the world's axes (scales and translations),
+    // as a grid medium's box must; else a warning that the medium is not read.
+    bool axis_aligned(const std::string& name, const std::string& what, Params& ps,
+                      const Loc& loc, Matrix4* world) {
+        *world = mirror_ * gs_.ctm[0];
+        for (int r = 0; r < 3; ++r)
+            for (int k = 0; k < 3; ++k)
+                if (r != k &&
+                    std::abs(world->m[r][k]) >
+                        1e-12 * (std::abs(world->m[r][r]) + std::abs(world->m[k][k]))) {
+                    warn(loc,
+                         "the " + what + " medium '" + name +
+                             "' is rotated; snell's grid media keep the world's axes, "
+                             "so it is not read");
+                    for (Param& q : ps.list) q.used = true;
+                    return false;
+                }
+        return true;
+    }
+
+    // pbrt-v4's uniformgrid medium, as snell's grid medium: pbrt-v4 places sample (i, j,
+    // k) of its nx x ny x nz densities at the centre of cell (i, j, k) of the box p0 to
+    // p1 and interpolates toward zero past the outer samples; snell's grid points span
+    // its box corner to corner, so the grid is written with a border of zeros, in a box
+    // half a cell beyond p0 and p1 (pbrt-v4 also stops at p0 and p1: in that outer half
+    // cell snell keeps the fading density pbrt-v4 cuts off).
+    void uniform_grid(const std::string& name, Params& ps, const Loc& loc) {
+        Matrix4 world;
+        if (!axis_aligned(name, "uniformgrid", ps, loc, &world)) return;
+        int n[3] = {ps.integer("nx", 1), ps.integer("ny", 1), ps.integer("nz", 1)};
+        for (int a = 0; a < 3; ++a)
+            if (n[a] < 1 || n[a] > 4094)
+                fail(loc, "uniformgrid: nx, ny and nz must be from 1 to 4094");
+        std::vector<double> density = ps.numbers("density", 1);
+        if (density.size() != size_t(n[0]) * n[1] * n[2])
+            fail(loc, "uniformgrid: " + std::to_string(density.size()) +
+                          " density values for nx * ny * nz = " +
+                          std::to_string(size_t(n[0]) * n[1] * n[2]));
+        for (const char* k : {"Le", "Lescale", "temperature", "temperaturecutoff",
+                              "temperatureoffset", "temperaturescale"})
+            if (ps.has(k)) {
+                ps.get(k);
+                warn(loc, std::string("uniformgrid: '") + k + "' (emission) is not read");
+            }
+        std::vector<double> p0 = ps.numbers("p0", 3), p1 = ps.numbers("p1", 3);
+        if (p0.empty()) p0 = {0, 0, 0};
+        if (p1.empty()) p1 = {1, 1, 1};
+        if (p0.size() != 3 || p1.size() != 3)
+            fail(loc, "uniformgrid: p0 and p1 take 3 numbers");
+        YAML::Node m;
+        m["type"] = "grid";
+        YAML::Node lo(YAML::NodeType::Sequence), hi(YAML::NodeType::Sequence),
+            res(YAML::NodeType::Sequence);
+        for (YAML::Node* node : {&lo, &hi, &res})
+            node->SetStyle(YAML::EmitterStyle::Flow);
+        for (int a = 0; a < 3; ++a) {
+            double h = (p1[a] - p0[a]) / n[a];
+            // The grid's box in the world: the medium's box mapped by the transform.
+            lo.push_back(p0[a] - 0.5 * h);
+            hi.push_back(p1[a] + 0.5 * h);
+            res.push_back(n[a] + 2);
+        }
+        std::optional<Transform> placed = Transform::from_matrix(world);
+        if (!placed) fail(loc, "uniformgrid: the medium's transform is singular");
+        const Transform& xf = *placed;
+        Point3 wlo =
+                   xf(Point3(lo[0].as<double>(), lo[1].as<double>(), lo[2].as<double>())),
+               whi =
+                   xf(Point3(hi[0].as<double>(), hi[1].as<double>(), hi[2].as<double>()));
+        // A mirroring scale reverses an axis: the values are written in the world's
+        // order.
+        bool flip[3] = {wlo.x > whi.x, wlo.y > whi.y, wlo.z > whi.z};
+        m["min"] = vec_node(
+            {std::min(wlo.x, whi.x), std::min(wlo.y, whi.y), std::min(wlo.z, whi.z)});
+        m["max"] = vec_node(
+            {std::max(wlo.x, whi.x), std::max(wlo.y, whi.y), std::max(wlo.z, whi.z)});
+        m["resolution"] = res;
+        YAML::Node values(YAML::NodeType::Sequence);
+        values.SetStyle(YAML::EmitterStyle::Flow);
+        const int m0 = n[0] + 2, m1 = n[1] + 2, m2 = n[2] + 2;
+        for (int z = 0; z < m2; ++z)
+            for (int y = 0; y < m1; ++y)
+                for (int x = 0; x < m0; ++x) {
+                    int i = (flip[0] ? m0 - 1 - x : x) - 1,
+                        j = (flip[1] ? m1 - 1 - y : y) - 1,
+                        k = (flip[2] ? m2 - 1 - z : z) - 1;
+                    bool inside =
+                        i >= 0 && i < n[0] && j >= 0 && j < n[1] && k >= 0 && k < n[2];
+                    double d = inside ? density[(size_t(k) * n[1] + j) * n[0] + i] : 0;
+                    values.push_back(std::max(d, 0.0));
+                }
+        m["density"] = values;
+        double scale = ps.number("scale", 1);
+        for (const char* key : {"sigma_a", "sigma_s"}) {
+            YAML::Node v = color_value(ps, key, YAML::Node(1.0), Spd::kReflectance);
+            if (v.IsScalar()) {
+                m[key] = v.as<double>() * scale;
+            } else if (v.IsSequence()) {
+                m[key] = color_node(
+                    Color(v[0].as<double>(), v[1].as<double>(), v[2].as<double>()) *
+                    scale);
+            } else {
+                fail(loc, std::string("uniformgrid: '") + key + "' cannot be a texture");
+            }
+        }
+        m["g"] = ps.number("g", 0);
+        unused(ps, "medium");
+        media_[name] = m;
+        out_.sources.add("media/" + name, loc);
+    }
+
     // pbrt-v4's cloud medium, as snell's cloud (baked into a grid at load): its noise
     // parameters, its box p0 to p1 in the medium's space, placed by the directive's
     // transform, which must keep the axes (a grid's box is axis-aligned).
     void cloud(const std::string& name, Params& ps, const Loc& loc) {
-        Matrix4 world = mirror_ * gs_.ctm[0];
-        for (int r = 0; r < 3; ++r)
-            for (int k = 0; k < 3; ++k)
-                if (r != k &&
-                    std::abs(world.m[r][k]) >
-                        1e-12 * (std::abs(world.m[r][r]) + std::abs(world.m[k][k]))) {
-                    warn(loc,
-                         "the cloud medium '" + name +
-                             "' is rotated; snell's grid media keep the world's axes, "
-                             "so it is not read");
-                    for (Param& q : ps.list) q.used = true;
-                    return;
-                }
+        Matrix4 world;
+        if (!axis_aligned(name, "cloud", ps, loc, &world)) return;
         YAML::Node m;
         m["type"] = "cloud";
         for (const char* k : {"density", "wispiness", "frequency"})
@@ -1660,6 +1760,10 @@ class Translator {
         std::string type = ps.string("type", "");
         if (type == "cloud") {
             cloud(name, ps, loc);
+            return;
+        }
+        if (type == "uniformgrid") {
+            uniform_grid(name, ps, loc);
             return;
         }
         if (type != "homogeneous") {

@@ -810,6 +810,54 @@ Shape "sphere" "float radius" 3
     EXPECT_NEAR(std::abs(b.hi.x - b.lo.x), 1, 1e-9);
 }
 
+TEST_F(Pbrt, UniformGridMediaKeepPbrtsSamplePlacement) {
+    // Two samples along x over p0 = (0,0,0) to p1 = (2,1,1), moved by Translate 5 0 0. In
+    // pbrt-v4 sample i sits at the centre of cell i and the density fades to zero past
+    // the outer samples: at medium x = 0.5 it is sample 0's 1, at 1 half way to 3, at
+    // 0.25 three quarters of sample 0's 1 (the rest toward the zero beyond it); in y and
+    // z the one sample is at 0.5, and at y = 0.25 it is three quarters.
+    std::string text = R"(
+LookAt 0 0 -5  0 0 0  0 1 0
+Camera "perspective"
+WorldBegin
+AttributeBegin
+Translate 5 0 0
+MakeNamedMedium "smoke" "string type" "uniformgrid" "integer nx" 2 "integer ny" 1
+    "integer nz" 1 "float density" [1 3] "point3 p0" [0 0 0] "point3 p1" [2 1 1]
+    "rgb sigma_s" [1 1 1] "rgb sigma_a" [0 0 0]
+Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2]
+AttributeEnd
+AttributeBegin
+MediumInterface "smoke" ""
+Material "interface"
+Shape "sphere" "float radius" 20
+AttributeEnd
+)";
+    YAML::Node y = YAML::Load(pbrt_scene(write("g.pbrt", text)).yaml);
+    // The world the medium is placed in: the marker triangle's transform, the same
+    // matrix.
+    YAML::Node mat = y["objects"][0]["transform"][0]["matrix"];
+    ASSERT_TRUE(mat.IsSequence()) << y["objects"][0];
+    auto world = [&](double x, double yy, double z) {
+        double p[3] = {x, yy, z}, w[3];
+        for (int r = 0; r < 3; ++r)
+            w[r] = mat[r * 4].as<double>() * p[0] + mat[r * 4 + 1].as<double>() * p[1] +
+                   mat[r * 4 + 2].as<double>() * p[2] + mat[r * 4 + 3].as<double>();
+        return Point3(w[0], w[1], w[2]);
+    };
+    auto scene = load_scene_file(write("g2.pbrt", text));
+    ASSERT_EQ(scene->media.size(), 1u);
+    const DensityGrid* g = scene->media[0]->grid();
+    ASSERT_NE(g, nullptr);
+    EXPECT_NEAR(g->at(world(0.5, 0.5, 0.5)), 1, 1e-6);
+    EXPECT_NEAR(g->at(world(1.5, 0.5, 0.5)), 3, 1e-6);
+    EXPECT_NEAR(g->at(world(1.0, 0.5, 0.5)), 2, 1e-6);
+    EXPECT_NEAR(g->at(world(0.25, 0.5, 0.5)), 0.75, 1e-6);
+    EXPECT_NEAR(g->at(world(1.5, 0.25, 0.5)), 2.25, 1e-6);
+    // x 1.25 samples in (a quarter toward the zero past sample 1), z a quarter past 0.
+    EXPECT_NEAR(g->at(world(1.75, 0.5, 0.75)), 0.75 * 3 * 0.75, 1e-6);
+}
+
 TEST_F(Pbrt, BadInputIsALocatedError) {
     // A measured material is snell's, its file read by the builder (shading/measured.h;
     // measured_test.cpp renders one), whose error points at the directive.
