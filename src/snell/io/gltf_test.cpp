@@ -292,6 +292,30 @@ std::string quad_with(const std::string& name, const char* type,
     return s.str();
 }
 
+// The hit at (x, y) on the quad of the glTF text `gltf`, written to `file`: its scene
+// (which owns the hit's material) and the hit.
+struct QuadHit {
+    std::unique_ptr<Scene> scene;
+    IsectPoint isect;
+};
+QuadHit hit_quad(const std::string& file, const std::string& gltf, double x, double y) {
+    QuadHit q;
+    q.scene = test::scene_from(
+        "version: 1\ncamera: {position: [0,0,1], look_at: [0,0,0]}\n"
+        "objects: [{type: mesh, file: " +
+        write_temp(file, gltf) + "}]\n");
+    const Shape* mesh = q.scene->shapes().at(0);
+    Ray ray(Point3(x, y, 1), Vector3(0, 0, -1));
+    ShapeHit hit;
+    for (uint32_t prim = 0; prim < 2; ++prim)
+        if (mesh->intersect(ray, prim, 0, kInfinity, &hit)) {
+            mesh->fill(ray, hit, &q.isect);
+            return q;
+        }
+    ADD_FAILURE() << "the ray missed the quad";
+    return q;
+}
+
 // The quad with a TANGENT of (tx, ty, tz, w) at every vertex ("" for none): the frame at
 // a point inside it.
 IsectPoint quad_frame(const std::string& tangent) {
@@ -300,50 +324,22 @@ IsectPoint quad_frame(const std::string& tangent) {
     for (float v; in >> v;) t.push_back(v);
     for (int k = 0; k < 4 && !t.empty(); ++k)
         values.insert(values.end(), t.begin(), t.end());
-    std::ostringstream s;
-    s << quad_with("TANGENT", "VEC4", values);
-    std::string path = write_temp("tangents.gltf", s.str());
-    auto scene = test::scene_from(
-        "version: 1\ncamera: {position: [0,0,1], look_at: [0,0,0]}\n"
-        "objects: [{type: mesh, file: " +
-        path + "}]\n");
-    const Shape* mesh = scene->shapes().at(0);
-    Ray ray(Point3(0.4, 0.6, 1), Vector3(0, 0, -1));
-    ShapeHit hit;
-    IsectPoint isect;
-    for (uint32_t prim = 0; prim < 2; ++prim)
-        if (mesh->intersect(ray, prim, 0, kInfinity, &hit)) {
-            mesh->fill(ray, hit, &isect);
-            return isect;
-        }
-    ADD_FAILURE() << "the ray missed the quad";
-    return isect;
+    return hit_quad("tangents.gltf", quad_with("TANGENT", "VEC4", values), 0.4, 0.6)
+        .isect;
 }
 
 TEST(Gltf, VertexColoursMultiplyTheBaseColour) {
     // Red at the vertices of x = 0, blue at those of x = 1, times a base colour of 0.5:
     // half way across, half of each, halved.
-    std::string path = write_temp(
+    QuadHit q = hit_quad(
         "colours.gltf",
         quad_with(
             "COLOR_0", "VEC3", {1, 0, 0, 0, 0, 1, 0, 0, 1, 1, 0, 0},
             R"(, "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1], "metallicFactor": 0}}])",
-            ", \"material\": 0"));
-    auto scene = test::scene_from(
-        "version: 1\ncamera: {position: [0,0,1], look_at: [0,0,0]}\n"
-        "objects: [{type: mesh, file: " +
-        path + "}]\n");
-    const Shape* mesh = scene->shapes().at(0);
-    Ray ray(Point3(0.5, 0.3, 1), Vector3(0, 0, -1));
-    ShapeHit hit;
-    IsectPoint isect;
-    bool found = false;
-    for (uint32_t prim = 0; prim < 2 && !found; ++prim)
-        if (mesh->intersect(ray, prim, 0, kInfinity, &hit)) {
-            mesh->fill(ray, hit, &isect);
-            found = true;
-        }
-    ASSERT_TRUE(found);
+            ", \"material\": 0"),
+        0.5, 0.3);
+    ASSERT_NE(q.isect.material, nullptr);
+    const IsectPoint& isect = q.isect;
     Color albedo = make_bsdf(*isect.material, isect, MaterialContext{}).diffuse_albedo();
     EXPECT_NEAR(albedo.r, 0.25, 1e-6);
     EXPECT_NEAR(albedo.g, 0, 1e-6);
@@ -527,19 +523,21 @@ std::string rgba_png(int w, int h, const std::vector<unsigned char>& alpha) {
 TEST(Gltf, AlphaModesCutTheSurface) {
     std::ofstream(test::temp_dir() + "/alpha.png", std::ios::binary)
         << rgba_png(2, 2, {255, 0, 0, 255});
-    auto scene_of = [&](const std::string& material) {
-        std::string path = write_temp(
-            "alpha.gltf",
-            quad_gltf(", \"materials\": [" + material +
-                          "], \"textures\": [{\"source\": 0}], \"images\": [{\"uri\": "
-                          "\"alpha.png\"}]",
-                      ", \"material\": 0"));
+    // A scene of the glTF text, prepared for rays.
+    auto prepared = [&](const std::string& file, const std::string& gltf) {
         auto scene = test::scene_from(
             "version: 1\ncamera: {position: [0.5,0.5,3], look_at: [0.5,0.5,0]}\n"
             "objects: [{type: mesh, file: " +
-            path + "}]\n");
+            write_temp(file, gltf) + "}]\n");
         EXPECT_TRUE(scene->prepare());
         return scene;
+    };
+    auto scene_of = [&](const std::string& material) {
+        return prepared("alpha.gltf",
+                        quad_gltf(", \"materials\": [" + material +
+                                      "], \"textures\": [{\"source\": 0}], \"images\": "
+                                      "[{\"uri\": \"alpha.png\"}]",
+                                  ", \"material\": 0"));
     };
     auto hits = [&](const Scene& s, double x, double y) {
         ShapeHit h;
@@ -561,30 +559,20 @@ TEST(Gltf, AlphaModesCutTheSurface) {
     EXPECT_FALSE(hits(*clear, 0.25, 0.75));
     // COLOR_0's alpha multiplies the base colour's: opaque at the vertices of x = 0,
     // clear at those of x = 1, so a cutoff of 0.5 cuts the quad at x = 0.5.
-    std::string path = write_temp(
+    const std::vector<float> rgba = {1, 1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 0, 1, 1, 1, 1};
+    auto vertex = prepared(
         "vertex-alpha.gltf",
-        quad_with("COLOR_0", "VEC4", {1, 1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 0, 1, 1, 1, 1},
+        quad_with("COLOR_0", "VEC4", rgba,
                   R"(, "materials": [{"alphaMode": "MASK", "alphaCutoff": 0.5}])",
                   ", \"material\": 0"));
-    auto vertex = test::scene_from(
-        "version: 1\ncamera: {position: [0.5,0.5,3], look_at: [0.5,0.5,0]}\n"
-        "objects: [{type: mesh, file: " +
-        path + "}]\n");
-    ASSERT_TRUE(vertex->prepare());
     for (double y : {0.2, 0.8}) {
         EXPECT_TRUE(hits(*vertex, 0.4, y)) << y;
         EXPECT_FALSE(hits(*vertex, 0.6, y)) << y;
     }
     // With OPAQUE the alpha is not used.
-    path = write_temp(
-        "vertex-opaque.gltf",
-        quad_with("COLOR_0", "VEC4", {1, 1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 0, 1, 1, 1, 1},
-                  R"(, "materials": [{}])", ", \"material\": 0"));
-    auto opaque_vertex = test::scene_from(
-        "version: 1\ncamera: {position: [0.5,0.5,3], look_at: [0.5,0.5,0]}\n"
-        "objects: [{type: mesh, file: " +
-        path + "}]\n");
-    ASSERT_TRUE(opaque_vertex->prepare());
+    auto opaque_vertex = prepared(
+        "vertex-opaque.gltf", quad_with("COLOR_0", "VEC4", rgba, R"(, "materials": [{}])",
+                                        ", \"material\": 0"));
     EXPECT_TRUE(hits(*opaque_vertex, 0.6, 0.5));
 }
 
