@@ -471,7 +471,12 @@ class Loader {
             }
         }
         uint64_t count = uint64_t(n[0]) * n[1] * n[2];
-        if (std::string m = over_memory_limit(count * sizeof(float), "a cloud's grid");
+        // Each point costs 13 evaluations of noise as well as its 4 bytes: the bake is
+        // charged 256 bytes a point, so that the memory limit also bounds its time
+        // (16.8 million points, 256^3, under a 4 GiB limit; a small limit, as under
+        // the fuzzers, keeps a bake to a fraction of a second).
+        if (std::string m =
+                over_memory_limit(count * 256, "a cloud's grid (256 bytes a point)");
             !m.empty())
             p.fail("resolution", m);
         Bounds3 box(lo);
