@@ -2,9 +2,10 @@
 # Builds snell and runs the whole test suite with CTest.
 #   scripts/test.sh             Release build in build/
 #   scripts/test.sh --sanitize  AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/
-#                               (clang, which is also the fuzzers' compiler: GCC compiles
-#                               the sanitized tree about three times slower; -O1 with line
-#                               tables keeps the compile short and the stack traces exact)
+#                               (clang, which is also the fuzzers' compiler: GCC compiled
+#                               a large file of the sanitized tree 3.7 times slower; -O1 with
+#                               line tables keeps the compile short and the stack traces
+#                               exact; without clang, the system's c++)
 #   scripts/test.sh --tsan      ThreadSanitizer in build-tsan/ (suppressions: scripts/tsan.supp)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,11 +14,18 @@ flags=(-DCMAKE_BUILD_TYPE=Release -DSNELL_WERROR=ON)
 if [ "${1:-}" = "--sanitize" ]; then
   dir=build-asan
   cxx=${CXX_SANITIZE:-clang++}
+  if ! command -v "$cxx" >/dev/null; then
+    echo "test.sh: $cxx not found (apt-get install clang); sanitizing with c++" >&2
+    cxx=c++
+  fi
+  cxx=$(command -v "$cxx")
+  lines=-gline-tables-only
+  case "$cxx" in *clang*) ;; *) lines=-g1 ;; esac  # GCC's name for line tables
   # A tree configured with another compiler cannot be switched in place.
-  if [ -f "$dir/CMakeCache.txt" ] && ! grep -q "^CMAKE_CXX_COMPILER:[A-Z]*=$(command -v "$cxx")\$" "$dir/CMakeCache.txt"; then
+  if [ -f "$dir/CMakeCache.txt" ] && ! grep -q "^CMAKE_CXX_COMPILER:[A-Z]*=$cxx\$" "$dir/CMakeCache.txt"; then
     rm -rf "$dir"
   fi
-  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG"
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 $lines -DNDEBUG"
          -DCMAKE_CXX_COMPILER="$cxx" -DSNELL_SANITIZE=ON -DSNELL_BENCH=OFF -DSNELL_WERROR=ON)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
