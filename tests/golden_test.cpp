@@ -55,11 +55,7 @@ TEST_P(Golden, MatchesItsReference) {
     ASSERT_EQ(ref.width, w);
     ASSERT_EQ(ref.height, h);
     int small = 0, large = 0;
-    for (size_t i = 0; i < f.pixels.size(); ++i) {
-        int d = 0;
-        for (int c = 0; c < 3; ++c)
-            d = std::max(d, std::abs(int(to_srgb8(f.pixels[i][c])) -
-                                     int(to_srgb8(ref.pixels[i][c]))));
+    for (int d : test::srgb8_differences(f, ref)) {
         small += d > 2;
         large += d > 32;
     }

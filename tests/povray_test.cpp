@@ -41,11 +41,7 @@ TEST(PovRay, TheBenchScenesMatchPovRaysImages) {
         ASSERT_EQ(ref.width, img.width);
         ASSERT_EQ(ref.height, img.height);
         int small = 0, large = 0, worst = 0;
-        for (size_t i = 0; i < img.pixels.size(); ++i) {
-            int d = 0;
-            for (int c = 0; c < 3; ++c)
-                d = std::max(d, std::abs(int(to_srgb8(img.pixels[i][c])) -
-                                         int(to_srgb8(ref.pixels[i][c]))));
+        for (int d : test::srgb8_differences(img, ref)) {
             small += d > 2;
             large += d > 32;
             worst = std::max(worst, d);

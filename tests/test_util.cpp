@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "snell/image/image_io.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
 #include "snell/render/renderer.h"
@@ -71,6 +72,15 @@ double max_difference(const Image& a, const Image& b) {
     for (size_t i = 0; i < a.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c)
             d = std::max(d, std::abs(a.pixels[i][c] - b.pixels[i][c]));
+    return d;
+}
+
+std::vector<int> srgb8_differences(const Image& a, const Image& b) {
+    std::vector<int> d(a.pixels.size(), 0);
+    for (size_t i = 0; i < a.pixels.size() && i < b.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            d[i] = std::max(d[i], std::abs(int(to_srgb8(a.pixels[i][c])) -
+                                           int(to_srgb8(b.pixels[i][c]))));
     return d;
 }
 

@@ -30,6 +30,9 @@ std::string load_error(const std::string& yaml, const std::string& name = "test.
 
 // Largest absolute channel difference.
 double max_difference(const Image& a, const Image& b);
+// Each pixel's largest channel difference between a and b (the same size) in steps of
+// 8-bit sRGB, as the reference images are stored.
+std::vector<int> srgb8_differences(const Image& a, const Image& b);
 // Fraction of pixels where some channel differs by more than `tol`.
 double fraction_differing(const Image& a, const Image& b, double tol);
 
