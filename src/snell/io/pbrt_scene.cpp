@@ -1610,6 +1610,24 @@ class Translator {
         (*l)["intensity"] = scale * illuminance / e;
     }
 
+    // A medium's sigma_a or sigma_s (a number or RGB, default `def`) times `scale`.
+    YAML::Node coefficient(Params& ps, const std::string& key, double def, double scale,
+                           const Loc& loc) {
+        YAML::Node v = color_value(ps, key, YAML::Node(def), Spd::kReflectance);
+        if (v.IsScalar()) return YAML::Node(v.as<double>() * scale);
+        if (!v.IsSequence()) fail(loc, "medium: '" + key + "' cannot be a texture");
+        return color_node(Color(v[0].as<double>(), v[1].as<double>(), v[2].as<double>()) *
+                          scale);
+    }
+
+    // A medium's corner p0 or p1: 3 numbers, `def` in each when absent.
+    Point3 corner(Params& ps, const std::string& key, double def, const Loc& loc) {
+        std::vector<double> v = ps.numbers(key, 3);
+        if (v.empty()) return Point3(def, def, def);
+        if (v.size() != 3) fail(loc, "medium: '" + key + "' takes 3 numbers");
+        return Point3(v[0], v[1], v[2]);
+    }
+
     // Whether the directive's transform keeps the world's axes (scales and translations),
     // as a grid medium's box must; else a warning that the medium is not read.
     bool axis_aligned(const std::string& name, const std::string& what, Params& ps,
@@ -1654,31 +1672,20 @@ class Translator {
                 ps.get(k);
                 warn(loc, std::string("uniformgrid: '") + k + "' (emission) is not read");
             }
-        std::vector<double> p0 = ps.numbers("p0", 3), p1 = ps.numbers("p1", 3);
-        if (p0.empty()) p0 = {0, 0, 0};
-        if (p1.empty()) p1 = {1, 1, 1};
-        if (p0.size() != 3 || p1.size() != 3)
-            fail(loc, "uniformgrid: p0 and p1 take 3 numbers");
+        Point3 p0 = corner(ps, "p0", 0, loc), p1 = corner(ps, "p1", 1, loc);
         YAML::Node m;
         m["type"] = "grid";
-        YAML::Node lo(YAML::NodeType::Sequence), hi(YAML::NodeType::Sequence),
-            res(YAML::NodeType::Sequence);
-        for (YAML::Node* node : {&lo, &hi, &res})
-            node->SetStyle(YAML::EmitterStyle::Flow);
+        YAML::Node res(YAML::NodeType::Sequence);
+        res.SetStyle(YAML::EmitterStyle::Flow);
+        // The grid's box: half a cell beyond p0 and p1, mapped by the transform.
+        Vector3 half = (p1 - p0) * 0.5;
         for (int a = 0; a < 3; ++a) {
-            double h = (p1[a] - p0[a]) / n[a];
-            // The grid's box in the world: the medium's box mapped by the transform.
-            lo.push_back(p0[a] - 0.5 * h);
-            hi.push_back(p1[a] + 0.5 * h);
+            half[a] /= n[a];
             res.push_back(n[a] + 2);
         }
         std::optional<Transform> placed = Transform::from_matrix(world);
         if (!placed) fail(loc, "uniformgrid: the medium's transform is singular");
-        const Transform& xf = *placed;
-        Point3 wlo =
-                   xf(Point3(lo[0].as<double>(), lo[1].as<double>(), lo[2].as<double>())),
-               whi =
-                   xf(Point3(hi[0].as<double>(), hi[1].as<double>(), hi[2].as<double>()));
+        Point3 wlo = (*placed)(p0 - half), whi = (*placed)(p1 + half);
         // A mirroring scale reverses an axis: the values are written in the world's
         // order.
         bool flip[3] = {wlo.x > whi.x, wlo.y > whi.y, wlo.z > whi.z};
@@ -1703,18 +1710,8 @@ class Translator {
                 }
         m["density"] = values;
         double scale = ps.number("scale", 1);
-        for (const char* key : {"sigma_a", "sigma_s"}) {
-            YAML::Node v = color_value(ps, key, YAML::Node(1.0), Spd::kReflectance);
-            if (v.IsScalar()) {
-                m[key] = v.as<double>() * scale;
-            } else if (v.IsSequence()) {
-                m[key] = color_node(
-                    Color(v[0].as<double>(), v[1].as<double>(), v[2].as<double>()) *
-                    scale);
-            } else {
-                fail(loc, std::string("uniformgrid: '") + key + "' cannot be a texture");
-            }
-        }
+        for (const char* key : {"sigma_a", "sigma_s"})
+            m[key] = coefficient(ps, key, 1, scale, loc);
         m["g"] = ps.number("g", 0);
         unused(ps, "medium");
         media_[name] = m;
@@ -1731,24 +1728,10 @@ class Translator {
         m["type"] = "cloud";
         for (const char* k : {"density", "wispiness", "frequency"})
             m[k] = ps.number(k, std::string(k) == "frequency" ? 5 : 1);
-        auto corner = [&](const char* key, double def) {
-            std::vector<double> v = ps.numbers(key, 3);
-            if (v.empty()) v = {def, def, def};
-            if (v.size() != 3)
-                fail(loc, std::string("cloud: '") + key + "' takes 3 numbers");
-            YAML::Node n(YAML::NodeType::Sequence);
-            n.SetStyle(YAML::EmitterStyle::Flow);
-            for (double x : v) n.push_back(x);
-            return n;
-        };
-        m["min"] = corner("p0", 0);
-        m["max"] = corner("p1", 1);
-        for (const char* key : {"sigma_a", "sigma_s"}) {
-            YAML::Node v = color_value(ps, key, YAML::Node(1.0), Spd::kReflectance);
-            if (!v.IsScalar() && !v.IsSequence())
-                fail(loc, std::string("cloud: '") + key + "' cannot be a texture");
-            m[key] = v;
-        }
+        m["min"] = vec_node(corner(ps, "p0", 0, loc) - Point3());
+        m["max"] = vec_node(corner(ps, "p1", 1, loc) - Point3());
+        for (const char* key : {"sigma_a", "sigma_s"})
+            m[key] = coefficient(ps, key, 1, 1, loc);  // pbrt-v4's cloud has no scale
         m["g"] = ps.number("g", 0);
         m["transform"] = matrix_node(world);
         unused(ps, "medium");
@@ -1775,15 +1758,8 @@ class Translator {
         if (ps.has("preset")) ps.get("preset"), warn(loc, "medium: 'preset' is not read");
         double scale = ps.number("scale", 1);
         YAML::Node m;
-        auto coeff = [&](const std::string& key, double def) {
-            YAML::Node v = color_value(ps, key, YAML::Node(def), Spd::kReflectance);
-            if (v.IsScalar()) return YAML::Node(v.as<double>() * scale);
-            if (!v.IsSequence()) fail(loc, "medium: '" + key + "' cannot be a texture");
-            return color_node(
-                Color(v[0].as<double>(), v[1].as<double>(), v[2].as<double>()) * scale);
-        };
-        m["sigma_a"] = coeff("sigma_a", 1);
-        m["sigma_s"] = coeff("sigma_s", 1);
+        m["sigma_a"] = coefficient(ps, "sigma_a", 1, scale, loc);
+        m["sigma_s"] = coefficient(ps, "sigma_s", 1, scale, loc);
         m["g"] = ps.number("g", 0);
         if (ps.has("Le")) {
             double ls = ps.number("Lescale", 1);

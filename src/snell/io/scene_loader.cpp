@@ -444,6 +444,34 @@ class Loader {
         }
     }
 
+    // A grid's box `min` to `max` (each coordinate of max above min's), `def` when both
+    // are absent and a default is given.
+    Bounds3 read_box(Params& p, const Bounds3* def = nullptr) {
+        Point3 lo = def && !p.has("min") ? def->lo : p.point("min"),
+               hi = def && !p.has("max") ? def->hi : p.point("max");
+        if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
+            p.fail("max", "expected a box: every coordinate of max above min's");
+        Bounds3 box(lo);
+        box.extend(hi);
+        return box;
+    }
+
+    // A grid's `resolution: [nx, ny, nz]`, each from lo to hi points.
+    void read_resolution(const Source& src, const YAML::Node& res, int lo, int hi,
+                         int n[3]) {
+        if (!res.IsSequence() || res.size() != 3)
+            fail_at(src, res,
+                    "resolution: expected [nx, ny, nz], found " + describe(res));
+        for (int a = 0; a < 3; ++a) {
+            long long v = read_integer(src, res[a], "resolution");
+            if (v < lo || v > hi)
+                fail_at(src, res[a],
+                        "resolution: expected " + std::to_string(lo) + " to " +
+                            std::to_string(hi) + " points per axis");
+            n[a] = static_cast<int>(v);
+        }
+    }
+
     // pbrt-v4's cloud: its procedural density baked at `resolution` points over the box
     // `min` to `max` of the cloud's own space (default the unit cube, pbrt-v4's p0 and
     // p1), which `transform` (scales and translations only: a grid's box keeps the
@@ -453,23 +481,12 @@ class Loader {
         c.density = p.non_negative("density", c.density);
         c.wispiness = p.non_negative("wispiness", c.wispiness);
         c.frequency = p.non_negative("frequency", c.frequency);
-        Point3 lo = p.has("min") ? p.point("min") : Point3(0, 0, 0),
-               hi = p.has("max") ? p.point("max") : Point3(1, 1, 1);
-        if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
-            p.fail("max", "expected a box: every coordinate of max above min's");
+        Bounds3 unit(Point3(0, 0, 0));
+        unit.extend(Point3(1, 1, 1));
+        Bounds3 box = read_box(p, &unit);
         int n[3] = {96, 96, 96};
-        if (YAML::Node res = p.get("resolution"); res.IsDefined()) {
-            if (!res.IsSequence() || res.size() != 3)
-                fail_at(src, res,
-                        "resolution: expected [nx, ny, nz], found " + describe(res));
-            for (int a = 0; a < 3; ++a) {
-                long long v = read_integer(src, res[a], "resolution");
-                if (v < 2 || v > 1024)
-                    fail_at(src, res[a],
-                            "resolution: expected 2 to 1024 points per axis");
-                n[a] = static_cast<int>(v);
-            }
-        }
+        if (YAML::Node res = p.get("resolution"); res.IsDefined())
+            read_resolution(src, res, 2, 1024, n);
         uint64_t count = uint64_t(n[0]) * n[1] * n[2];
         // Each point costs 13 evaluations of noise as well as its 4 bytes: the bake is
         // charged 256 bytes a point, so that the memory limit also bounds its time
@@ -479,8 +496,6 @@ class Loader {
                 over_memory_limit(count * 256, "a cloud's grid (256 bytes a point)");
             !m.empty())
             p.fail("resolution", m);
-        Bounds3 box(lo);
-        box.extend(hi);
         Transform xf;
         if (YAML::Node t = p.get("transform"); t.IsDefined()) {
             xf = objects_.read_transform(src, t);
@@ -520,22 +535,10 @@ class Loader {
                 return grid;
             }
         }
-        Point3 lo = p.point("min"), hi = p.point("max");
-        if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
-            p.fail("max", "expected a box: every coordinate of max above min's");
-        grid->box = Bounds3(lo);
-        grid->box.extend(hi);
+        grid->box = read_box(p);
         YAML::Node res = p.require("resolution");
-        if (!res.IsSequence() || res.size() != 3)
-            fail_at(src, res,
-                    "resolution: expected [nx, ny, nz], found " + describe(res));
         int n[3];
-        for (int a = 0; a < 3; ++a) {
-            long long v = read_integer(src, res[a], "resolution");
-            if (v < 1 || v > 4096)
-                fail_at(src, res[a], "resolution: expected 1 to 4096 points per axis");
-            n[a] = static_cast<int>(v);
-        }
+        read_resolution(src, res, 1, 4096, n);
         grid->nx = n[0], grid->ny = n[1], grid->nz = n[2];
         const size_t count = size_t(n[0]) * n[1] * n[2];
         if (std::string m = over_memory_limit(count * sizeof(float), "a density grid");
