@@ -35,10 +35,19 @@ MeshData octahedron() {
 }
 
 std::string temp_dir() {
-    auto p = std::filesystem::temp_directory_path() /
-             ("snell-test-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(p);
-    return p.string();
+    // One folder a test process (CTest runs each test in its own, several at once),
+    // removed when the process ends.
+    struct Folder {
+        std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("snell-test-" + std::to_string(::getpid()));
+        Folder() { std::filesystem::create_directories(path); }
+        ~Folder() {
+            std::error_code ignored;
+            std::filesystem::remove_all(path, ignored);
+        }
+    };
+    static const Folder folder;
+    return folder.path.string();
 }
 
 std::unique_ptr<Scene> scene_from(const std::string& yaml) {

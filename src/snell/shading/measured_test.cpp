@@ -169,7 +169,7 @@ double ggx_f(const Vector3& wo, const Vector3& wi, double fresnel) {
 
 // Writes the RGL tables of the analytic BRDF (isotropic: one azimuth of incidence).
 std::string write_ggx_file() {
-    std::string path = (fs::temp_directory_path() / "snell-test-ggx.bsdf").string();
+    std::string path = (fs::path(test::temp_dir()) / "ggx.bsdf").string();
     TrowbridgeReitz mf(kAlpha, kAlpha);
     const int n = 33, nt = 9, nl = 4;
     std::vector<float> theta_i(nt), phi_i = {0}, lambda(kLambda, kLambda + nl);
@@ -364,7 +364,7 @@ TEST(MeasuredBrdf, AlbedoAndColourMatchTheAnalyticBrdf) {
 }
 
 TEST(TensorFile, ReadsWhatWasWrittenAndRejectsDamagedFiles) {
-    std::string path = (fs::temp_directory_path() / "snell-test-tensor.bsdf").string();
+    std::string path = (fs::path(test::temp_dir()) / "tensor.bsdf").string();
     TensorFields f = {{"a", floats({2, 3}, {1, 2, 3, 4, 5, 6})}, {"name", bytes("xyz")}};
     ASSERT_TRUE(write_tensor_file(path, f));
     TensorFields r = read_tensor_file(path);
