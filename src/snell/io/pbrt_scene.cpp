@@ -1628,35 +1628,14 @@ class Translator {
         return Point3(v[0], v[1], v[2]);
     }
 
-    // Whether the directive's transform keeps the world's axes (scales and translations),
-    // as a grid medium's box must; else a warning that the medium is not read.
-    bool axis_aligned(const std::string& name, const std::string& what, Params& ps,
-                      const Loc& loc, Matrix4* world) {
-        *world = mirror_ * gs_.ctm[0];
-        for (int r = 0; r < 3; ++r)
-            for (int k = 0; k < 3; ++k)
-                if (r != k &&
-                    std::abs(world->m[r][k]) >
-                        1e-12 * (std::abs(world->m[r][r]) + std::abs(world->m[k][k]))) {
-                    warn(loc,
-                         "the " + what + " medium '" + name +
-                             "' is rotated; snell's grid media keep the world's axes, "
-                             "so it is not read");
-                    for (Param& q : ps.list) q.used = true;
-                    return false;
-                }
-        return true;
-    }
-
     // pbrt-v4's uniformgrid medium, as snell's grid medium: pbrt-v4 places sample (i, j,
     // k) of its nx x ny x nz densities at the centre of cell (i, j, k) of the box p0 to
     // p1 and interpolates toward zero past the outer samples; snell's grid points span
     // its box corner to corner, so the grid is written with a border of zeros, in a box
     // half a cell beyond p0 and p1 (pbrt-v4 also stops at p0 and p1: in that outer half
-    // cell snell keeps the fading density pbrt-v4 cuts off).
+    // cell snell keeps the fading density pbrt-v4 cuts off), in the medium's space,
+    // which the directive's transform places in the world.
     void uniform_grid(const std::string& name, Params& ps, const Loc& loc) {
-        Matrix4 world;
-        if (!axis_aligned(name, "uniformgrid", ps, loc, &world)) return;
         int n[3] = {ps.integer("nx", 1), ps.integer("ny", 1), ps.integer("nz", 1)};
         for (int a = 0; a < 3; ++a)
             if (n[a] < 1 || n[a] > 4094)
@@ -1673,36 +1652,28 @@ class Translator {
                 warn(loc, std::string("uniformgrid: '") + k + "' (emission) is not read");
             }
         Point3 p0 = corner(ps, "p0", 0, loc), p1 = corner(ps, "p1", 1, loc);
+        Bounds3 box(p0, p1);  // pbrt-v4's bounds: index 0 at the low corner
+        Matrix4 world = mirror_ * gs_.ctm[0];
+        if (!world.inverse())
+            fail(loc, "uniformgrid: the medium's transform is singular");
         YAML::Node m;
         m["type"] = "grid";
         YAML::Node res(YAML::NodeType::Sequence);
         res.SetStyle(YAML::EmitterStyle::Flow);
-        // The grid's box: half a cell beyond p0 and p1, mapped by the transform.
-        Vector3 half = (p1 - p0) * 0.5;
+        Vector3 half = (box.hi - box.lo) * 0.5;
         for (int a = 0; a < 3; ++a) {
             half[a] /= n[a];
             res.push_back(n[a] + 2);
         }
-        std::optional<Transform> placed = Transform::from_matrix(world);
-        if (!placed) fail(loc, "uniformgrid: the medium's transform is singular");
-        Point3 wlo = (*placed)(p0 - half), whi = (*placed)(p1 + half);
-        // A mirroring scale reverses an axis: the values are written in the world's
-        // order.
-        bool flip[3] = {wlo.x > whi.x, wlo.y > whi.y, wlo.z > whi.z};
-        m["min"] = vec_node(
-            {std::min(wlo.x, whi.x), std::min(wlo.y, whi.y), std::min(wlo.z, whi.z)});
-        m["max"] = vec_node(
-            {std::max(wlo.x, whi.x), std::max(wlo.y, whi.y), std::max(wlo.z, whi.z)});
+        m["min"] = vec_node(box.lo - half - Point3());
+        m["max"] = vec_node(box.hi + half - Point3());
         m["resolution"] = res;
+        m["transform"] = matrix_node(world);
         YAML::Node values(YAML::NodeType::Sequence);
         values.SetStyle(YAML::EmitterStyle::Flow);
-        const int m0 = n[0] + 2, m1 = n[1] + 2, m2 = n[2] + 2;
-        for (int z = 0; z < m2; ++z)
-            for (int y = 0; y < m1; ++y)
-                for (int x = 0; x < m0; ++x) {
-                    int i = (flip[0] ? m0 - 1 - x : x) - 1,
-                        j = (flip[1] ? m1 - 1 - y : y) - 1,
-                        k = (flip[2] ? m2 - 1 - z : z) - 1;
+        for (int k = -1; k <= n[2]; ++k)
+            for (int j = -1; j <= n[1]; ++j)
+                for (int i = -1; i <= n[0]; ++i) {
                     bool inside =
                         i >= 0 && i < n[0] && j >= 0 && j < n[1] && k >= 0 && k < n[2];
                     double d = inside ? density[(size_t(k) * n[1] + j) * n[0] + i] : 0;
@@ -1720,10 +1691,9 @@ class Translator {
 
     // pbrt-v4's cloud medium, as snell's cloud (baked into a grid at load): its noise
     // parameters, its box p0 to p1 in the medium's space, placed by the directive's
-    // transform, which must keep the axes (a grid's box is axis-aligned).
+    // transform.
     void cloud(const std::string& name, Params& ps, const Loc& loc) {
-        Matrix4 world;
-        if (!axis_aligned(name, "cloud", ps, loc, &world)) return;
+        Matrix4 world = mirror_ * gs_.ctm[0];
         YAML::Node m;
         m["type"] = "cloud";
         for (const char* k : {"density", "wispiness", "frequency"})

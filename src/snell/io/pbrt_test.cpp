@@ -12,6 +12,7 @@
 #include "snell/io/pbrt_scene.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
+#include "snell/media/cloud.h"
 #include "snell/sampling/warp.h"
 #include "snell/shading/material.h"
 #include "snell/shading/noise.h"
@@ -771,7 +772,7 @@ MakeNamedMedium "sky" "string type" "cloud" "float density" 2 "float wispiness" 
 AttributeEnd
 AttributeBegin
 Rotate 30 0 1 0
-MakeNamedMedium "turned" "string type" "cloud"
+MakeNamedMedium "turned" "string type" "cloud" "float wispiness" 0
 AttributeEnd
 MediumInterface "sky" ""
 Shape "sphere"
@@ -786,12 +787,10 @@ Shape "sphere"
     EXPECT_EQ(sky["max"][1].as<double>(), 2);
     EXPECT_EQ(sky["sigma_s"][2].as<double>(), 3);
     EXPECT_TRUE(sky["transform"].IsDefined());
-    // Rotated: not expressible by an axis-aligned grid, so warned and left out.
-    EXPECT_FALSE(y["media"]["turned"].IsDefined());
-    bool warned = false;
-    for (const std::string& w : out.warnings)
-        warned = warned || w.find("'turned' is rotated") != w.npos;
-    EXPECT_TRUE(warned);
+    // Rotated: the grid turns with it.
+    ASSERT_TRUE(y["media"]["turned"].IsDefined()) << out.yaml;
+    EXPECT_TRUE(y["media"]["turned"]["transform"].IsDefined());
+    EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
     // And the scene loads, the cloud baked in the world where pbrt-v4 puts it.
     auto scene = load_scene_file(write("c2.pbrt", R"(
 LookAt 0 0 -5  0 0 0  0 1 0
@@ -805,13 +804,22 @@ Shape "sphere" "float radius" 3
 )"));
     ASSERT_EQ(scene->media.size(), 1u);
     ASSERT_NE(scene->media[0]->grid(), nullptr);
-    const Bounds3& b = scene->media[0]->grid()->box;
-    EXPECT_NEAR(b.hi.y - b.lo.y, 1, 1e-9);
-    EXPECT_NEAR(std::abs(b.hi.x - b.lo.x), 1, 1e-9);
+    const DensityGrid& g = *scene->media[0]->grid();
+    EXPECT_NEAR(g.box.hi.y - g.box.lo.y, 1, 1e-9);
+    EXPECT_NEAR(std::abs(g.box.hi.x - g.box.lo.x), 1, 1e-9);
+    // Its points (i / 95 of the default 96^3) are pbrt-v4's density at the cloud's
+    // points, there in the world.
+    for (int i : {0, 19, 50, 95}) {
+        double c = i / 95.0;
+        // snell's view mirrors pbrt-v4's in x (pbrt_scene.h).
+        EXPECT_NEAR(g.at_world(Point3(-(1 + c), c, 1 - c)),
+                    cloud_density(Point3(c, c, 1 - c), CloudParams{}), 1e-6)
+            << i;
+    }
 }
 
 TEST_F(Pbrt, UniformGridMediaKeepPbrtsSamplePlacement) {
-    // Two samples along x over p0 = (0,0,0) to p1 = (2,1,1), moved by Translate 5 0 0. In
+    // Two samples along x over p0 = (0,0,0) to p1 = (2,1,1), turned and moved. In
     // pbrt-v4 sample i sits at the centre of cell i and the density fades to zero past
     // the outer samples: at medium x = 0.5 it is sample 0's 1, at 1 half way to 3, at
     // 0.25 three quarters of sample 0's 1 (the rest toward the zero beyond it); in y and
@@ -822,6 +830,7 @@ Camera "perspective"
 WorldBegin
 AttributeBegin
 Translate 5 0 0
+Rotate 30 0 1 0
 MakeNamedMedium "smoke" "string type" "uniformgrid" "integer nx" 2 "integer ny" 1
     "integer nz" 1 "float density" [1 3] "point3 p0" [0 0 0] "point3 p1" [2 1 1]
     "rgb sigma_s" [1 1 1] "rgb sigma_a" [0 0 0]
@@ -849,13 +858,13 @@ AttributeEnd
     ASSERT_EQ(scene->media.size(), 1u);
     const DensityGrid* g = scene->media[0]->grid();
     ASSERT_NE(g, nullptr);
-    EXPECT_NEAR(g->at(world(0.5, 0.5, 0.5)), 1, 1e-6);
-    EXPECT_NEAR(g->at(world(1.5, 0.5, 0.5)), 3, 1e-6);
-    EXPECT_NEAR(g->at(world(1.0, 0.5, 0.5)), 2, 1e-6);
-    EXPECT_NEAR(g->at(world(0.25, 0.5, 0.5)), 0.75, 1e-6);
-    EXPECT_NEAR(g->at(world(1.5, 0.25, 0.5)), 2.25, 1e-6);
+    EXPECT_NEAR(g->at_world(world(0.5, 0.5, 0.5)), 1, 1e-6);
+    EXPECT_NEAR(g->at_world(world(1.5, 0.5, 0.5)), 3, 1e-6);
+    EXPECT_NEAR(g->at_world(world(1.0, 0.5, 0.5)), 2, 1e-6);
+    EXPECT_NEAR(g->at_world(world(0.25, 0.5, 0.5)), 0.75, 1e-6);
+    EXPECT_NEAR(g->at_world(world(1.5, 0.25, 0.5)), 2.25, 1e-6);
     // x 1.25 samples in (a quarter toward the zero past sample 1), z a quarter past 0.
-    EXPECT_NEAR(g->at(world(1.75, 0.5, 0.75)), 0.75 * 3 * 0.75, 1e-6);
+    EXPECT_NEAR(g->at_world(world(1.75, 0.5, 0.75)), 0.75 * 3 * 0.75, 1e-6);
 }
 
 TEST_F(Pbrt, BadInputIsALocatedError) {

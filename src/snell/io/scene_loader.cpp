@@ -474,8 +474,7 @@ class Loader {
 
     // pbrt-v4's cloud: its procedural density baked at `resolution` points over the box
     // `min` to `max` of the cloud's own space (default the unit cube, pbrt-v4's p0 and
-    // p1), which `transform` (scales and translations only: a grid's box keeps the
-    // world's axes) places in the world.
+    // p1), which `transform` places in the world.
     std::shared_ptr<DensityGrid> bake_cloud(const Source& src, Params& p) {
         CloudParams c;
         c.density = p.non_negative("density", c.density);
@@ -497,18 +496,17 @@ class Loader {
             !m.empty())
             p.fail("resolution", m);
         Transform xf;
-        if (YAML::Node t = p.get("transform"); t.IsDefined()) {
+        if (YAML::Node t = p.get("transform"); t.IsDefined())
             xf = objects_.read_transform(src, t);
-            const auto& m = xf.matrix().m;
-            for (int r = 0; r < 3; ++r)
-                for (int k = 0; k < 3; ++k)
-                    if (r != k && m[r][k] != 0)
-                        fail_at(
-                            src, t,
-                            "cloud.transform: expected scales and translations only (a "
-                            "grid's box keeps the world's axes)");
-        }
         return std::make_shared<DensityGrid>(cloud_grid(c, box, xf, n[0], n[1], n[2]));
+    }
+
+    // A grid's `transform`, from the grid's space (its box's) to the world, before the
+    // placement the grid already has (an OpenVDB file's own).
+    void read_grid_transform(const Source& src, Params& p, DensityGrid* grid) {
+        if (YAML::Node t = p.get("transform"); t.IsDefined())
+            grid->grid_from_world =
+                grid->grid_from_world * objects_.read_transform(src, t).inverse();
     }
 
     // A grid medium's density: `resolution: [nx, ny, nz]` points spanning the box `min`
@@ -532,10 +530,19 @@ class Loader {
                 std::string why =
                     read_vdb_density(path.string(), name, max_voxels, grid.get());
                 if (!why.empty()) p.fail("file", "'" + path.string() + "': " + why);
+                if (p.has("layout"))
+                    p.fail("layout",
+                           "a .vdb file's values sit at its voxels' centres; "
+                           "remove 'layout'");
+                read_grid_transform(src, p, grid.get());
                 return grid;
             }
         }
         grid->box = read_box(p);
+        grid->layout = p.choice("layout", "corners", {"corners", "voxels"}) == "voxels"
+                           ? DensityGrid::Layout::kVoxels
+                           : DensityGrid::Layout::kCorners;
+        read_grid_transform(src, p, grid.get());
         YAML::Node res = p.require("resolution");
         int n[3];
         read_resolution(src, res, 1, 4096, n);

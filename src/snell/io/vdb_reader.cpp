@@ -59,16 +59,26 @@ std::string read_vdb_density(const std::string& path, const std::string& grid_na
         if (count > max_voxels)
             return "the grid's " + std::to_string(count) +
                    " voxels are more than the memory limit allows";
-        // Voxel centres: index i sits at indexToWorld(i). The world box through the first
-        // and last centres (axis-aligned grids; a rotated grid's box bounds it).
-        openvdb::Vec3d lo = grid->indexToWorld(bb.min().asVec3d());
-        openvdb::Vec3d hi = grid->indexToWorld(bb.max().asVec3d());
-        openvdb::Vec3d voxel = grid->voxelSize();
+        // Voxel centres: index i sits at indexToWorld(i), an affine map (checked above),
+        // read off as its images of the origin and the unit steps. The grid's space is
+        // index space, its box through the first and last centres.
+        openvdb::Vec3d o = grid->indexToWorld(openvdb::Vec3d(0, 0, 0));
+        Matrix4 world_from_index = Matrix4::identity();
+        for (int c = 0; c < 3; ++c) {
+            openvdb::Vec3d step(0, 0, 0);
+            step[c] = 1;
+            openvdb::Vec3d e = grid->indexToWorld(step) - o;
+            for (int r = 0; r < 3; ++r) world_from_index.m[r][c] = e[r];
+        }
+        for (int r = 0; r < 3; ++r) world_from_index.m[r][3] = o[r];
+        std::optional<Transform> xf = Transform::from_matrix(world_from_index);
+        if (!xf) return "the grid's transform is singular";
+        out->grid_from_world = xf->inverse();
         out->nx = dim[0], out->ny = dim[1], out->nz = dim[2];
-        Point3 a(std::min(lo[0], hi[0]), std::min(lo[1], hi[1]), std::min(lo[2], hi[2]));
-        Point3 b(std::max(lo[0], hi[0]), std::max(lo[1], hi[1]), std::max(lo[2], hi[2]));
+        Point3 a(bb.min()[0], bb.min()[1], bb.min()[2]);
+        Point3 b(bb.max()[0], bb.max()[1], bb.max()[2]);
         for (int k = 0; k < 3; ++k)
-            if (dim[k] == 1) a[k] -= voxel[k] / 2, b[k] += voxel[k] / 2;
+            if (dim[k] == 1) a[k] -= 0.5, b[k] += 0.5;
         out->box = Bounds3(a, b);
         out->values.clear();
         out->values.reserve(count);
@@ -98,9 +108,17 @@ std::string write_vdb_density(const std::string& path, const std::string& name,
         double voxel[3];
         for (int a = 0; a < 3; ++a)
             voxel[a] = n[a] > 1 ? (g.box.hi[a] - g.box.lo[a]) / (n[a] - 1) : 1;
-        openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
-        m.preScale(openvdb::Vec3d(voxel[0], voxel[1], voxel[2]));
-        m.postTranslate(openvdb::Vec3d(g.box.lo.x, g.box.lo.y, g.box.lo.z));
+        // Index to the grid's space (a voxel's size, the box's corner), then to the
+        // world's; OpenVDB's matrices act on row vectors, the transpose of snell's.
+        Matrix4 grid_from_index = Matrix4::identity();
+        for (int a = 0; a < 3; ++a) {
+            grid_from_index.m[a][a] = voxel[a];
+            grid_from_index.m[a][3] = g.box.lo[a];
+        }
+        Matrix4 w = g.grid_from_world.inverse_matrix() * grid_from_index;
+        openvdb::math::Mat4d m;
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) m(c, r) = w.m[r][c];
         grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
         auto acc = grid->getAccessor();
         for (int z = 0; z < g.nz; ++z)

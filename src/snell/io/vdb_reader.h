@@ -19,8 +19,9 @@ std::string read_vdb_density(const std::string& path, const std::string& grid_na
                              uint64_t max_voxels, DensityGrid* grid);
 
 // Writes `grid` as a float grid named `name`: point (i, j, k) of the DensityGrid at
-// index (i, j, k), voxel size and origin from the grid's box (for tests and tools;
-// zero-density points stay inactive). "" on success, else why not.
+// index (i, j, k), the index-to-world map from the grid's box and grid_from_world (for
+// tests and tools; zero-density points stay inactive; a kVoxels grid is written as if
+// its points were corners). "" on success, else why not.
 std::string write_vdb_density(const std::string& path, const std::string& name,
                               const DensityGrid& grid);
 

@@ -54,10 +54,8 @@ DensityGrid cloud_grid(const CloudParams& c, const Bounds3& box,
                        const Transform& world_from_cloud, int nx, int ny, int nz) {
     DensityGrid g;
     g.nx = nx, g.ny = ny, g.nz = nz;
-    // A mirroring scale reverses an axis: the world box's points run the other way
-    // there, so each is evaluated at the cloud point it covers.
-    g.box = world_from_cloud(box);
-    Transform cloud_from_world = world_from_cloud.inverse();
+    g.box = box;
+    g.grid_from_world = world_from_cloud.inverse();
     g.values.resize(size_t(nx) * ny * nz);
     auto coord = [](double lo, double hi, int i, int n) {
         return n > 1 ? lo + (hi - lo) * i / (n - 1) : 0.5 * (lo + hi);
@@ -66,11 +64,11 @@ DensityGrid cloud_grid(const CloudParams& c, const Bounds3& box,
     tbb::parallel_for(0, nz, [&](int z) {
         for (int y = 0; y < ny; ++y)
             for (int x = 0; x < nx; ++x)
-                g.values[(size_t(z) * ny + y) * nx + x] = float(cloud_density(
-                    cloud_from_world(Point3(coord(g.box.lo.x, g.box.hi.x, x, nx),
-                                            coord(g.box.lo.y, g.box.hi.y, y, ny),
-                                            coord(g.box.lo.z, g.box.hi.z, z, nz))),
-                    c));
+                g.values[(size_t(z) * ny + y) * nx + x] =
+                    float(cloud_density(Point3(coord(box.lo.x, box.hi.x, x, nx),
+                                               coord(box.lo.y, box.hi.y, y, ny),
+                                               coord(box.lo.z, box.hi.z, z, nz)),
+                                        c));
     });
     g.max_value =
         g.values.empty() ? 0 : *std::max_element(g.values.begin(), g.values.end());

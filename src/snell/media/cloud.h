@@ -23,8 +23,7 @@ struct CloudParams {
 double cloud_density(const Point3& p, const CloudParams& c);
 
 // The density at the points of an nx x ny x nz grid spanning `box` (the cloud's space)
-// corner to corner, the grid placed in the world by `world_from_cloud` (scales and
-// translations: the grid's box stays axis-aligned).
+// corner to corner, the grid placed in the world by `world_from_cloud` (any affine map).
 DensityGrid cloud_grid(const CloudParams& c, const Bounds3& box,
                        const Transform& world_from_cloud, int nx, int ny, int nz);
 

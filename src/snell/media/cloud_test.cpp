@@ -43,20 +43,23 @@ TEST(Cloud, TheGridHoldsTheDensityAtItsPointsWhereverItIsPlaced) {
     c.wispiness = 0.5;
     Bounds3 box(Point3(0, 0, 0));
     box.extend(Point3(1, 1, 1));
-    // Scaled by 2 (mirrored in x) and moved: each world point holds the density of the
-    // cloud point it covers.
-    Transform xf = Transform::translate({3, -1, 0.5}) * Transform::scale(-2, 2, 2);
+    // Scaled by 2 (mirrored in x), turned and moved: each world point holds the density
+    // of the cloud point it covers.
+    Transform xf = Transform::translate({3, -1, 0.5}) *
+                   Transform::rotate(35, normalize(Vector3(1, 2, 3))) *
+                   Transform::scale(-2, 2, 2);
     DensityGrid g = cloud_grid(c, box, xf, 5, 4, 3);
-    EXPECT_EQ(g.box.lo, Point3(1, -1, 0.5));
-    EXPECT_EQ(g.box.hi, Point3(3, 1, 2.5));
-    Transform inv = xf.inverse();
+    EXPECT_EQ(g.box.lo, box.lo);
+    EXPECT_EQ(g.box.hi, box.hi);
     for (int z = 0; z < 3; ++z)
         for (int y = 0; y < 4; ++y)
             for (int x = 0; x < 5; ++x) {
-                Point3 w(1 + 2.0 * x / 4, -1 + 2.0 * y / 3, 0.5 + 2.0 * z / 2);
-                EXPECT_NEAR(g.values[(z * 4 + y) * 5 + x], cloud_density(inv(w), c),
-                            1e-6);
+                Point3 q(x / 4.0, y / 3.0, z / 2.0);
+                EXPECT_NEAR(g.values[(z * 4 + y) * 5 + x], cloud_density(q, c), 1e-6);
+                EXPECT_NEAR(g.at_world(xf(q)), cloud_density(q, c), 1e-6);
             }
+    // Outside the box, in the world, there is no cloud.
+    EXPECT_EQ(g.at_world(xf(Point3(0.5, 0.5, 1.01))), 0);
     EXPECT_EQ(g.max_value, 1);  // its bottom is solid
 }
 
@@ -74,18 +77,17 @@ TEST(Cloud, LoadsFromYaml) {
     c.density = 1.5;
     EXPECT_NEAR(g->values[3 * 64 + 2 * 8 + 1],
                 cloud_density(Point3(1 / 7.0, 2 / 7.0, 3 / 7.0), c), 1e-6);
-    std::string error;
-    try {
-        test::scene_from(
-            "version: 1\ncamera: {position: [0, 0, 3], look_at: [0, 0, 0]}\n"
-            "media: {sky: {type: cloud, transform: [{rotate_y: 30}]}}\n"
-            "objects: [{type: sphere}]\n");
-    } catch (const InputError& e) {
-        error = e.what();
-    }
-    EXPECT_NE(error.find("cloud.transform: expected scales and translations only"),
-              std::string::npos)
-        << error;
+    // A turned cloud: its grid keeps the cloud's box, placed by the transform.
+    auto turned = test::scene_from(
+        "version: 1\ncamera: {position: [0, 0, 3], look_at: [0, 0, 0]}\n"
+        "media: {sky: {type: cloud, resolution: [8, 8, 8], transform: [{rotate_y: "
+        "90}]}}\nobjects: [{type: sphere}]\n");
+    const DensityGrid* t = turned->media[0]->grid();
+    ASSERT_NE(t, nullptr);
+    // rotate_y 90 takes the cloud's +x to the world's -z.
+    Point3 q(1 / 7.0, 2 / 7.0, 3 / 7.0);
+    EXPECT_NEAR(t->at_world(Point3(q.z, q.y, -q.x)), cloud_density(q, CloudParams{}),
+                1e-6);
 }
 
 }  // namespace

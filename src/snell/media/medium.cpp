@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "snell/math/frame.h"
 
@@ -63,14 +64,28 @@ MediumCoefficients Medium::coefficients(const SampledWavelengths* lambda) const 
     return c;
 }
 
+bool DensityGrid::coordinate(int a, double x, double* g) const {
+    const int n = a == 0 ? nx : a == 1 ? ny : nz;
+    const double ext = box.hi[a] - box.lo[a];
+    double u = ext > 0 ? (x - box.lo[a]) / ext : 0.5;
+    // Outside the box (or NaN); a point on a face, a rounding error from the world's
+    // coordinates, is inside.
+    if (!(u >= -1e-12 && u <= 1 + 1e-12)) return false;
+    u = std::clamp(u, 0.0, 1.0);
+    if (layout == Layout::kCorners)
+        *g = u * (n - 1);
+    else  // voxel centres at (i + 1/2) / n, the edge values held to the faces
+        *g = std::clamp(u * n - 0.5, 0.0, double(n - 1));
+    return true;
+}
+
 double DensityGrid::at(const Point3& p) const {
     double f[3];
     int i[3];
     const int n[3] = {nx, ny, nz};
     for (int a = 0; a < 3; ++a) {
-        double ext = box.hi[a] - box.lo[a];
-        double x = ext > 0 ? (p[a] - box.lo[a]) / ext * (n[a] - 1) : 0;
-        if (!(x >= 0 && x <= n[a] - 1)) return 0;  // outside the box (or NaN)
+        double x;
+        if (!coordinate(a, p[a], &x)) return 0;
         i[a] = std::min(static_cast<int>(x), std::max(0, n[a] - 2));
         f[a] = n[a] > 1 ? x - i[a] : 0;
     }
@@ -93,18 +108,32 @@ MajorantGrid MajorantGrid::build(const DensityGrid& g, int max_res) {
     MajorantGrid m;
     m.box = g.box;
     const int n[3] = {g.nx, g.ny, g.nz};
-    for (int a = 0; a < 3; ++a) m.res[a] = std::clamp(n[a] - 1, 1, max_res);
-    m.bound.assign(size_t(m.res[0]) * m.res[1] * m.res[2], 0.0f);
-    // Cell k of an axis spans grid coordinates [k (n-1) / res, (k+1) (n-1) / res]: the
-    // points from the floor of one end to the ceiling of the other weigh in there.
-    std::vector<int> lo[3], hi[3];
+    const bool voxels = g.layout == DensityGrid::Layout::kVoxels;
     for (int a = 0; a < 3; ++a)
-        for (int k = 0; k < m.res[a]; ++k) {
-            lo[a].resize(m.res[a]), hi[a].resize(m.res[a]);
-            lo[a][k] = k * (n[a] - 1) / m.res[a];
-            hi[a][k] =
-                std::min(n[a] - 1, ((k + 1) * (n[a] - 1) + m.res[a] - 1) / m.res[a]);
+        m.res[a] = std::clamp(voxels ? n[a] : n[a] - 1, 1, max_res);
+    m.bound.assign(size_t(m.res[0]) * m.res[1] * m.res[2], 0.0f);
+    // Cell k of an axis spans [k, k + 1] / res of the box: in grid coordinates
+    // [k (n-1), (k+1) (n-1)] / res for corners, [2kn - res, 2(k+1)n - res] / (2 res)
+    // for voxels (clamped to the points). The points from the floor of one end to the
+    // ceiling of the other weigh in there (exact, in integers).
+    std::vector<int> lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a].resize(m.res[a]), hi[a].resize(m.res[a]);
+        const int64_t r = m.res[a], c = n[a];
+        for (int64_t k = 0; k < r; ++k) {
+            int64_t l, h;
+            if (voxels) {
+                int64_t num0 = 2 * k * c - r, num1 = 2 * (k + 1) * c - r;
+                l = num0 < 0 ? 0 : num0 / (2 * r);
+                h = (num1 + 2 * r - 1) / (2 * r);
+            } else {
+                l = k * (c - 1) / r;
+                h = ((k + 1) * (c - 1) + r - 1) / r;
+            }
+            lo[a][k] = static_cast<int>(l);
+            hi[a][k] = static_cast<int>(std::min(c - 1, h));
         }
+    }
     for (int z = 0; z < m.res[2]; ++z)
         for (int y = 0; y < m.res[1]; ++y)
             for (int x = 0; x < m.res[0]; ++x) {

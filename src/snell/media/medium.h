@@ -11,6 +11,7 @@
 #include "snell/math/bounds.h"
 #include "snell/math/color.h"
 #include "snell/math/ray.h"
+#include "snell/math/transform.h"
 #include "snell/math/vector.h"
 #include "snell/spectrum/wavelengths.h"
 
@@ -26,14 +27,27 @@ struct HenyeyGreenstein {
     Vector3 sample(const Vector3& wo, const Point2& u, double* pdf) const;
 };
 
-// A density on a regular grid of points spanning a world-space box (x fastest, then y,
-// then z), trilinearly interpolated; zero outside the box.
+// A density on a regular grid over a box of the grid's own space (x fastest, then y,
+// then z), trilinearly interpolated and zero outside the box. The grid's space is the
+// world's through grid_from_world, any affine map (identity: the world's own axes).
 struct DensityGrid {
+    // Where the values sit in the box. kCorners: at points spanning it corner to corner
+    // (point i of n at lo + i (hi - lo) / (n - 1)). kVoxels: at the centres of the n
+    // equal cells that divide it, each edge value held out to the box's faces (a texture
+    // with clamped coordinates, as Mitsuba's gridvolume).
+    enum class Layout { kCorners, kVoxels };
     int nx = 0, ny = 0, nz = 0;
     std::vector<float> values;
     Bounds3 box;
+    Layout layout = Layout::kCorners;
+    Transform grid_from_world;
     float max_value = 0;
+    // The density at p, a point of the grid's space; at_world at a point of the world.
     double at(const Point3& p) const;
+    double at_world(const Point3& p) const { return at(grid_from_world(p)); }
+    // Along axis a, the grid coordinate (point i at i) of a coordinate x of the grid's
+    // space; false outside the box (or NaN).
+    bool coordinate(int a, double x, double* g) const;
 };
 
 // Upper bounds of a DensityGrid's density over the cells of a coarse grid spanning the
@@ -45,7 +59,7 @@ struct DensityGrid {
 struct MajorantGrid {
     int res[3] = {1, 1, 1};
     std::vector<float> bound;  // per cell, x fastest
-    Bounds3 box;
+    Bounds3 box;               // the density grid's, in its space
     static MajorantGrid build(const DensityGrid& grid, int max_res = 16);
     float at(int x, int y, int z) const {
         return bound[(size_t(z) * res[1] + y) * res[0] + x];
@@ -151,7 +165,8 @@ class Medium {
     enum class Track { kLeft, kStopped, kRunaway };
     template <class U, class F>
     Track track(const Ray& ray, double tmax, double sigma_t_max, U&& u, F&& at) const;
-    // The part [t0, t1] of [0, tmax] inside the grid's box; false if none.
+    // The part [t0, t1] of [0, tmax] inside the grid's box (ray in the grid's space);
+    // false if none.
     bool grid_span(const Ray& ray, double tmax, double* t0, double* t1) const;
     static Color transmittance(const MediumCoefficients& c, double d);
     static Color emission(const MediumCoefficients& c, double d);
@@ -169,8 +184,11 @@ class Medium {
 };
 
 template <class U, class F>
-Medium::Track Medium::track(const Ray& ray, double tmax, double sigma_t_max, U&& u,
+Medium::Track Medium::track(const Ray& world_ray, double tmax, double sigma_t_max, U&& u,
                             F&& at) const {
+    // In the grid's space, where an affine map keeps the ray's parameter t: distances
+    // along it, and so the rates below, stay the world's.
+    const Ray ray = grid_->grid_from_world(world_ray);
     double t0, t1;
     if (!grid_span(ray, tmax, &t0, &t1) || !(sigma_t_max > 0)) return Track::kLeft;
     // Cell by cell: tentative collisions at the cell's majorant rate (memoryless, so

@@ -242,54 +242,60 @@ std::shared_ptr<DensityGrid> puff(int n, uint64_t seed) {
 // Every cell bounds the density everywhere inside it; a ray's segments tile its span in
 // the box in order, and each bounds the density along it.
 TEST(MajorantGrid, BoundsTheDensityInEveryCellAndAlongEveryRay) {
-    for (int n : {2, 5, 17, 40}) {
-        SCOPED_TRACE(n);
-        auto g = puff(n + 1, 3 + n);
-        MajorantGrid m = MajorantGrid::build(*g);
-        EXPECT_EQ(m.res[0], std::min(n, 16));
-        EXPECT_EQ(m.res[2], std::clamp(n - 2, 1, 16));  // one point across: one cell
-        Rng rng(90 + n);
-        for (int i = 0; i < 4000; ++i) {
-            Point3 p{2 * rng.uniform(), 2 * rng.uniform(), 2 * rng.uniform()};
-            int c[3];
-            for (int a = 0; a < 3; ++a)
-                c[a] = std::min(int(p[a] / 2 * m.res[a]), m.res[a] - 1);
-            ASSERT_LE(g->at(p), m.at(c[0], c[1], c[2]) * (1 + 1e-6) + 1e-12);
-        }
-        float top = *std::max_element(m.bound.begin(), m.bound.end());
-        EXPECT_EQ(top, g->max_value);
-        for (int i = 0; i < 300; ++i) {
-            Point3 o{-1 + 4 * rng.uniform(), -1 + 4 * rng.uniform(),
-                     -1 + 4 * rng.uniform()};
-            Vector3 d = normalize(Vector3{rng.uniform() - 0.5, rng.uniform() - 0.5,
-                                          i % 7 == 0 ? 0.0 : rng.uniform() - 0.5});
-            Ray r(o, d);
-            double t0 = 0, t1 = 10;
-            for (int a = 0; a < 3; ++a) {  // the ray's span in the box
-                double n0 = (0 - o[a]) / d[a], n1 = (2 - o[a]) / d[a];
-                if (n0 > n1) std::swap(n0, n1);
-                if (n0 > t0) t0 = n0;
-                if (n1 < t1) t1 = n1;
+    for (auto layout : {DensityGrid::Layout::kCorners, DensityGrid::Layout::kVoxels})
+        for (int n : {2, 5, 17, 40}) {
+            const bool voxels = layout == DensityGrid::Layout::kVoxels;
+            SCOPED_TRACE(n);
+            SCOPED_TRACE(voxels ? "voxels" : "corners");
+            auto g = puff(n + 1, 3 + n);
+            g->layout = layout;
+            MajorantGrid m = MajorantGrid::build(*g);
+            // A cell per interval between corner points, per voxel; one point across,
+            // one.
+            EXPECT_EQ(m.res[0], std::min(voxels ? n + 1 : n, 16));
+            EXPECT_EQ(m.res[2], std::clamp(voxels ? n - 1 : n - 2, 1, 16));
+            Rng rng(90 + n);
+            for (int i = 0; i < 4000; ++i) {
+                Point3 p{2 * rng.uniform(), 2 * rng.uniform(), 2 * rng.uniform()};
+                int c[3];
+                for (int a = 0; a < 3; ++a)
+                    c[a] = std::min(int(p[a] / 2 * m.res[a]), m.res[a] - 1);
+                ASSERT_LE(g->at(p), m.at(c[0], c[1], c[2]) * (1 + 1e-6) + 1e-12);
             }
-            if (!(t0 < t1)) continue;
-            MajorantSegments cells(m, r, t0, t1);
-            double ta, tb, bound, at = t0;
-            int segments = 0;
-            while (cells.next(&ta, &tb, &bound)) {
-                ASSERT_DOUBLE_EQ(ta, at);
-                ASSERT_GE(tb, ta);
-                for (int k = 0; k < 8; ++k) {
-                    double t = ta + (tb - ta) * (k + 0.5) / 8;
-                    ASSERT_LE(g->at(o + d * t), bound * (1 + 1e-6) + 1e-9)
-                        << "ray " << i << " segment " << segments;
+            float top = *std::max_element(m.bound.begin(), m.bound.end());
+            EXPECT_EQ(top, g->max_value);
+            for (int i = 0; i < 300; ++i) {
+                Point3 o{-1 + 4 * rng.uniform(), -1 + 4 * rng.uniform(),
+                         -1 + 4 * rng.uniform()};
+                Vector3 d = normalize(Vector3{rng.uniform() - 0.5, rng.uniform() - 0.5,
+                                              i % 7 == 0 ? 0.0 : rng.uniform() - 0.5});
+                Ray r(o, d);
+                double t0 = 0, t1 = 10;
+                for (int a = 0; a < 3; ++a) {  // the ray's span in the box
+                    double n0 = (0 - o[a]) / d[a], n1 = (2 - o[a]) / d[a];
+                    if (n0 > n1) std::swap(n0, n1);
+                    if (n0 > t0) t0 = n0;
+                    if (n1 < t1) t1 = n1;
                 }
-                at = tb;
-                ++segments;
+                if (!(t0 < t1)) continue;
+                MajorantSegments cells(m, r, t0, t1);
+                double ta, tb, bound, at = t0;
+                int segments = 0;
+                while (cells.next(&ta, &tb, &bound)) {
+                    ASSERT_DOUBLE_EQ(ta, at);
+                    ASSERT_GE(tb, ta);
+                    for (int k = 0; k < 8; ++k) {
+                        double t = ta + (tb - ta) * (k + 0.5) / 8;
+                        ASSERT_LE(g->at(o + d * t), bound * (1 + 1e-6) + 1e-9)
+                            << "ray " << i << " segment " << segments;
+                    }
+                    at = tb;
+                    ++segments;
+                }
+                EXPECT_DOUBLE_EQ(at, t1) << "ray " << i;
+                EXPECT_LE(segments, m.res[0] + m.res[1] + m.res[2]);
             }
-            EXPECT_DOUBLE_EQ(at, t1) << "ray " << i;
-            EXPECT_LE(segments, m.res[0] + m.res[1] + m.res[2]);
         }
-    }
 }
 
 // Through a sparse puff along oblique rays, ratio and delta tracking against the
@@ -332,6 +338,89 @@ TEST(MajorantGrid, TrackingThroughSparseSmokeMatchesTheOpticalDepth) {
     }
 }
 
+// Values at voxel centres: between two centres the blend, within half a voxel of a face
+// the edge value, past the faces nothing.
+TEST(DensityGrid, VoxelsSitAtCellCentresAndHoldTheirEdgeValues) {
+    DensityGrid g;
+    g.nx = 2, g.ny = 1, g.nz = 1;
+    g.box = Bounds3(Point3(0, 0, 0), Point3(2, 1, 1));
+    g.layout = DensityGrid::Layout::kVoxels;
+    g.values = {1, 3};
+    g.max_value = 3;
+    EXPECT_DOUBLE_EQ(g.at(Point3(0.5, 0.5, 0.5)), 1);
+    EXPECT_DOUBLE_EQ(g.at(Point3(1.5, 0.5, 0.5)), 3);
+    EXPECT_DOUBLE_EQ(g.at(Point3(1, 0.5, 0.5)), 2);
+    EXPECT_DOUBLE_EQ(g.at(Point3(0.75, 0.5, 0.5)), 1.5);
+    EXPECT_DOUBLE_EQ(g.at(Point3(0.1, 0.02, 0.99)), 1);  // held to the faces
+    EXPECT_DOUBLE_EQ(g.at(Point3(2, 1, 0)), 3);
+    EXPECT_EQ(g.at(Point3(2.01, 0.5, 0.5)), 0);
+    EXPECT_EQ(g.at(Point3(1, -0.01, 0.5)), 0);
+}
+
+// The scene format's grid: `layout: voxels` puts the values at cell centres, and
+// `transform` places the box in the world.
+TEST(DensityGrid, LoadsItsLayoutAndPlacementFromYaml) {
+    auto scene = test::scene_from(
+        "version: 1\ncamera: {position: [0, 0, 9], look_at: [0, 0, 0]}\n"
+        "media: {smoke: {type: grid, sigma_s: 1, min: [0, 0, 0], max: [2, 1, 1], "
+        "resolution: [2, 1, 1], density: [1, 3], layout: voxels, transform: "
+        "[{rotate_y: 90}, {translate: [0, 0, 5]}]}}\n"
+        "objects: [{type: sphere, radius: 20, interior: smoke}]\n");
+    const DensityGrid* g = scene->find_medium("smoke")->grid();
+    ASSERT_NE(g, nullptr);
+    EXPECT_EQ(g->layout, DensityGrid::Layout::kVoxels);
+    // Grid point (x, 0.5, 0.5) is at world (0.5, 0.5, 5 - x).
+    EXPECT_NEAR(g->at_world(Point3(0.5, 0.5, 4.5)), 1, 1e-9);  // voxel 0's centre
+    EXPECT_NEAR(g->at_world(Point3(0.5, 0.5, 3.5)), 3, 1e-9);  // voxel 1's
+    EXPECT_NEAR(g->at_world(Point3(0.5, 0.5, 4.0)), 2, 1e-9);  // between them
+    EXPECT_NEAR(g->at_world(Point3(0.9, 0.1, 4.9)), 1, 1e-9);  // held to the faces
+    EXPECT_EQ(g->at_world(Point3(0.5, 0.5, 5.1)), 0);          // past them
+    std::string e = test::load_error(
+        "version: 1\nmedia: {s: {type: grid, min: [0, 0, 0], max: [1, 1, 1], resolution: "
+        "[1, 1, 1], density: [1], layout: centred}}\nobjects: []\n");
+    EXPECT_NE(e.find("layout"), std::string::npos) << e;
+}
+
+// A grid turned, sheared and moved in the world (its grid_from_world) is tracked in its
+// own space: ratio and delta tracking along world rays give exp(-sigma_t tau), tau the
+// optical depth of the density at world points, and its majorants bound it along them.
+TEST(DensityGrid, APlacedGridIsTrackedInItsOwnSpace) {
+    for (auto layout : {DensityGrid::Layout::kCorners, DensityGrid::Layout::kVoxels}) {
+        auto g = puff(21, 9);
+        g->layout = layout;
+        Transform world_from_grid = Transform::translate({-3, 1, 0.5}) *
+                                    Transform::rotate(50, normalize(Vector3(2, 1, -1))) *
+                                    Transform::scale(1.5, 0.5, 1);
+        g->grid_from_world = world_from_grid.inverse();
+        Medium m("puff", Color(0.3, 0.9, 0.1), Color(2.2, 1.4, 3.1), 0, Color(0), g);
+        Rng rng(int(layout) + 40);
+        auto u = [&] { return rng.uniform(); };
+        const Point3 centre = world_from_grid(Point3(1.4, 0.6, 1.3));
+        for (Vector3 d : {Vector3(1, 0.2, 0.4), Vector3(-0.3, 1, 0.6)}) {
+            d = normalize(d);
+            Ray r(centre - d * 4, d);
+            double tau = 0;
+            const int k = 20000;
+            for (int i = 0; i < k; ++i)
+                tau += g->at_world(r.origin + d * (8.0 * (i + 0.5) / k)) * 8 / k;
+            ASSERT_GT(tau, 0.1);
+            Color ratio, delta;
+            const int n = 60000;
+            for (int i = 0; i < n; ++i) {
+                ratio += m.transmittance_ray(r, 8, u);
+                delta += m.transmittance_delta(r, 8, u);
+            }
+            for (int c = 0; c < 3; ++c) {
+                double expect = std::exp(-m.sigma_t()[c] * tau);
+                EXPECT_NEAR(ratio[c] / n, expect, 0.015 * expect + 1e-3)
+                    << "ratio, channel " << c;
+                EXPECT_NEAR(delta[c] / n, expect, 0.04 * expect + 3e-3)
+                    << "delta, channel " << c;
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace snell
 
@@ -339,7 +428,7 @@ namespace snell {
 namespace {
 
 // A density grid written as OpenVDB and read back through the scene format is the same
-// grid: its box, resolution and values, and so the same image.
+// grid: its resolution and values, and the same density at every point of the world.
 TEST(VdbMedia, AGridWrittenAsVdbLoadsAsTheSameMedium) {
     if (!vdb_supported()) GTEST_SKIP() << "built without OpenVDB";
     DensityGrid g;
@@ -373,14 +462,33 @@ TEST(VdbMedia, AGridWrittenAsVdbLoadsAsTheSameMedium) {
     EXPECT_EQ(gb->nx, 4);
     EXPECT_EQ(gb->ny, 3);
     EXPECT_EQ(gb->nz, 2);
-    for (int k = 0; k < 3; ++k) {
-        EXPECT_NEAR(gb->box.lo[k], ga->box.lo[k], 1e-9);
-        EXPECT_NEAR(gb->box.hi[k], ga->box.hi[k], 1e-9);
-    }
     EXPECT_EQ(gb->values, ga->values);
-    EXPECT_EQ(test::max_difference(test::render_scene(*a), test::render_scene(*b)), 0);
+    // The file's grid lives in index space, placed by its transform: the same density
+    // at every point of the world.
+    Rng rng(7);
+    for (int i = 0; i < 200; ++i) {
+        Point3 p{-1.2 + 1.9 * rng.uniform(), -0.6 + 1.2 * rng.uniform(),
+                 -0.3 + 0.6 * rng.uniform()};
+        EXPECT_NEAR(gb->at_world(p), ga->at_world(p), 1e-5) << i;
+    }
+    // A turned and sheared grid keeps its placement through the file.
+    g.grid_from_world = (Transform::rotate(40, normalize(Vector3(1, -1, 2))) *
+                         Transform::scale(1, 2, 0.5))
+                            .inverse();
+    std::string turned = test::temp_dir() + "/turned.vdb";
+    ASSERT_EQ(write_vdb_density(turned, "density", g), "");
+    auto c = test::scene_from(scene_with("{type: grid, sigma_s: 2, file: " + turned +
+                                         ", transform: [{translate: [0.1, 0.2, 0.3]}]}"));
+    const DensityGrid* gc = c->find_medium("smoke")->grid();
+    ASSERT_TRUE(gc);
+    const Transform moved = Transform::translate({0.1, 0.2, 0.3});
+    for (int i = 0; i < 200; ++i) {
+        Point3 p{-3 + 6 * rng.uniform(), -3 + 6 * rng.uniform(), -3 + 6 * rng.uniform()};
+        EXPECT_NEAR(gc->at_world(moved(p)), g.at_world(p), 1e-5) << i;
+    }
+    std::string e;
     // Mistakes: a grid name the file lacks, a box given beside the file, a missing file.
-    std::string e = test::load_error(
+    e = test::load_error(
         scene_with("{type: grid, file: " + path + ", grid: temperature}"));
     EXPECT_NE(e.find("no float grid named 'temperature'"), std::string::npos) << e;
     e = test::load_error(scene_with("{type: grid, file: " + path + ", min: [0, 0, 0]}"));
