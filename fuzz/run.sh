@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (clang, ASan + UBSan) in build-fuzz/ and runs each for
 # SECONDS (default 30): CI runs it so; run it for hours to go deeper.
-#   fuzz/run.sh [SECONDS] [TARGET...]       targets: scene ply obj bpt image checkpoint gltf pbrt mitsuba serialized bsdf vdb
+#   fuzz/run.sh [SECONDS] [TARGET...]       targets: scene ply obj bpt image checkpoint gltf pbrt mitsuba serialized bsdf vol vdb
 # Seeds: fuzz/seeds/TARGET and fuzz/regressions/TARGET (committed), plus the example
 # scenes and their assets; what a run learns stays in build-fuzz/corpus/TARGET. A
 # finding (crash, sanitizer report, timeout, memory blow-up) is written to
@@ -16,7 +16,7 @@ targets=("$@")
 # when a damaged file's topology fails to read, and spends seconds on many damaged inputs
 # (docs/reliability.md); snell's reader cannot keep the library from either.
 manual_targets=(vdb)
-[ ${#targets[@]} -gt 0 ] || targets=(scene ply obj bpt image checkpoint gltf pbrt mitsuba serialized bsdf)
+[ ${#targets[@]} -gt 0 ] || targets=(scene ply obj bpt image checkpoint gltf pbrt mitsuba serialized bsdf vol)
 cxx=${CXX_FUZZ:-clang++}
 command -v "$cxx" >/dev/null || { echo "fuzz: $cxx not found (apt-get install clang)" >&2; exit 1; }
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \

@@ -11,6 +11,7 @@
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
 #include "snell/io/vdb_reader.h"
+#include "snell/io/vol_reader.h"
 #include "snell/render/checkpoint.h"
 #include "snell/render/renderer.h"
 #include "snell/scene/input_error.h"
@@ -196,6 +197,19 @@ void vdb(const uint8_t* data, size_t size) {
         (void)grid.at(grid.box.lo + (grid.box.hi - grid.box.lo) * t);
 }
 
+// Mitsuba's .vol grids (the grid medium's .vol files), at most 2^20 voxels, looked up
+// and bounded by a majorant grid.
+void vol(const uint8_t* data, size_t size) {
+    DensityGrid grid;
+    std::string error =
+        read_mitsuba_vol(scratch_file(".vol", data, size), 1 << 20, &grid);
+    if (!error.empty()) return;
+    MajorantGrid m = MajorantGrid::build(grid);
+    for (double t : {0.0, 0.1, 0.5, 0.9, 1.0})
+        (void)grid.at(grid.box.lo + (grid.box.hi - grid.box.lo) * t);
+    (void)m.at(m.res[0] - 1, m.res[1] - 1, m.res[2] - 1);
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
@@ -205,7 +219,8 @@ const std::vector<Target>& targets() {
         {"image", image},     {"checkpoint", checkpoint},
         {"gltf", gltf},       {"pbrt", pbrt},
         {"mitsuba", mitsuba}, {"serialized", serialized},
-        {"bsdf", bsdf},       {"vdb", vdb}};
+        {"bsdf", bsdf},       {"vdb", vdb},
+        {"vol", vol}};
     return t;
 }
 

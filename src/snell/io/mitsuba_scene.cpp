@@ -614,6 +614,9 @@ class Translator {
             } else {
                 m["amount"] = float_prop(f, n, "weight", 0.5);
             }
+        } else if (type == "null") {
+            // Index-matched: rays pass (a medium's boundary, without a surface).
+            m["type"] = "interface";
         } else if (type == "principled") {
             m["type"] = "principled";
             m["base_color"] = color_prop(f, n, "base_color", YAML::Node(0.5), true);
@@ -752,24 +755,81 @@ class Translator {
         lights_.push_back(l);
     }
 
+    // A homogeneous or heterogeneous medium. The heterogeneous one's sigma_t may be a
+    // gridvolume (a .vol file, which snell's grid medium reads) or a constvolume; its
+    // albedo a constant (snell's grid media scale one sigma_a and sigma_s).
     void medium(const XmlFile& f, const pugi::xml_node& n, const std::string& name) {
         std::string type = attr(f, n, "type");
-        if (type != "homogeneous") {
-            warn(here(f, n),
-                 "the medium '" + type + "' is not read (snell reads homogeneous)");
+        if (type != "homogeneous" && type != "heterogeneous") {
+            warn(here(f, n), "the medium '" + type +
+                                 "' is not read (snell reads homogeneous and "
+                                 "heterogeneous)");
             return;
         }
         double scale = float_prop(f, n, "scale", 1);
-        auto rgb = [&](const char* key, double def) {
-            YAML::Node v = color_prop(f, n, key, YAML::Node(def), true);
+        pugi::xml_node grid;  // sigma_t's gridvolume, if any
+        auto as_color = [&](const pugi::xml_node& at, const char* key,
+                            const YAML::Node& v) {
             if (v.IsScalar()) return Color(v.as<double>());
             if (!v.IsSequence())
-                fail(here(f, n),
+                fail(here(f, at),
                      std::string("medium: '") + key + "' cannot be a texture");
             return Color(v[0].as<double>(), v[1].as<double>(), v[2].as<double>());
         };
+        auto rgb = [&](const char* key, double def) {
+            pugi::xml_node v = prop(n, key);
+            if (!v || std::string(v.name()) != "volume")
+                return as_color(n, key, color_prop(f, n, key, YAML::Node(def), true));
+            used(v);
+            std::string vt = attr(f, v, "type");
+            if (vt == "constvolume") {
+                Color c =
+                    as_color(v, key, color_prop(f, v, "value", YAML::Node(1.0), true));
+                to_world(f, v);  // a constant is the same everywhere
+                unused(f, v, "constvolume");
+                return c;
+            }
+            if (vt != "gridvolume")
+                fail(here(f, v), "the volume '" + vt +
+                                     "' is not read (snell reads gridvolume and "
+                                     "constvolume)");
+            if (type == "heterogeneous" && std::string(key) == "sigma_t") {
+                grid = v;
+                return Color(1);
+            }
+            warn(here(f, v), std::string("a gridvolume for '") + key +
+                                 "' is not read (snell's grid media vary sigma_t only): "
+                                 "its default is used");
+            for (pugi::xml_node c : v.children()) used(c);
+            return Color(def);
+        };
         Color st = rgb("sigma_t", 1) * scale, albedo = rgb("albedo", 0.75);
         YAML::Node m;
+        if (grid) {
+            std::string file = string_prop(f, grid, "filename", "");
+            if (file.empty()) fail(here(f, grid), "gridvolume: expected a 'filename'");
+            m["type"] = "grid";
+            m["file"] = file_name(file);
+            // Mitsuba 3 puts the grid in the unit cube, placed by to_world, unless told
+            // to use the file's own box.
+            if (!bool_prop(f, grid, "use_grid_bbox", false)) {
+                m["min"] = vec_node({0, 0, 0});
+                m["max"] = vec_node({1, 1, 1});
+            }
+            m["transform"] = matrix_node(mirror_ * to_world(f, grid));
+            if (string_prop(f, grid, "filter_type", "trilinear") != "trilinear")
+                warn(here(f, grid),
+                     "gridvolume: filter_type 'nearest' is read as "
+                     "trilinear");
+            if (string_prop(f, grid, "wrap_mode", "clamp") != "clamp")
+                warn(here(f, grid),
+                     "gridvolume: the wrap_mode is read as clamp (the "
+                     "grid is not repeated)");
+            bool_prop(f, grid, "raw", false);
+            bool_prop(f, grid, "accel", true);
+            float_prop(f, grid, "max_value", 0);
+            unused(f, grid, "gridvolume");
+        }
         m["sigma_a"] = color_node(st * (Color(1) - albedo));
         m["sigma_s"] = color_node(st * albedo);
         double g = 0;
@@ -783,6 +843,7 @@ class Translator {
         }
         m["g"] = g;
         bool_prop(f, n, "sample_emitters", true);
+        bool_prop(f, n, "has_spectral_extinction", true);
         unused(f, n, "medium");
         media_[name] = m;
         out_.sources.add("media/" + name, here(f, n));

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -15,6 +16,7 @@
 #include "snell/io/mitsuba_scene.h"
 #include "snell/io/scene_error.h"
 #include "snell/io/scene_loader.h"
+#include "snell/io/vol_reader.h"
 #include "snell/lights/light.h"
 #include "test_util.h"
 
@@ -458,6 +460,136 @@ TEST_F(Mitsuba, SerializedMeshesReadByTheirIndex) {
     std::string flipped = good;
     for (size_t i = 10; i < 40; ++i) flipped[i] = char(flipped[i] ^ 0x33);
     EXPECT_NE(bad(flipped).find("error:"), std::string::npos);
+}
+
+// A heterogeneous medium's gridvolume is snell's grid medium over the .vol file: its
+// voxels' values at their centres in the unit cube (or the file's box, with
+// use_grid_bbox), placed by the volume's to_world; sigma_t times the scale, split by the
+// albedo.
+TEST_F(Mitsuba, HeterogeneousMediaReadGridVolumes) {
+    DensityGrid g;
+    g.nx = 3, g.ny = 2, g.nz = 2;
+    g.box = Bounds3(Point3(-4, -1, 0), Point3(2, 1, 4));
+    for (int i = 0; i < 12; ++i) g.values.push_back(float(1 + i));
+    ASSERT_EQ(write_mitsuba_vol((dir_ / "smoke.vol").string(), g), "");
+    auto scene_text = [](const std::string& volume_extra, const std::string& albedo) {
+        return R"(<scene version="3.0.0">
+  <medium type="heterogeneous" id="smoke">
+    <volume name="sigma_t" type="gridvolume"><string name="filename" value="smoke.vol"/>
+      <transform name="to_world"><scale value="2"/><rotate y="1" angle="90"/>
+        <translate x="1"/></transform>)" +
+               volume_extra + R"(</volume>
+    )" + albedo +
+               R"(
+    <float name="scale" value="3"/><phase type="isotropic"/>
+  </medium>
+  <sensor type="perspective"/>
+  <shape type="cube"><transform name="to_world"><scale value="5"/></transform>
+    <bsdf type="null"/><ref name="interior" id="smoke"/></shape>
+</scene>)";
+    };
+    MitsubaSceneText out = mitsuba_scene(
+        write("h.xml", scene_text("", R"(<float name="albedo" value="0.9"/>)")));
+    YAML::Node y = YAML::Load(out.yaml);
+    YAML::Node m = y["media"]["smoke"];
+    ASSERT_TRUE(m.IsDefined()) << out.yaml;
+    EXPECT_EQ(m["type"].as<std::string>(), "grid");
+    EXPECT_NE(m["file"].as<std::string>().find("smoke.vol"), std::string::npos);
+    EXPECT_NEAR(m["sigma_s"][0].as<double>(), 2.7, 1e-12);
+    EXPECT_NEAR(m["sigma_a"][0].as<double>(), 0.3, 1e-12);
+    EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
+    EXPECT_EQ(y["objects"][0]["material"]["type"].as<std::string>(), "interface");
+    auto scene = load_scene_file((dir_ / "h.xml").string());
+    const DensityGrid* grid = scene->find_medium("smoke")->grid();
+    ASSERT_NE(grid, nullptr);
+    // Voxel (i, j, k)'s centre in the unit cube, scaled by 2, turned 90 degrees about y
+    // (x to -z) and moved 1 along x.
+    auto world = [](double x, double y, double z) {
+        return Point3(2 * z + 1, 2 * y, -2 * x);
+    };
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < 2; ++j)
+            for (int i = 0; i < 3; ++i)
+                EXPECT_NEAR(
+                    grid->at_world(world((i + 0.5) / 3, (j + 0.5) / 2, (k + 0.5) / 2)),
+                    1 + i + 3 * (j + 2 * k), 1e-5)
+                    << i << " " << j << " " << k;
+    // Held to the cube's faces, nothing beyond them.
+    EXPECT_NEAR(grid->at_world(world(0.02, 0.1, 0.1)), 1, 1e-5);
+    EXPECT_EQ(grid->at_world(world(-0.02, 0.1, 0.1)), 0);
+    // use_grid_bbox: the file's box instead of the unit cube.
+    scene = load_scene_file(write(
+        "b.xml", scene_text(R"(<boolean name="use_grid_bbox" value="true"/>)", "")));
+    grid = scene->find_medium("smoke")->grid();
+    ASSERT_NE(grid, nullptr);
+    EXPECT_NEAR(grid->at_world(world(-4 + 1, -0.5, 1)), 1, 1e-5);  // voxel (0, 0, 0)
+    // An albedo grid and nearest filtering are warned about.
+    out = mitsuba_scene(write(
+        "w.xml",
+        scene_text(
+            R"(<string name="filter_type" value="nearest"/>)",
+            R"(<volume name="albedo" type="gridvolume"><string name="filename" value="smoke.vol"/></volume>)")));
+    std::string all;
+    for (const std::string& w : out.warnings) all += w + "\n";
+    EXPECT_NE(all.find("filter_type 'nearest'"), std::string::npos) << all;
+    EXPECT_NE(all.find("a gridvolume for 'albedo' is not read"), std::string::npos)
+        << all;
+    // A damaged file is an error at the medium.
+    std::ofstream(dir_ / "smoke.vol", std::ios::binary) << "VOX";
+    std::string e = error(scene_text("", ""));
+    EXPECT_NE(e.find("not a Mitsuba volume file"), std::string::npos) << e;
+}
+
+// The .vol reader takes back what its writer wrote and names what is wrong with a
+// damaged file.
+TEST_F(Mitsuba, VolFilesRoundTripAndDamagedOnesAreRefused) {
+    DensityGrid g;
+    g.nx = 2, g.ny = 3, g.nz = 1;
+    g.box = Bounds3(Point3(0, 0, 0), Point3(1, 2, 3));
+    g.values = {0, 1, 2, 3, 4.5f, 5};
+    std::string path = (dir_ / "g.vol").string();
+    ASSERT_EQ(write_mitsuba_vol(path, g), "");
+    DensityGrid r;
+    ASSERT_EQ(read_mitsuba_vol(path, 1000, &r), "");
+    EXPECT_EQ(r.nx, 2);
+    EXPECT_EQ(r.ny, 3);
+    EXPECT_EQ(r.nz, 1);
+    EXPECT_EQ(r.values, g.values);
+    EXPECT_EQ(r.box.hi, Point3(1, 2, 3));
+    EXPECT_EQ(r.layout, DensityGrid::Layout::kVoxels);
+    EXPECT_EQ(r.max_value, 5);
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    auto why = [&](std::string b, uint64_t max_voxels = 1000) {
+        std::string p = (dir_ / "bad.vol").string();
+        std::ofstream(p, std::ios::binary) << b;
+        DensityGrid x;
+        return read_mitsuba_vol(p, max_voxels, &x);
+    };
+    auto with = [&](size_t at, int32_t v) {
+        std::string b = bytes;
+        std::memcpy(b.data() + at, &v, 4);
+        return b;
+    };
+    EXPECT_NE(why("VOX").find("must begin with \"VOL\""), std::string::npos);
+    std::string v2 = bytes;
+    v2[3] = 2;
+    EXPECT_NE(why(v2).find("version 2"), std::string::npos);
+    EXPECT_NE(why(bytes.substr(0, 30)).find("header is cut short"), std::string::npos);
+    EXPECT_NE(why(with(4, 2)).find("encoding 2"), std::string::npos);
+    EXPECT_NE(why(with(8, 0)).find("a resolution of 0"), std::string::npos);
+    EXPECT_NE(why(with(20, 3)).find("3 channels"), std::string::npos);
+    EXPECT_NE(why(bytes, 5).find("more than the memory limit"), std::string::npos);
+    EXPECT_NE(why(bytes.substr(0, bytes.size() - 1)).find("holds fewer than the 6"),
+              std::string::npos);
+    EXPECT_NE(why(with(12, 1 << 10), 1 << 20).find("holds fewer"), std::string::npos);
+    float neg = -1;
+    std::string b = bytes;
+    std::memcpy(b.data() + 48 + 4, &neg, 4);
+    EXPECT_NE(why(b).find("value 1 is negative"), std::string::npos);
 }
 
 }  // namespace

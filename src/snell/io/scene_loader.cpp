@@ -23,6 +23,7 @@
 #include "snell/io/params.h"
 #include "snell/io/pbrt_scene.h"
 #include "snell/io/vdb_reader.h"
+#include "snell/io/vol_reader.h"
 #include "snell/lights/light_sampler.h"
 #include "snell/media/cloud.h"
 #include "snell/sampling/sampler.h"
@@ -534,6 +535,23 @@ class Loader {
                     p.fail("layout",
                            "a .vdb file's values sit at its voxels' centres; "
                            "remove 'layout'");
+                read_grid_transform(src, p, grid.get());
+                return grid;
+            }
+            if (ext == ".vol") {
+                // A Mitsuba volume gives its resolution and a box, which `min` and
+                // `max` may replace (Mitsuba 3 puts the grid in the unit cube unless
+                // told to use the file's box).
+                for (const char* k : {"resolution", "density", "layout"})
+                    if (p.has(k))
+                        p.fail(k, std::string("a .vol file gives the grid's resolution "
+                                              "and voxel layout itself; remove '") +
+                                      k + "'");
+                fs::path path = fs::path(src.dir) / file;
+                std::string why = read_mitsuba_vol(
+                    path.string(), memory_limit() / sizeof(float), grid.get());
+                if (!why.empty()) p.fail("file", "'" + path.string() + "': " + why);
+                if (p.has("min") || p.has("max")) grid->box = read_box(p, &grid->box);
                 read_grid_transform(src, p, grid.get());
                 return grid;
             }
