@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "snell/camera/lens_system.h"
+
 namespace snell {
 namespace {
 double sqr(double x) { return x * x; }
@@ -61,8 +63,14 @@ Camera::Camera(const CameraDesc& desc, int width, int height) : desc_(desc) {
     dv_ = v_ * (2 * hv / height);
     focus_ = desc.focus_distance > 0 ? desc.focus_distance
                                      : distance(desc.look_at, desc.position);
-    width_ = width;
-    height_ = height;
+    width_ = full_width_ = width;
+    height_ = full_height_ = height;
+    if (desc.lens) {
+        // The film's diagonal split by the image's aspect (pbrt-v4's physical extent).
+        double aspect = double(height) / width, diag = desc.lens->film_diagonal();
+        film_x_ = std::sqrt(diag * diag / (1 + aspect * aspect));
+        film_y_ = aspect * film_x_;
+    }
     window_area_ = (2 * wv) * (2 * hv);
     if (desc.aperture > 0) lens_area_ = kPi * sqr(desc.aperture / 2);
 }
@@ -78,6 +86,7 @@ Camera::Camera(const CameraDesc& desc, int width, int height, int crop_x, int cr
 
 std::string Camera::importance_problem() const {
     if (desc_.orthographic) return "an orthographic camera";
+    if (desc_.lens) return "a realistic camera (a lens system)";
     return "";
 }
 
@@ -109,7 +118,7 @@ void Camera::pdf_we(const Point3& origin, const Vector3& w, double* pdf_pos,
 }
 
 Point3 Camera::lens_point(const Ray& ray) const {
-    if (desc_.near <= 0 || desc_.orthographic) return ray.origin;
+    if (desc_.near <= 0 || desc_.orthographic || desc_.lens) return ray.origin;
     double t = desc_.near_shape == NearShape::kSphere
                    ? desc_.near
                    : desc_.near / dot(ray.direction, n_);
@@ -141,7 +150,29 @@ std::optional<CameraWiSample> Camera::sample_wi(const Point3& ref, Point2 u) con
     return s;
 }
 
-Ray Camera::generate(double x, double y, double lu, double lv) const {
+Ray Camera::generate(double x, double y, double lu, double lv, double* weight) const {
+    if (weight) *weight = 1;
+    if (desc_.lens) {
+        // The film point the image position looks from (the lens turns the image over:
+        // the upper left of the image is the lower right of the film), traced out
+        // through the lens and carried from the lens's space (x right, y up, z along
+        // the view) into the world.
+        double fx = (0.5 - x / full_width_) * film_x_,
+               fy = (y / full_height_ - 0.5) * film_y_;
+        Ray l;
+        double w = desc_.lens->sample(fx, fy, {lu, lv}, &l);
+        if (weight) *weight = w;
+        Ray ray;
+        if (w == 0) {
+            ray.origin = desc_.position;
+            ray.direction = n_;
+            return ray;
+        }
+        ray.origin = desc_.position + u_ * l.origin.x + v_ * l.origin.y + n_ * l.origin.z;
+        ray.direction =
+            normalize(u_ * l.direction.x + v_ * l.direction.y + n_ * l.direction.z);
+        return ray;
+    }
     Point3 p = p_ul_ + du_ * x - dv_ * y;  // (15.20) at x = i + 1/2, y = j + 1/2
     if (desc_.orthographic) {
         Ray ray;

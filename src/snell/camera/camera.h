@@ -2,6 +2,7 @@
 // orthographic projection.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,8 @@
 namespace snell {
 
 enum class NearShape { kSphere, kPlane };
+
+class LensSystem;
 
 struct CameraDesc {
     Point3 position{0, 0, 0};
@@ -26,6 +29,10 @@ struct CameraDesc {
     // wide (scene units) centred on the position, in the plane through it.
     bool orthographic = false;
     double view_width = 2;
+    // A real lens (projection: realistic): rays from the film at `position` traced
+    // through its elements toward look_at; fov, near, aperture and focus_distance are
+    // then the lens's own.
+    std::shared_ptr<const LensSystem> lens;
     double shutter_open = 0, shutter_close = 0;  // the instants rays sample
     // A camera path: placements at increasing scene times, interpolated linearly
     // (position, look_at, up, fov) and held before the first and after the last.
@@ -71,19 +78,23 @@ class Camera {
     // Ray through image position (x, y) in pixels from the upper-left corner: pixel
     // (i, j)'s centre is (i + 0.5, j + 0.5) (15.20). (lu, lv) in [0,1)^2 pick the lens
     // point when the aperture is open. The ray starts on the near clipping surface.
-    Ray generate(double x, double y, double lu = 0.5, double lv = 0.5) const;
+    // *weight (if given) receives the ray's weight: 1, but for a realistic camera its
+    // exposure (0 where the lens blocks it).
+    Ray generate(double x, double y, double lu = 0.5, double lv = 0.5,
+                 double* weight = nullptr) const;
     // The ray through offset `in` from the upper-left corner of pixel p of the image
     // rendered (the crop's pixel p when cropped; `in` leaves [0,1)^2 under a filter
     // wider than a pixel), computed from the full image's position exactly as an
     // uncropped render computes it, so that a crop renders the same numbers.
-    Ray pixel(Pixel p, Point2 in, double lu = 0.5, double lv = 0.5) const {
+    Ray pixel(Pixel p, Point2 in, double lu = 0.5, double lv = 0.5,
+              double* weight = nullptr) const {
         return generate(double(p.x + crop_x_) + in.x, double(p.y + crop_y_) + in.y, lu,
-                        lv);
+                        lv, weight);
     }
     // The crop's first pixel in the full image ((0, 0) without a crop).
     int crop_x() const { return crop_x_; }
     int crop_y() const { return crop_y_; }
-    bool has_lens() const { return desc_.aperture > 0; }
+    bool has_lens() const { return desc_.aperture > 0 || desc_.lens; }
     bool has_shutter() const { return desc_.shutter_close > desc_.shutter_open; }
     // The instant for u in [0, 1): uniform over the shutter interval.
     double time(double u) const {
@@ -125,6 +136,8 @@ class Camera {
     Vector3 du_, dv_;    // pixel steps (15.18, 15.19)
     double focus_ = 1;
     int width_ = 1, height_ = 1;  // the image rendered (the crop's size)
+    int full_width_ = 1, full_height_ = 1;
+    double film_x_ = 0, film_y_ = 0;  // a realistic camera's film size (scene units)
     int crop_x_ = 0, crop_y_ = 0;
     double window_area_ = 1, lens_area_ = 1;  // at distance 1; 1 for a pinhole
 };

@@ -44,9 +44,15 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     Point2 lu{0.5, 0.5};
                     if (lens) lu = sampler.get_2d();
                     double t = moving ? sampler.get_1d() : 0;
-                    Ray ray = camera.pixel({x, y}, fs.p, lu.x, lu.y);
+                    double exposure;
+                    Ray ray = camera.pixel({x, y}, fs.p, lu.x, lu.y, &exposure);
                     ray.time = camera.time(t);
                     AovSample aov;
+                    if (exposure == 0) {  // a lens's aperture blocked it: no light
+                        film->add_sample(x, y, Color(0), fs.weight,
+                                         aovs ? &aov : nullptr);
+                        continue;
+                    }
                     Color L;
                     if (spectral) {
                         // The wavelengths take the sample's next dimension; the path's
@@ -59,6 +65,7 @@ void TileIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     } else {
                         L = li(ray, sampler, ts, aovs ? &aov : nullptr, nullptr);
                     }
+                    L *= exposure;
                     if (!std::isfinite(L.r) || !std::isfinite(L.g) ||
                         !std::isfinite(L.b)) {
                         ++ts.nonfinite;  // never reaches the film

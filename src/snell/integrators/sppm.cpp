@@ -225,10 +225,11 @@ void SppmIntegrator::render(uint64_t first, uint64_t end, Film* film,
                     Point2 lu{0.5, 0.5};
                     if (lens) lu = sampler.get_2d();
                     double t = moving ? sampler.get_1d() : 0;
-                    Ray ray = camera.pixel({x, int(y)}, fs.p, lu.x, lu.y);
+                    double exposure;  // 0 where a lens blocks the ray
+                    Ray ray = camera.pixel({x, int(y)}, fs.p, lu.x, lu.y, &exposure);
                     ray.time = camera.time(t);
                     ++counts.primary;
-                    Color beta(1), ld;
+                    Color beta(exposure), ld;
                     bool specular = true;
                     MediumStack media;
                     Vertex v;

@@ -122,11 +122,14 @@ void WhittedIntegrator::render_adaptive(Film* film, std::atomic<uint64_t>* done,
                     double t = moving ? sampler.get_1d() : 0;
                     // The lattice point's position in the full image (the same
                     // figure as an uncropped render's, when cropped).
-                    Ray ray =
-                        camera.generate(double(gx + camera.crop_x() * n) / n,
-                                        double(gy + camera.crop_y() * n) / n, lu.x, lu.y);
+                    double exposure;
+                    Ray ray = camera.generate(double(gx + camera.crop_x() * n) / n,
+                                              double(gy + camera.crop_y() * n) / n, lu.x,
+                                              lu.y, &exposure);
                     ray.time = camera.time(t);
-                    Color L = li(ray, sampler, ts, nullptr, nullptr);
+                    Color L = exposure == 0
+                                  ? Color(0)
+                                  : li(ray, sampler, ts, nullptr, nullptr) * exposure;
                     if (!std::isfinite(L.r) || !std::isfinite(L.g) ||
                         !std::isfinite(L.b)) {
                         ++ts.nonfinite;

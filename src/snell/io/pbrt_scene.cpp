@@ -1929,6 +1929,23 @@ class Translator {
             double aspect = double(w) / h;
             c["projection"] = "orthographic";
             c["view_width"] = aspect >= 1 ? 2 * aspect : 2.0;
+        } else if (type == "realistic") {
+            // snell's realistic camera is pbrt-v4's: the same lens files (millimetres),
+            // stop, focusing and exposure.
+            std::string lens = camera_params_.string("lensfile", "");
+            if (lens.empty())
+                fail(here, "Camera \"realistic\": expected a \"string lensfile\"");
+            c["projection"] = "realistic";
+            c["lens"] = file_name(lens);
+            c["aperture_diameter"] = camera_params_.number("aperturediameter", 1);
+            c["focus_distance"] = camera_params_.number("focusdistance", 10);
+            c["film_diagonal"] = film_params_.number("diagonal", 35);
+            if (camera_params_.has("aperture")) {
+                camera_params_.get("aperture");
+                warn(here,
+                     "Camera \"realistic\": the shaped 'aperture' is read as the "
+                     "round stop");
+            }
         } else {
             warn(here, "Camera '" + type +
                            "' is rendered as a perspective camera of 90 degrees");

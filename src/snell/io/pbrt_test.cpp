@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "snell/camera/lens_system.h"
 #include "snell/image/image_io.h"
 #include "snell/io/pbrt_scene.h"
 #include "snell/io/scene_error.h"
@@ -730,6 +731,36 @@ LightSource "infinite" "string filename" "nothere.exr" "float illuminance" 1
 }
 
 // A blackbody or CIE illuminant area light keeps its spectrum (snell's
+// pbrt-v4's realistic camera is snell's: the same lens file, stop, focus distance and
+// film diagonal.
+TEST_F(Pbrt, RealisticCamerasKeepTheirLens) {
+    fs::copy_file(test::source_dir() + "/tests/data/lenses/dgauss-50mm.dat",
+                  dir_ / "dgauss.dat");
+    std::string text = R"(
+LookAt 0 0 -5  0 0 0  0 1 0
+Camera "realistic" "string lensfile" "dgauss.dat" "float aperturediameter" 6
+    "float focusdistance" 5
+Film "rgb" "integer xresolution" 16 "integer yresolution" 12 "float diagonal" 24
+WorldBegin
+LightSource "infinite" "rgb L" [1 1 1]
+Shape "sphere"
+)";
+    YAML::Node y = YAML::Load(pbrt_scene(write("r.pbrt", text)).yaml);
+    YAML::Node c = y["camera"];
+    EXPECT_EQ(c["projection"].as<std::string>(), "realistic");
+    EXPECT_NE(c["lens"].as<std::string>().find("dgauss.dat"), std::string::npos);
+    EXPECT_EQ(c["aperture_diameter"].as<double>(), 6);
+    EXPECT_EQ(c["focus_distance"].as<double>(), 5);
+    EXPECT_EQ(c["film_diagonal"].as<double>(), 24);
+    auto scene = load_scene_file(write("r2.pbrt", text));
+    ASSERT_TRUE(scene->camera_desc.lens);
+    EXPECT_NEAR(scene->camera_desc.lens->film_diagonal(), 0.024, 1e-12);
+    EXPECT_NEAR(scene->camera_desc.lens->focal_length(), 0.05, 0.0015);
+    EXPECT_NE(error("Camera \"realistic\"\nWorldBegin\n")
+                  .find("expected a \"string lensfile\""),
+              std::string::npos);
+}
+
 // emission_spectrum); an RGB one is RGB.
 TEST_F(Pbrt, AreaLightSpectraStaySpectra) {
     YAML::Node y = yaml(R"(

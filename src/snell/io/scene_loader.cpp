@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "snell/camera/lens_system.h"
 #include "snell/image/film.h"
 #include "snell/image/filter.h"
 #include "snell/image/image_io.h"
@@ -325,9 +326,11 @@ class Loader {
             throw SceneError(top_file_, 0, 0,
                              "the scene has no camera: expected 'camera:' with "
                              "position and look_at");
-        Source last_src, keys_src;
-        YAML::Node last, keys_node;
-        bool have_keys = false;
+        Source last_src, keys_src, lens_src;
+        YAML::Node last, keys_node, lens_node;
+        bool have_keys = false, realistic = false, have_lens = false;
+        std::vector<double> lens_rows;
+        double stop_mm = 1, film_mm = 35;  // pbrt-v4's defaults
         for (const auto& [src, node] : blocks) {
             Params p(src, node, "camera");
             if (p.has("position")) c.position = p.point("position"), have_pos = true;
@@ -345,12 +348,37 @@ class Loader {
                 {"sphere", "plane"});
             c.near_shape = shape == "plane" ? NearShape::kPlane : NearShape::kSphere;
             c.aperture = p.non_negative("aperture", c.aperture);
-            c.orthographic =
-                p.choice("projection", c.orthographic ? "orthographic" : "perspective",
-                         {"perspective", "orthographic"}) == "orthographic";
+            std::string projection =
+                p.choice("projection",
+                         realistic        ? "realistic"
+                         : c.orthographic ? "orthographic"
+                                          : "perspective",
+                         {"perspective", "orthographic", "realistic"});
+            c.orthographic = projection == "orthographic";
+            realistic = projection == "realistic";
             if (p.has("view_width")) c.view_width = p.positive("view_width");
             if (c.orthographic && c.aperture > 0)
                 p.fail("aperture", "an orthographic camera has no lens (aperture 0)");
+            if (YAML::Node l = p.get("lens"); l.IsDefined()) {
+                lens_src = src, lens_node = l, have_lens = true;
+                lens_rows.clear();
+                if (l.IsScalar()) {
+                    fs::path path = fs::path(src.dir) / l.Scalar();
+                    if (std::string why = read_lens_file(path.string(), &lens_rows);
+                        !why.empty())
+                        fail_at(src, l, "camera.lens: '" + path.string() + "': " + why);
+                } else if (l.IsSequence()) {
+                    for (const YAML::Node& v : l)
+                        lens_rows.push_back(read_number(src, v, "camera.lens"));
+                } else {
+                    fail_at(src, l,
+                            "camera.lens: expected a lens file or a list of numbers "
+                            "(rows of radius, thickness, index, aperture), found " +
+                                describe(l));
+                }
+            }
+            stop_mm = p.positive("aperture_diameter", stop_mm);
+            film_mm = p.positive("film_diagonal", film_mm);
             if (p.has("focus_distance"))
                 c.focus_distance = p.positive("focus_distance"), have_focus = true;
             if (YAML::Node sh = p.get("shutter"); sh.IsDefined()) {
@@ -393,7 +421,29 @@ class Loader {
             fail_at(last_src, last,
                     "camera: up is parallel to the view direction (look_at - "
                     "position), so the image has no orientation");
-        (void)have_focus;
+        if (realistic) {
+            if (!have_lens)
+                fail_at(last_src, last,
+                        "camera: a realistic camera needs 'lens' (a lens file or its "
+                        "rows)");
+            if (c.aperture > 0)
+                fail_at(last_src, last,
+                        "camera: a realistic camera's aperture is its lens's stop "
+                        "(aperture_diameter, in millimetres), not 'aperture'");
+            double focus =
+                have_focus ? c.focus_distance : distance(c.look_at, c.position);
+            std::string why;
+            bool clamped = false;
+            auto lens = std::make_shared<LensSystem>(
+                LensSystem::make(lens_rows, stop_mm, film_mm, focus, &why, &clamped));
+            if (!why.empty()) fail_at(lens_src, lens_node, "camera.lens: " + why);
+            if (clamped)
+                scene_->warnings.push_back(
+                    warning_at(lens_src, lens_node,
+                               "camera.aperture_diameter is wider than the lens's "
+                               "stop; the stop's own is used"));
+            c.lens = lens;
+        }
         if (have_keys) read_camera_path(keys_src, keys_node);
     }
 
