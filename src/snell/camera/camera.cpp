@@ -1,14 +1,12 @@
 #include "snell/camera/camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "snell/camera/lens_system.h"
+#include "snell/sampling/warp.h"
 
 namespace snell {
-namespace {
-double sqr(double x) { return x * x; }
-}  // namespace
-
 CameraDesc camera_at(const CameraDesc& desc, double t) {
     CameraDesc d = desc;
     const auto& path = desc.path;
@@ -87,6 +85,7 @@ Camera::Camera(const CameraDesc& desc, int width, int height, int crop_x, int cr
 std::string Camera::importance_problem() const {
     if (desc_.orthographic) return "an orthographic camera";
     if (desc_.lens) return "a realistic camera (a lens system)";
+    if (desc_.spherical != SphericalMapping::kNone) return "a spherical camera";
     return "";
 }
 
@@ -119,6 +118,8 @@ void Camera::pdf_we(const Point3& origin, const Vector3& w, double* pdf_pos,
 
 Point3 Camera::lens_point(const Ray& ray) const {
     if (desc_.near <= 0 || desc_.orthographic || desc_.lens) return ray.origin;
+    if (desc_.spherical != SphericalMapping::kNone)
+        return ray.origin - ray.direction * desc_.near;
     double t = desc_.near_shape == NearShape::kSphere
                    ? desc_.near
                    : desc_.near / dot(ray.direction, n_);
@@ -171,6 +172,24 @@ Ray Camera::generate(double x, double y, double lu, double lv, double* weight) c
         ray.origin = desc_.position + u_ * l.origin.x + v_ * l.origin.y + n_ * l.origin.z;
         ray.direction =
             normalize(u_ * l.direction.x + v_ * l.direction.y + n_ * l.direction.z);
+        return ray;
+    }
+    if (desc_.spherical != SphericalMapping::kNone) {
+        // The map's direction for (u, v), in the map's frame (+x right, +y up, -z along
+        // the view), then in the camera's.
+        const double u = x / full_width_, v = y / full_height_;
+        Vector3 m;
+        if (desc_.spherical == SphericalMapping::kEquirect) {
+            double theta = kPi * v, phi = 2 * kPi * (u - 0.5);  // phi 0 along the view
+            m = {std::sin(theta) * std::sin(phi), std::cos(theta),
+                 -std::sin(theta) * std::cos(phi)};
+        } else {
+            m = equal_area_square_to_sphere(
+                {std::clamp(u, 0.0, 1.0), std::clamp(v, 0.0, 1.0)});
+        }
+        Ray ray;
+        ray.direction = normalize(u_ * m.x + v_ * m.y - n_ * m.z);
+        ray.origin = desc_.position + ray.direction * desc_.near;
         return ray;
     }
     Point3 p = p_ul_ + du_ * x - dv_ * y;  // (15.20) at x = i + 1/2, y = j + 1/2

@@ -16,6 +16,10 @@ enum class NearShape { kSphere, kPlane };
 
 class LensSystem;
 
+// A panorama's layout (projection: spherical): none, an equirectangular image or
+// pbrt-v4's octahedral equal-area square, each the layout of snell's environment maps.
+enum class SphericalMapping { kNone, kEquirect, kEqualArea };
+
 struct CameraDesc {
     Point3 position{0, 0, 0};
     Point3 look_at{0, 0, -1};
@@ -29,6 +33,10 @@ struct CameraDesc {
     // wide (scene units) centred on the position, in the plane through it.
     bool orthographic = false;
     double view_width = 2;
+    // A panorama around the position (projection: spherical): pixel (u, v) of the
+    // image looks where texel (u, v) of an environment map of the same layout lies,
+    // with the map's frame turned to the camera's (-z along the view, +y up).
+    SphericalMapping spherical = SphericalMapping::kNone;
     // A real lens (projection: realistic): rays from the film at `position` traced
     // through its elements toward look_at; fov, near, aperture and focus_distance are
     // then the lens's own.

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+
+#include "snell/image/image_io.h"
+#include "test_util.h"
 
 namespace snell {
 namespace {
@@ -93,6 +97,48 @@ TEST(Camera, ThinLensRaysMeetAtTheFocusDistance) {
            pb = b.at((-5 - b.origin.z) / b.direction.z);
     EXPECT_NEAR(distance(pa, pb), 0, 1e-12);
     EXPECT_GT(distance(a.origin, b.origin), 0.01);
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+// A spherical camera at the environment map's centre, facing its -z with +y up, sees
+// the map itself: each pixel's centre looks at the same texel's centre, in both
+// layouts.
+TEST(SphericalCamera, SeesItsEnvironmentMapTexelForTexel) {
+    for (std::string mapping : {"equirect", "equal_area"}) {
+        SCOPED_TRACE(mapping);
+        const int w = 16, h = mapping == "equirect" ? 8 : 16;
+        Image map(w, h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                map.at(x, y) =
+                    Color(0.1 + x / 20.0, 0.2 + y / 20.0, (x * 7 + y * 3) % 5 / 5.0);
+        std::string file = test::temp_dir() + "/sky-" + mapping + ".exr";
+        write_image(map, file);
+        auto scene =
+            test::scene_from("version: 1\nimage: {width: " + std::to_string(w) +
+                             ", height: " + std::to_string(h) +
+                             "}\ncamera: {position: [0, 0, 0], look_at: [0, 0, -1], "
+                             "projection: spherical, "
+                             "mapping: " +
+                             mapping + "}\nrender: {integrator: whitted, samples: 1}\n" +
+                             "lights: [{type: environment, file: " + file +
+                             ", mapping: " + mapping + "}]\nobjects: []\n");
+        Image img = test::render_scene(*scene);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_NEAR(img.at(x, y)[c], map.at(x, y)[c], 1e-4)
+                        << x << " " << y << " channel " << c;
+    }
+    std::string e = test::load_error(
+        "version: 1\ncamera: {position: [0, 0, 0], look_at: [0, 0, -1], projection: "
+        "spherical, aperture: 0.1}\nobjects: []\n");
+    EXPECT_NE(e.find("a spherical camera has no lens"), std::string::npos) << e;
 }
 
 }  // namespace

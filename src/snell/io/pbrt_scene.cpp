@@ -679,7 +679,14 @@ class Translator {
         // The mirror that makes snell's right-handed view pbrt's (see the header).
         // Checked invertible when the Camera directive was read (identity without one).
         Matrix4 world_from_camera = *camera_from_world_.inverse();
-        mirror_ = det3(world_from_camera) > 0 ? mirror_x() : Matrix4::identity();
+        bool mirror = det3(world_from_camera) > 0;
+        // pbrt-v4's equirectangular panorama turns left as its image runs right, the
+        // mirror image of snell's (whose images are its environment maps' as seen from
+        // inside): the world is mirrored the other way round for it.
+        if (camera_type_.text == "spherical" &&
+            camera_params_.string("mapping", "equalarea") == "equirectangular")
+            mirror = !mirror;
+        mirror_ = mirror ? mirror_x() : Matrix4::identity();
         gs_.ctm[0] = gs_.ctm[1] = Matrix4::identity();
         named_cs_["world"] = {Matrix4::identity(), Matrix4::identity()};
     }
@@ -1929,6 +1936,27 @@ class Translator {
             double aspect = double(w) / h;
             c["projection"] = "orthographic";
             c["view_width"] = aspect >= 1 ? 2 * aspect : 2.0;
+        } else if (type == "spherical") {
+            // pbrt-v4's panorama, in snell's layout: snell's spherical camera looks
+            // along the view at its image's centre, with +y up, as its environment maps
+            // do; pbrt-v4's looks along camera -x there (equirectangular), or has camera
+            // +y at its square's centre (equal-area), so the view and up are those axes.
+            std::string mapping = camera_params_.string("mapping", "equalarea");
+            c["projection"] = "spherical";
+            if (mapping == "equirectangular") {
+                c["mapping"] = "equirect";
+                dir = normalize(apply_vector(m, {-1, 0, 0}));
+                up = normalize(apply_vector(m, {0, 1, 0}));
+            } else if (mapping == "equalarea") {
+                c["mapping"] = "equal_area";
+                dir = normalize(apply_vector(m, {0, -1, 0}));
+                up = normalize(apply_vector(m, {0, 0, 1}));
+            } else {
+                fail(here, "Camera \"spherical\": unknown mapping '" + mapping +
+                               "' (pbrt-v4 has \"equalarea\" and \"equirectangular\")");
+            }
+            c["look_at"] = vec_node(eye + dir);
+            c["up"] = vec_node(up);
         } else if (type == "realistic") {
             // snell's realistic camera is pbrt-v4's: the same lens files (millimetres),
             // stop, focusing and exposure.

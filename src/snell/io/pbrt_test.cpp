@@ -731,6 +731,57 @@ LightSource "infinite" "string filename" "nothere.exr" "float illuminance" 1
 }
 
 // A blackbody or CIE illuminant area light keeps its spectrum (snell's
+// pbrt-v4's spherical camera, in snell's layout, shows what pbrt-v4 shows where pbrt-v4
+// shows it: equirectangular, the camera's +z (ahead) at a quarter of the width and -x
+// at the centre; equal-area, each where pbrt-v4's EqualAreaSphereToSquare puts the
+// camera-space direction (x, z, y).
+TEST_F(Pbrt, SphericalCamerasKeepPbrtsLayout) {
+    for (std::string mapping : {"equirectangular", "equalarea"}) {
+        SCOPED_TRACE(mapping);
+        const int w = 48, h = mapping == "equalarea" ? 48 : 24;
+        std::string text =
+            "LookAt 0 0 0  0 0 1  0 1 0\nCamera \"spherical\" \"string mapping\" \"" +
+            mapping + "\"\nFilm \"rgb\" \"integer xresolution\" " + std::to_string(w) +
+            " \"integer yresolution\" " + std::to_string(h) + R"(
+Sampler "independent" "integer pixelsamples" 4
+Integrator "path" "integer maxdepth" 1
+WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [0 10 0]
+  Translate 0 0 5
+  Shape "sphere" "float radius" 0.6
+AttributeEnd
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [10 0 0]
+  Translate -5 0 0
+  Shape "sphere" "float radius" 0.6
+AttributeEnd
+)";
+        auto scene = load_scene_file(write("s.pbrt", text));
+        Image img = test::render_scene(*scene);
+        // The brightest pixel of a channel, as a fraction of the image.
+        auto brightest = [&](int c) {
+            Point2 best{-1, -1};
+            double top = 0;
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x)
+                    if (img.at(x, y)[c] > top)
+                        top = img.at(x, y)[c], best = {(x + 0.5) / w, (y + 0.5) / h};
+            return best;
+        };
+        Point2 ahead = brightest(1), left = brightest(0);
+        Point2 want_ahead{0.25, 0.5}, want_left{0.5, 0.5};
+        if (mapping == "equalarea") {
+            want_ahead = equal_area_sphere_to_square(Vector3(0, 1, 0));  // camera +z
+            want_left = equal_area_sphere_to_square(Vector3(-1, 0, 0));  // camera -x
+        }
+        EXPECT_NEAR(ahead.x, want_ahead.x, 1.5 / w);
+        EXPECT_NEAR(ahead.y, want_ahead.y, 1.5 / h);
+        EXPECT_NEAR(left.x, want_left.x, 1.5 / w);
+        EXPECT_NEAR(left.y, want_left.y, 1.5 / h);
+    }
+}
+
 // pbrt-v4's realistic camera is snell's: the same lens file, stop, focus distance and
 // film diagonal.
 TEST_F(Pbrt, RealisticCamerasKeepTheirLens) {

@@ -348,14 +348,28 @@ class Loader {
                 {"sphere", "plane"});
             c.near_shape = shape == "plane" ? NearShape::kPlane : NearShape::kSphere;
             c.aperture = p.non_negative("aperture", c.aperture);
+            const char* before = realistic                                ? "realistic"
+                                 : c.orthographic                         ? "orthographic"
+                                 : c.spherical != SphericalMapping::kNone ? "spherical"
+                                                                          : "perspective";
             std::string projection =
-                p.choice("projection",
-                         realistic        ? "realistic"
-                         : c.orthographic ? "orthographic"
-                                          : "perspective",
-                         {"perspective", "orthographic", "realistic"});
+                p.choice("projection", before,
+                         {"perspective", "orthographic", "realistic", "spherical"});
             c.orthographic = projection == "orthographic";
             realistic = projection == "realistic";
+            if (projection == "spherical") {
+                std::string m =
+                    p.choice("mapping",
+                             c.spherical == SphericalMapping::kEqualArea ? "equal_area"
+                                                                         : "equirect",
+                             {"equirect", "equal_area"});
+                c.spherical = m == "equal_area" ? SphericalMapping::kEqualArea
+                                                : SphericalMapping::kEquirect;
+                if (c.aperture > 0)
+                    p.fail("aperture", "a spherical camera has no lens (aperture 0)");
+            } else {
+                c.spherical = SphericalMapping::kNone;
+            }
             if (p.has("view_width")) c.view_width = p.positive("view_width");
             if (c.orthographic && c.aperture > 0)
                 p.fail("aperture", "an orthographic camera has no lens (aperture 0)");
