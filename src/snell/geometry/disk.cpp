@@ -33,11 +33,12 @@ void Disk::fill(const Ray& world_ray, const ShapeHit& hit, IsectPoint* isect) co
     Real phi = std::atan2(-p.z, p.x);
     if (phi < 0) phi += 2 * kPi;
     Real rho = std::sqrt(p.x * p.x + p.z * p.z);
-    isect->uv = {phi / phi_max_, rho / radius_};
-    // p = rho (cos phi, 0, -sin phi) with phi = phi_max u, rho = radius v.
+    isect->uv = {phi / phi_max_, v_of(rho)};
+    // p = rho (cos phi, 0, -sin phi) with phi = phi_max u, rho = radius v (pbrt-v4's:
+    // radius - (radius - inner) v).
     Real c = std::cos(phi), s = std::sin(phi);
     isect->dpdu = world_from_object_(Vector3(-rho * s, 0, -rho * c) * phi_max_);
-    isect->dpdv = world_from_object_(Vector3(c, 0, -s) * radius_);
+    isect->dpdv = world_from_object_(Vector3(c, 0, -s) * rho_per_v());
 }
 
 bool Disk::sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const {
@@ -48,7 +49,7 @@ bool Disk::sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const {
         Real phi = u.y * phi_max_;
         *p = {rho * std::cos(phi), 0, -rho * std::sin(phi)};
         *n = {0, 1, 0};
-        *uv = {u.y, rho / radius_};
+        *uv = {u.y, v_of(rho)};
         return true;
     }
     Point2 d = sample_disk_concentric(u);
@@ -56,7 +57,7 @@ bool Disk::sample_object(Point2 u, Point3* p, Normal3* n, Point2* uv) const {
     *n = {0, 1, 0};
     Real phi = std::atan2(-p->z, p->x);
     if (phi < 0) phi += 2 * kPi;
-    *uv = {phi / (2 * kPi), std::sqrt(d.x * d.x + d.y * d.y)};
+    *uv = {phi / (2 * kPi), v_of(std::sqrt(d.x * d.x + d.y * d.y) * radius_)};
     return true;
 }
 

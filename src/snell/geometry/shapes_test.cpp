@@ -369,6 +369,30 @@ TEST(Disk, AnAnnulusSectorKeepsItsRingAndAzimuthsOnly) {
     EXPECT_GT(hits, 100);
 }
 
+// pbrt-v4's disk (u, v): v from 0 at the rim to 1 at the inner radius, dpdv the step
+// along it.
+TEST(Disk, PbrtsVRunsFromTheRimToTheInnerRadius) {
+    Disk snells(Transform(), 2, 0.5), pbrts(Transform(), 2, 0.5, 2 * kPi, true);
+    Rng rng(47);
+    for (int i = 0; i < 100; ++i) {
+        double rho = 0.5 + 1.5 * rng.uniform(), phi = 2 * kPi * rng.uniform();
+        Point3 at(rho * std::cos(phi), 0, -rho * std::sin(phi));
+        Ray ray(at + Vector3(0, 1, 0), Vector3(0, -1, 0));
+        ShapeHit a, b;
+        ASSERT_TRUE(snells.intersect(ray, 0, 0, kInfinity, &a));
+        ASSERT_TRUE(pbrts.intersect(ray, 0, 0, kInfinity, &b));
+        IsectPoint ia, ib;
+        snells.fill(ray, a, &ia);
+        pbrts.fill(ray, b, &ib);
+        EXPECT_NEAR(ia.uv.y, rho / 2, 1e-9);
+        EXPECT_NEAR(ib.uv.y, (2 - rho) / 1.5, 1e-9);
+        EXPECT_NEAR(ib.uv.x, ia.uv.x, 1e-12);
+        // A step dv moves the point by dpdv dv: toward the centre, (radius - inner) dv.
+        Vector3 step = Vector3(std::cos(phi), 0, -std::sin(phi)) * (-1.5);
+        EXPECT_NEAR(length(ib.dpdv - step), 0, 1e-9);
+    }
+}
+
 TEST(Cylinder, APartialCylinderKeepsItsAzimuthsOnly) {
     Rng rng(44);
     int hits = 0;

@@ -671,12 +671,13 @@ TexturePtr ObjectBuilder::read_texture(const Source& src, const YAML::Node& node
         std::array<double, 2> scale = {1, 1}, offset = {0, 0};
         uv_pair("uv_scale", &scale);
         uv_pair("uv_offset", &offset);
-        std::string wrap =
-            p.choice("wrap", "repeat", {"repeat", "clamp", "mirror", "black"});
-        TextureWrap w = wrap == "clamp"    ? TextureWrap::kClamp
-                        : wrap == "mirror" ? TextureWrap::kMirror
-                        : wrap == "black"  ? TextureWrap::kBlack
-                                           : TextureWrap::kRepeat;
+        std::string wrap = p.choice("wrap", "repeat",
+                                    {"repeat", "clamp", "mirror", "black", "octahedral"});
+        TextureWrap w = wrap == "clamp"        ? TextureWrap::kClamp
+                        : wrap == "mirror"     ? TextureWrap::kMirror
+                        : wrap == "black"      ? TextureWrap::kBlack
+                        : wrap == "octahedral" ? TextureWrap::kOctahedral
+                                               : TextureWrap::kRepeat;
         t = uv_image_texture(image, scale, offset, w);
         double k = p.number("scale", 1);
         bool invert = p.boolean("invert", false);

@@ -358,7 +358,8 @@ std::unique_ptr<Shape> ObjectBuilder::create_disk(ObjectContext& ctx) {
     const Transform& xf = ctx.xf;
     Real r = q.positive("radius", 1), inner = q.non_negative("inner_radius", 0);
     if (!(inner < r)) q.fail("inner_radius", "inner_radius must be below the radius");
-    return std::make_unique<Disk>(xf, r, inner, read_phi_max(q));
+    bool pbrt_v = q.choice("v", "radius", {"radius", "pbrt"}) == "pbrt";
+    return std::make_unique<Disk>(xf, r, inner, read_phi_max(q), pbrt_v);
 }
 
 std::unique_ptr<Shape> ObjectBuilder::create_quadric_of_revolution(ObjectContext& ctx) {

@@ -761,6 +761,7 @@ class Translator {
         } else if (type == "disk") {
             // pbrt's disk: in the xy plane at z = height, facing +z; snell's faces +y.
             obj["type"] = "disk";
+            obj["v"] = "pbrt";  // v from 0 at the rim to 1 at the inner radius
             obj["radius"] = ps.number("radius", 1);
             double h = ps.number("height", 0);
             double inner = ps.number("innerradius", 0);
@@ -1373,6 +1374,8 @@ class Translator {
             std::string wrap = ps.string("wrap", "repeat");
             if (wrap == "black" || wrap == "clamp") {
                 t["wrap"] = wrap;
+            } else if (wrap == "octahedralsphere") {
+                t["wrap"] = "octahedral";
             } else if (wrap != "repeat") {
                 warn(loc, "imagemap: wrap '" + wrap + "' is read as repeat");
             }

@@ -835,6 +835,7 @@ AttributeEnd
               0u);
     EXPECT_NEAR(o[0]["material"]["emission"].as<double>(), 4, 1e-12);
     EXPECT_EQ(o[1]["material"]["emission_spectrum"].as<std::string>(), "F2");
+    EXPECT_EQ(o[1]["v"].as<std::string>(), "pbrt");  // a disk's v runs from the rim
     EXPECT_FALSE(o[2]["material"]["emission_spectrum"]);
     EXPECT_NEAR(o[2]["material"]["emission"][2].as<double>(), 3, 1e-12);
     auto scene = load_scene_file((dir_ / "s.pbrt").string());

@@ -91,6 +91,30 @@ Color MappedImageTexture::lookup(double s, double t) const {
     long long ix = static_cast<long long>(fx), iy = static_cast<long long>(fy);
     int x0 = index(ix, im.width, wrap_s_), x1 = index(ix + 1, im.width, wrap_s_);
     int y0 = index(iy, im.height, wrap_t_), y1 = index(iy + 1, im.height, wrap_t_);
+    if (wrap_s_ == TextureWrap::kOctahedral || wrap_t_ == TextureWrap::kOctahedral) {
+        // As pbrt-v4's RemapPixelCoords for the octahedral sphere: across a vertical
+        // edge the row mirrors about the middle, across a horizontal one the column.
+        // Texel -1 is texel 0's mirror (pbrt-v4 takes texel 1 there, half a texel off
+        // the seam: the lookups either side of it would not agree).
+        auto texel = [&](long long x, long long y) {
+            const long long w = im.width, h = im.height;
+            if (x < 0) {
+                x = -x - 1, y = h - 1 - y;
+            } else if (x >= w) {
+                x = 2 * w - 1 - x, y = h - 1 - y;
+            }
+            if (y < 0) {
+                x = w - 1 - x, y = -y - 1;
+            } else if (y >= h) {
+                x = w - 1 - x, y = 2 * h - 1 - y;
+            }
+            // Past one texel (a scaled lookup) the remap leaves the image: held there.
+            return im.at(static_cast<int>(std::clamp<long long>(x, 0, w - 1)),
+                         static_cast<int>(std::clamp<long long>(y, 0, h - 1)));
+        };
+        return (texel(ix, iy) * (1 - ax) + texel(ix + 1, iy) * ax) * (1 - ay) +
+               (texel(ix, iy + 1) * (1 - ax) + texel(ix + 1, iy + 1) * ax) * ay;
+    }
     if (wrap_s_ == TextureWrap::kBlack || wrap_t_ == TextureWrap::kBlack) {
         auto texel = [&](int x, int y) { return x < 0 || y < 0 ? Color() : im.at(x, y); };
         return (texel(x0, y0) * (1 - ax) + texel(x1, y0) * ax) * (1 - ay) +

@@ -140,8 +140,11 @@ class ImageTexture final : public Texture {
 // normal maps), then an affine map of (s, t) (KHR_texture_transform: s' = m[0] s + m[1] t
 // + m[2], t' = m[3] s + m[4] t + m[5]), bilinear, each axis repeating, clamped to the
 // edge texels or mirrored.
-// kBlack: texels outside the image are black (pbrt-v4's "black" wrap).
-enum class TextureWrap { kRepeat, kClamp, kMirror, kBlack };
+// kBlack: texels outside the image are black (pbrt-v4's "black" wrap). kOctahedral:
+// both axes at once, for an image in the octahedral equal-area layout: a texel past an
+// edge is the one the sphere puts there, across the edge mirrored about the edge's
+// middle (pbrt-v4's "octahedralsphere").
+enum class TextureWrap { kRepeat, kClamp, kMirror, kBlack, kOctahedral };
 class MappedImageTexture final : public Texture {
   public:
     MappedImageTexture(std::shared_ptr<const Image> image,

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "snell/math/random.h"
+#include "snell/sampling/warp.h"
 
 namespace snell {
 namespace {
@@ -131,6 +132,39 @@ TEST(Texture, DirectionMixWeighsByTheNormalsCosineToTheDirection) {
         sum += v.r;
     }
     EXPECT_NEAR(sum / n, t.average().r, 0.01);
+}
+
+// The octahedral wrap continues an equal-area image across its edges as the sphere
+// does: the square's edge points (0, t) and (0, 1 - t) are one point of the sphere (and
+// likewise on the other edges), so lookups there agree.
+TEST(Texture, OctahedralWrapIsContinuousAcrossTheSeams) {
+    auto im = std::make_shared<Image>(8, 8);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) {
+            Vector3 d = equal_area_square_to_sphere({(x + 0.5) / 8, (y + 0.5) / 8});
+            im->at(x, y) = Color(1 + d.x, 2 + d.y * d.z, 3 + d.z);
+        }
+    MappedImageTexture t(im, {1, 0, 0, 0, 1, 0}, TextureWrap::kOctahedral,
+                         TextureWrap::kOctahedral);
+    MappedImageTexture clamp(im, {1, 0, 0, 0, 1, 0}, TextureWrap::kClamp,
+                             TextureWrap::kClamp);
+    Rng rng(29);
+    int differ = 0;
+    for (int i = 0; i < 200; ++i) {
+        double a = rng.uniform();
+        for (auto [p, q] : {std::pair{Point2{0, a}, Point2{0, 1 - a}},
+                            {Point2{1, a}, Point2{1, 1 - a}},
+                            {Point2{a, 0}, Point2{1 - a, 0}},
+                            {Point2{a, 1}, Point2{1 - a, 1}}}) {
+            Color x = t.lookup(p.x, p.y), y = t.lookup(q.x, q.y);
+            for (int c = 0; c < 3; ++c) ASSERT_NEAR(x[c], y[c], 1e-12) << a;
+            Color cx = clamp.lookup(p.x, p.y), cy = clamp.lookup(q.x, q.y);
+            if (std::abs(cx.r - cy.r) > 1e-3) ++differ;
+        }
+    }
+    EXPECT_GT(differ, 100);  // clamped, the seams do not meet
+    // Inside, the wrap changes nothing.
+    EXPECT_EQ(t.lookup(0.4, 0.7), clamp.lookup(0.4, 0.7));
 }
 
 }  // namespace
