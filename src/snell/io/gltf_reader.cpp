@@ -141,8 +141,8 @@ class Reader {
             }
             if (v.Has("texCoord")) t.texcoord = int(number(v, "texCoord", texcoord));
         }
-        if (t.texcoord != 0) {
-            warn(what + ": only the first texture coordinate set (TEXCOORD_0) is read");
+        if (t.texcoord < 0 || t.texcoord > 31) {
+            warn(what + ": a texCoord outside 0 to 31 is read as 0");
             t.texcoord = 0;
         }
         return t;
@@ -280,6 +280,26 @@ class Reader {
         }
         if (!std::isfinite(g.emissive_strength) || g.emissive_strength < 0)
             g.emissive_strength = 1;
+        // One uv set a material (a mesh here has one uv a vertex): the textures'.
+        std::vector<const GltfTextureRef*> refs = {
+            &g.base_color_texture,   &g.metallic_roughness_texture,
+            &g.normal_texture,       &g.emissive_texture,
+            &g.transmission_texture, &g.specular_color_texture,
+            &g.clearcoat_texture,    &g.clearcoat_roughness_texture};
+        const GltfTextureRef* first = nullptr;
+        for (const GltfTextureRef* r : refs)
+            if (*r && !first) first = r;
+        if (first) {
+            g.uv_set = first->texcoord;
+            for (const GltfTextureRef* r : refs)
+                if (*r && r->texcoord != g.uv_set) {
+                    warn(what +
+                         ": its textures use more than one texture coordinate "
+                         "set; all are read at TEXCOORD_" +
+                         std::to_string(g.uv_set) + " (the first texture's)");
+                    break;
+                }
+        }
         return g;
     }
 
@@ -593,10 +613,20 @@ class Reader {
             if (d.nrm.size() != d.p.size())
                 fail(what + ": NORMAL and POSITION counts differ");
         }
-        if (int k = attr("TEXCOORD_0"); k >= 0) {
-            d.uv = accessor(k, {2}, &n, what + " TEXCOORD_0");
+        // The uv set its material's textures name (TEXCOORD_0 without a material).
+        int set = prim.material >= 0 && prim.material < int(out_->materials.size())
+                      ? out_->materials[prim.material].uv_set
+                      : 0;
+        std::string texcoord = "TEXCOORD_" + std::to_string(set);
+        if (set != 0 && attr(texcoord.c_str()) < 0) {
+            warn(what + ": its material's textures use " + texcoord +
+                 ", which it does not have; TEXCOORD_0 is read");
+            texcoord = "TEXCOORD_0";
+        }
+        if (int k = attr(texcoord.c_str()); k >= 0) {
+            d.uv = accessor(k, {2}, &n, what + " " + texcoord);
             if (d.uv.size() / 2 != nv)
-                fail(what + ": TEXCOORD_0 and POSITION counts differ");
+                fail(what + ": " + texcoord + " and POSITION counts differ");
         }
         if (int k = attr("TANGENT"); k >= 0) {
             d.tan = accessor(k, {4}, &n, what + " TANGENT");

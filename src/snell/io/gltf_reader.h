@@ -59,6 +59,9 @@ struct GltfMaterial {
     // base colour texture's alpha channel.
     std::string alpha_mode = "OPAQUE";
     double alpha = 1, alpha_cutoff = 0.5;
+    // The texture coordinate set (TEXCOORD_n) its primitives' uv come from: the one its
+    // textures name (one set a material: where they name several, the base colour's).
+    int uv_set = 0;
 };
 
 struct GltfImage {

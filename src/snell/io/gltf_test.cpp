@@ -368,6 +368,56 @@ TEST(Gltf, TangentsOrientTheNormalMapsFrame) {
     EXPECT_NEAR(tilted.dpdu.x, 1, 1e-6);
 }
 
+// A material whose textures name TEXCOORD_1 gives its primitives that set's uv.
+TEST(Gltf, TexturesOnTheSecondUvSetReadIt) {
+    two_by_two_png();
+    auto material = [](const std::string& info) {
+        return R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": )" +
+               info +
+               R"(}}], "textures": [{"source": 0}], "images": [{"uri": "texels.png"}])";
+    };
+    // TEXCOORD_1 is TEXCOORD_0 turned half a turn: (1 - u, 1 - v).
+    const std::vector<float> turned = {1, 0, 0, 0, 0, 1, 1, 1};
+    QuadHit a = hit_quad(
+        "a.gltf",
+        quad_with("TEXCOORD_1", "VEC2", turned,
+                  material(R"({"index": 0, "texCoord": 1})"), R"(, "material": 0)"),
+        0.25, 0.4);
+    EXPECT_TRUE(a.scene->warnings.empty()) << a.scene->warnings.front();
+    QuadHit b = hit_quad("b.gltf",
+                         quad_with("TEXCOORD_1", "VEC2", turned,
+                                   material(R"({"index": 0})"), R"(, "material": 0)"),
+                         0.25, 0.4);
+    // Set 0 there, and set 1 half a turn from it.
+    EXPECT_GT(std::abs(b.isect.uv.x - 0.5) + std::abs(b.isect.uv.y - 0.5), 0.1);
+    EXPECT_NEAR(a.isect.uv.x, 1 - b.isect.uv.x, 1e-9);
+    EXPECT_NEAR(a.isect.uv.y, 1 - b.isect.uv.y, 1e-9);
+    // A set the primitive lacks: set 0, with a warning.
+    QuadHit c = hit_quad(
+        "c.gltf",
+        quad_with("TEXCOORD_1", "VEC2", {}, material(R"({"index": 0, "texCoord": 1})"),
+                  R"(, "material": 0)"),
+        0.25, 0.4);
+    EXPECT_NEAR(c.isect.uv.x, b.isect.uv.x, 1e-9);
+    EXPECT_NEAR(c.isect.uv.y, b.isect.uv.y, 1e-9);
+    std::string all;
+    for (const std::string& w : c.scene->warnings) all += w + "\n";
+    EXPECT_NE(all.find("TEXCOORD_1, which it does not have"), std::string::npos) << all;
+    // Two sets in one material: the first texture's, with a warning.
+    QuadHit d = hit_quad(
+        "d.gltf",
+        quad_with("TEXCOORD_1", "VEC2", turned,
+                  R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": )"
+                  R"({"index": 0, "texCoord": 1}}, "normalTexture": {"index": 0}}],)"
+                  R"( "textures": [{"source": 0}], "images": [{"uri": "texels.png"}])",
+                  R"(, "material": 0)"),
+        0.25, 0.4);
+    EXPECT_NEAR(d.isect.uv.x, a.isect.uv.x, 1e-9);
+    all.clear();
+    for (const std::string& w : d.scene->warnings) all += w + "\n";
+    EXPECT_NE(all.find("more than one texture coordinate set"), std::string::npos) << all;
+}
+
 TEST(Gltf, BaseColourIsTheFactorTimesTheSrgbTexelAtGltfsUv) {
     // t = 0 is the image's top row: texel centres at s, t = 0.25 or 0.75.
     std::string g = textured("{\"index\": 0}", "{}");
