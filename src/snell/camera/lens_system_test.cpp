@@ -28,7 +28,7 @@ std::vector<double> singlet() {
 std::vector<double> dgauss() {
     std::vector<double> rows;
     std::string why =
-        read_lens_file(test::source_dir() + "/tests/data/lenses/dgauss-50mm.dat", &rows);
+        read_lens_file(test::source_dir() + "/scenes/lenses/dgauss-50mm.dat", &rows);
     EXPECT_EQ(why, "");
     return rows;
 }
@@ -184,7 +184,8 @@ TEST(RealisticCamera, LoadsFromYaml) {
     auto scene = test::scene_from(
         head +
         "camera: {position: [0, 0, 0], look_at: [0, 0, -1], projection: realistic, "
-        "lens: lenses/dgauss-50mm.dat, aperture_diameter: 10, focus_distance: 10}\n" +
+        "lens: ../../scenes/lenses/dgauss-50mm.dat, aperture_diameter: 10, "
+        "focus_distance: 10}\n" +
         tail);
     ASSERT_TRUE(scene->camera_desc.lens);
     EXPECT_NEAR(scene->camera_desc.lens->focal_length(), 0.05, 0.0015);
@@ -211,7 +212,8 @@ TEST(RealisticCamera, LoadsFromYaml) {
         "focus_distance: 0.05");
     EXPECT_NE(e.find("test.yaml:3:"), std::string::npos) << e;
     EXPECT_NE(e.find("cannot focus"), std::string::npos) << e;
-    EXPECT_NE(error("projection: realistic, lens: lenses/dgauss-50mm.dat, aperture: 1")
+    EXPECT_NE(error("projection: realistic, lens: ../../scenes/lenses/dgauss-50mm.dat, "
+                    "aperture: 1")
                   .find("not 'aperture'"),
               std::string::npos);
 }

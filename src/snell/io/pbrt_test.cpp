@@ -785,7 +785,7 @@ AttributeEnd
 // pbrt-v4's realistic camera is snell's: the same lens file, stop, focus distance and
 // film diagonal.
 TEST_F(Pbrt, RealisticCamerasKeepTheirLens) {
-    fs::copy_file(test::source_dir() + "/tests/data/lenses/dgauss-50mm.dat",
+    fs::copy_file(test::source_dir() + "/scenes/lenses/dgauss-50mm.dat",
                   dir_ / "dgauss.dat");
     std::string text = R"(
 LookAt 0 0 -5  0 0 0  0 1 0
