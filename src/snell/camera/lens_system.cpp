@@ -72,7 +72,108 @@ double LensSystem::front_z() const {
     return z;
 }
 
-bool LensSystem::trace_from_film(const Ray& r, Ray* out) const {
+double ApertureMask::at(double x, double y) const {
+    double fx = (x + 1) / 2 * width - 0.5, fy = (y + 1) / 2 * height - 0.5;
+    if (!(fx > -1 && fx < width && fy > -1 && fy < height)) return 0;  // or NaN
+    int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+    double ax = fx - x0, ay = fy - y0;
+    auto v = [&](int i, int j) {
+        return i < 0 || j < 0 || i >= width || j >= height
+                   ? 0.0
+                   : double(values[size_t(j) * width + i]);
+    };
+    return (v(x0, y0) * (1 - ax) + v(x0 + 1, y0) * ax) * (1 - ay) +
+           (v(x0, y0 + 1) * (1 - ax) + v(x0 + 1, y0 + 1) * ax) * ay;
+}
+
+namespace {
+
+// Scaled to a mean of pi / 4, the round stop's share of its square.
+ApertureMask normalized(ApertureMask m) {
+    double sum = 0;
+    for (float v : m.values) sum += v;
+    if (!(sum > 0)) return {};
+    double k = kPi / 4 / (sum / double(m.values.size()));
+    for (float& v : m.values) v = float(v * k);
+    return m;
+}
+
+// 1 inside the polygon (by its winding number), 0 outside, at each texel's centre; row r
+// holds y = -(-1 + 2 (r + 1/2) / res): pbrt-v4 draws its built-in shapes with y up and
+// then flips the image, as it does image files, which are drawn top down.
+ApertureMask polygon(const std::vector<Point2>& vert, int res) {
+    ApertureMask m{res, res, std::vector<float>(size_t(res) * res)};
+    for (int y = 0; y < res; ++y)
+        for (int x = 0; x < res; ++x) {
+            Point2 p{-1 + 2 * (x + 0.5) / res, -1 + 2 * (y + 0.5) / res};
+            int winding = 0;
+            for (size_t i = 0; i < vert.size(); ++i) {
+                const Point2 &a = vert[i], &b = vert[(i + 1) % vert.size()];
+                double e = (p.x - a.x) * (b.y - a.y) - (p.y - a.y) * (b.x - a.x);
+                if (a.y <= p.y) {
+                    if (b.y > p.y && e > 0) ++winding;
+                } else if (b.y <= p.y && e < 0) {
+                    --winding;
+                }
+            }
+            m.values[size_t(res - 1 - y) * res + x] = winding != 0 ? 1.0f : 0.0f;
+        }
+    return m;
+}
+
+}  // namespace
+
+ApertureMask ApertureMask::builtin(const std::string& name) {
+    const int res = 256;  // pbrt-v4's
+    if (name == "gaussian") {
+        ApertureMask m{res, res, std::vector<float>(size_t(res) * res)};
+        for (int y = 0; y < res; ++y)
+            for (int x = 0; x < res; ++x) {
+                double u = -1 + 2 * (x + 0.5) / res, v = -1 + 2 * (y + 0.5) / res;
+                m.values[size_t(y) * res + x] =
+                    float(std::max(0.0, std::exp(-(u * u + v * v)) - std::exp(-1.0)));
+            }
+        return normalized(std::move(m));
+    }
+    if (name == "square") {
+        ApertureMask m{res, res, std::vector<float>(size_t(res) * res)};
+        for (int y = res / 4; y < 3 * res / 4; ++y)
+            for (int x = res / 4; x < 3 * res / 4; ++x) m.values[size_t(y) * res + x] = 1;
+        return normalized(std::move(m));
+    }
+    if (name == "pentagon") {
+        // A regular pentagon, a vertex up, scaled by 0.8 (pbrt-v4's).
+        const double c1 = (std::sqrt(5.0) - 1) / 4, c2 = (std::sqrt(5.0) + 1) / 4;
+        const double s1 = std::sqrt(10 + 2 * std::sqrt(5.0)) / 4,
+                     s2 = std::sqrt(10 - 2 * std::sqrt(5.0)) / 4;
+        std::vector<Point2> v = {{0, 1}, {s1, c1}, {s2, -c2}, {-s2, -c2}, {-s1, c1}};
+        for (Point2& p : v) p = {0.8 * p.x, 0.8 * p.y};
+        return normalized(polygon(v, res));
+    }
+    if (name == "star") {
+        // Five points: outer radius 1, inner cos 72 / cos 36.
+        std::vector<Point2> v(10);
+        for (int i = 0; i < 10; ++i) {
+            double r = (i & 1) ? 1.0 : std::cos(radians(72.0)) / std::cos(radians(36.0));
+            v[9 - i] = {r * std::cos(kPi * i / 5), r * std::sin(kPi * i / 5)};
+        }
+        return normalized(polygon(v, res));
+    }
+    return {};
+}
+
+ApertureMask ApertureMask::from_image(int width, int height,
+                                      std::vector<float> top_down) {
+    ApertureMask m{width, height, std::vector<float>(top_down.size())};
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            m.values[size_t(height - 1 - y) * width + x] =
+                std::max(0.0f, top_down[size_t(y) * width + x]);
+    return normalized(std::move(m));
+}
+
+bool LensSystem::trace_from_film(const Ray& r, Ray* out, double* weight) const {
+    if (weight) *weight = 1;
     double z = 0;
     Ray l = flip_z(r);
     for (int i = int(elements_.size()) - 1; i >= 0; --i) {
@@ -88,7 +189,14 @@ bool LensSystem::trace_from_film(const Ray& r, Ray* out) const {
             return false;
         }
         Point3 p = l.at(t);
-        if (sqr(p.x) + sqr(p.y) > sqr(e.aperture_radius)) return false;
+        if (stop && !aperture_.empty()) {
+            // The stop's shape, over the square of its radius.
+            double w = aperture_.at(p.x / e.aperture_radius, p.y / e.aperture_radius);
+            if (!(w > 0)) return false;
+            if (weight) *weight = w;
+        } else if (sqr(p.x) + sqr(p.y) > sqr(e.aperture_radius)) {
+            return false;
+        }
         l.origin = p;
         if (!stop && !bend(&l, n, e.eta, i > 0 ? elements_[i - 1].eta : 1)) return false;
     }
@@ -168,8 +276,9 @@ LensSystem::Box LensSystem::bound_exit_pupil(double r0, double r1) const {
 
 LensSystem LensSystem::make(const std::vector<double>& rows, double stop_diameter_mm,
                             double film_diagonal_mm, double focus_distance,
-                            std::string* why, bool* clamped) {
+                            std::string* why, bool* clamped, ApertureMask aperture) {
     LensSystem s;
+    s.aperture_ = std::move(aperture);
     *why = "";
     if (clamped) *clamped = false;
     if (rows.empty() || rows.size() % 4 != 0) {
@@ -265,10 +374,11 @@ double LensSystem::sample(double x, double y, Point2 u, Ray* out) const {
     Point3 film(x, y, 0);
     Point3 pupil(cos * lx - sin * ly, sin * lx + cos * ly, rear_z());
     Ray from_film(film, pupil - film);
-    if (!trace_from_film(from_film, out)) return 0;
+    double stop;
+    if (!trace_from_film(from_film, out, &stop)) return 0;
     out->direction = normalize(out->direction);
     double c = normalize(from_film.direction).z;
-    return sqr(sqr(c)) * area / sqr(rear_z());
+    return stop * sqr(sqr(c)) * area / sqr(rear_z());
 }
 
 std::string read_lens_file(const std::string& path, std::vector<double>* numbers) {

@@ -24,6 +24,22 @@ struct LensInterface {
     double aperture_radius = 0;
 };
 
+// The aperture stop's shape (pbrt-v4's aperture images): its transmission over the
+// square [-1, 1]^2 of the stop's radius, row r at y = -1 + 2 (r + 1/2) / height,
+// looked up bilinearly (0 outside the square), scaled to a mean of pi / 4 so that the
+// lens passes as much light as through the round stop. Empty: the round stop.
+struct ApertureMask {
+    int width = 0, height = 0;
+    std::vector<float> values;
+    bool empty() const { return values.empty(); }
+    double at(double x, double y) const;  // x, y in [-1, 1]
+    // pbrt-v4's built-in shapes: "gaussian", "square", "pentagon", "star" (empty for
+    // another name).
+    static ApertureMask builtin(const std::string& name);
+    // From grey levels, row 0 the image's top (+y), as pbrt-v4 reads an image file.
+    static ApertureMask from_image(int width, int height, std::vector<float> top_down);
+};
+
 // The lens's own space, pbrt-v4's camera space: the film in the plane z = 0 centred on
 // the optical axis, the scene toward +z.
 class LensSystem {
@@ -35,7 +51,8 @@ class LensSystem {
     // Scene units are metres. "" in *why on success, else why the lens cannot be made.
     static LensSystem make(const std::vector<double>& rows_mm, double stop_diameter_mm,
                            double film_diagonal_mm, double focus_distance,
-                           std::string* why, bool* clamped = nullptr);
+                           std::string* why, bool* clamped = nullptr,
+                           ApertureMask aperture = {});
 
     const std::vector<LensInterface>& interfaces() const { return elements_; }
     double film_diagonal() const { return diagonal_; }
@@ -47,8 +64,9 @@ class LensSystem {
     double focal_length() const { return focal_; }
 
     // Traces a ray of lens space from the film side through every interface; false if
-    // an aperture blocks it or it is totally reflected. *out leaves the front element.
-    bool trace_from_film(const Ray& r, Ray* out) const;
+    // an aperture blocks it or it is totally reflected. *out leaves the front element;
+    // *weight (if given) receives the stop's transmission there (1 for a round stop).
+    bool trace_from_film(const Ray& r, Ray* out, double* weight = nullptr) const;
     // The same from the scene side toward the film; *out leaves the rear element.
     bool trace_from_scene(const Ray& r, Ray* out) const;
 
@@ -68,6 +86,7 @@ class LensSystem {
     bool thick_lens(double pz[2], double fz[2]) const;
 
     std::vector<LensInterface> elements_;
+    ApertureMask aperture_;
     std::vector<Box> pupils_;  // by distance from the axis, over half the diagonal
     double diagonal_ = 0.035, focal_ = 0;
 };

@@ -88,33 +88,63 @@ TEST(LensSystem, FocusesAtItsFocusDistance) {
 // radiance 1: the integral of cos theta over the directions that pass the lens, here
 // summed independently over a fine grid of directions toward the rear element.
 TEST(LensSystem, ExposureIsTheIrradianceThroughTheLens) {
-    std::string why;
-    LensSystem lens = LensSystem::make(dgauss(), 8, 35, 3, &why);
-    ASSERT_EQ(why, "");
-    for (double x : {0.0, 0.006, 0.014}) {
-        SCOPED_TRACE(x);
-        Rng rng(17);
-        const int n = 200000;
-        double mean = 0;
-        for (int i = 0; i < n; ++i) {
-            Ray out;
-            mean += lens.sample(x, 0.001, {rng.uniform(), rng.uniform()}, &out) / n;
-        }
-        // Directions over the cone toward the rear element, in (cos theta, phi).
-        const int k = 600;
-        double irradiance = 0, cos_min = 0.8;
-        for (int a = 0; a < k; ++a)
-            for (int b = 0; b < k; ++b) {
-                double c = cos_min + (1 - cos_min) * (a + 0.5) / k;
-                double phi = 2 * kPi * (b + 0.5) / k, s = std::sqrt(1 - c * c);
-                Ray r(Point3(x, 0.001, 0),
-                      Vector3(s * std::cos(phi), s * std::sin(phi), c));
-                if (lens.trace_from_film(r, nullptr))
-                    irradiance += c * (1 - cos_min) * 2 * kPi / (double(k) * k);
+    for (std::string shape : {"round", "pentagon"}) {
+        SCOPED_TRACE(shape);
+        std::string why;
+        LensSystem lens = LensSystem::make(dgauss(), 8, 35, 3, &why, nullptr,
+                                           ApertureMask::builtin(shape));
+        ASSERT_EQ(why, "");
+        for (double x : {0.0, 0.006, 0.014}) {
+            SCOPED_TRACE(x);
+            Rng rng(17);
+            const int n = 200000;
+            double mean = 0;
+            for (int i = 0; i < n; ++i) {
+                Ray out;
+                mean += lens.sample(x, 0.001, {rng.uniform(), rng.uniform()}, &out) / n;
             }
-        ASSERT_GT(irradiance, 0);
-        EXPECT_NEAR(mean, irradiance, 0.02 * irradiance);
+            // Directions over the cone toward the rear element, in (cos theta, phi).
+            const int k = 600;
+            double irradiance = 0, cos_min = 0.8;
+            for (int a = 0; a < k; ++a)
+                for (int b = 0; b < k; ++b) {
+                    double c = cos_min + (1 - cos_min) * (a + 0.5) / k;
+                    double phi = 2 * kPi * (b + 0.5) / k, s = std::sqrt(1 - c * c);
+                    Ray r(Point3(x, 0.001, 0),
+                          Vector3(s * std::cos(phi), s * std::sin(phi), c));
+                    double stop;
+                    if (lens.trace_from_film(r, nullptr, &stop))
+                        irradiance +=
+                            stop * c * (1 - cos_min) * 2 * kPi / (double(k) * k);
+                }
+            ASSERT_GT(irradiance, 0);
+            EXPECT_NEAR(mean, irradiance, 0.02 * irradiance);
+        }
     }
+}
+
+// pbrt-v4's stop shapes: scaled to pass the round stop's share of the square (pi / 4 on
+// average), and drawn as pbrt-v4 draws them, flipped (the pentagon's vertex at -y).
+TEST(LensSystem, ApertureShapesAreTheStopsOfPbrt) {
+    for (std::string name : {"gaussian", "square", "pentagon", "star"}) {
+        ApertureMask m = ApertureMask::builtin(name);
+        ASSERT_FALSE(m.empty()) << name;
+        double sum = 0;
+        for (float v : m.values) sum += v;
+        EXPECT_NEAR(sum / m.values.size(), kPi / 4, 1e-5) << name;
+    }
+    EXPECT_TRUE(ApertureMask::builtin("hexagon").empty());
+    ApertureMask square = ApertureMask::builtin("square");
+    EXPECT_NEAR(square.at(0, 0), kPi, 1e-5);  // a quarter of the square, 4 x pi / 4
+    EXPECT_EQ(square.at(0.9, 0), 0);
+    EXPECT_EQ(square.at(2, 0), 0);
+    ApertureMask pentagon = ApertureMask::builtin("pentagon");
+    EXPECT_GT(pentagon.at(0, -0.75), 0);  // near the vertex
+    EXPECT_EQ(pentagon.at(0, 0.75), 0);   // past the flat side, at 0.8 cos 36 = 0.65
+    // An image: its top row at +y.
+    ApertureMask top = ApertureMask::from_image(2, 2, {1, 1, 0, 0});
+    EXPECT_GT(top.at(0, 0.5), 0);
+    EXPECT_EQ(top.at(0, -0.9), 0);
 }
 
 TEST(LensSystem, BadPrescriptionsAreRefused) {
@@ -201,7 +231,19 @@ TEST(RealisticCamera, LoadsFromYaml) {
                                 "camera: {position: [0, 0, 0], look_at: [0, 0, -1], " +
                                 camera + "}\n" + tail);
     };
+    auto shaped = test::scene_from(
+        head +
+        "camera: {position: [0, 0, 0], look_at: [0, 0, -1], projection: realistic, "
+        "lens: ../../scenes/lenses/dgauss-50mm.dat, aperture_diameter: 10, "
+        "aperture_shape: star}\n" +
+        tail);
+    ASSERT_TRUE(shaped->camera_desc.lens);
+    EXPECT_NE(error("projection: realistic, lens: ../../scenes/lenses/dgauss-50mm.dat, "
+                    "aperture_shape: hexagon")
+                  .find("expected gaussian, square, pentagon, star or an image file"),
+              std::string::npos);
     EXPECT_NE(error("projection: realistic").find("needs 'lens'"), std::string::npos)
+
         << error("projection: realistic");
     EXPECT_NE(error("projection: realistic, lens: [1, 2, 3]").find("rows of 4"),
               std::string::npos);

@@ -1971,12 +1971,12 @@ class Translator {
             c["aperture_diameter"] = camera_params_.number("aperturediameter", 1);
             c["focus_distance"] = camera_params_.number("focusdistance", 10);
             c["film_diagonal"] = film_params_.number("diagonal", 35);
-            if (camera_params_.has("aperture")) {
-                camera_params_.get("aperture");
-                warn(here,
-                     "Camera \"realistic\": the shaped 'aperture' is read as the "
-                     "round stop");
-            }
+            // The stop's shape: a built-in one by name, else an image file.
+            if (std::string a = camera_params_.string("aperture", ""); !a.empty())
+                c["aperture_shape"] =
+                    a == "gaussian" || a == "square" || a == "pentagon" || a == "star"
+                        ? a
+                        : file_name(a);
         } else {
             warn(here, "Camera '" + type +
                            "' is rendered as a perspective camera of 90 degrees");

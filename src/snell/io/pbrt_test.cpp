@@ -790,7 +790,7 @@ TEST_F(Pbrt, RealisticCamerasKeepTheirLens) {
     std::string text = R"(
 LookAt 0 0 -5  0 0 0  0 1 0
 Camera "realistic" "string lensfile" "dgauss.dat" "float aperturediameter" 6
-    "float focusdistance" 5
+    "float focusdistance" 5 "string aperture" "pentagon"
 Film "rgb" "integer xresolution" 16 "integer yresolution" 12 "float diagonal" 24
 WorldBegin
 LightSource "infinite" "rgb L" [1 1 1]
@@ -803,6 +803,7 @@ Shape "sphere"
     EXPECT_EQ(c["aperture_diameter"].as<double>(), 6);
     EXPECT_EQ(c["focus_distance"].as<double>(), 5);
     EXPECT_EQ(c["film_diagonal"].as<double>(), 24);
+    EXPECT_EQ(c["aperture_shape"].as<std::string>(), "pentagon");
     auto scene = load_scene_file(write("r2.pbrt", text));
     ASSERT_TRUE(scene->camera_desc.lens);
     EXPECT_NEAR(scene->camera_desc.lens->film_diagonal(), 0.024, 1e-12);

@@ -331,6 +331,7 @@ class Loader {
         bool have_keys = false, realistic = false, have_lens = false;
         std::vector<double> lens_rows;
         double stop_mm = 1, film_mm = 35;  // pbrt-v4's defaults
+        ApertureMask aperture;
         for (const auto& [src, node] : blocks) {
             Params p(src, node, "camera");
             if (p.has("position")) c.position = p.point("position"), have_pos = true;
@@ -391,6 +392,30 @@ class Loader {
                                 describe(l));
                 }
             }
+            if (YAML::Node a = p.get("aperture_shape"); a.IsDefined()) {
+                std::string name = p.string("aperture_shape");
+                aperture = ApertureMask::builtin(name);
+                if (aperture.empty()) {
+                    // An image: its grey levels (the mean of its channels).
+                    fs::path path = fs::path(src.dir) / name;
+                    Image im;
+                    try {
+                        im = snell::read_image(path.string());
+                    } catch (const std::exception& e) {
+                        fail_at(src, a,
+                                "camera.aperture_shape: expected gaussian, square, "
+                                "pentagon, star or an image file; '" +
+                                    path.string() + "': " + e.what());
+                    }
+                    std::vector<float> grey;
+                    for (const Color& c : im.pixels) grey.push_back(float(c.average()));
+                    aperture = ApertureMask::from_image(im.width, im.height, grey);
+                    if (aperture.empty())
+                        fail_at(src, a,
+                                "camera.aperture_shape: the image '" + path.string() +
+                                    "' is black: no light would pass");
+                }
+            }
             stop_mm = p.positive("aperture_diameter", stop_mm);
             film_mm = p.positive("film_diagonal", film_mm);
             if (p.has("focus_distance"))
@@ -448,8 +473,8 @@ class Loader {
                 have_focus ? c.focus_distance : distance(c.look_at, c.position);
             std::string why;
             bool clamped = false;
-            auto lens = std::make_shared<LensSystem>(
-                LensSystem::make(lens_rows, stop_mm, film_mm, focus, &why, &clamped));
+            auto lens = std::make_shared<LensSystem>(LensSystem::make(
+                lens_rows, stop_mm, film_mm, focus, &why, &clamped, std::move(aperture)));
             if (!why.empty()) fail_at(lens_src, lens_node, "camera.lens: " + why);
             if (clamped)
                 scene_->warnings.push_back(
