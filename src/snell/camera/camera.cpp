@@ -184,8 +184,21 @@ Ray Camera::generate(double x, double y, double lu, double lv, double* weight) c
             m = {std::sin(theta) * std::sin(phi), std::cos(theta),
                  -std::sin(theta) * std::cos(phi)};
         } else {
+            // Past an edge of the square (a filter wider than a pixel), across the
+            // seam to where the sphere continues (pbrt-v4's WrapEqualAreaSquare).
+            double a = u, b = v;
+            if (a < 0) {
+                a = -a, b = 1 - b;
+            } else if (a > 1) {
+                a = 2 - a, b = 1 - b;
+            }
+            if (b < 0) {
+                a = 1 - a, b = -b;
+            } else if (b > 1) {
+                a = 1 - a, b = 2 - b;
+            }
             m = equal_area_square_to_sphere(
-                {std::clamp(u, 0.0, 1.0), std::clamp(v, 0.0, 1.0)});
+                {std::clamp(a, 0.0, 1.0), std::clamp(b, 0.0, 1.0)});
         }
         Ray ray;
         ray.direction = normalize(u_ * m.x + v_ * m.y - n_ * m.z);

@@ -135,6 +135,19 @@ TEST(SphericalCamera, SeesItsEnvironmentMapTexelForTexel) {
                     ASSERT_NEAR(img.at(x, y)[c], map.at(x, y)[c], 1e-4)
                         << x << " " << y << " channel " << c;
     }
+    // Past the equal-area square's edge (a wide filter's samples), the view continues
+    // across the seam as the sphere does: (-u, v) is (u, 1 - v), (u, -v) is (1 - u, v).
+    CameraDesc d;
+    d.spherical = SphericalMapping::kEqualArea;
+    Camera cam(d, 40, 40);
+    for (auto [a, b] : {std::pair{Point2{-0.1, 0.3}, Point2{0.1, 0.7}},
+                        {Point2{1.05, 0.2}, Point2{0.95, 0.8}},
+                        {Point2{0.3, -0.05}, Point2{0.7, 0.05}},
+                        {Point2{0.6, 1.1}, Point2{0.4, 0.9}}}) {
+        Vector3 x = cam.generate(a.x * 40, a.y * 40).direction,
+                y = cam.generate(b.x * 40, b.y * 40).direction;
+        EXPECT_NEAR(length(x - y), 0, 1e-12) << a.x << " " << a.y;
+    }
     std::string e = test::load_error(
         "version: 1\ncamera: {position: [0, 0, 0], look_at: [0, 0, -1], projection: "
         "spherical, aperture: 0.1}\nobjects: []\n");

@@ -61,8 +61,12 @@ Ray flip_z(const Ray& r) {
     return out;
 }
 
-constexpr int kPupilRings = 64;              // exit pupil bounds across half the diagonal
-constexpr uint32_t kPupilSamples = 1 << 16;  // rear-element points tried for each
+constexpr int kPupilRings = 64;  // exit pupil bounds across half the diagonal
+// Rear-element points tried for each ring: 2^17 over a square 3 rear radii wide, about
+// 1/360 of its width apart (pbrt-v4 tries 2^20, 1/1024 apart, at eight times the cost; a
+// pupil thinner than the spacing, a sliver at the film's corners, could be missed, and
+// that ring would then see nothing).
+constexpr uint32_t kPupilSamples = 1 << 17;
 
 }  // namespace
 

@@ -59,8 +59,8 @@ class LensSystem {
     // The distance from the film to the rear element, and to the front element.
     double rear_z() const { return elements_.back().thickness; }
     double front_z() const;
-    // The effective focal length and the principal planes' z (film side, scene side)
-    // from the thick-lens approximation (paraxial rays traced each way).
+    // The effective focal length, from the thick-lens approximation (paraxial rays
+    // traced each way).
     double focal_length() const { return focal_; }
 
     // Traces a ray of lens space from the film side through every interface; false if

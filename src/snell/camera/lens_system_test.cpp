@@ -242,6 +242,14 @@ TEST(RealisticCamera, LoadsFromYaml) {
                     "aperture_shape: hexagon")
                   .find("expected gaussian, square, pentagon, star or an image file"),
               std::string::npos);
+    // A realistic camera's keys on another camera are warned about.
+    auto pinhole = test::scene_from(
+        head + "camera: {position: [0, 0, 0], look_at: [0, 0, -1], film_diagonal: 24}\n" +
+        tail);
+    ASSERT_EQ(pinhole->warnings.size(), 1u);
+    EXPECT_NE(pinhole->warnings[0].find("camera.film_diagonal is a realistic camera's"),
+              std::string::npos)
+        << pinhole->warnings[0];
     EXPECT_NE(error("projection: realistic").find("needs 'lens'"), std::string::npos)
 
         << error("projection: realistic");

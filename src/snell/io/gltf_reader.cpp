@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 
 #include "snell/util/memory_limit.h"
@@ -104,6 +105,14 @@ class Reader {
         const tg::Value& x = v.Get(key);
         return x.IsNumber() || x.IsInt() ? x.GetNumberAsDouble() : def;
     }
+    // A JSON number as an index: below 0 (and NaN) -1, past int's range int's largest,
+    // so that converting it is defined and the checks that follow refuse it.
+    static int as_index(double v) {
+        if (!(v >= 0)) return -1;
+        return v >= double(std::numeric_limits<int>::max())
+                   ? std::numeric_limits<int>::max()
+                   : static_cast<int>(v);
+    }
 
     GltfTextureRef texture(int index, int texcoord, const tg::ExtensionMap& ext,
                            const std::string& what) {
@@ -139,7 +148,7 @@ class Reader {
                     v.Get("scale").ArrayLen() == 2)
                     t.scale[k] = v.Get("scale").Get(k).GetNumberAsDouble();
             }
-            if (v.Has("texCoord")) t.texcoord = int(number(v, "texCoord", texcoord));
+            if (v.Has("texCoord")) t.texcoord = as_index(number(v, "texCoord", texcoord));
         }
         if (t.texcoord < 0 || t.texcoord > 31) {
             warn(what + ": a texCoord outside 0 to 31 is read as 0");
@@ -158,8 +167,8 @@ class Reader {
         if (ti.Has("extensions") && ti.Get("extensions").IsObject())
             for (const std::string& k : ti.Get("extensions").Keys())
                 ext[k] = ti.Get("extensions").Get(k);
-        return texture(int(number(ti, "index", -1)), int(number(ti, "texCoord", 0)), ext,
-                       what);
+        return texture(as_index(number(ti, "index", -1)),
+                       as_index(number(ti, "texCoord", 0)), ext, what);
     }
 
     GltfMaterial material(const tg::Material& mat) {

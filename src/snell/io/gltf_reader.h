@@ -60,7 +60,8 @@ struct GltfMaterial {
     std::string alpha_mode = "OPAQUE";
     double alpha = 1, alpha_cutoff = 0.5;
     // The texture coordinate set (TEXCOORD_n) its primitives' uv come from: the one its
-    // textures name (one set a material: where they name several, the base colour's).
+    // textures name (one set a material: where they name several, the first texture's
+    // in the order of the fields above).
     int uv_set = 0;
 };
 

@@ -403,6 +403,18 @@ TEST(Gltf, TexturesOnTheSecondUvSetReadIt) {
     std::string all;
     for (const std::string& w : c.scene->warnings) all += w + "\n";
     EXPECT_NE(all.find("TEXCOORD_1, which it does not have"), std::string::npos) << all;
+    // A texCoord past int's range is warned about and read as 0.
+    QuadHit e = hit_quad(
+        "e.gltf",
+        quad_with("TEXCOORD_1", "VEC2", turned,
+                  material(R"({"index": 0, "extensions": {"KHR_texture_transform": )"
+                           R"({"texCoord": 1e30}}})"),
+                  R"(, "material": 0)"),
+        0.25, 0.4);
+    EXPECT_NEAR(e.isect.uv.x, b.isect.uv.x, 1e-9);
+    all.clear();
+    for (const std::string& w : e.scene->warnings) all += w + "\n";
+    EXPECT_NE(all.find("a texCoord outside 0 to 31"), std::string::npos) << all;
     // Two sets in one material: the first texture's, with a warning.
     QuadHit d = hit_quad(
         "d.gltf",

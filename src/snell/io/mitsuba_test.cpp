@@ -558,6 +558,19 @@ TEST_F(Mitsuba, VolFilesRoundTripAndDamagedOnesAreRefused) {
     EXPECT_EQ(r.box.hi, Point3(1, 2, 3));
     EXPECT_EQ(r.layout, DensityGrid::Layout::kVoxels);
     EXPECT_EQ(r.max_value, 5);
+    // Through the scene format: at voxel centres (Mitsuba 3), or with layout: corners
+    // at points spanning the box (Mitsuba 0.6).
+    for (std::string layout : {"", ", layout: corners"}) {
+        auto scene = test::scene_from(
+            "version: 1\ncamera: {position: [0, 0, 9], look_at: [0, 0, 0]}\n"
+            "media: {m: {type: grid, sigma_s: 1, file: " +
+            path + layout + "}}\nobjects: [{type: sphere, radius: 20, interior: m}]\n");
+        const DensityGrid* grid = scene->find_medium("m")->grid();
+        ASSERT_NE(grid, nullptr);
+        // Value 4.5 is point (0, 2) of the 2 x 3 x 1 grid over [0, 1] x [0, 2] x [0, 3].
+        Point3 at = layout.empty() ? Point3(0.25, 5 / 3.0, 1.5) : Point3(0, 2, 1.5);
+        EXPECT_NEAR(grid->at_world(at), 4.5, 1e-5) << layout;
+    }
     std::string bytes;
     {
         std::ifstream in(path, std::ios::binary);

@@ -332,6 +332,9 @@ class Loader {
         std::vector<double> lens_rows;
         double stop_mm = 1, film_mm = 35;  // pbrt-v4's defaults
         ApertureMask aperture;
+        std::string lens_key;  // a realistic camera's key, if one is given
+        Source lens_key_src;
+        YAML::Node lens_key_node;
         for (const auto& [src, node] : blocks) {
             Params p(src, node, "camera");
             if (p.has("position")) c.position = p.point("position"), have_pos = true;
@@ -416,6 +419,9 @@ class Loader {
                                     "' is black: no light would pass");
                 }
             }
+            for (const char* k :
+                 {"lens", "aperture_shape", "aperture_diameter", "film_diagonal"})
+                if (p.has(k)) lens_key = k, lens_key_src = src, lens_key_node = node;
             stop_mm = p.positive("aperture_diameter", stop_mm);
             film_mm = p.positive("film_diagonal", film_mm);
             if (p.has("focus_distance"))
@@ -460,6 +466,11 @@ class Loader {
             fail_at(last_src, last,
                     "camera: up is parallel to the view direction (look_at - "
                     "position), so the image has no orientation");
+        if (!realistic && !lens_key.empty())
+            scene_->warnings.push_back(warning_at(
+                lens_key_src, lens_key_node[lens_key],
+                "camera." + lens_key +
+                    " is a realistic camera's (projection: realistic); ignored"));
         if (realistic) {
             if (!have_lens)
                 fail_at(last_src, last,
@@ -630,17 +641,21 @@ class Loader {
             if (ext == ".vol") {
                 // A Mitsuba volume gives its resolution and a box, which `min` and
                 // `max` may replace (Mitsuba 3 puts the grid in the unit cube unless
-                // told to use the file's box).
-                for (const char* k : {"resolution", "density", "layout"})
+                // told to use the file's box). Its values sit at the voxels' centres
+                // as Mitsuba 3 reads them; `layout: corners` reads them as Mitsuba 0.6
+                // did, at points spanning the box.
+                for (const char* k : {"resolution", "density"})
                     if (p.has(k))
                         p.fail(k, std::string("a .vol file gives the grid's resolution "
-                                              "and voxel layout itself; remove '") +
+                                              "and values itself; remove '") +
                                       k + "'");
                 fs::path path = fs::path(src.dir) / file;
                 std::string why = read_mitsuba_vol(
                     path.string(), memory_limit() / sizeof(float), grid.get());
                 if (!why.empty()) p.fail("file", "'" + path.string() + "': " + why);
                 if (p.has("min") || p.has("max")) grid->box = read_box(p, &grid->box);
+                if (p.choice("layout", "voxels", {"corners", "voxels"}) == "corners")
+                    grid->layout = DensityGrid::Layout::kCorners;
                 read_grid_transform(src, p, grid.get());
                 return grid;
             }

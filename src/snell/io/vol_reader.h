@@ -1,8 +1,9 @@
 // Mitsuba's grid volume files (.vol, Mitsuba 0.6 and 3's `gridvolume`), for
 // `media: {type: grid, file: smoke.vol}`: "VOL", version 3, float32 encoding, the
 // resolution, the channel count, a bounding box, then the values (x fastest, then y,
-// then z, the channels of a voxel together), all little-endian. The values sit at the
-// voxels' centres (a DensityGrid with Layout::kVoxels).
+// then z, the channels of a voxel together), all little-endian. Mitsuba 3 reads the
+// values at the voxels' centres (a DensityGrid with Layout::kVoxels), as the reader
+// lays them; Mitsuba 0.6 read the same files at points spanning the box (kCorners).
 #pragma once
 
 #include <cstdint>

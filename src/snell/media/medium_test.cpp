@@ -482,10 +482,17 @@ TEST(VdbMedia, AGridWrittenAsVdbLoadsAsTheSameMedium) {
     const DensityGrid* gc = c->find_medium("smoke")->grid();
     ASSERT_TRUE(gc);
     const Transform moved = Transform::translate({0.1, 0.2, 0.3});
+    const Transform world_from_grid = g.grid_from_world.inverse();
+    int inside = 0;
     for (int i = 0; i < 200; ++i) {
-        Point3 p{-3 + 6 * rng.uniform(), -3 + 6 * rng.uniform(), -3 + 6 * rng.uniform()};
+        // Points of the grid's own box (and a little past it), placed in the world.
+        Point3 q{-1.1 + 1.7 * rng.uniform(), -0.6 + 1.2 * rng.uniform(),
+                 -0.3 + 0.6 * rng.uniform()};
+        Point3 p = world_from_grid(q);
+        inside += g.at_world(p) > 0;
         EXPECT_NEAR(gc->at_world(moved(p)), g.at_world(p), 1e-5) << i;
     }
+    EXPECT_GT(inside, 100);
     std::string e;
     // Mistakes: a grid name the file lacks, a box given beside the file, a missing file.
     e = test::load_error(
