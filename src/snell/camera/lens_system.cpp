@@ -54,6 +54,20 @@ bool bend(Ray* ray, const Normal3& n, double eta_i, double eta_t) {
     return true;
 }
 
+// Where ray l (in lens space) meets interface e, whose vertex is at z on the axis: the
+// point and, for a sphere, its normal facing the ray; false if it misses.
+bool meet(const LensInterface& e, double z, const Ray& l, Point3* p, Normal3* n) {
+    double t;
+    if (e.radius == 0) {  // the stop's plane
+        t = (z - l.origin.z) / l.direction.z;
+        if (!(t >= 0)) return false;
+    } else if (!hit_element(e.radius, z + e.radius, l, &t, n)) {
+        return false;
+    }
+    *p = l.at(t);
+    return true;
+}
+
 Ray flip_z(const Ray& r) {
     Ray out = r;
     out.origin.z = -r.origin.z;
@@ -183,16 +197,10 @@ bool LensSystem::trace_from_film(const Ray& r, Ray* out, double* weight) const {
     for (int i = int(elements_.size()) - 1; i >= 0; --i) {
         const LensInterface& e = elements_[i];
         z -= e.thickness;
-        double t;
+        Point3 p;
         Normal3 n;
         const bool stop = e.radius == 0;
-        if (stop) {
-            t = (z - l.origin.z) / l.direction.z;
-            if (!(t >= 0)) return false;
-        } else if (!hit_element(e.radius, z + e.radius, l, &t, &n)) {
-            return false;
-        }
-        Point3 p = l.at(t);
+        if (!meet(e, z, l, &p, &n)) return false;
         if (stop && !aperture_.empty()) {
             // The stop's shape, over the square of its radius.
             double w = aperture_.at(p.x / e.aperture_radius, p.y / e.aperture_radius);
@@ -213,16 +221,10 @@ bool LensSystem::trace_from_scene(const Ray& r, Ray* out) const {
     Ray l = flip_z(r);
     for (size_t i = 0; i < elements_.size(); ++i) {
         const LensInterface& e = elements_[i];
-        double t;
+        Point3 p;
         Normal3 n;
         const bool stop = e.radius == 0;
-        if (stop) {
-            t = (z - l.origin.z) / l.direction.z;
-            if (!(t >= 0)) return false;
-        } else if (!hit_element(e.radius, z + e.radius, l, &t, &n)) {
-            return false;
-        }
-        Point3 p = l.at(t);
+        if (!meet(e, z, l, &p, &n)) return false;
         if (sqr(p.x) + sqr(p.y) > sqr(e.aperture_radius)) return false;
         l.origin = p;
         if (!stop && !bend(&l, n, i > 0 ? elements_[i - 1].eta : 1, e.eta)) return false;

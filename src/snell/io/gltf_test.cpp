@@ -393,6 +393,11 @@ TEST(Gltf, TexturesOnTheSecondUvSetReadIt) {
     EXPECT_NEAR(a.isect.uv.x, 1 - b.isect.uv.x, 1e-9);
     EXPECT_NEAR(a.isect.uv.y, 1 - b.isect.uv.y, 1e-9);
     // A set the primitive lacks: set 0, with a warning.
+    auto warnings = [](const QuadHit& q) {
+        std::string all;
+        for (const std::string& w : q.scene->warnings) all += w + "\n";
+        return all;
+    };
     QuadHit c = hit_quad(
         "c.gltf",
         quad_with("TEXCOORD_1", "VEC2", {}, material(R"({"index": 0, "texCoord": 1})"),
@@ -400,9 +405,8 @@ TEST(Gltf, TexturesOnTheSecondUvSetReadIt) {
         0.25, 0.4);
     EXPECT_NEAR(c.isect.uv.x, b.isect.uv.x, 1e-9);
     EXPECT_NEAR(c.isect.uv.y, b.isect.uv.y, 1e-9);
-    std::string all;
-    for (const std::string& w : c.scene->warnings) all += w + "\n";
-    EXPECT_NE(all.find("TEXCOORD_1, which it does not have"), std::string::npos) << all;
+    EXPECT_NE(warnings(c).find("TEXCOORD_1, which it does not have"), std::string::npos)
+        << warnings(c);
     // A texCoord past int's range is warned about and read as 0.
     QuadHit e = hit_quad(
         "e.gltf",
@@ -412,9 +416,8 @@ TEST(Gltf, TexturesOnTheSecondUvSetReadIt) {
                   R"(, "material": 0)"),
         0.25, 0.4);
     EXPECT_NEAR(e.isect.uv.x, b.isect.uv.x, 1e-9);
-    all.clear();
-    for (const std::string& w : e.scene->warnings) all += w + "\n";
-    EXPECT_NE(all.find("a texCoord outside 0 to 31"), std::string::npos) << all;
+    EXPECT_NE(warnings(e).find("a texCoord outside 0 to 31"), std::string::npos)
+        << warnings(e);
     // Two sets in one material: the first texture's, with a warning.
     QuadHit d = hit_quad(
         "d.gltf",
@@ -425,9 +428,8 @@ TEST(Gltf, TexturesOnTheSecondUvSetReadIt) {
                   R"(, "material": 0)"),
         0.25, 0.4);
     EXPECT_NEAR(d.isect.uv.x, a.isect.uv.x, 1e-9);
-    all.clear();
-    for (const std::string& w : d.scene->warnings) all += w + "\n";
-    EXPECT_NE(all.find("more than one texture coordinate set"), std::string::npos) << all;
+    EXPECT_NE(warnings(d).find("more than one texture coordinate set"), std::string::npos)
+        << warnings(d);
 }
 
 TEST(Gltf, BaseColourIsTheFactorTimesTheSrgbTexelAtGltfsUv) {
