@@ -75,6 +75,7 @@ Ray flip_z(const Ray& r) {
     return out;
 }
 
+constexpr size_t kMaxInterfaces = 64;
 constexpr int kPupilRings = 64;  // exit pupil bounds across half the diagonal
 // Rear-element points tried for each ring: 2^17 over a square 3 rear radii wide, about
 // 1/360 of its width apart (pbrt-v4 tries 2^20, 1/1024 apart, at eight times the cost; a
@@ -294,6 +295,13 @@ LensSystem LensSystem::make(const std::vector<double>& rows, double stop_diamete
             std::to_string(rows.size()) + " numbers";
         return s;
     }
+    // Real lenses have a few dozen interfaces; the bound keeps the exit-pupil search
+    // (64 rings of 2^17 rays through every interface) to a fraction of a second.
+    if (rows.size() > 4 * kMaxInterfaces) {
+        *why = "a lens of " + std::to_string(rows.size() / 4) +
+               " interfaces (snell reads " + std::to_string(kMaxInterfaces) + " at most)";
+        return s;
+    }
     for (double v : rows)
         if (!std::isfinite(v)) {
             *why = "the lens prescription holds a number that is not finite";
@@ -402,7 +410,8 @@ std::string read_lens_file(const std::string& path, std::vector<double>* numbers
                 return "line " + std::to_string(n) + ": expected a number, found '" + w +
                        "'";
             numbers->push_back(v);
-            if (numbers->size() > 4096) return "more than 1024 lens rows";
+            if (numbers->size() > 4 * kMaxInterfaces)
+                return "more than " + std::to_string(kMaxInterfaces) + " lens rows";
         }
     }
     return "";

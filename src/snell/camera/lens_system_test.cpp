@@ -159,6 +159,12 @@ TEST(LensSystem, BadPrescriptionsAreRefused) {
     EXPECT_NE(why.find("cannot focus"), std::string::npos) << why;
     LensSystem::make({-50, 5, 1.5, 20, 50, 50, 1, 20}, 1, 35, 1, &why);  // diverging
     EXPECT_FALSE(why.empty());
+    std::vector<double> long_lens;
+    for (int i = 0; i < 65; ++i) long_lens.insert(long_lens.end(), {50, 1, 1.5, 10});
+    LensSystem::make(long_lens, 1, 35, 1, &why);
+    EXPECT_NE(why.find("a lens of 65 interfaces (snell reads 64 at most)"),
+              std::string::npos)
+        << why;
     bool clamped = false;
     LensSystem::make(singlet(), 30, 35, 2, &why, &clamped);
     EXPECT_EQ(why, "");
