@@ -4,17 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 
+#include "snell/sampling/warp.h"
 #include "snell/shading/fresnel.h"
+#include "snell/util/float_file.h"
 
 namespace snell {
 
 namespace {
-
-double sqr(double x) { return x * x; }
 
 // Base-2 and base-3 radical inverses of i: well-spread points over the rear element.
 double radical_inverse(int base, uint32_t i) {
@@ -396,25 +393,10 @@ double LensSystem::sample(double x, double y, Point2 u, Ray* out) const {
 }
 
 std::string read_lens_file(const std::string& path, std::vector<double>* numbers) {
-    std::ifstream in(path);
-    if (!in) return "cannot read it";
-    std::string line;
-    for (int n = 1; std::getline(in, line); ++n) {
-        if (size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-        std::istringstream words(line);
-        std::string w;
-        while (words >> w) {
-            char* end = nullptr;
-            double v = std::strtod(w.c_str(), &end);
-            if (end == w.c_str() || *end || !std::isfinite(v))
-                return "line " + std::to_string(n) + ": expected a number, found '" + w +
-                       "'";
-            numbers->push_back(v);
-            if (numbers->size() > 4 * kMaxInterfaces)
-                return "more than " + std::to_string(kMaxInterfaces) + " lens rows";
-        }
-    }
-    return "";
+    // One row past the limit, so that make() names the lens's length.
+    int line;
+    std::string why = read_float_file(path, 4 * (kMaxInterfaces + 1), numbers, &line);
+    return why.empty() || line == 0 ? why : "line " + std::to_string(line) + ": " + why;
 }
 
 }  // namespace snell

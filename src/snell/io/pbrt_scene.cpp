@@ -22,6 +22,7 @@
 #include "snell/shading/metals.h"
 #include "snell/spectrum/color_space.h"
 #include "snell/spectrum/spectrum.h"
+#include "snell/util/float_file.h"
 
 namespace snell {
 namespace fs = std::filesystem;
@@ -351,25 +352,12 @@ class Translator {
         constexpr uintmax_t kMaxBytes = uintmax_t(1) << 24;
         if (fs::file_size(f, ec) > kMaxBytes)
             fail(p->loc, "the spectrum file '" + name + "' is larger than 16 MB");
-        std::ifstream in(f);
-        if (!in) fail(p->loc, "cannot read the spectrum file '" + name + "'");
         std::vector<double> v;
-        std::string line;
-        int line_no = 0;
-        while (std::getline(in, line)) {
-            ++line_no;
-            line = line.substr(0, line.find('#'));
-            std::istringstream ls(line);
-            std::string word;
-            while (ls >> word) {
-                char* end = nullptr;
-                double x = std::strtod(word.c_str(), &end);
-                if (end != word.c_str() + word.size() || !std::isfinite(x))
-                    fail(Loc{f.string(), line_no, 0},
-                         "expected a number in the spectrum file, found '" + word + "'");
-                v.push_back(x);
-            }
-        }
+        int line = 0;
+        if (std::string why = read_float_file(f.string(), kMaxBytes, &v, &line);
+            !why.empty())
+            fail(line > 0 ? Loc{f.string(), line, 0} : p->loc,
+                 "the spectrum file '" + name + "': " + why);
         if (v.size() < 4 || v.size() % 2)
             fail(p->loc, "the spectrum file '" + name +
                              "': expected wavelength-value pairs, found " +

@@ -298,6 +298,30 @@ TEST(MajorantGrid, BoundsTheDensityInEveryCellAndAlongEveryRay) {
         }
 }
 
+// The optical depth of g's density along r over [0, length] (per unit sigma_t), by the
+// midpoint rule over 20000 steps; world-space points.
+double optical_depth(const DensityGrid& g, const Ray& r, double length) {
+    double tau = 0;
+    const int k = 20000;
+    for (int i = 0; i < k; ++i)
+        tau += g.at_world(r.at(length * (i + 0.5) / k)) * length / k;
+    return tau;
+}
+
+// Ratio and delta tracking's sums over n rays against exp(-sigma_t tau), per channel,
+// each within its relative and absolute tolerance.
+void expect_transmittance(const Medium& m, double tau, const Color& ratio,
+                          const Color& delta, int n, double ratio_rel, double ratio_abs,
+                          double delta_rel, double delta_abs) {
+    for (int c = 0; c < 3; ++c) {
+        double expect = std::exp(-m.sigma_t()[c] * tau);
+        EXPECT_NEAR(ratio[c] / n, expect, ratio_rel * expect + ratio_abs)
+            << "ratio, channel " << c;
+        EXPECT_NEAR(delta[c] / n, expect, delta_rel * expect + delta_abs)
+            << "delta, channel " << c;
+    }
+}
+
 // Through a sparse puff along oblique rays, ratio and delta tracking against the
 // majorant cells give exp(-sigma_t tau), tau the optical depth integrated numerically,
 // and delta tracking's scattering distances fall only where there is smoke.
@@ -312,10 +336,7 @@ TEST(MajorantGrid, TrackingThroughSparseSmokeMatchesTheOpticalDepth) {
         // Aim through the puff's centre from outside the box.
         Point3 centre(1.4, 0.6, 1.3);
         Ray r(centre - d * 3, d);
-        double tau = 0;
-        const int k = 20000;
-        for (int i = 0; i < k; ++i)
-            tau += g->at(r.origin + d * (6.0 * (i + 0.5) / k)) * 6 / k;
+        double tau = optical_depth(*g, r, 6);
         ASSERT_GT(tau, 0.1);
         Color ratio, delta;
         const int n = 100000;
@@ -328,13 +349,7 @@ TEST(MajorantGrid, TrackingThroughSparseSmokeMatchesTheOpticalDepth) {
                 ASSERT_GT(g->at(r.origin + d * s.t), 0);
             }
         }
-        for (int c = 0; c < 3; ++c) {
-            double expect = std::exp(-m.sigma_t()[c] * tau);
-            EXPECT_NEAR(ratio[c] / n, expect, 0.01 * expect + 1e-3)
-                << "ratio, channel " << c;
-            EXPECT_NEAR(delta[c] / n, expect, 0.03 * expect + 2e-3)
-                << "delta, channel " << c;
-        }
+        expect_transmittance(m, tau, ratio, delta, n, 0.01, 1e-3, 0.03, 2e-3);
     }
 }
 
@@ -399,10 +414,7 @@ TEST(DensityGrid, APlacedGridIsTrackedInItsOwnSpace) {
         for (Vector3 d : {Vector3(1, 0.2, 0.4), Vector3(-0.3, 1, 0.6)}) {
             d = normalize(d);
             Ray r(centre - d * 4, d);
-            double tau = 0;
-            const int k = 20000;
-            for (int i = 0; i < k; ++i)
-                tau += g->at_world(r.origin + d * (8.0 * (i + 0.5) / k)) * 8 / k;
+            double tau = optical_depth(*g, r, 8);
             ASSERT_GT(tau, 0.1);
             Color ratio, delta;
             const int n = 60000;
@@ -410,13 +422,7 @@ TEST(DensityGrid, APlacedGridIsTrackedInItsOwnSpace) {
                 ratio += m.transmittance_ray(r, 8, u);
                 delta += m.transmittance_delta(r, 8, u);
             }
-            for (int c = 0; c < 3; ++c) {
-                double expect = std::exp(-m.sigma_t()[c] * tau);
-                EXPECT_NEAR(ratio[c] / n, expect, 0.015 * expect + 1e-3)
-                    << "ratio, channel " << c;
-                EXPECT_NEAR(delta[c] / n, expect, 0.04 * expect + 3e-3)
-                    << "delta, channel " << c;
-            }
+            expect_transmittance(m, tau, ratio, delta, n, 0.015, 1e-3, 0.04, 3e-3);
         }
     }
 }
